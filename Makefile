@@ -1,0 +1,52 @@
+# fednav set-up contract (see README.md and ../shared/docs/DESIGN.md).
+#   make demo   install what is missing, configure, build, run `fednav demo`
+#   make test   install what is missing, configure, build, run every test
+#   make deps   install the missing Debian packages, nothing else
+#   make build  configure and build (Release) into build/
+#   make asan   build and run the tests under AddressSanitizer + UBSan, in build-asan/
+#   make fuzz   build the libFuzzer targets with clang and run each for FUZZ_SECONDS
+#   make bench  build and run the benchmarks
+
+JOBS ?= $(shell nproc)
+FUZZ_SECONDS ?= 45
+CMAKE_FLAGS ?=
+
+.PHONY: demo test deps build asan fuzz bench clean
+
+deps:
+	@bash scripts/install_deps.sh
+
+build: deps
+	@cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) >/dev/null
+	@cmake --build build -j $(JOBS)
+
+test: build
+	@cd build && ctest --output-on-failure -j $(JOBS)
+
+demo: build
+	@if ./build/fednav --help | grep -qE '^ +demo'; then \
+	  ./build/fednav demo; \
+	else \
+	  echo "make demo: 'fednav demo' is not there yet: it comes with the end-to-end pipeline issue." >&2; \
+	  exit 1; \
+	fi
+
+asan: deps
+	@cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFEDNAV_SANITIZE=ON \
+	  -DFEDNAV_BUILD_BENCH=OFF -DFEDNAV_BUILD_APPS=OFF >/dev/null
+	@cmake --build build-asan -j $(JOBS)
+	@cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --output-on-failure -j $(JOBS)
+
+fuzz: deps
+	@cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
+	  -DCMAKE_CXX_COMPILER=clang++ -DFEDNAV_FUZZ=ON -DFEDNAV_BUILD_TESTS=OFF -DFEDNAV_BUILD_BENCH=OFF \
+	  -DFEDNAV_BUILD_APPS=OFF >/dev/null
+	@cmake --build build-fuzz -j $(JOBS)
+	@bash scripts/run_fuzzers.sh build-fuzz $(FUZZ_SECONDS)
+
+bench: build
+	@bash scripts/run_benchmarks.sh build
+
+clean:
+	rm -rf build build-asan build-fuzz

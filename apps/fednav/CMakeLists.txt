@@ -1,0 +1,5 @@
+file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+add_executable(fednav ${sources})
+get_property(modules GLOBAL PROPERTY FEDNAV_MODULES)
+target_link_libraries(fednav PRIVATE ${modules} CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+set_target_properties(fednav PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")

@@ -1,0 +1,11 @@
+# libFuzzer targets: fuzz/<name>_fuzz.cpp -> fuzz/fuzz_<name>, seeds in fuzz/corpus/<name>/.
+get_property(modules GLOBAL PROPERTY FEDNAV_MODULES)
+file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_fuzz.cpp")
+foreach(src IN LISTS sources)
+  get_filename_component(file "${src}" NAME_WE)
+  string(REGEX REPLACE "_fuzz$" "" name "${file}")
+  add_executable(fuzz_${name} ${src})
+  target_link_libraries(fuzz_${name} PRIVATE ${modules})
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  set_target_properties(fuzz_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/fuzz")
+endforeach()

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs the Debian packages fednav needs, only those that are missing.
+# Usage: scripts/install_deps.sh [--with-peers]
+#   --with-peers  also the libraries that benchmarks compare against (Open3D).
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config git
+  clang libclang-rt-14-dev            # libFuzzer targets and the sanitizer build
+  libeigen3-dev libnanoflann-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libembree-dev libtbb-dev libpng-dev
+  libpcl-dev libopencv-dev libhdf5-dev
+)
+if [[ "${1:-}" == "--with-peers" ]]; then
+  packages+=(libopen3d-dev)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [[ ${#missing[@]} -eq 0 ]]; then
+  echo "deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "deps: installing ${missing[*]}"
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

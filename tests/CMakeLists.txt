@@ -1,0 +1,28 @@
+# One GoogleTest executable per module: tests/<module>/*.cpp -> fednav_<module>_tests.
+# Tests that read the real recordings in ../shared/data skip with a message when they are absent.
+get_property(modules GLOBAL PROPERTY FEDNAV_MODULES)
+file(GLOB test_dirs LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/*")
+foreach(dir IN LISTS test_dirs)
+  if(NOT IS_DIRECTORY "${dir}")
+    continue()
+  endif()
+  get_filename_component(module "${dir}" NAME)
+  if(module STREQUAL "support")
+    continue()
+  endif()
+  file(GLOB sources CONFIGURE_DEPENDS "${dir}/*.cpp")
+  if(NOT sources)
+    continue()
+  endif()
+  set(target fednav_${module}_tests)
+  add_executable(${target} ${sources})
+  target_include_directories(${target} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}/src")
+  target_compile_definitions(${target} PRIVATE
+    FEDNAV_SHARED_DATA_DIR="${FEDNAV_SHARED_DATA_DIR}"
+    FEDNAV_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  target_link_libraries(${target} PRIVATE ${modules} GTest::gtest GTest::gtest_main GTest::gmock)
+  if(EXISTS "${dir}/CMakeLists.txt")
+    include("${dir}/CMakeLists.txt")  # extra per-module settings (e.g. PCL for reference checks)
+  endif()
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()
