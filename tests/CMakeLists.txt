@@ -1,6 +1,5 @@
 # One GoogleTest executable per module: tests/<module>/*.cpp -> fednav_<module>_tests.
 # Tests that read the real recordings in ../shared/data skip with a message when they are absent.
-get_property(modules GLOBAL PROPERTY FEDNAV_MODULES)
 file(GLOB test_dirs LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/*")
 foreach(dir IN LISTS test_dirs)
   if(NOT IS_DIRECTORY "${dir}")
@@ -20,9 +19,11 @@ foreach(dir IN LISTS test_dirs)
   target_compile_definitions(${target} PRIVATE
     FEDNAV_SHARED_DATA_DIR="${FEDNAV_SHARED_DATA_DIR}"
     FEDNAV_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  target_link_libraries(${target} PRIVATE ${modules} GTest::gtest GTest::gtest_main GTest::gmock)
+  # A suite links its own module (and so the modules below it); tests/<module>/CMakeLists.txt may add
+  # more (io to read files, PCL as a reference implementation). Suites build independently.
+  target_link_libraries(${target} PRIVATE fednav_${module} GTest::gtest GTest::gtest_main GTest::gmock)
   if(EXISTS "${dir}/CMakeLists.txt")
-    include("${dir}/CMakeLists.txt")  # extra per-module settings (e.g. PCL for reference checks)
+    include("${dir}/CMakeLists.txt")
   endif()
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
