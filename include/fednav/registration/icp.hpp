@@ -1,0 +1,113 @@
+#pragma once
+/// @file
+/// Iterative closest point, point-to-point and point-to-plane, with k-d tree correspondences
+/// (the paper's Fig. 2: "ICP ... with a k-d tree for nearest neighbours").
+///
+/// Each iteration: transform the source by the current estimate, find each point's nearest target
+/// point, drop pairs farther than the current correspondence distance, take one Gauss–Newton step
+/// on the (robustly weighted) residuals, T ← exp(δ) T.
+///
+/// Stopping rules, in this order: (1) fewer than `min_correspondences` pairs → Failure::no_overlap;
+/// (2) ‖δρ‖ < translation_epsilon and ‖δφ‖ < rotation_epsilon once the correspondence distance has
+/// shrunk to its final value (or stopped shrinking) → converged; (3) `max_iterations` steps → Failure::not_converged.
+/// A converged result is then checked for overlap (min_fitness) and degeneracy.
+
+#include <fednav/cloud/kdtree.hpp>
+#include <fednav/cloud/point_cloud.hpp>
+#include <fednav/registration/degeneracy.hpp>
+#include <fednav/registration/registration_result.hpp>
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace fednav::registration {
+
+/// The error ICP minimises.
+enum class IcpMethod {
+  point_to_point,  ///< Σ ‖T p − q‖² (Besl & McKay 1992)
+  point_to_plane,  ///< Σ (nᵀ(T p − q))², n the target normal at q (Chen & Medioni 1992)
+};
+
+/// Robust weighting of residuals (iteratively reweighted least squares).
+enum class RobustKernel {
+  none,           ///< plain least squares
+  huber,          ///< w = 1 for |e| ≤ k, k / |e| above
+  geman_mcclure,  ///< w = (k² / (k² + e²))²
+};
+
+/// ICP settings. Defaults suit 0.1 m-voxel LiDAR clouds from a guess within about 0.5 m.
+struct IcpConfig {
+  IcpMethod method = IcpMethod::point_to_plane;
+  /// Gauss–Newton iteration cap. ≥ 1.
+  int max_iterations = 50;
+  /// Pairs farther apart than this are ignored at the first iteration (m). > 0.
+  double max_correspondence_distance = 1.0;
+  /// The distance adapts to the residual, d ← clamp(distance_rmse_factor · rmse, final, d), after
+  /// each iteration, down to this (m): wide while far off, tight near the solution. 0 → the
+  /// distance stays at max_correspondence_distance. Lower → rejects more outliers.
+  double final_correspondence_distance = 0.0;
+  /// Multiple of the current pairs' RMS distance used as the next distance. > 0; higher → slower
+  /// shrinking.
+  double distance_rmse_factor = 3.0;
+  /// Converged when the last update moved less than this (m) ...
+  double translation_epsilon = 1e-4;
+  /// ... and rotated less than this (rad).
+  double rotation_epsilon = 1e-4;
+  RobustKernel kernel = RobustKernel::none;
+  /// Kernel width k (m), on the residual (point-to-plane: the signed distance to the plane). The
+  /// width used is max(kernel_scale, d / 3), d the current correspondence distance: annealed from
+  /// wide to this value as the distance shrinks, so that a far start is not frozen by the kernel.
+  double kernel_scale = 0.1;
+  /// Fewer pairs than this within the correspondence distance → Failure::no_overlap. ≥ 6.
+  std::size_t min_correspondences = 20;
+  /// A converged result with fewer than this fraction of source points paired is reported as
+  /// Failure::no_overlap. Range [0, 1].
+  double min_fitness = 0.05;
+  /// Report degenerate geometry as a failure (the degeneracy measure is filled in either way).
+  bool fail_on_degenerate = true;
+  DegeneracyThresholds degeneracy;
+  /// Threads for the correspondence search and the normal equations. ≥ 1.
+  int num_threads = 1;
+};
+
+/// A target prepared once for many ICP calls: its k-d tree and, for point-to-plane and the
+/// degeneracy measure, its normals. The tree's nearest-neighbour query is bounded by the
+/// correspondence distance (branches farther away are never visited), which is what makes ICP fast.
+class IcpTarget {
+ public:
+  /// Points with given unit normals (one per point, zero vector = unknown), or none.
+  /// Throws fednav::Error when the normal count differs from the point count.
+  explicit IcpTarget(std::vector<Eigen::Vector3d> points, std::vector<Eigen::Vector3d> normals = {});
+  /// The cloud's points, with normals from the PCA of each point's `normal_neighbors` nearest
+  /// neighbours (cloud::fit_plane), facing the cloud's origin; 0 → no normals.
+  IcpTarget(const cloud::PointCloud& cloud, int normal_neighbors);
+  ~IcpTarget();
+  IcpTarget(IcpTarget&&) noexcept;
+  IcpTarget& operator=(IcpTarget&&) noexcept;
+  IcpTarget(const IcpTarget&) = delete;
+  IcpTarget& operator=(const IcpTarget&) = delete;
+
+  [[nodiscard]] const std::vector<Eigen::Vector3d>& points() const;
+  [[nodiscard]] const std::vector<Eigen::Vector3d>& normals() const;
+  [[nodiscard]] bool has_normals() const { return !normals().empty(); }
+  [[nodiscard]] std::size_t size() const { return points().size(); }
+  /// The nearest target point within `max_distance` (m) of `query`, if any.
+  [[nodiscard]] std::optional<cloud::Neighbor> nearest_within(const Eigen::Vector3d& query, double max_distance) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Registers `source` to `target` from `initial_guess` (T_target_source). Point-to-plane needs
+/// target normals (else throws fednav::Error). The result's `iterations` counts Gauss–Newton steps,
+/// `num_inliers`, `fitness`, `rmse`, `information` and `degeneracy` come from the last iteration's
+/// pairs. Empty or too small clouds → Failure::too_few_points. Throws fednav::Error when the
+/// configuration is out of range.
+[[nodiscard]] RegistrationResult icp(const std::vector<Eigen::Vector3d>& source, const IcpTarget& target,
+                                     const SE3& initial_guess, const IcpConfig& config = {});
+
+}  // namespace fednav::registration

@@ -1,0 +1,78 @@
+#pragma once
+/// @file
+/// The paper's registration (NOTES.md §3, Fig. 2): downsample → Voxel-SIFT keypoints and
+/// descriptors → descriptor matching → RANSAC (initial transform) → ICP on the keypoint clouds →
+/// transform the source → ICP on the full (downsampled) clouds. Plus plain ICP from the initial
+/// guess, the paper's baseline, as another method of the same call.
+///
+/// `register_clouds` is the library call the LiDAR odometry uses.
+
+#include <fednav/cloud/point_cloud.hpp>
+#include <fednav/features/keypoints.hpp>
+#include <fednav/features/voxel_sift.hpp>
+#include <fednav/registration/correspondences.hpp>
+#include <fednav/registration/icp.hpp>
+#include <fednav/registration/ransac.hpp>
+#include <fednav/registration/registration_result.hpp>
+
+#include <string>
+
+namespace fednav::registration {
+
+/// Which registration to run.
+enum class Method {
+  voxel_sift,  ///< the paper's pipeline (global: ignores the initial guess)
+  icp,         ///< plain point-to-point ICP from the initial guess (the paper's baseline)
+  icp_plane,   ///< point-to-plane ICP from the initial guess
+};
+
+/// "voxel-sift", "icp", "icp-plane".
+[[nodiscard]] const char* to_string(Method method);
+/// The inverse of to_string; throws fednav::Error naming the accepted values.
+[[nodiscard]] Method parse_method(const std::string& name);
+
+/// ICP on the keypoint clouds: point-to-point, 20 iterations, pairs within 0.5 m (the scale of the
+/// RANSAC inlier threshold), few pairs accepted, no overlap or degeneracy checks.
+[[nodiscard]] IcpConfig default_keypoint_icp_config();
+/// ICP on the full clouds: point-to-plane, at most 50 iterations, pairs within 1 m shrinking to
+/// 0.3 m (3 voxels) with the residual, ε = 1e-4 m and 1e-4 rad, at least 20 % of the source paired.
+[[nodiscard]] IcpConfig default_fine_icp_config();
+
+/// Settings of every stage. The defaults are those of the benchmark (0.1 m voxels, LiDAR scans).
+struct PipelineConfig {
+  Method method = Method::voxel_sift;
+  /// Voxel edge of the downsampling of both clouds (m); 0 → clouds used as given.
+  double voxel_size = 0.1;
+  /// Keypoint detector and descriptor (features/voxel_sift.hpp).
+  features::VoxelSiftConfig keypoints;
+  /// Fewer keypoints than this in either cloud → Failure::too_few_keypoints. ≥ 3.
+  std::size_t min_keypoints = 10;
+  MatchConfig matching;
+  RansacConfig ransac;
+  /// ICP on the keypoint clouds, from the RANSAC transform: point-to-point, pairs within the
+  /// RANSAC inlier threshold. Its failure is not fatal (the RANSAC transform is kept).
+  IcpConfig keypoint_icp = default_keypoint_icp_config();
+  /// ICP on the full clouds: after the keypoint stages (voxel_sift), or from the initial guess
+  /// (icp, icp_plane: `method` is then overridden).
+  IcpConfig fine_icp = default_fine_icp_config();
+  /// Neighbours for the PCA normals of the target (point-to-plane and the degeneracy measure).
+  int normal_neighbors = 10;
+};
+
+/// Registers `source` to `target`: T_target_source with p_target = T p_source. `initial_guess` is
+/// the start of the ICP methods; the voxel_sift method is global and does not use it. Every stage
+/// is timed (result.timings). Failures (too few points or keypoints, no consensus, no overlap,
+/// degenerate geometry, no convergence) come back as a result with `converged` false and the
+/// reason; bad configurations throw fednav::Error.
+[[nodiscard]] RegistrationResult register_clouds(const cloud::PointCloud& source, const cloud::PointCloud& target,
+                                                 const PipelineConfig& config = {},
+                                                 const SE3& initial_guess = SE3());
+
+/// The stages after detection, for callers that keep keypoints (the odometry's map): match →
+/// RANSAC → keypoint ICP → fine ICP of `source_points` against `target`. Timings of those stages only.
+[[nodiscard]] RegistrationResult register_keypoints(const features::Keypoints& source_keypoints,
+                                                    const features::Keypoints& target_keypoints,
+                                                    const std::vector<Eigen::Vector3d>& source_points,
+                                                    const IcpTarget& target, const PipelineConfig& config = {});
+
+}  // namespace fednav::registration

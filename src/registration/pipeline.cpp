@@ -1,0 +1,168 @@
+#include <fednav/registration/pipeline.hpp>
+
+#include <fednav/cloud/voxel_grid.hpp>
+#include <fednav/core/error.hpp>
+
+#include <chrono>
+#include <string>
+
+namespace fednav::registration {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// The fine-ICP settings for a method (the ICP methods override the error metric).
+IcpConfig fine_config(const PipelineConfig& config) {
+  IcpConfig c = config.fine_icp;
+  if (config.method == Method::icp) c.method = IcpMethod::point_to_point;
+  if (config.method == Method::icp_plane) c.method = IcpMethod::point_to_plane;
+  return c;
+}
+
+bool needs_normals(const PipelineConfig& config) {
+  // Normals also feed the degeneracy measure, so every method computes them.
+  return config.normal_neighbors > 0;
+}
+
+}  // namespace
+
+const char* to_string(Method method) {
+  switch (method) {
+    case Method::voxel_sift:
+      return "voxel-sift";
+    case Method::icp:
+      return "icp";
+    case Method::icp_plane:
+      return "icp-plane";
+  }
+  return "unknown";
+}
+
+Method parse_method(const std::string& name) {
+  for (Method m : {Method::voxel_sift, Method::icp, Method::icp_plane}) {
+    if (name == to_string(m)) return m;
+  }
+  throw Error("unknown registration method '" + name + "' (expected voxel-sift, icp or icp-plane)");
+}
+
+IcpConfig default_keypoint_icp_config() {
+  IcpConfig c;
+  c.method = IcpMethod::point_to_point;
+  c.max_iterations = 20;
+  c.max_correspondence_distance = 0.5;
+  c.final_correspondence_distance = 0.0;
+  c.min_correspondences = 6;
+  c.min_fitness = 0.0;
+  c.fail_on_degenerate = false;
+  return c;
+}
+
+IcpConfig default_fine_icp_config() {
+  IcpConfig c;
+  c.method = IcpMethod::point_to_plane;
+  c.max_iterations = 50;
+  c.max_correspondence_distance = 1.0;
+  c.final_correspondence_distance = 0.3;
+  c.min_fitness = 0.2;
+  return c;
+}
+
+RegistrationResult register_keypoints(const features::Keypoints& source_keypoints,
+                                      const features::Keypoints& target_keypoints,
+                                      const std::vector<Eigen::Vector3d>& source_points, const IcpTarget& target,
+                                      const PipelineConfig& config) {
+  if (config.min_keypoints < 3) throw Error("register_keypoints: min_keypoints must be >= 3");
+  RegistrationResult result;
+  StageTimings timings;
+  if (source_keypoints.size() < config.min_keypoints || target_keypoints.size() < config.min_keypoints) {
+    result.failure = Failure::too_few_keypoints;
+    result.failure_reason = "too_few_keypoints: " + std::to_string(source_keypoints.size()) + " source and " +
+                            std::to_string(target_keypoints.size()) + " target keypoints, at least " +
+                            std::to_string(config.min_keypoints) + " needed in each";
+    return result;
+  }
+
+  // Fig. 2: descriptor matching.
+  auto start = Clock::now();
+  const std::vector<Correspondence> matches =
+      match_descriptors(source_keypoints.descriptors, target_keypoints.descriptors, config.matching);
+  timings.matching = seconds_since(start);
+
+  // Fig. 2: RANSAC rejects wrong matches and gives the initial transform.
+  start = Clock::now();
+  RegistrationResult ransac = ransac_rigid(source_keypoints.points, target_keypoints.points, matches, config.ransac);
+  timings.ransac = seconds_since(start);
+  if (!ransac.converged) {
+    ransac.timings = timings;
+    return ransac;
+  }
+
+  // Fig. 2: ICP on the keypoint clouds refines it (kept only if it succeeds).
+  start = Clock::now();
+  SE3 T = ransac.T_target_source;
+  {
+    const IcpTarget keypoint_target(target_keypoints.points);
+    const RegistrationResult refined = icp(source_keypoints.points, keypoint_target, T, config.keypoint_icp);
+    if (refined.converged) T = refined.T_target_source;
+  }
+  timings.keypoint_icp = seconds_since(start);
+
+  // Fig. 2: transform P to P', ICP on the full clouds.
+  result = icp(source_points, target, T, config.fine_icp);
+  timings.fine_icp = result.timings.fine_icp;
+  result.timings = timings;
+  return result;
+}
+
+RegistrationResult register_clouds(const cloud::PointCloud& source, const cloud::PointCloud& target,
+                                   const PipelineConfig& config, const SE3& initial_guess) {
+  if (!(config.voxel_size >= 0.0)) throw Error("register_clouds: voxel_size must be >= 0");
+  const auto start = Clock::now();
+  StageTimings timings;
+
+  auto stage = Clock::now();
+  const cloud::PointCloud source_ds = config.voxel_size > 0.0 ? cloud::voxel_downsample(source, config.voxel_size) : source;
+  const cloud::PointCloud target_ds = config.voxel_size > 0.0 ? cloud::voxel_downsample(target, config.voxel_size) : target;
+  timings.downsample = seconds_since(stage);
+
+  RegistrationResult result;
+  result.T_target_source = initial_guess;
+  const std::size_t min_points = config.fine_icp.min_correspondences;
+  if (source_ds.size() < min_points || target_ds.size() < min_points) {
+    result.failure = Failure::too_few_points;
+    result.failure_reason = "too_few_points: " + std::to_string(source_ds.size()) + " source and " +
+                            std::to_string(target_ds.size()) + " target points after downsampling, at least " +
+                            std::to_string(min_points) + " needed";
+    timings.total = seconds_since(start);
+    result.timings = timings;
+    return result;
+  }
+
+  stage = Clock::now();
+  const IcpTarget prepared(target_ds, needs_normals(config) ? config.normal_neighbors : 0);
+  timings.prepare = seconds_since(stage);
+
+  if (config.method == Method::voxel_sift) {
+    stage = Clock::now();
+    const features::Keypoints source_kp = features::detect_voxel_sift(source_ds, config.keypoints);
+    const features::Keypoints target_kp = features::detect_voxel_sift(target_ds, config.keypoints);
+    timings.features = seconds_since(stage);
+    result = register_keypoints(source_kp, target_kp, source_ds.points, prepared, config);
+    timings.matching = result.timings.matching;
+    timings.ransac = result.timings.ransac;
+    timings.keypoint_icp = result.timings.keypoint_icp;
+    timings.fine_icp = result.timings.fine_icp;
+  } else {
+    result = icp(source_ds.points, prepared, initial_guess, fine_config(config));
+    timings.fine_icp = result.timings.fine_icp;
+  }
+  timings.total = seconds_since(start);
+  result.timings = timings;
+  return result;
+}
+
+}  // namespace fednav::registration

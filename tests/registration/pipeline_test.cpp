@@ -1,0 +1,173 @@
+#include <fednav/cloud/voxel_grid.hpp>
+#include <fednav/core/error.hpp>
+#include <fednav/io/cloud_io.hpp>
+#include <fednav/registration/pipeline.hpp>
+
+#include "support/test_data.hpp"
+#include "synthetic_scenes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace fednav::registration {
+namespace {
+
+using test::Scene;
+
+// Keypoints on a scene with descriptors that identify them, a fraction deliberately wrong.
+struct KeypointPair {
+  features::Keypoints source, target;
+};
+
+KeypointPair keypoints_for(const Scene& source, const SE3& T_true, std::size_t count, double wrong_fraction,
+                           unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<std::size_t> any(0, source.points.size() - 1);
+  std::normal_distribution<float> g(0.0F, 1.0F);
+  std::normal_distribution<double> position_noise(0.0, 0.03);
+  const int dim = 16;
+  KeypointPair kp;
+  kp.source.descriptors.resize(static_cast<Eigen::Index>(count), dim);
+  kp.target.descriptors.resize(static_cast<Eigen::Index>(count), dim);
+  const auto wrong = static_cast<std::size_t>(wrong_fraction * static_cast<double>(count));
+  for (std::size_t i = 0; i < count; ++i) {
+    const Eigen::Vector3d p = source.points[any(rng)];
+    kp.source.points.push_back(p);
+    Eigen::Vector3d q = T_true * p + Eigen::Vector3d(position_noise(rng), position_noise(rng), position_noise(rng));
+    if (i < wrong) q = T_true * source.points[any(rng)];  // described alike, somewhere else
+    kp.target.points.push_back(q);
+    const auto r = static_cast<Eigen::Index>(i);
+    for (int d = 0; d < dim; ++d) {
+      kp.source.descriptors(r, d) = g(rng);
+      kp.target.descriptors(r, d) = kp.source.descriptors(r, d) + 0.05F * g(rng);
+    }
+  }
+  return kp;
+}
+
+TEST(RegisterKeypoints, GlobalRegistrationAtLargeYawForwardAndInverse) {
+  for (double yaw_deg : {0.0, 95.0, 180.0}) {
+    const SE3 T_true(SO3::rot_z(yaw_deg * M_PI / 180.0), {1.0, 1.0, 0.0});
+    const Scene a = test::room_with_boxes(30.0, 1);
+    Scene b = test::transformed(a, T_true);
+    test::add_noise(b, 0.01, 2);
+    const KeypointPair kp = keypoints_for(a, T_true, 150, 0.3, 3);
+    const IcpTarget target(b.points, b.normals);
+    const RegistrationResult r = register_keypoints(kp.source, kp.target, a.points, target);
+    ASSERT_TRUE(r.converged) << yaw_deg << ": " << r.failure_reason;
+    EXPECT_LT(test::rotation_error_deg(r.T_target_source, T_true), 0.1) << yaw_deg;
+    EXPECT_LT(test::translation_error(r.T_target_source, T_true), 0.01) << yaw_deg;
+    EXPECT_GT(r.timings.ransac, 0.0);
+
+    // Inverse: the target registered to the source.
+    const IcpTarget back(a.points, a.normals);
+    const RegistrationResult inv = register_keypoints(kp.target, kp.source, b.points, back);
+    ASSERT_TRUE(inv.converged) << yaw_deg << ": " << inv.failure_reason;
+    EXPECT_LT(test::rotation_error_deg(inv.T_target_source, T_true.inverse()), 0.1) << yaw_deg;
+    EXPECT_LT(test::translation_error(inv.T_target_source, T_true.inverse()), 0.01) << yaw_deg;
+  }
+}
+
+TEST(RegisterKeypoints, FailureCasesAreReported) {
+  const Scene a = test::room_with_boxes(10.0, 4);
+  const IcpTarget target(a.points, a.normals);
+  const KeypointPair kp = keypoints_for(a, SE3(), 5, 0.0, 5);
+  const RegistrationResult few = register_keypoints(kp.source, kp.target, a.points, target);
+  EXPECT_FALSE(few.converged);
+  EXPECT_EQ(few.failure, Failure::too_few_keypoints);
+
+  // Descriptors that match but positions with no common rigid motion: no consensus.
+  KeypointPair scrambled = keypoints_for(a, SE3(), 100, 0.0, 6);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-20.0, 20.0);
+  for (auto& q : scrambled.target.points) q = {u(rng), u(rng), u(rng)};
+  const RegistrationResult none = register_keypoints(scrambled.source, scrambled.target, a.points, target);
+  EXPECT_FALSE(none.converged);
+  EXPECT_EQ(none.failure, Failure::no_consensus) << none.failure_reason;
+}
+
+TEST(RegisterClouds, IcpMethodsAndBadInput) {
+  const SE3 T_true(SO3::rot_z(0.1), {0.3, -0.2, 0.0});
+  const Scene a = test::room_with_boxes(40.0, 8);
+  const Scene b = test::transformed(test::room_with_boxes(40.0, 9), T_true);
+  cloud::PointCloud source, target;
+  source.points = a.points;
+  target.points = b.points;
+  PipelineConfig config;
+  for (Method m : {Method::icp, Method::icp_plane}) {
+    config.method = m;
+    const RegistrationResult r = register_clouds(source, target, config, SE3());
+    ASSERT_TRUE(r.converged) << to_string(m) << ": " << r.failure_reason;
+    EXPECT_LT(test::rotation_error_deg(r.T_target_source, T_true), 0.2) << to_string(m);
+    EXPECT_LT(test::translation_error(r.T_target_source, T_true), 0.02) << to_string(m);
+    EXPECT_GT(r.timings.downsample, 0.0);
+    EXPECT_GE(r.timings.total, r.timings.fine_icp);
+  }
+  cloud::PointCloud tiny;
+  tiny.points = {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX()};
+  for (Method m : {Method::voxel_sift, Method::icp, Method::icp_plane}) {
+    config.method = m;
+    const RegistrationResult r = register_clouds(tiny, target, config);
+    EXPECT_FALSE(r.converged);
+    EXPECT_EQ(r.failure, Failure::too_few_points) << to_string(m);
+  }
+  EXPECT_EQ(parse_method("icp-plane"), Method::icp_plane);
+  EXPECT_THROW((void)parse_method("ndt"), Error);
+}
+
+// The paper's experiment on a real 16-line scan: the scan against itself moved 1 m, 1 m and turned
+// in yaw, with 1 cm noise on the copy; forward and inverse.
+class RealScanSweep : public ::testing::TestWithParam<double> {};
+
+TEST_P(RealScanSweep, VoxelSiftPipelineRecoversTheMotion) {
+  FEDNAV_REQUIRE_SHARED_DATA("lidar/sad_16line_ring/first.pcd");
+  const cloud::PointCloud scan = io::read_cloud(fednav::test::shared_data("lidar/sad_16line_ring/first.pcd"));
+  const SE3 T_true(SO3::rot_z(GetParam() * M_PI / 180.0), {1.0, 1.0, 0.0});
+  cloud::PointCloud moved = cloud::transformed(scan, T_true);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  for (auto& p : moved.points) p += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+  const RegistrationResult r = register_clouds(scan, moved);
+  ASSERT_TRUE(r.converged) << r.failure_reason;
+  EXPECT_LT(test::rotation_error_deg(r.T_target_source, T_true), 0.5);
+  EXPECT_LT(test::translation_error(r.T_target_source, T_true), 0.05);
+  const RegistrationResult inv = register_clouds(moved, scan);
+  ASSERT_TRUE(inv.converged) << inv.failure_reason;
+  EXPECT_LT(test::rotation_error_deg(inv.T_target_source, T_true.inverse()), 0.5);
+  EXPECT_LT(test::translation_error(inv.T_target_source, T_true.inverse()), 0.05);
+}
+
+INSTANTIATE_TEST_SUITE_P(Yaw, RealScanSweep, ::testing::Values(0.0, 45.0, 120.0, 180.0));
+
+TEST(RegisterClouds, IdenticalRealScansGiveIdentity) {
+  FEDNAV_REQUIRE_SHARED_DATA("lidar/sad_16line_ring/first.pcd");
+  const cloud::PointCloud scan = io::read_cloud(fednav::test::shared_data("lidar/sad_16line_ring/first.pcd"));
+  for (Method m : {Method::voxel_sift, Method::icp_plane}) {
+    PipelineConfig config;
+    config.method = m;
+    const RegistrationResult r = register_clouds(scan, scan, config);
+    ASSERT_TRUE(r.converged) << to_string(m) << ": " << r.failure_reason;
+    EXPECT_LT(r.T_target_source.log().norm(), 1e-6) << to_string(m);
+  }
+}
+
+TEST(RegisterClouds, NoOverlapFailsClearly) {
+  FEDNAV_REQUIRE_SHARED_DATA("lidar/sad_16line_ring/first.pcd");
+  const cloud::PointCloud scan = io::read_cloud(fednav::test::shared_data("lidar/sad_16line_ring/first.pcd"));
+  // The target: a synthetic room 500 m away, nothing in common with the scan.
+  const Scene room = test::transformed(test::room_with_boxes(30.0, 12), SE3(SO3(), {500.0, 0.0, 0.0}));
+  cloud::PointCloud target;
+  target.points = room.points;
+  for (Method m : {Method::voxel_sift, Method::icp, Method::icp_plane}) {
+    PipelineConfig config;
+    config.method = m;
+    const RegistrationResult r = register_clouds(scan, target, config);
+    EXPECT_FALSE(r.converged) << to_string(m);
+    EXPECT_NE(r.failure, Failure::none) << to_string(m);
+    EXPECT_FALSE(r.failure_reason.empty()) << to_string(m);
+  }
+}
+
+}  // namespace
+}  // namespace fednav::registration
