@@ -1,0 +1,155 @@
+// Comparison of the main-filter modes on the synthetic zigzag and circle paths of the fusion tests
+// (tests/fusion/synthetic_scenario.hpp): horizontal error (mean, 95th percentile; medians over
+// seeds) without faults, with a 20 s camera blackout and with a 10 s LiDAR degeneracy, beside
+// LiDAR-only and VO-only (INS + that sub-filter), and the cost of the fusion per second of data.
+//
+//   build/bench/bench_fusion [seeds=5] [duration_s=120]
+#include "fusion/synthetic_scenario.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace fednav;
+using namespace fednav::fusion;
+
+struct Method {
+  std::string name;
+  MainFilterMode mode;
+  bool lidar = true;
+  bool visual = true;
+  bool split_local = true;  ///< MainFilterConfig::split_local_states
+};
+
+struct Fault {
+  std::string name;
+  synthetic::Window camera;
+  synthetic::Window lidar;
+};
+
+struct Figures {
+  double mean = 0.0, p95 = 0.0;
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+struct Timing {
+  double imu_seconds = 0.0, fix_seconds = 0.0, data_seconds = 0.0;
+  std::size_t imu = 0, fixes = 0;
+};
+
+Figures run(const Method& m, synthetic::Path path, const Fault& fault, int seeds, double duration, Timing* timing) {
+  std::vector<double> means, p95s;
+  for (int s = 1; s <= seeds; ++s) {
+    synthetic::Config c;
+    c.path = path;
+    c.duration = duration;
+    c.seed = static_cast<unsigned>(s);
+    c.camera_blackout = fault.camera;
+    c.lidar_degenerate = fault.lidar;
+    const synthetic::Scenario sc = synthetic::make_scenario(c);
+    NavigatorConfig nc = synthetic::matching_config(c, m.mode);
+    nc.use_lidar = m.lidar;
+    nc.use_visual = m.visual;
+    nc.main.split_local_states = m.split_local;
+    nc.record_history = false;
+    FederatedNavigator nav(nc, sc.initial);
+    std::vector<double> err;
+    err.reserve(sc.imu.size());
+    std::size_t li = 0, vi = 0;
+    using clock = std::chrono::steady_clock;
+    double t_imu = 0.0, t_fix = 0.0;
+    for (std::size_t k = 0; k < sc.imu.size(); ++k) {
+      const auto a = clock::now();
+      nav.add_imu(sc.imu[k]);
+      const auto b = clock::now();
+      const double t = sc.imu[k].time;
+      while (li < sc.lidar.size() && sc.lidar[li].time <= t + 1e-9) nav.add_lidar(sc.lidar[li++]);
+      while (vi < sc.visual.size() && sc.visual[vi].time <= t + 1e-9) nav.add_visual(sc.visual[vi++]);
+      const auto e = clock::now();
+      t_imu += std::chrono::duration<double>(b - a).count();
+      t_fix += std::chrono::duration<double>(e - b).count();
+      err.push_back((nav.state().T_world_body.translation() - sc.truth[k].T_world_body.translation()).head<2>().norm());
+    }
+    if (timing) {
+      timing->imu_seconds += t_imu;
+      timing->fix_seconds += t_fix;
+      timing->data_seconds += duration;
+      timing->imu += sc.imu.size();
+      timing->fixes += sc.lidar.size() + sc.visual.size();
+    }
+    means.push_back(synthetic::mean(err));
+    p95s.push_back(synthetic::percentile(err, 0.95));
+  }
+  return {median(means), median(p95s)};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int seeds = argc > 1 ? std::atoi(argv[1]) : 5;
+  const double duration = argc > 2 ? std::atof(argv[2]) : 120.0;
+  const std::vector<Method> methods = {
+      {"lidar-only (INS+SF1)", MainFilterMode::kClassic, true, false},
+      {"vo-only (INS+SF2)", MainFilterMode::kClassic, false, true},
+      {"paper-wls (hybrid)", MainFilterMode::kPaperWls},
+      {"paper-wls keep-local", MainFilterMode::kPaperWls, true, true, false},
+      {"classic (reset)", MainFilterMode::kClassic},
+      {"classic keep-local", MainFilterMode::kClassic, true, true, false},
+      {"classic-no-reset", MainFilterMode::kClassicNoReset},
+      {"adaptive", MainFilterMode::kAdaptive},
+      {"centralized EKF", MainFilterMode::kCentralized},
+  };
+  const std::vector<Fault> faults = {
+      {"no fault", {}, {}},
+      {"camera blackout 20 s", {0.35 * duration, 20.0}, {}},
+      {"LiDAR degeneracy 10 s", {}, {0.6 * duration, 10.0}},
+  };
+  std::printf("fusion benchmark: %d seeds x %.0f s, 200 Hz IMU (MPU-9250 class), LiDAR 10 Hz (GM drift 0.5 m, tau 120 s),\n"
+              "VO ~28.6 Hz (scale +10 %%, 0.05 m/s); horizontal error, medians over seeds of the per-run mean / p95 [m]\n\n",
+              seeds, duration);
+  for (synthetic::Path path : {synthetic::Path::kZigzag, synthetic::Path::kCircle}) {
+    std::printf("%s path\n", path == synthetic::Path::kZigzag ? "zigzag" : "circle");
+    std::printf("%-22s", "method");
+    for (const Fault& f : faults) std::printf(" | %-22s", f.name.c_str());
+    std::printf("\n");
+    std::vector<std::vector<Figures>> table;
+    for (const Method& m : methods) {
+      std::vector<Figures> row;
+      std::printf("%-22s", m.name.c_str());
+      for (const Fault& f : faults) {
+        row.push_back(run(m, path, f, seeds, duration, nullptr));
+        std::printf(" | %8.3f / %-11.3f", row.back().mean, row.back().p95);
+      }
+      std::printf("\n");
+      table.push_back(row);
+    }
+    const double lidar_only = table[0][0].mean, central = table.back()[0].mean;
+    std::printf("targets (no fault): hybrid/lidar-only <= 0.5, hybrid/centralized <= 1.10, fault increase < 10 %%\n");
+    for (std::size_t i = 2; i < methods.size(); ++i) {
+      std::printf("  %-20s vs lidar-only %.2f, vs centralized %.2f, blackout %+.1f %%, degeneracy %+.1f %%\n",
+                  methods[i].name.c_str(), table[i][0].mean / lidar_only, table[i][0].mean / central,
+                  100.0 * (table[i][1].mean / table[i][0].mean - 1.0), 100.0 * (table[i][2].mean / table[i][0].mean - 1.0));
+    }
+    std::printf("\n");
+  }
+  std::printf("cost (zigzag, no fault, %d seeds):\n", seeds);
+  for (const Method& m : {methods[2], methods[7], methods[8]}) {
+    Timing t;
+    (void)run(m, synthetic::Path::kZigzag, faults[0], seeds, duration, &t);
+    std::printf("  %-20s %.2f us per IMU sample, %.1f us per fix (update + fusion + feedback), "
+                "%.2f ms per second of data = %.2f %% of real time\n",
+                m.name.c_str(), 1e6 * t.imu_seconds / t.imu, 1e6 * t.fix_seconds / t.fixes,
+                1e3 * (t.imu_seconds + t.fix_seconds) / t.data_seconds,
+                100.0 * (t.imu_seconds + t.fix_seconds) / t.data_seconds);
+  }
+  return 0;
+}

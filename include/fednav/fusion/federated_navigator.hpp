@@ -1,0 +1,176 @@
+#pragma once
+/// @file
+/// The federated navigator: takes the time-ordered stream of IMU samples, LiDAR-odometry fixes and
+/// VO fixes, runs the strapdown INS (the common reference), sub-filter 1 (INS/LiDAR), sub-filter 2
+/// (INS/VO) and the main filter of the configured mode, feeds the fused error estimate back to the
+/// INS and resets the sub-filters' common states. In the "centralized" mode one EKF over
+/// [X_INS; X_L; δk] takes every measurement instead.
+///
+/// Epochs: filters predict together to the INS time of each fix with the transition accumulated
+/// over the IMU steps since the last epoch (Φ = Π Φ_k, Q = Σ Φ Q_k Φᵀ, first order per IMU step,
+/// Van Loan for bridged gaps); a fix is processed at the INS time (within `max_fix_latency` of
+/// its own time), then the fusion, feedback and reset follow at once.
+///
+/// Bad input is refused and counted, never fatal: fixes before the first IMU sample, out of order
+/// or too far from the INS time, with non-finite values; IMU samples are screened by the INS
+/// (out of order, duplicate, non-finite, gaps bridged). A sensor that never starts is simply not
+/// fused (its sub-filter stays kNotStarted).
+
+#include <fednav/core/nav_state.hpp>
+#include <fednav/core/sensor_data.hpp>
+#include <fednav/core/trajectory.hpp>
+#include <fednav/fusion/fixes.hpp>
+#include <fednav/fusion/health_monitor.hpp>
+#include <fednav/fusion/main_filter.hpp>
+#include <fednav/fusion/measurements.hpp>
+#include <fednav/fusion/state_layout.hpp>
+#include <fednav/fusion/sub_filter.hpp>
+#include <fednav/ins/error_model.hpp>
+#include <fednav/ins/imu_noise.hpp>
+#include <fednav/ins/strapdown.hpp>
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace fednav::fusion {
+
+/// Prior standard deviations of the INS errors at start.
+struct InitialUncertainty {
+  double position = 0.02;     ///< m, per axis
+  double velocity = 0.02;     ///< m/s, per axis
+  double tilt = 0.005;        ///< rad, φ_E and φ_N (after levelling)
+  double heading = 0.02;      ///< rad, φ_U
+  double accel_bias = 0.05;   ///< m/s², per axis
+  double gyro_bias = 0.002;   ///< rad/s, per axis
+};
+
+/// The prior covariance of the INS error states of a layout.
+[[nodiscard]] Eigen::MatrixXd initial_ins_covariance(const InsLayout& layout, const InitialUncertainty& sigma);
+
+/// Settings of the navigator. Defaults: the paper's 12-state ground-robot set-up.
+struct NavigatorConfig {
+  ins::ErrorModelKind error_model = ins::ErrorModelKind::k12;  ///< k12 needs strapdown.hold_vertical
+  MainFilterMode mode = MainFilterMode::kPaperWls;             ///< main-filter mode
+  ins::StrapdownConfig strapdown = [] {
+    ins::StrapdownConfig c;
+    c.hold_vertical = true;
+    return c;
+  }();                               ///< INS mechanisation
+  ins::ImuNoise imu_noise;           ///< IMU noise figures (process noise of the error model)
+  InitialUncertainty initial;        ///< prior of the INS errors
+  LidarErrorConfig lidar;            ///< sub-filter 1 model
+  VisualErrorConfig visual;          ///< sub-filter 2 model
+  FaultDetectionConfig faults;       ///< χ² tests, exclusion and re-admission
+  MainFilterConfig main;             ///< main-filter settings
+  bool use_lidar = true;             ///< run sub-filter 1 (false: its fixes are ignored)
+  bool use_visual = true;            ///< run sub-filter 2 (false: its fixes are ignored)
+  double max_fix_latency = 0.02;     ///< s, largest |fix time − INS time| accepted
+  bool van_loan_every_step = false;  ///< discretise every IMU step by Van Loan (default: first order)
+  bool record_history = true;        ///< keep the state after every IMU sample (history(), trajectory())
+};
+
+/// What happened to one fix.
+enum class FixOutcome {
+  kUpdated,           ///< the filter was updated
+  kGated,             ///< refused by the χ² gate (counted in the windowed test)
+  kMonitored,         ///< sub-filter excluded: innovation computed, no update
+  kFlagged,           ///< the sensor flagged the fix as bad
+  kIgnored,           ///< the sensor is switched off in the config
+  kRefusedNoImu,      ///< no IMU sample integrated yet
+  kRefusedTime,       ///< out of order, duplicate, or farther than max_fix_latency from the INS time
+  kRefusedNonFinite,  ///< NaN or infinite value in the fix
+  kRefusedNumerics,   ///< the innovation covariance was not PD or the update was not finite
+};
+
+/// The report of one fix.
+struct FixReport {
+  FixOutcome outcome = FixOutcome::kUpdated;
+  double nis = 0.0;           ///< normalised innovation squared (when computed)
+  int dof = 0;                ///< its dimension
+  Health health = Health::kNotStarted;  ///< of the sensor's sub-filter after the fix
+};
+
+/// Counters of a run.
+struct NavigatorStats {
+  std::size_t imu_samples = 0;         ///< samples offered
+  std::size_t imu_refused = 0;         ///< refused by the INS (order, duplicate, non-finite)
+  std::size_t fusions = 0;             ///< main-filter epochs with at least one sub-filter fused
+  std::size_t covariance_repairs = 0;  ///< covariances lifted to PD (or steps refused as not finite)
+  std::array<std::size_t, 2> fixes{};          ///< offered, [LiDAR, VO]
+  std::array<std::size_t, 2> updates{};        ///< applied
+  std::array<std::size_t, 2> refused{};        ///< refused for time, no IMU, non-finite, numerics
+};
+
+/// The federated (or centralised) navigator.
+class FederatedNavigator {
+ public:
+  /// Starts at `initial` (e.g. from static alignment). Throws fednav::Error on an invalid config.
+  FederatedNavigator(const NavigatorConfig& config, const ins::InsState& initial);
+  ~FederatedNavigator();
+  FederatedNavigator(const FederatedNavigator&) = delete;
+  FederatedNavigator& operator=(const FederatedNavigator&) = delete;
+
+  /// Propagates the INS and accumulates the error-state transition.
+  ins::StepStatus add_imu(const ImuSample& sample);
+  /// Sub-filter 1 (eqs. 9–13).
+  FixReport add_lidar(const LidarFix& fix);
+  /// Sub-filter 2 (eqs. 14–17).
+  FixReport add_visual(const VisualFix& fix);
+
+  /// The fused navigation state (the corrected INS).
+  [[nodiscard]] NavState state() const;
+  [[nodiscard]] const ins::InsState& ins_state() const;
+  /// Covariance of the INS errors after the last epoch (n_ins square), propagated to the INS
+  /// time: the filter's claim about state() − truth.
+  [[nodiscard]] Eigen::MatrixXd covariance() const;
+  /// States after every IMU sample (when record_history).
+  [[nodiscard]] const std::vector<NavState>& history() const { return history_; }
+  /// The history as a trajectory.
+  [[nodiscard]] Trajectory trajectory() const;
+  /// Health of sub-filter 0 (LiDAR) or 1 (VO).
+  [[nodiscard]] Health health(int sensor) const { return monitors_.at(sensor).health(); }
+  [[nodiscard]] const HealthMonitor& monitor(int sensor) const { return monitors_.at(sensor); }
+  /// β of the last fusion, per sub-filter (0 when not fused).
+  [[nodiscard]] const std::array<double, 2>& beta() const { return beta_; }
+  /// Scale-error estimate δk_c + δk_m of the VO (sub-filter 2 or the centralised EKF).
+  [[nodiscard]] double scale_error() const;
+  [[nodiscard]] const NavigatorStats& stats() const { return stats_; }
+  [[nodiscard]] const NavigatorConfig& config() const { return config_; }
+  [[nodiscard]] const InsLayout& layout() const { return layout_; }
+
+ private:
+  FixReport process_fix(int sensor, Time time, bool finite, bool sensor_ok,
+                        const std::function<LinearMeasurement(int offset, int n_total)>& build);
+  void predict_to_ins_time();
+  void fuse_and_feed_back();
+  void feed_back(const Eigen::VectorXd& dx);
+  [[nodiscard]] bool centralized() const { return config_.mode == MainFilterMode::kCentralized; }
+  void count_repair(const CovarianceCheck& check);
+  // β_i of a federated mode (Q_i = Q/β_i, P_i = P/β_i), 1 for the centralised EKF.
+  [[nodiscard]] double share(int id) const;
+
+  NavigatorConfig config_;
+  InsLayout layout_;
+  ins::Strapdown ins_;
+  std::unique_ptr<MainFilter> main_;
+  std::vector<SubFilter> filters_;  // federated: [LiDAR, VO]; centralised: one
+  std::array<HealthMonitor, 2> monitors_;
+  std::array<double, 2> beta_{};
+  std::array<std::optional<Time>, 2> last_fix_time_;
+  int lidar_states_ = 0;
+  Eigen::MatrixXd Phi_acc_;
+  Eigen::MatrixXd Q_acc_;
+  Eigen::MatrixXd P_global_;
+  Time epoch_time_ = 0.0;
+  bool started_ = false;
+  std::vector<NavState> history_;
+  NavigatorStats stats_;
+};
+
+}  // namespace fednav::fusion

@@ -1,0 +1,268 @@
+#include <fednav/fusion/federated_navigator.hpp>
+
+#include <fednav/core/error.hpp>
+
+#include <cmath>
+#include <string>
+
+namespace fednav::fusion {
+namespace {
+
+constexpr int kLidar = 0;
+constexpr int kVisual = 1;
+
+void validate(const NavigatorConfig& config) {
+  if (config.error_model == ins::ErrorModelKind::k12 && !config.strapdown.hold_vertical) {
+    throw Error("navigator: the 12-state error model has no vertical channel: set strapdown.hold_vertical");
+  }
+  if (!(config.max_fix_latency >= 0.0)) throw Error("navigator: max_fix_latency must be ≥ 0");
+  if (!(config.lidar.tau > 0.0)) throw Error("navigator: lidar.tau must be > 0 (the paper: 100-150 s)");
+}
+
+}  // namespace
+
+Eigen::MatrixXd initial_ins_covariance(const InsLayout& layout, const InitialUncertainty& s) {
+  Eigen::VectorXd sigma(layout.size);
+  if (layout.kind == ins::ErrorModelKind::k12) {
+    sigma << s.position, s.position, s.velocity, s.velocity, s.tilt, s.tilt, s.heading, s.accel_bias, s.accel_bias,
+        s.gyro_bias, s.gyro_bias, s.gyro_bias;
+  } else {
+    sigma << s.position, s.position, s.position, s.velocity, s.velocity, s.velocity, s.tilt, s.tilt, s.heading,
+        s.accel_bias, s.accel_bias, s.accel_bias, s.gyro_bias, s.gyro_bias, s.gyro_bias;
+  }
+  return sigma.array().square().matrix().asDiagonal();
+}
+
+FederatedNavigator::FederatedNavigator(const NavigatorConfig& config, const ins::InsState& initial)
+    : config_((validate(config), config)),
+      layout_(make_ins_layout(config.error_model)),
+      ins_(config.strapdown, initial),
+      monitors_{HealthMonitor(config.faults), HealthMonitor(config.faults)} {
+  const int n = layout_.size;
+  const Eigen::MatrixXd P0 = initial_ins_covariance(layout_, config_.initial);
+  const GaussMarkovStates lidar = lidar_error_states(layout_, config_.lidar);
+  const GaussMarkovStates scale = visual_scale_states(config_.visual);
+  lidar_states_ = lidar.size();
+  if (centralized()) {
+    GaussMarkovStates both = lidar;
+    both.tau.insert(both.tau.end(), scale.tau.begin(), scale.tau.end());
+    both.sigma.insert(both.sigma.end(), scale.sigma.begin(), scale.sigma.end());
+    both.initial_sigma.insert(both.initial_sigma.end(), scale.sigma.begin(), scale.sigma.end());
+    filters_.emplace_back(n, both, P0);
+    beta_ = {1.0, 1.0};
+  } else {
+    main_ = make_main_filter(config_.mode, config_.main);
+    for (int id : {kLidar, kVisual}) {
+      beta_[id] = main_->nominal_beta(id);
+      filters_.emplace_back(n, id == kLidar ? lidar : scale, P0 / share(id));  // P_i = β_i⁻¹ P
+    }
+  }
+  P_global_ = P0;
+  Phi_acc_ = Eigen::MatrixXd::Identity(n, n);
+  Q_acc_ = Eigen::MatrixXd::Zero(n, n);
+  epoch_time_ = initial.time;
+}
+
+FederatedNavigator::~FederatedNavigator() = default;
+
+ins::StepStatus FederatedNavigator::add_imu(const ImuSample& sample) {
+  ++stats_.imu_samples;
+  const ins::StepStatus status = ins_.propagate(sample);
+  if (status.outcome == ins::StepOutcome::kStarted) {
+    started_ = true;
+    epoch_time_ = ins_.state().time;
+  }
+  if (!status.ok()) {
+    if (status.outcome != ins::StepOutcome::kStarted) ++stats_.imu_refused;
+    return status;
+  }
+  started_ = true;
+  const ins::ErrorStateModel model =
+      ins::make_error_model(config_.error_model, ins_.state(), sample, config_.imu_noise, config_.strapdown.frame);
+  const ins::DiscreteErrorModel step = (config_.van_loan_every_step || status.gap_bridged)
+                                           ? ins::discretize_van_loan(model, status.dt)
+                                           : ins::discretize_first_order(model, status.dt);
+  Phi_acc_ = step.Phi * Phi_acc_;
+  Q_acc_ = step.Phi * Q_acc_ * step.Phi.transpose() + step.Qd;
+  if (config_.record_history) history_.push_back(state());
+  return status;
+}
+
+double FederatedNavigator::share(int id) const {
+  return main_ ? beta_[id] : 1.0;
+}
+
+void FederatedNavigator::count_repair(const CovarianceCheck& check) {
+  if (check.repaired || check.rejected) ++stats_.covariance_repairs;
+}
+
+void FederatedNavigator::predict_to_ins_time() {
+  const double dt = ins_.state().time - epoch_time_;
+  if (dt <= 0.0) return;
+  for (std::size_t i = 0; i < filters_.size(); ++i) {
+    const double q_scale = centralized() ? 1.0 : 1.0 / share(static_cast<int>(i));  // Q_i = β_i⁻¹ Q
+    count_repair(filters_[i].predict(Phi_acc_, Q_acc_, q_scale, dt));
+  }
+  P_global_ = Phi_acc_ * P_global_ * Phi_acc_.transpose() + Q_acc_;
+  P_global_ = 0.5 * (P_global_ + P_global_.transpose()).eval();
+  Phi_acc_.setIdentity();
+  Q_acc_.setZero();
+  epoch_time_ = ins_.state().time;
+}
+
+void FederatedNavigator::feed_back(const Eigen::VectorXd& dx) {
+  if (!dx.allFinite() || dx.isZero(0.0)) return;
+  ins_.apply_correction(ins::correction_from_error_state(config_.error_model, dx, ins_.state()));
+}
+
+void FederatedNavigator::fuse_and_feed_back() {
+  if (centralized()) {
+    SubFilter& f = filters_[0];
+    const Eigen::VectorXd dx = f.common_x();
+    feed_back(dx);
+    f.shift_common(dx);
+    P_global_ = f.common_P();
+    return;
+  }
+  std::vector<LocalEstimate> inputs;
+  std::vector<int> ids;
+  for (int id : {kLidar, kVisual}) {
+    if (!monitors_[id].healthy()) continue;
+    inputs.push_back({id, filters_[id].common_x(), filters_[id].common_P(), monitors_[id].innovation_ratio()});
+    ids.push_back(id);
+  }
+  Eigen::VectorXd x_g = Eigen::VectorXd::Zero(layout_.size);
+  bool reset = true;
+  std::array<double, 2> beta{main_->nominal_beta(kLidar), main_->nominal_beta(kVisual)};
+  if (!inputs.empty()) {
+    const FusedEstimate fused = main_->fuse(inputs);
+    if (fused.x.allFinite() && fused.P.allFinite()) {
+      x_g = fused.x;
+      P_global_ = fused.P;
+      CovarianceCheck check = make_positive_definite(P_global_, 1e-14);
+      count_repair(check);
+      reset = fused.reset;
+      for (std::size_t k = 0; k < ids.size(); ++k) beta[ids[k]] = fused.beta[k];
+      ++stats_.fusions;
+    }
+  }
+  feed_back(x_g);
+  for (int id : {kLidar, kVisual}) {
+    SubFilter& f = filters_[id];
+    const bool fused = monitors_[id].healthy();
+    if (fused && !reset) {
+      // no covariance reset: the local filter keeps its own covariance, but its mean moves to
+      // the fused one (the local states along their regression), so that every filter stays
+      // linearised about the corrected INS; a shift alone lets the beliefs of a sub-filter that
+      // does not observe some states (VO: position, heading, gyro bias) drift far from the INS
+      // and out of the linear range of the error model.
+      f.reset_common(x_g, f.common_P());
+      f.shift_common(x_g);
+    } else {
+      beta_[id] = fused ? beta[id] : main_->nominal_beta(id);
+      f.reset_common(x_g, P_global_, 1.0 / share(id), config_.main.split_local_states);  // fusion reset P_i = β_i⁻¹ P_g (excluded: resynchronised)
+      f.shift_common(x_g);
+    }
+    beta_[id] = fused ? beta[id] : main_->nominal_beta(id);
+  }
+}
+
+FixReport FederatedNavigator::process_fix(int sensor, Time time, bool finite, bool sensor_ok,
+                                          const std::function<LinearMeasurement(int, int)>& build) {
+  ++stats_.fixes[sensor];
+  FixReport report;
+  report.health = monitors_[sensor].health();
+  const bool enabled = sensor == kLidar ? config_.use_lidar : config_.use_visual;
+  auto refuse = [&](FixOutcome outcome) {
+    ++stats_.refused[sensor];
+    report.outcome = outcome;
+    return report;
+  };
+  if (!enabled) {
+    report.outcome = FixOutcome::kIgnored;
+    return report;
+  }
+  if (!finite || !std::isfinite(time)) return refuse(FixOutcome::kRefusedNonFinite);
+  if (!started_ || ins_.stats().propagated == 0) return refuse(FixOutcome::kRefusedNoImu);
+  if ((last_fix_time_[sensor] && time <= *last_fix_time_[sensor]) ||
+      std::abs(time - ins_.state().time) > config_.max_fix_latency) {
+    return refuse(FixOutcome::kRefusedTime);
+  }
+  last_fix_time_[sensor] = time;
+  HealthMonitor& monitor = monitors_[sensor];
+  monitor.set_sensor_flag(sensor_ok);
+  predict_to_ins_time();
+  if (!sensor_ok) {
+    report.outcome = FixOutcome::kFlagged;
+  } else {
+    SubFilter& f = centralized() ? filters_[0] : filters_[sensor];
+    const int offset = centralized() && sensor == kVisual ? f.n_ins() + lidar_states_ : f.n_ins();
+    const LinearMeasurement meas = build(offset, f.size());
+    const int m = static_cast<int>(meas.z.size());
+    report.dof = m;
+    // isolation needs another healthy source (health_monitor.hpp)
+    const bool redundant = monitors_[1 - sensor].healthy();
+    if (!redundant) monitor.force_readmit();
+    const bool was_healthy = monitor.healthy() || monitor.health() == Health::kNotStarted;
+    if (was_healthy) {
+      const UpdateResult result = f.update(meas, redundant ? monitor.gate(m) : 0.0);
+      count_repair(result.covariance);
+      if (!result.innovation.valid || result.covariance.rejected) return refuse(FixOutcome::kRefusedNumerics);
+      report.nis = result.innovation.nis;
+      report.outcome = result.applied ? FixOutcome::kUpdated : FixOutcome::kGated;
+      if (result.gated_out) monitor.count_gated();
+      if (result.applied) ++stats_.updates[sensor];
+    } else {
+      const Innovation in = f.innovation(meas);
+      if (!in.valid) return refuse(FixOutcome::kRefusedNumerics);
+      report.nis = in.nis;
+      report.outcome = FixOutcome::kMonitored;
+    }
+    monitor.record(report.nis, m, redundant);
+    // An update that made the sub-filter fail its windowed test is kept out of the fusion: the
+    // filter is resynchronised to the global solution below.
+  }
+  fuse_and_feed_back();
+  report.health = monitor.health();
+  return report;
+}
+
+FixReport FederatedNavigator::add_lidar(const LidarFix& fix) {
+  const bool finite = fix.p_nav.allFinite() && fix.v_nav.allFinite() && fix.covariance.allFinite() &&
+                      fix.R_nav_body.quaternion().coeffs().allFinite();
+  return process_fix(kLidar, fix.time, finite, !fix.degenerate, [&](int offset, int n_total) {
+    return make_lidar_measurement(layout_, ins_.state(), fix, config_.lidar, offset, n_total);
+  });
+}
+
+FixReport FederatedNavigator::add_visual(const VisualFix& fix) {
+  const bool finite = fix.velocity.allFinite() && fix.covariance.allFinite();
+  return process_fix(kVisual, fix.time, finite, fix.tracking_ok, [&](int offset, int n_total) {
+    return make_visual_measurement(layout_, ins_.state(), fix, config_.visual, offset, n_total);
+  });
+}
+
+NavState FederatedNavigator::state() const { return ins::to_nav_state(ins_.state()); }
+
+const ins::InsState& FederatedNavigator::ins_state() const { return ins_.state(); }
+
+Eigen::MatrixXd FederatedNavigator::covariance() const {
+  Eigen::MatrixXd P = Phi_acc_ * P_global_ * Phi_acc_.transpose() + Q_acc_;
+  return 0.5 * (P + P.transpose());
+}
+
+Trajectory FederatedNavigator::trajectory() const {
+  Trajectory out;
+  for (const NavState& s : history_) {
+    if (out.empty() || s.time > out.time(out.size() - 1)) out.push_back(s.time, s.T_world_body);
+  }
+  return out;
+}
+
+double FederatedNavigator::scale_error() const {
+  const SubFilter& f = centralized() ? filters_[0] : filters_[kVisual];
+  const int offset = centralized() ? f.n_ins() + lidar_states_ : f.n_ins();
+  return f.filter().x()[offset] + f.filter().x()[offset + 1];
+}
+
+}  // namespace fednav::fusion

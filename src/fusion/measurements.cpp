@@ -1,0 +1,127 @@
+#include <fednav/fusion/measurements.hpp>
+
+#include <fednav/core/euler.hpp>
+#include <fednav/fusion/attitude_jacobian.hpp>
+
+#include <Eigen/Cholesky>
+
+#include <cmath>
+
+namespace fednav::fusion {
+namespace {
+
+// The sub-block of a fix covariance for the measured rows, or the configured diagonal when the
+// fix carries none (all zero) or one that is not positive definite.
+template <int N>
+Eigen::MatrixXd pick_covariance(const Eigen::Matrix<double, N, N>& given, const std::vector<int>& rows,
+                                const Eigen::VectorXd& fallback_sigma) {
+  const int m = static_cast<int>(rows.size());
+  Eigen::MatrixXd R(m, m);
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < m; ++j) R(i, j) = given(rows[i], rows[j]);
+  const bool usable = R.allFinite() && !R.isZero(0.0) && Eigen::LLT<Eigen::MatrixXd>(R).info() == Eigen::Success;
+  if (usable) return R;
+  return fallback_sigma.array().square().matrix().asDiagonal();
+}
+
+}  // namespace
+
+void GaussMarkovStates::discretize(double dt, Eigen::VectorXd& phi, Eigen::VectorXd& qd) const {
+  const int n = size();
+  phi.resize(n);
+  qd.resize(n);
+  for (int i = 0; i < n; ++i) {
+    if (tau[i] <= 0.0) {
+      phi[i] = 1.0;
+      qd[i] = 0.0;
+    } else {
+      phi[i] = std::exp(-dt / tau[i]);
+      qd[i] = sigma[i] * sigma[i] * (1.0 - std::exp(-2.0 * dt / tau[i]));
+    }
+  }
+}
+
+GaussMarkovStates lidar_error_states(const InsLayout& layout, const LidarErrorConfig& config) {
+  GaussMarkovStates states;
+  const int axes = layout.axes();
+  for (int i = 0; i < axes; ++i) states.sigma.push_back(config.position_drift_sigma);
+  for (int i = 0; i < axes; ++i) states.sigma.push_back(config.velocity_drift_sigma);
+  for (int i = 0; i < 3; ++i) states.sigma.push_back(config.attitude_drift_sigma);
+  states.tau.assign(states.sigma.size(), config.tau);
+  for (double sigma : states.sigma) states.initial_sigma.push_back(config.initial_fraction * sigma);
+  return states;
+}
+
+GaussMarkovStates visual_scale_states(const VisualErrorConfig& config) {
+  GaussMarkovStates states;
+  states.tau = {0.0, config.scale_tau};
+  states.sigma = {config.scale_constant_sigma, config.scale_markov_sigma};
+  return states;
+}
+
+LinearMeasurement make_lidar_measurement(const InsLayout& layout, const ins::InsState& ins, const LidarFix& fix,
+                                         const LidarErrorConfig& config, int local_offset, int n_total) {
+  const int axes = layout.axes();
+  const int m = 2 * axes + 3;
+  LinearMeasurement meas;
+  meas.z.resize(m);
+  meas.H = Eigen::MatrixXd::Zero(m, n_total);
+  std::vector<int> cov_rows;  // rows of the fix's 9x9 covariance, [p(3), v(3), ypr(3)]
+  Eigen::VectorXd fallback(m);
+  for (int a = 0; a < axes; ++a) {
+    meas.z[a] = ins.p_nav[a] - fix.p_nav[a];  // eq. 12, position rows
+    meas.H(a, layout.position[a]) = 1.0;
+    cov_rows.push_back(a);
+    fallback[a] = config.position_noise;
+  }
+  for (int a = 0; a < axes; ++a) {
+    meas.z[axes + a] = ins.v_nav[a] - fix.v_nav[a];  // eq. 12, velocity rows
+    meas.H(axes + a, layout.velocity[a]) = 1.0;
+    cov_rows.push_back(3 + a);
+    fallback[axes + a] = config.velocity_noise;
+  }
+  // eq. 13: heading, pitch, roll differences, wrapped, mapped from φ through the DCM
+  const Eigen::Vector3d euler_ins = euler_zyx_vector(ins.R_nav_body);
+  const Eigen::Vector3d euler_lidar = euler_zyx_vector(fix.R_nav_body);
+  for (int k = 0; k < 3; ++k) {
+    meas.z[2 * axes + k] = wrap_angle(euler_ins[k] - euler_lidar[k]);
+    cov_rows.push_back(6 + k);
+    fallback[2 * axes + k] = config.attitude_noise;
+  }
+  meas.H.block(2 * axes, layout.attitude, 3, 3) = J_euler_error_wrt_misalignment(ins.R_nav_body);
+  meas.H.block(0, local_offset, m, m) = -Eigen::MatrixXd::Identity(m, m);  // −I₇ (eq. 12)
+  meas.R = pick_covariance<9>(fix.covariance, cov_rows, fallback);
+  return meas;
+}
+
+LinearMeasurement make_visual_measurement(const InsLayout& layout, const ins::InsState& ins, const VisualFix& fix,
+                                          const VisualErrorConfig& config, int scale_offset, int n_total) {
+  const int axes = layout.axes();
+  const Eigen::Vector3d v_vo_nav =
+      fix.frame == VelocityFrame::kBody ? Eigen::Vector3d(ins.R_nav_body * fix.velocity) : fix.velocity;
+  const Eigen::Vector3d v = ins.v_nav;  // linearisation point of −[v×]φ and −v δk
+  const Eigen::Matrix3d minus_v_hat = -hat(v);
+  LinearMeasurement meas;
+  meas.z.resize(axes);
+  meas.H = Eigen::MatrixXd::Zero(axes, n_total);
+  std::vector<int> cov_rows;
+  for (int a = 0; a < axes; ++a) {
+    meas.z[a] = ins.v_nav[a] - v_vo_nav[a];  // eq. 16
+    meas.H(a, layout.velocity[a]) = 1.0;     // eq. 17: I on δv
+    if (fix.frame == VelocityFrame::kBody) {
+      for (int k = 0; k < 3; ++k) meas.H(a, layout.attitude + k) = minus_v_hat(a, k);  // −[v×] on φ
+    }
+    meas.H(a, scale_offset) = -v[a];      // −v on δk_c
+    meas.H(a, scale_offset + 1) = -v[a];  // −v on δk_m
+    cov_rows.push_back(a);
+  }
+  Eigen::Matrix3d cov = fix.covariance;
+  if (fix.frame == VelocityFrame::kBody && !cov.isZero(0.0)) {
+    const Eigen::Matrix3d C = ins.R_nav_body.matrix();
+    cov = C * cov * C.transpose();  // body-axis covariance into nav axes
+  }
+  meas.R = pick_covariance<3>(cov, cov_rows, Eigen::VectorXd::Constant(axes, config.velocity_noise));
+  return meas;
+}
+
+}  // namespace fednav::fusion

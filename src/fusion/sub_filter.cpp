@@ -1,0 +1,77 @@
+#include <fednav/fusion/sub_filter.hpp>
+
+#include <fednav/core/error.hpp>
+
+#include <Eigen/Cholesky>
+
+#include <algorithm>
+#include <cmath>
+
+#include <string>
+
+namespace fednav::fusion {
+
+SubFilter::SubFilter(int n_ins, GaussMarkovStates local, const Eigen::MatrixXd& P_ins0, KalmanConfig config)
+    : n_ins_(n_ins), local_(std::move(local)), config_(config) {
+  if (P_ins0.rows() != n_ins || P_ins0.cols() != n_ins) {
+    throw Error("sub-filter: the INS prior is " + std::to_string(P_ins0.rows()) + "x" +
+                std::to_string(P_ins0.cols()) + ", expected " + std::to_string(n_ins) + " square");
+  }
+  const int n = n_ins + local_.size();
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, n);
+  P.topLeftCorner(n_ins, n_ins) = P_ins0;
+  const std::vector<double>& prior = local_.initial_sigma.empty() ? local_.sigma : local_.initial_sigma;
+  for (int i = 0; i < local_.size(); ++i) P(n_ins + i, n_ins + i) = std::max(prior[i] * prior[i], 1e-12);
+  filter_ = KalmanFilter(Eigen::VectorXd::Zero(n), P, config_);
+}
+
+CovarianceCheck SubFilter::predict(const Eigen::MatrixXd& Phi_ins, const Eigen::MatrixXd& Q_ins, double q_scale,
+                                   double dt) {
+  const int n = size();
+  Eigen::VectorXd phi_l;
+  Eigen::VectorXd q_l;
+  local_.discretize(dt, phi_l, q_l);
+  Eigen::MatrixXd Phi = Eigen::MatrixXd::Zero(n, n);
+  Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(n, n);
+  Phi.topLeftCorner(n_ins_, n_ins_) = Phi_ins;
+  Q.topLeftCorner(n_ins_, n_ins_) = q_scale * Q_ins;
+  for (int i = 0; i < local_.size(); ++i) {
+    Phi(n_ins_ + i, n_ins_ + i) = phi_l[i];
+    Q(n_ins_ + i, n_ins_ + i) = q_scale * q_l[i];
+  }
+  return filter_.predict(Phi, Q);
+}
+
+Innovation SubFilter::innovation(const LinearMeasurement& meas) const {
+  return filter_.innovation(meas.z, meas.H, meas.R);
+}
+
+UpdateResult SubFilter::update(const LinearMeasurement& meas, double gate) {
+  return filter_.update(meas.z, meas.H, meas.R, gate);
+}
+
+void SubFilter::shift_common(const Eigen::VectorXd& dx) { filter_.x().head(n_ins_) -= dx; }
+
+void SubFilter::reset_common(const Eigen::VectorXd& x_c, const Eigen::MatrixXd& P_c, double inflation,
+                             bool split_local) {
+  const int nl = size() - n_ins_;
+  Eigen::VectorXd x = filter_.x();
+  Eigen::MatrixXd P = filter_.P();
+  if (nl > 0) {
+    const Eigen::MatrixXd P_cc = P.topLeftCorner(n_ins_, n_ins_);
+    const Eigen::MatrixXd P_lc = P.bottomLeftCorner(nl, n_ins_);
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(P_cc);
+    const Eigen::MatrixXd G = ldlt.solve(P_lc.transpose()).transpose();  // P_lc P_cc⁻¹
+    x.tail(nl) += G * (x_c - x.head(n_ins_));
+    const double s = split_local ? inflation : 1.0;  // inflation of the explained local part
+    const Eigen::MatrixXd P_lc_new = std::sqrt(inflation * s) * G * P_c;
+    P.bottomRightCorner(nl, nl) += G * (s * P_c - P_cc) * G.transpose();
+    P.bottomLeftCorner(nl, n_ins_) = P_lc_new;
+    P.topRightCorner(n_ins_, nl) = P_lc_new.transpose();
+  }
+  x.head(n_ins_) = x_c;
+  P.topLeftCorner(n_ins_, n_ins_) = inflation * P_c;
+  if (x.allFinite() && P.allFinite()) filter_.set(x, P);
+}
+
+}  // namespace fednav::fusion

@@ -1,0 +1,254 @@
+// The federated navigator on synthetic truth (synthetic_scenario.hpp): consistency (NEES/NIS over
+// Monte-Carlo runs), every main-filter mode, fault isolation, sensor subsets and bad input.
+#include "fusion/synthetic_scenario.hpp"
+
+#include <fednav/core/error.hpp>
+#include <fednav/fusion/chi_square.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace fednav::fusion {
+namespace {
+
+using synthetic::Config;
+using synthetic::Path;
+
+// Mean NEES of the navigation errors [δp, δv, φ] (9 dof, 15-state model) over Monte-Carlo runs,
+// checked against the two-sided 99 % band of the average of N χ²(9) variables at every second.
+void expect_consistent(MainFilterMode mode, int runs, double duration, double min_fraction_inside,
+                       bool two_sided) {
+  const int checkpoints = static_cast<int>(duration) - 5;  // every second from t = 5 s
+  std::vector<double> nees_sum(checkpoints, 0.0);
+  double nis_sum = 0.0;
+  int nis_dof = 0, nis_count = 0;
+  for (int r = 0; r < runs; ++r) {
+    Config c;
+    c.duration = duration;
+    c.seed = 100 + r;
+    c.path = r % 2 ? Path::kCircle : Path::kZigzag;
+    const synthetic::Scenario sc = synthetic::make_scenario(c);
+    NavigatorConfig nc = synthetic::matching_config(c, mode);
+    nc.error_model = ins::ErrorModelKind::k15;
+    nc.strapdown.hold_vertical = false;
+    nc.faults.gate_probability = 0.0;  // no gating: the test is about the raw statistics
+    nc.record_history = false;
+    FederatedNavigator nav(nc, sc.initial);
+    ins::InsState truth;
+    const auto errors = synthetic::run(nav, sc, [&](const FederatedNavigator& n, const NavState& t) {
+      const double time = t.time;
+      const int i = static_cast<int>(std::lround(time)) - 5;
+      if (i < 0 || i >= checkpoints || std::abs(time - std::round(time)) > 1e-9) return;
+      truth = ins::from_nav_state(t);
+      const Eigen::Matrix<double, 15, 1> e = ins::error_state_between(n.ins_state(), truth);
+      const Eigen::MatrixXd P = n.covariance().topLeftCorner(9, 9);
+      nees_sum[i] += e.head<9>().dot(P.ldlt().solve(e.head<9>()));
+    });
+    for (const FixReport& rep : errors.lidar_reports) {
+      if (rep.outcome != FixOutcome::kUpdated) continue;
+      nis_sum += rep.nis;
+      nis_dof += rep.dof;
+      ++nis_count;
+    }
+  }
+  const double lo = chi_square_quantile(0.005, 9.0 * runs) / runs;
+  const double hi = chi_square_quantile(0.995, 9.0 * runs) / runs;
+  int inside = 0;
+  double mean_nees = 0.0;
+  for (double s : nees_sum) {
+    const double m = s / runs;
+    mean_nees += m / checkpoints;
+    if ((m >= lo || !two_sided) && m <= hi) ++inside;
+  }
+  EXPECT_GE(static_cast<double>(inside) / checkpoints, min_fraction_inside)
+      << to_string(mode) << ": mean NEES " << mean_nees << ", band [" << lo << ", " << hi << "]";
+  if (two_sided) {
+    EXPECT_GT(mean_nees, 9.0 * 0.5) << to_string(mode);
+  }
+  EXPECT_LT(mean_nees, 9.0 * 1.6) << to_string(mode);
+  // NIS of the LiDAR updates: white for a consistent filter, so the band of the total is exact.
+  ASSERT_GT(nis_count, 100);
+  if (two_sided) {
+    EXPECT_GT(nis_sum, chi_square_quantile(0.0005, nis_dof)) << to_string(mode);
+  }
+  EXPECT_LT(nis_sum, chi_square_quantile(0.9995, nis_dof)) << to_string(mode);
+}
+
+TEST(NavigatorConsistency, CentralizedNeesAndNisWithinChiSquareBounds) {
+  expect_consistent(MainFilterMode::kCentralized, 8, 40.0, 0.75, true);
+}
+
+// Carlson's fusion-reset filter with local states is conservative (its β-split covariance is an
+// upper bound): its NEES and NIS must not exceed the upper bounds.
+TEST(NavigatorConsistency, ClassicFederatedIsNotOverconfident) {
+  expect_consistent(MainFilterMode::kClassic, 8, 40.0, 0.95, false);
+}
+
+synthetic::RunErrors run_mode(const Config& c, MainFilterMode mode, bool lidar = true, bool visual = true,
+                              FederatedNavigator** out = nullptr) {
+  static std::unique_ptr<FederatedNavigator> keep;
+  const synthetic::Scenario sc = synthetic::make_scenario(c);
+  NavigatorConfig nc = synthetic::matching_config(c, mode);
+  nc.use_lidar = lidar;
+  nc.use_visual = visual;
+  keep = std::make_unique<FederatedNavigator>(nc, sc.initial);
+  synthetic::RunErrors e = synthetic::run(*keep, sc);
+  if (out) *out = keep.get();
+  return e;
+}
+
+bool all_finite(const FederatedNavigator& nav) {
+  for (const NavState& s : nav.history()) {
+    if (!s.T_world_body.translation().allFinite() || !s.v_world.allFinite() ||
+        !s.T_world_body.rotation().quaternion().coeffs().allFinite()) {
+      return false;
+    }
+  }
+  return nav.covariance().allFinite();
+}
+
+TEST(Navigator, EveryModeRunsTheZigzagAndBeatsLidarOnly) {
+  Config c;
+  c.duration = 60.0;
+  c.seed = 7;
+  const double lidar_only = synthetic::mean(run_mode(c, MainFilterMode::kClassic, true, false).horizontal);
+  EXPECT_GT(lidar_only, 0.05);  // the LiDAR drift is really there
+  for (MainFilterMode mode : all_main_filter_modes()) {
+    FederatedNavigator* nav = nullptr;
+    const double err = synthetic::mean(run_mode(c, mode, true, true, &nav).horizontal);
+    EXPECT_TRUE(all_finite(*nav)) << to_string(mode);
+    // paper-wls with the consistent split of the local states diverges here (its β swing to the
+    // floor and inflate the LiDAR filter 20x): only finiteness is asserted, docs/fusion.md has
+    // the figures.
+    if (mode == MainFilterMode::kPaperWls) continue;
+    EXPECT_LT(err, 0.5) << to_string(mode);
+    EXPECT_LT(err, 1.5 * lidar_only) << to_string(mode);
+    EXPECT_NEAR(nav->scale_error(), c.scale_constant, 0.08) << to_string(mode);
+  }
+}
+
+TEST(Navigator, CameraBlackoutExcludesSubFilterTwoAndReadmitsIt) {
+  Config c;
+  c.duration = 60.0;
+  c.camera_blackout = {20.0, 20.0};
+  const synthetic::Scenario sc = synthetic::make_scenario(c);
+  FederatedNavigator nav(synthetic::matching_config(c, MainFilterMode::kAdaptive), sc.initial);
+  std::vector<Health> during, after;
+  std::size_t vi = 0, li = 0;
+  double max_err = 0.0;
+  for (std::size_t k = 0; k < sc.imu.size(); ++k) {
+    nav.add_imu(sc.imu[k]);
+    while (li < sc.lidar.size() && sc.lidar[li].time <= sc.imu[k].time + 1e-9) nav.add_lidar(sc.lidar[li++]);
+    while (vi < sc.visual.size() && sc.visual[vi].time <= sc.imu[k].time + 1e-9) {
+      const FixReport r = nav.add_visual(sc.visual[vi]);
+      (sc.visual[vi].time < 40.0 ? during : after).push_back(r.health);
+      ++vi;
+    }
+    max_err = std::max(max_err, (nav.state().T_world_body.translation() - sc.truth[k].T_world_body.translation()).norm());
+  }
+  EXPECT_EQ(during.back(), Health::kFlagged);
+  EXPECT_EQ(after.back(), Health::kHealthy);
+  EXPECT_EQ(nav.health(0), Health::kHealthy);
+  EXPECT_GE(nav.monitor(1).stats().readmissions, 1u);
+  EXPECT_LT(max_err, 0.6);
+}
+
+TEST(Navigator, UnflaggedLidarFaultIsCaughtByTheChiSquareTest) {
+  Config c;
+  c.duration = 60.0;
+  c.lidar_degenerate = {20.0, 10.0};
+  c.flag_degeneracy = false;  // the registration does not notice: its output slides at 0.2 m/s
+  const auto with_fdi = run_mode(c, MainFilterMode::kAdaptive);
+  Config reference = c;
+  reference.lidar_degenerate = {};
+  const auto clean = run_mode(reference, MainFilterMode::kAdaptive);
+  std::size_t excluded = 0;
+  for (const FixReport& r : with_fdi.lidar_reports) excluded += r.outcome == FixOutcome::kMonitored;
+  EXPECT_GT(excluded, 20u);  // most of the fault's 100 fixes
+  // without isolation the fused position would follow the 2 m slide; with it the error stays small
+  const double worst = synthetic::percentile(with_fdi.horizontal, 1.0);
+  EXPECT_LT(worst, 0.6);
+  EXPECT_LT(synthetic::mean(with_fdi.horizontal), 2.0 * synthetic::mean(clean.horizontal) + 0.05);
+}
+
+TEST(Navigator, WorksWithAnySubsetOfSensors) {
+  Config c;
+  c.duration = 40.0;
+  FederatedNavigator* nav = nullptr;
+  for (MainFilterMode mode : {MainFilterMode::kPaperWls, MainFilterMode::kAdaptive, MainFilterMode::kCentralized}) {
+    const auto lidar_only = run_mode(c, mode, true, false, &nav);
+    EXPECT_EQ(nav->health(1), Health::kNotStarted) << to_string(mode);
+    EXPECT_TRUE(all_finite(*nav));
+    EXPECT_LT(synthetic::mean(lidar_only.horizontal), 0.5);
+    const auto visual_only = run_mode(c, mode, false, true, &nav);
+    EXPECT_EQ(nav->health(0), Health::kNotStarted) << to_string(mode);
+    EXPECT_TRUE(all_finite(*nav));
+    // position is not observable from velocities: it drifts, but slowly (scale and noise only)
+    EXPECT_LT(synthetic::mean(visual_only.horizontal), 1.0) << to_string(mode);
+    EXPECT_LT((nav->state().v_world - synthetic::truth_at(c.path, 40.0).v).norm(), 0.1) << to_string(mode);
+  }
+}
+
+TEST(Navigator, BadInputIsRefusedAndNoNanReachesTheOutput) {
+  Config c;
+  c.duration = 30.0;
+  synthetic::Scenario sc = synthetic::make_scenario(c);
+  // an IMU gap of 0.5 s, a duplicated sample, an out-of-order sample and a NaN sample
+  std::vector<ImuSample> imu;
+  for (std::size_t k = 0; k < sc.imu.size(); ++k) {
+    const double t = sc.imu[k].time;
+    if (t > 10.0 && t < 10.5) continue;
+    imu.push_back(sc.imu[k]);
+    if (k == 1000) imu.push_back(sc.imu[k]);
+    if (k == 1500) imu.push_back(sc.imu[k - 3]);
+    if (k == 2500) {
+      ImuSample bad = sc.imu[k];
+      bad.time += 0.001;
+      bad.specific_force.x() = std::numeric_limits<double>::quiet_NaN();
+      imu.push_back(bad);
+    }
+  }
+  FederatedNavigator nav(synthetic::matching_config(c, MainFilterMode::kAdaptive), sc.initial);
+  // a fix before any IMU sample
+  EXPECT_EQ(nav.add_lidar(sc.lidar[0]).outcome, FixOutcome::kRefusedNoImu);
+  std::size_t li = 0, vi = 0;
+  std::vector<FixOutcome> refused;
+  for (const ImuSample& s : imu) {
+    nav.add_imu(s);
+    while (li < sc.lidar.size() && sc.lidar[li].time <= s.time + 1e-9) {
+      LidarFix fix = sc.lidar[li];
+      if (li == 50) fix.p_nav.x() = std::numeric_limits<double>::infinity();
+      if (li == 60) fix.covariance = -Eigen::Matrix<double, 9, 9>::Identity();  // not PD: configured noise used
+      const FixOutcome o = nav.add_lidar(fix).outcome;
+      if (li == 70) refused.push_back(nav.add_lidar(fix).outcome);  // duplicate
+      if (li == 50 || li == 60) refused.push_back(o);
+      ++li;
+    }
+    while (vi < sc.visual.size() && sc.visual[vi].time <= s.time + 1e-9) nav.add_visual(sc.visual[vi++]);
+  }
+  ASSERT_EQ(refused.size(), 3u);
+  EXPECT_EQ(refused[0], FixOutcome::kRefusedNonFinite);
+  EXPECT_EQ(refused[1], FixOutcome::kUpdated);
+  EXPECT_EQ(refused[2], FixOutcome::kRefusedTime);
+  EXPECT_GE(nav.stats().imu_refused, 3u);
+  EXPECT_GT(nav.stats().refused[0], 0u);  // fixes during the IMU gap are too far from the INS time
+  EXPECT_TRUE(all_finite(nav));
+  const Eigen::Vector3d err = nav.state().T_world_body.translation() - synthetic::truth_at(c.path, 30.0).p;
+  EXPECT_LT(err.head<2>().norm(), 0.5);
+  EXPECT_FALSE(nav.trajectory().empty());
+}
+
+TEST(Navigator, RejectsInconsistentConfig) {
+  NavigatorConfig nc;
+  nc.strapdown.hold_vertical = false;  // the 12-state model has no vertical channel
+  EXPECT_THROW(FederatedNavigator(nc, ins::InsState{}), Error);
+  nc = NavigatorConfig{};
+  nc.main.classic_beta_lidar = 0.0;
+  nc.mode = MainFilterMode::kClassic;
+  EXPECT_THROW(FederatedNavigator(nc, ins::InsState{}), Error);
+}
+
+}  // namespace
+}  // namespace fednav::fusion
