@@ -65,12 +65,12 @@ void KdTree::knn(const Eigen::Vector3d& query, std::size_t k, std::vector<Neighb
   for (std::size_t i = 0; i < found; ++i) out.push_back({indices[i], squared[i]});
 }
 
-void KdTree::radius(const Eigen::Vector3d& query, double radius, std::vector<Neighbor>& out) const {
+void KdTree::radius(const Eigen::Vector3d& query, double radius, std::vector<Neighbor>& out, bool sorted) const {
   out.clear();
   if (impl_->points.empty() || !(radius > 0.0)) return;
   std::vector<std::pair<std::size_t, double>> matches;
   nanoflann::SearchParams params;
-  params.sorted = true;
+  params.sorted = sorted;
   impl_->index.radiusSearch(query.data(), radius * radius, matches, params);
   out.reserve(matches.size());
   for (const auto& [index, squared] : matches) out.push_back({index, squared});

@@ -36,8 +36,9 @@ class KdTree {
   [[nodiscard]] std::optional<Neighbor> nearest(const Eigen::Vector3d& query) const;
   /// Up to k nearest points, nearest first, written into `out` (cleared first).
   void knn(const Eigen::Vector3d& query, std::size_t k, std::vector<Neighbor>& out) const;
-  /// All points within `radius` (m), nearest first, written into `out` (cleared first).
-  void radius(const Eigen::Vector3d& query, double radius, std::vector<Neighbor>& out) const;
+  /// All points within `radius` (m), written into `out` (cleared first): nearest first, or in no
+  /// particular order when `sorted` is false (faster for large neighbourhoods).
+  void radius(const Eigen::Vector3d& query, double radius, std::vector<Neighbor>& out, bool sorted = true) const;
 
  private:
   struct Impl;

@@ -1,0 +1,333 @@
+// Table 1 of the paper, reproduced and extended: keypoints and time of Voxel-SIFT, our ISS, PCL's
+// ISSKeypoint3D, SIFTKeypoint and HarrisKeypoint3D on real scans and a simulated 16-line office
+// corridor, with chance-corrected repeatability and descriptor match precision (features/quality.hpp).
+//
+// Pairs: every scan against itself turned 30° in yaw, moved 1 m and given 1 cm noise ("synthetic"),
+// plus real second viewpoints where the transform is known (MulRan keyframes 0/1 with their SLAM
+// poses, decimetre-level; two simulated corridor scans, exact). Match precision uses the same
+// descriptor (Voxel-SIFT's) at every detector's keypoints, so it compares the keypoints.
+// Times: wall clock, median over repeats, one thread, without file I/O.
+// Writes docs/features_table.csv and docs/features_table.md and prints the table.
+#include <fednav/cloud/kdtree.hpp>
+#include <fednav/cloud/resolution.hpp>
+#include <fednav/cloud/voxel_grid.hpp>
+#include <fednav/features/iss.hpp>
+#include <fednav/features/quality.hpp>
+#include <fednav/features/voxel_sift.hpp>
+#include <fednav/io/cloud_io.hpp>
+#include <fednav/sim/lidar_model.hpp>
+#include <fednav/sim/ray_caster.hpp>
+#include <fednav/sim/world_yaml.hpp>
+
+#include <pcl/keypoints/harris_3d.h>
+#include <pcl/keypoints/iss_3d.h>
+#include <pcl/keypoints/sift_keypoint.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace fednav;
+
+namespace {
+
+struct Pair {
+  std::string scan;  ///< table label
+  std::string kind;  ///< "synthetic" or "real viewpoint"
+  cloud::PointCloud a, b;
+  SE3 T_b_a;
+  Eigen::Vector3d viewpoint_b = Eigen::Vector3d::Zero();  ///< A's sensor origin in B's frame
+  double voxel = 0.25;                                      ///< Voxel-SIFT voxel for this scan
+};
+
+struct Detector {
+  std::string name;
+  std::function<std::vector<Eigen::Vector3d>(const cloud::PointCloud&, double resolution)> run;
+  int repeats;
+};
+
+pcl::PointCloud<pcl::PointXYZ>::Ptr to_pcl(const cloud::PointCloud& c) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr out(new pcl::PointCloud<pcl::PointXYZ>);
+  out->reserve(c.size());
+  for (const auto& p : c.points) out->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+  return out;
+}
+
+template <class Cloud>
+std::vector<Eigen::Vector3d> positions(const Cloud& c) {
+  std::vector<Eigen::Vector3d> out;
+  for (const auto& p : c) out.emplace_back(p.x, p.y, p.z);
+  return out;
+}
+
+std::vector<Eigen::Vector3d> pcl_iss(const cloud::PointCloud& c, double res) {
+  pcl::ISSKeypoint3D<pcl::PointXYZ, pcl::PointXYZ> iss;
+  iss.setSearchMethod(pcl::search::KdTree<pcl::PointXYZ>::Ptr(new pcl::search::KdTree<pcl::PointXYZ>));
+  iss.setSalientRadius(6 * res);
+  iss.setNonMaxRadius(4 * res);
+  iss.setThreshold21(0.975);
+  iss.setThreshold32(0.975);
+  iss.setMinNeighbors(5);
+  iss.setNumberOfThreads(1);
+  iss.setInputCloud(to_pcl(c));
+  pcl::PointCloud<pcl::PointXYZ> out;
+  iss.compute(out);
+  return positions(out);
+}
+
+std::vector<Eigen::Vector3d> pcl_sift(const cloud::PointCloud& c, double /*res*/) {
+  // Geometry only, as in PCL's SIFT-on-XYZ tutorial: z serves as the "intensity".
+  pcl::PointCloud<pcl::PointXYZI>::Ptr in(new pcl::PointCloud<pcl::PointXYZI>);
+  for (const auto& p : c.points) {
+    pcl::PointXYZI q;
+    q.x = static_cast<float>(p.x());
+    q.y = static_cast<float>(p.y());
+    q.z = static_cast<float>(p.z());
+    q.intensity = q.z;
+    in->push_back(q);
+  }
+  pcl::SIFTKeypoint<pcl::PointXYZI, pcl::PointWithScale> sift;
+  sift.setSearchMethod(pcl::search::KdTree<pcl::PointXYZI>::Ptr(new pcl::search::KdTree<pcl::PointXYZI>));
+  sift.setScales(0.2f, 4, 3);
+  sift.setMinimumContrast(0.005f);
+  sift.setInputCloud(in);
+  pcl::PointCloud<pcl::PointWithScale> out;
+  sift.compute(out);
+  return positions(out);
+}
+
+std::vector<Eigen::Vector3d> pcl_harris(const cloud::PointCloud& c, double res) {
+  pcl::HarrisKeypoint3D<pcl::PointXYZ, pcl::PointXYZI> harris;
+  harris.setSearchMethod(pcl::search::KdTree<pcl::PointXYZ>::Ptr(new pcl::search::KdTree<pcl::PointXYZ>));
+  harris.setRadius(static_cast<float>(6 * res));
+  harris.setNonMaxSupression(true);
+  harris.setRefine(false);
+  harris.setThreshold(1e-6f);
+  harris.setNumberOfThreads(1);
+  harris.setInputCloud(to_pcl(c));
+  pcl::PointCloud<pcl::PointXYZI> out;
+  harris.compute(out);
+  return positions(out);
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
+}
+
+cloud::PointCloud noisy_moved(const cloud::PointCloud& a, const SE3& T, unsigned seed) {
+  cloud::PointCloud b = cloud::transformed(a, T);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, 0.01);
+  for (auto& p : b.points) p += Eigen::Vector3d(n(rng), n(rng), n(rng));
+  return b;
+}
+
+cloud::PointCloud from_scan(const LidarScan& s) {
+  cloud::PointCloud c;
+  for (const auto& p : s.points) {
+    c.points.emplace_back(p.x, p.y, p.z);
+    c.intensities.push_back(p.intensity);
+    c.rings.push_back(p.ring);
+  }
+  return c;
+}
+
+std::vector<Pair> load_pairs() {
+  std::vector<Pair> pairs;
+  const std::string data = FEDNAV_SHARED_DATA_DIR;
+  const SE3 T(SO3::rot_z(30.0 * std::numbers::pi / 180.0), Eigen::Vector3d(1.0, 0.0, 0.0));
+  const auto synthetic = [&](const std::string& label, const std::string& rel, double voxel, double thin = 0.0) {
+    const std::string path = data + "/" + rel;
+    if (!std::filesystem::exists(path)) {
+      std::cerr << "skipped (missing): " << path << "\n";
+      return;
+    }
+    Pair p;
+    p.scan = label;
+    p.kind = "synthetic 30°/1 m/1 cm";
+    p.a = io::read_cloud(path);
+    if (thin > 0.0) p.a = cloud::voxel_downsample(p.a, thin);
+    p.b = noisy_moved(p.a, T, 11);
+    p.T_b_a = T;
+    p.viewpoint_b = T * Eigen::Vector3d::Zero();
+    p.voxel = voxel;
+    pairs.push_back(std::move(p));
+  };
+  synthetic("sad_16line_ring/first (16-line, outdoor)", "lidar/sad_16line_ring/first.pcd", 0.25);
+  // The room scan holds many duplicated points and is far denser near the scanner than a LiDAR
+  // sweep: thinned to 5 cm voxels (for every method alike) so that ISS finishes in seconds.
+  synthetic("pcl_room_scan_pair/room_scan1 (indoor, 5 cm thinned)", "lidar/pcl_room_scan_pair/room_scan1.pcd", 0.15, 0.05);
+  synthetic("kitti_raw_udacity_data_1/0000000000 (64-line road)", "lidar/kitti_raw_udacity_data_1/0000000000.pcd", 0.25);
+
+  // Real second viewpoint: MulRan keyframes 0 and 1, T_1_0 = T_w_1⁻¹ T_w_0 from the SLAM poses.
+  const std::string mulran = data + "/lidar/mulran_riverside02_keyframes";
+  if (std::filesystem::exists(mulran + "/optimized_poses.txt")) {
+    std::ifstream in(mulran + "/optimized_poses.txt");
+    SE3 pose[2];
+    for (auto& T_w : pose) {
+      Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 4; ++c) in >> M(r, c);
+      T_w = SE3(M);
+    }
+    Pair p;
+    p.scan = "mulran_riverside02 keyframes 0→1 (64-line)";
+    p.kind = "real viewpoint (SLAM poses)";
+    p.a = io::read_cloud(mulran + "/scans/000000.pcd");
+    p.b = io::read_cloud(mulran + "/scans/000001.pcd");
+    p.T_b_a = pose[1].inverse() * pose[0];
+    p.viewpoint_b = p.T_b_a * Eigen::Vector3d::Zero();
+    pairs.push_back(std::move(p));
+  }
+
+  // Simulated 16-line office corridor (the paper's indoor gallery), two viewpoints, exact transform.
+  try {
+    const sim::World world = sim::load_world("office");
+    const auto caster = sim::make_ray_caster(world);
+    io::LidarInfo info;
+    sim::LidarModelConfig model;
+    model.motion_distortion = false;
+    const SE3 T_w_a(SO3::rot_z(0.0), Eigen::Vector3d(5.0, 11.25, 0.45));
+    const SE3 T_w_b(SO3::rot_z(20.0 * std::numbers::pi / 180.0), Eigen::Vector3d(6.0, 11.5, 0.45));
+    sim::LidarSimulator lidar_a(world, *caster, info, model, 21);
+    sim::LidarSimulator lidar_b(world, *caster, info, model, 22);
+    Pair p;
+    p.scan = "simulated office corridor (16-line)";
+    p.kind = "real viewpoint (simulated, exact)";
+    p.a = from_scan(lidar_a.scan(0.0, [&](Time) { return T_w_a; }));
+    p.b = from_scan(lidar_b.scan(0.0, [&](Time) { return T_w_b; }));
+    p.T_b_a = T_w_b.inverse() * T_w_a;
+    p.viewpoint_b = p.T_b_a * Eigen::Vector3d::Zero();
+    p.voxel = 0.25;
+    Pair s;
+    s.scan = p.scan;
+    s.kind = "synthetic 30°/1 m/1 cm";
+    s.a = p.a;
+    s.b = noisy_moved(p.a, T, 12);
+    s.T_b_a = T;
+    s.viewpoint_b = T * Eigen::Vector3d::Zero();
+    s.voxel = p.voxel;
+    pairs.push_back(std::move(s));
+    pairs.push_back(std::move(p));
+  } catch (const std::exception& e) {
+    std::cerr << "simulated corridor skipped: " << e.what() << "\n";
+  }
+  return pairs;
+}
+
+struct Row {
+  std::string scan, kind, method;
+  std::size_t points = 0, keypoints = 0;
+  double seconds = 0.0;
+  features::Repeatability rep;
+  features::MatchPrecision match;
+  double speedup_vs_pcl_iss = 0.0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
+  std::vector<Pair> pairs = load_pairs();
+  std::vector<Row> rows;
+  for (Pair& pair : pairs) {
+    const double res = cloud::cloud_resolution(cloud::KdTree(pair.a.points), 4);
+    features::VoxelSiftConfig vs;
+    vs.voxel_size = pair.voxel;
+    vs.describe = true;
+    features::VoxelSiftConfig vs_b = vs;
+    vs_b.viewpoint = pair.viewpoint_b;
+    bool use_b = false;  // which viewpoint the Voxel-SIFT detector/descriptor is run with
+    std::vector<Detector> detectors = {
+        {"Voxel-SIFT (ours, + descriptors)",
+         [&](const cloud::PointCloud& c, double) { return features::detect_voxel_sift(c, use_b ? vs_b : vs).points; },
+         repeats},
+        {"ISS (ours, Zhong density weights)",
+         [&](const cloud::PointCloud& c, double r) {
+           features::IssConfig ic;
+           ic.salient_radius = 6 * r;
+           ic.non_max_radius = 4 * r;
+           return features::detect_iss(c, ic).points;
+         },
+         std::max(1, repeats / 2)},
+        {"PCL ISSKeypoint3D", pcl_iss, std::max(1, repeats / 2)},
+        {"PCL SIFTKeypoint", pcl_sift, std::max(1, repeats / 2)},
+        {"PCL HarrisKeypoint3D", pcl_harris, std::max(1, repeats / 2)},
+    };
+    double pcl_iss_seconds = 0.0;
+    std::vector<Row> block;
+    for (const Detector& d : detectors) {
+      std::vector<double> times;
+      std::vector<Eigen::Vector3d> ka_points;
+      for (int r = 0; r < d.repeats; ++r) {
+        use_b = false;
+        const auto start = std::chrono::steady_clock::now();
+        ka_points = d.run(pair.a, res);
+        times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      }
+      use_b = true;
+      const std::vector<Eigen::Vector3d> kb_points = d.run(pair.b, res);
+      features::Keypoints ka, kb;
+      ka.points = ka_points;
+      kb.points = kb_points;
+      ka.descriptors = features::describe_voxel_sift(pair.a, ka.points, vs);
+      kb.descriptors = features::describe_voxel_sift(pair.b, kb.points, vs_b);
+      Row row;
+      row.scan = pair.scan;
+      row.kind = pair.kind;
+      row.method = d.name;
+      row.points = pair.a.size();
+      row.keypoints = ka.size();
+      row.seconds = median(times);
+      row.rep = features::repeatability(ka, kb, pair.T_b_a, pair.a, pair.b);
+      row.match = features::match_precision(ka, kb, pair.T_b_a);
+      if (d.name == "PCL ISSKeypoint3D") pcl_iss_seconds = row.seconds;
+      block.push_back(row);
+      std::cerr << fmt::format("{} | {} | {}: {} keypoints, {:.2f} ms, rep {:.3f}\n", pair.scan, pair.kind, d.name,
+                               row.keypoints, row.seconds * 1e3, row.rep.corrected);
+    }
+    for (Row& r : block) r.speedup_vs_pcl_iss = r.seconds > 0.0 ? pcl_iss_seconds / r.seconds : 0.0;
+    rows.insert(rows.end(), block.begin(), block.end());
+  }
+
+  const std::string docs = std::string(FEDNAV_SOURCE_DIR) + "/docs";
+  std::filesystem::create_directories(docs);
+  std::ofstream csv(docs + "/features_table.csv");
+  csv << "scan,pair,method,points,keypoints,total_ms,ms_per_100_points,points_per_second,repeatability_raw,"
+         "repeatability_chance,repeatability_corrected,match_precision,speedup_vs_pcl_iss\n";
+  std::string md =
+      "| scan | pair | method | points | keypoints | total ms | ms / 100 pts | rep. raw | chance | rep. corrected | "
+      "match precision | x PCL ISS speed |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const Row& r : rows) {
+    const double per100 = r.seconds * 1e3 / (static_cast<double>(r.points) / 100.0);
+    csv << fmt::format("\"{}\",\"{}\",\"{}\",{},{},{:.3f},{:.5f},{:.0f},{:.4f},{:.4f},{:.4f},{:.4f},{:.2f}\n", r.scan, r.kind,
+                       r.method, r.points, r.keypoints, r.seconds * 1e3, per100, r.points / r.seconds, r.rep.raw,
+                       r.rep.chance, r.rep.corrected, r.match.precision, r.speedup_vs_pcl_iss);
+    md += fmt::format("| {} | {} | {} | {} | {} | {:.1f} | {:.4f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.1f} |\n", r.scan,
+                      r.kind, r.method, r.points, r.keypoints, r.seconds * 1e3, per100, r.rep.raw, r.rep.chance,
+                      r.rep.corrected, r.match.precision, r.speedup_vs_pcl_iss);
+  }
+  std::ofstream(docs + "/features_table.md")
+      << "# Table 1 reproduced: keypoint detectors on real and simulated scans\n\n"
+         "Generated by `build/bench/bench_keypoints " << repeats << "` (bench/keypoints.cpp). Times: wall clock, median of "
+      << repeats << " runs (our ISS and PCL: " << std::max(1, repeats / 2)
+      << "), one thread, no file I/O; Voxel-SIFT times include its descriptors. Repeatability: ε = 0.2 m, "
+         "corrected = (raw − chance)/(1 − chance), chance from as many random points. Match precision: nearest "
+         "neighbour in the Voxel-SIFT descriptor space, computed at every detector's keypoints.\n\n"
+      << md;
+  std::cout << md;
+  return 0;
+}

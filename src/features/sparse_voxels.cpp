@@ -1,0 +1,146 @@
+#include "features/sparse_voxels.hpp"
+
+#include <fednav/core/error.hpp>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace fednav::features::detail {
+namespace {
+
+std::uint64_t pack(const Eigen::Vector3i& c) {
+  return static_cast<std::uint64_t>(c.x()) | static_cast<std::uint64_t>(c.y()) << 21 |
+         static_cast<std::uint64_t>(c.z()) << 42;
+}
+
+bool in_range(const Eigen::Vector3i& c) {
+  return (c.array() >= 0).all() && (c.array() < (1 << 21)).all();
+}
+
+std::size_t slot(std::uint64_t key, std::size_t mask) {
+  key ^= key >> 31;
+  key *= 0x9E3779B97F4A7C15ull;
+  return static_cast<std::size_t>(key >> 17) & mask;
+}
+
+}  // namespace
+
+void FlatIndex::reserve(std::size_t n) {
+  std::size_t cap = 16;
+  while (cap < 2 * n) cap <<= 1;
+  keys_.assign(cap, empty);
+  values_.assign(cap, 0);
+  mask_ = cap - 1;
+  size_ = 0;
+}
+
+void FlatIndex::grow() {
+  std::vector<std::uint64_t> keys = std::move(keys_);
+  std::vector<std::uint32_t> values = std::move(values_);
+  reserve(keys.size());
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    if (keys[i] != empty) find_or_insert(keys[i], values[i]);
+  }
+}
+
+std::uint32_t FlatIndex::find_or_insert(std::uint64_t key, std::uint32_t value) {
+  if (keys_.empty() || 2 * (size_ + 1) > keys_.size()) grow();
+  for (std::size_t s = slot(key, mask_);; s = (s + 1) & mask_) {
+    if (keys_[s] == key) return values_[s];
+    if (keys_[s] == empty) {
+      keys_[s] = key;
+      values_[s] = value;
+      ++size_;
+      return value;
+    }
+  }
+}
+
+std::int64_t FlatIndex::find(std::uint64_t key) const {
+  if (keys_.empty()) return -1;
+  for (std::size_t s = slot(key, mask_);; s = (s + 1) & mask_) {
+    if (keys_[s] == key) return values_[s];
+    if (keys_[s] == empty) return -1;
+  }
+}
+
+std::int64_t SparseVoxels::find(const Eigen::Vector3i& c) const { return in_range(c) ? voxel_index.find(pack(c)) : -1; }
+
+std::int64_t SparseVoxels::find_block(const Eigen::Vector3i& b) const {
+  return in_range(b) ? block_index.find(pack(b)) : -1;
+}
+
+SparseVoxels build_sparse_voxels(const cloud::PointCloud& cloud, double voxel_size, std::size_t max_voxels) {
+  SparseVoxels g;
+  g.voxel_size = voxel_size;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (const auto& p : cloud.points) {
+    if (!p.allFinite()) continue;
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  if (!(lo.x() <= hi.x())) return g;  // no finite point
+  const Eigen::Vector3d extent = (hi - lo) / voxel_size;
+  if (extent.maxCoeff() >= static_cast<double>(max_axis_voxels)) {
+    throw Error("voxel grid: the cloud spans " + std::to_string((hi - lo).maxCoeff()) + " m, more than " +
+                std::to_string(max_axis_voxels) + " voxels of " + std::to_string(voxel_size) +
+                " m on one axis (crop it or use a larger voxel)");
+  }
+  // Keep a margin of one block below the data so that neighbour coordinates stay ≥ 0.
+  g.origin = lo - Eigen::Vector3d::Constant(block_size * voxel_size);
+  const double inv = 1.0 / voxel_size;
+  std::vector<std::uint32_t> voxel_of_point(cloud.size(), std::numeric_limits<std::uint32_t>::max());
+  std::vector<std::uint32_t> counts;
+  g.voxel_index.reserve(cloud.size() / 4 + 16);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3d& p = cloud.points[i];
+    if (!p.allFinite()) continue;
+    const Eigen::Vector3i c = ((p - g.origin) * inv).array().floor().cast<int>();
+    const auto id = static_cast<std::uint32_t>(g.coords.size());
+    const std::uint32_t v = g.voxel_index.find_or_insert(pack(c), id);
+    if (v == id) {
+      if (g.coords.size() >= max_voxels) {
+        throw Error("voxel grid: more than " + std::to_string(max_voxels) + " occupied voxels of " +
+                    std::to_string(voxel_size) + " m (raise the limit or use a larger voxel)");
+      }
+      g.coords.push_back(c);
+      counts.push_back(0);
+    }
+    ++counts[v];
+    voxel_of_point[i] = v;
+  }
+  g.point_begin.assign(g.coords.size() + 1, 0);
+  for (std::size_t v = 0; v < counts.size(); ++v) g.point_begin[v + 1] = g.point_begin[v] + counts[v];
+  g.point_index.resize(g.point_begin.back());
+  std::vector<std::uint32_t> fill(g.point_begin.begin(), g.point_begin.end() - 1);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (voxel_of_point[i] != std::numeric_limits<std::uint32_t>::max()) {
+      g.point_index[fill[voxel_of_point[i]]++] = static_cast<std::uint32_t>(i);
+    }
+  }
+  // Blocks.
+  std::vector<std::uint32_t> block_of_voxel(g.coords.size());
+  std::vector<std::uint32_t> block_counts;
+  g.block_index.reserve(g.coords.size() / 8 + 16);
+  for (std::size_t v = 0; v < g.coords.size(); ++v) {
+    const Eigen::Vector3i b = g.coords[v].unaryExpr([](int x) { return x >> block_shift; });
+    const auto id = static_cast<std::uint32_t>(g.block_coords.size());
+    const std::uint32_t k = g.block_index.find_or_insert(pack(b), id);
+    if (k == id) {
+      g.block_coords.push_back(b);
+      block_counts.push_back(0);
+    }
+    ++block_counts[k];
+    block_of_voxel[v] = k;
+  }
+  g.block_begin.assign(g.block_coords.size() + 1, 0);
+  for (std::size_t b = 0; b < block_counts.size(); ++b) g.block_begin[b + 1] = g.block_begin[b] + block_counts[b];
+  g.block_voxels.resize(g.coords.size());
+  std::vector<std::uint32_t> bfill(g.block_begin.begin(), g.block_begin.end() - 1);
+  for (std::size_t v = 0; v < g.coords.size(); ++v) g.block_voxels[bfill[block_of_voxel[v]]++] = static_cast<std::uint32_t>(v);
+  return g;
+}
+
+}  // namespace fednav::features::detail

@@ -1,0 +1,163 @@
+#include "features/voxel_descriptor.hpp"
+
+#include <fednav/cloud/normals.hpp>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <optional>
+
+namespace fednav::features::detail {
+namespace {
+
+/// Half-width of the descriptor region in cells (the region is 8 cells wide).
+constexpr double region_half_cells = 4.0;
+
+/// Per-voxel point moments, relative to the grid origin, for normals of 3x3x3-voxel neighbourhoods.
+struct Moments {
+  std::vector<Eigen::Vector3d> sum;
+  std::vector<Eigen::Matrix3d> outer;
+  std::vector<std::uint32_t> count;
+};
+
+Moments moments_of(const cloud::PointCloud& cloud, const SparseVoxels& g) {
+  Moments m;
+  m.sum.assign(g.size(), Eigen::Vector3d::Zero());
+  m.outer.assign(g.size(), Eigen::Matrix3d::Zero());
+  m.count.assign(g.size(), 0);
+  for (std::size_t v = 0; v < g.size(); ++v) {
+    for (std::uint32_t k = g.point_begin[v]; k < g.point_begin[v + 1]; ++k) {
+      const Eigen::Vector3d p = cloud.points[g.point_index[k]] - g.origin;
+      m.sum[v] += p;
+      m.outer[v].noalias() += p * p.transpose();
+    }
+    m.count[v] = g.point_begin[v + 1] - g.point_begin[v];
+  }
+  return m;
+}
+
+/// Normals of occupied voxels, computed on first use from the points of the 3x3x3 voxels around.
+class VoxelNormals {
+ public:
+  VoxelNormals(const SparseVoxels& g, const Moments& m) : g_(g), m_(m), normal_(g.size()), state_(g.size(), 0) {}
+
+  const std::optional<Eigen::Vector3d>& operator()(std::uint32_t v) {
+    if (state_[v] == 0) {
+      Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      std::size_t count = 0;
+      for (int z = -1; z <= 1; ++z)
+        for (int y = -1; y <= 1; ++y)
+          for (int x = -1; x <= 1; ++x) {
+            const std::int64_t u = g_.find(g_.coords[v] + Eigen::Vector3i(x, y, z));
+            if (u < 0) continue;
+            outer += m_.outer[static_cast<std::size_t>(u)];
+            sum += m_.sum[static_cast<std::size_t>(u)];
+            count += m_.count[static_cast<std::size_t>(u)];
+          }
+      const cloud::PlaneFit fit = cloud::fit_plane(outer, sum, count);
+      if (fit.normal != Eigen::Vector3d::Zero()) normal_[v] = fit.normal;
+      state_[v] = 1;
+    }
+    return normal_[v];
+  }
+
+ private:
+  const SparseVoxels& g_;
+  const Moments& m_;
+  std::vector<std::optional<Eigen::Vector3d>> normal_;
+  std::vector<std::uint8_t> state_;
+};
+
+/// Adds `weight` to a histogram of `bins` bins over [lo, hi], split linearly between the two
+/// nearest bin centres (soft binning: small angle changes move mass smoothly).
+void add_soft(float* hist, int bins, double value, double lo, double hi, double weight) {
+  const double x = std::clamp((value - lo) / (hi - lo) * bins - 0.5, 0.0, bins - 1.0);
+  const int i = std::min(static_cast<int>(x), bins - 1);
+  const double f = x - i;
+  hist[i] += static_cast<float>(weight * (1.0 - f));
+  if (i + 1 < bins) hist[i + 1] += static_cast<float>(weight * f);
+}
+
+struct Sample {
+  Eigen::Vector3d d;  ///< centroid − keypoint, m
+  std::uint32_t voxel;
+};
+
+}  // namespace
+
+Descriptors describe_keypoints(const cloud::PointCloud& cloud, const SparseVoxels& detection_grid,
+                               const std::vector<Eigen::Vector3d>& keypoints, const VoxelSiftConfig& config) {
+  const int bins = config.descriptor_bins;
+  const int length = voxel_sift_descriptor_size(config);
+  Descriptors out = Descriptors::Zero(static_cast<Eigen::Index>(keypoints.size()), length);
+  if (keypoints.empty()) return out;
+  const double cell = config.descriptor_cell > 0.0 ? config.descriptor_cell : config.voxel_size;
+  std::optional<SparseVoxels> own;
+  if (cell != detection_grid.voxel_size) own = build_sparse_voxels(cloud, cell, config.max_voxels);
+  const SparseVoxels& g = own ? *own : detection_grid;
+  const Moments moments = moments_of(cloud, g);
+  VoxelNormals normal_of(g, moments);
+
+  // The region: the sphere inscribed in the 8x8x8-cell cube (rotation-invariant support).
+  const double radius = region_half_cells * cell;
+  const int reach = static_cast<int>(std::ceil(region_half_cells)) + 1;
+  std::vector<Sample> samples;
+  for (std::size_t i = 0; i < keypoints.size(); ++i) {
+    const Eigen::Vector3d& kp = keypoints[i];
+    const Eigen::Vector3i c = ((kp - g.origin) / cell).array().floor().cast<int>();
+    samples.clear();
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+    double weight_sum = 0.0;
+    g.for_each_in_box(c - Eigen::Vector3i::Constant(reach), c + Eigen::Vector3i::Constant(reach), [&](std::uint32_t v) {
+      const Eigen::Vector3d centroid = moments.sum[v] / moments.count[v] + g.origin;
+      const Eigen::Vector3d d = centroid - kp;
+      const double r = d.norm();
+      if (r >= radius) return;
+      samples.push_back({d, v});
+      const double w = radius - r;  // nearer samples weigh more in the frame (as in SHOT)
+      scatter.noalias() += w * d * d.transpose();
+      weight_sum += w;
+    });
+    if (samples.size() < 3 || !(weight_sum > 0.0)) continue;
+    // The frame's z axis: the least-spread PCA axis of the region, turned towards the viewpoint.
+    // Only z is used: an in-plane axis (largest PCA axis) flips on near-isotropic regions, and
+    // the FPFH angles are invariant to rotations about z anyway.
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+    es.computeDirect(scatter / weight_sum);
+    Eigen::Vector3d z = es.eigenvectors().col(0).normalized();
+    if (!z.allFinite()) continue;
+    if (z.dot(config.viewpoint - kp) < 0.0) z = -z;
+
+    float* row = out.row(static_cast<Eigen::Index>(i)).data();
+    const Eigen::Vector3d& u = z;  // Darboux frame at the keypoint (FPFH), u = the frame normal
+    for (const Sample& s : samples) {
+      const double r = s.d.norm();
+      if (r < 1e-9) continue;
+      const std::optional<Eigen::Vector3d>& n_opt = normal_of(s.voxel);
+      if (!n_opt) continue;
+      Eigen::Vector3d n = *n_opt;
+      if (n.dot(u) < 0.0) n = -n;  // normal signs are arbitrary in a voxel: fold them onto u
+      const Eigen::Vector3d dc = s.d.cross(u);
+      if (dc.norm() < 1e-9 * r) continue;
+      const Eigen::Vector3d v = dc.normalized();
+      const Eigen::Vector3d w = u.cross(v);
+      const double alpha = v.dot(n);
+      const double phi = u.dot(s.d) / r;
+      const double theta = std::atan2(w.dot(n), u.dot(n));
+      // Sub-region: the half-space above or below the frame's x-y plane, times four radial shells.
+      const int region = std::min(static_cast<int>(4.0 * r / radius), 3) + (s.d.dot(z) >= 0.0 ? 4 : 0);
+      float* h = row + region * 3 * bins;
+      add_soft(h, bins, alpha, -1.0, 1.0, 1.0);
+      add_soft(h + bins, bins, phi, -1.0, 1.0, 1.0);
+      add_soft(h + 2 * bins, bins, theta, -std::numbers::pi / 2, std::numbers::pi / 2, 1.0);
+    }
+    const float norm = out.row(static_cast<Eigen::Index>(i)).norm();
+    if (norm > 0.f) out.row(static_cast<Eigen::Index>(i)) /= norm;
+  }
+  return out;
+}
+
+}  // namespace fednav::features::detail

@@ -1,0 +1,19 @@
+#pragma once
+// Internal to the features module: the Voxel-SIFT descriptor (NOTES.md §2 step 5).
+
+#include <fednav/cloud/point_cloud.hpp>
+#include <fednav/features/keypoints.hpp>
+#include <fednav/features/voxel_sift.hpp>
+
+#include "features/sparse_voxels.hpp"
+
+#include <vector>
+
+namespace fednav::features::detail {
+
+/// One descriptor row per keypoint. `grid` is the detection grid (reused when the descriptor cell
+/// equals the voxel size). A keypoint without enough structure around it gets a zero row.
+[[nodiscard]] Descriptors describe_keypoints(const cloud::PointCloud& cloud, const SparseVoxels& grid,
+                                             const std::vector<Eigen::Vector3d>& keypoints, const VoxelSiftConfig& config);
+
+}  // namespace fednav::features::detail

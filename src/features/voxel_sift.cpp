@@ -1,0 +1,301 @@
+#include <fednav/core/error.hpp>
+#include <fednav/features/voxel_sift.hpp>
+
+#include "features/sparse_voxels.hpp"
+#include "features/voxel_descriptor.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+
+namespace fednav::features {
+namespace {
+
+using detail::SparseVoxels;
+
+void check(const VoxelSiftConfig& c) {
+  const auto fail = [](const std::string& what) { throw Error("Voxel-SIFT configuration: " + what); };
+  if (!(c.voxel_size > 0.0) || !std::isfinite(c.voxel_size)) fail("voxel_size must be positive");
+  if (!(c.base_scale > 0.0) || !std::isfinite(c.base_scale)) fail("base_scale must be positive");
+  if (c.levels < 4 || c.levels > 8) fail("levels must be in [4, 8], got " + std::to_string(c.levels));
+  if (!(c.kernel_extent >= 2.0 && c.kernel_extent <= 4.0)) fail("kernel_extent must be in [2, 4]");
+  if (!(c.levels * c.base_scale * c.kernel_extent <= 24.0)) fail("levels x base_scale x kernel_extent must be ≤ 24 voxels");
+  if (!(c.scale_exponent >= 0.0 && c.scale_exponent <= 4.0)) fail("scale_exponent must be in [0, 4]");
+  if (!(c.contrast_threshold >= 0.0)) fail("contrast_threshold must be ≥ 0");
+  if (!(c.edge_ratio >= 1.0)) fail("edge_ratio must be ≥ 1");
+  if (!(c.max_offset > 0.0)) fail("max_offset must be positive");
+  if (!(c.descriptor_cell >= 0.0)) fail("descriptor_cell must be ≥ 0");
+  if (c.descriptor_bins < 2 || c.descriptor_bins > 32) fail("descriptor_bins must be in [2, 32]");
+}
+
+/// Squared distances are looked up in steps of 1/table_steps voxel².
+constexpr int table_steps = 8;
+
+/// The Gaussians of eq. 6, G_k(d) = (√(2π)σ_k)⁻³ exp(−‖d‖²/(2σ_k²)) with σ_k = k δ (voxels), cut at
+/// kernel_extent·σ_k, tabulated over ‖d‖² (the 3D Gaussian is the product of three 1D ones, so
+/// a single lookup per pair serves all levels). table[i * stride + k] for ‖d‖² ≈ i / table_steps;
+/// rows padded to `stride` floats so that a row is added with two 4-wide vector operations.
+constexpr int stride = 8;
+
+struct GaussianTable {
+  int levels = 0;
+  double radius = 0.0;  ///< largest cut, voxels
+  std::vector<float> table;
+  [[nodiscard]] std::size_t entries() const { return table.size() / stride; }
+};
+
+GaussianTable make_table(const VoxelSiftConfig& c) {
+  GaussianTable g;
+  g.levels = c.levels;
+  g.radius = c.kernel_extent * c.levels * c.base_scale;
+  const auto n = static_cast<std::size_t>(std::ceil(g.radius * g.radius * table_steps)) + 1;
+  g.table.assign(n * stride, 0.f);
+  for (int k = 0; k < c.levels; ++k) {
+    const double sigma = (k + 1) * c.base_scale;
+    const double cut2 = std::pow(c.kernel_extent * sigma, 2);
+    const double norm = std::pow(std::sqrt(2.0 * std::numbers::pi) * sigma, -3.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r2 = static_cast<double>(i) / table_steps;
+      if (r2 <= cut2) g.table[i * stride + static_cast<std::size_t>(k)] =
+          static_cast<float>(norm * std::exp(-0.5 * r2 / (sigma * sigma)));
+    }
+  }
+  return g;
+}
+
+/// Occupied voxels with their point centroids, in voxel units relative to the grid origin: the
+/// samples of M. Using the centroid (not the voxel centre) keeps M nearly invariant to how the
+/// grid happens to cut the surfaces, which is what makes keypoints repeat under rotation.
+std::vector<Eigen::Vector3f> centroids(const cloud::PointCloud& cloud, const SparseVoxels& g) {
+  std::vector<Eigen::Vector3f> c(g.size());
+  for (std::size_t v = 0; v < g.size(); ++v) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (std::uint32_t k = g.point_begin[v]; k < g.point_begin[v + 1]; ++k) sum += cloud.points[g.point_index[k]];
+    const double n = static_cast<double>(g.point_begin[v + 1] - g.point_begin[v]);
+    c[v] = ((sum / n - g.origin) / g.voxel_size).cast<float>();
+  }
+  return c;
+}
+
+/// Eq. 5: M_k = M ⊗ G_k at every occupied voxel (M = occupancy, one unit of mass at each voxel's
+/// centroid). Blockwise: each 8x8x8 block gathers the occupied voxels within the kernel radius once
+/// (structure of arrays, so the distance pass vectorises). Row-major [voxel][level].
+std::vector<float> scale_space(const SparseVoxels& g, const std::vector<Eigen::Vector3f>& c, const GaussianTable& t) {
+  const int K = t.levels;
+  // Centroids lie inside their voxels, so sources within the radius differ in voxel coordinates
+  // by at most floor(radius) + 1.
+  const auto reach = static_cast<int>(std::floor(t.radius)) + 1;
+  const float max_r2 = static_cast<float>(t.entries() - 1) / table_steps;
+  std::vector<float> m(g.size() * static_cast<std::size_t>(K), 0.f);
+  std::vector<float> sx, sy, sz, r2;
+  std::vector<std::uint32_t> slot;
+  for (std::size_t b = 0; b < g.block_coords.size(); ++b) {
+    const Eigen::Vector3i lo = g.block_coords[b] * detail::block_size - Eigen::Vector3i::Constant(reach);
+    const Eigen::Vector3i hi = lo + Eigen::Vector3i::Constant(detail::block_size - 1 + 2 * reach);
+    sx.clear();
+    sy.clear();
+    sz.clear();
+    g.for_each_in_box(lo, hi, [&](std::uint32_t v) {
+      sx.push_back(c[v].x());
+      sy.push_back(c[v].y());
+      sz.push_back(c[v].z());
+    });
+    const std::size_t n = sx.size();
+    r2.resize(n);
+    slot.resize(n + 1);
+    for (std::uint32_t k = g.block_begin[b]; k < g.block_begin[b + 1]; ++k) {
+      const std::uint32_t v = g.block_voxels[k];
+      const float ax = c[v].x(), ay = c[v].y(), az = c[v].z();
+      for (std::size_t i = 0; i < n; ++i) {
+        const float dx = sx[i] - ax, dy = sy[i] - ay, dz = sz[i] - az;
+        r2[i] = dx * dx + dy * dy + dz * dz;
+      }
+      // Branch-free compaction of the sources within the radius (about a tenth of the box).
+      std::size_t inside = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        slot[inside] = static_cast<std::uint32_t>(r2[i] * table_steps + 0.5f);
+        inside += r2[i] <= max_r2 ? 1 : 0;
+      }
+      float row[stride] = {};  // fixed size: the compiler keeps it in registers
+      for (std::size_t i = 0; i < inside; ++i) {
+        const float* w = &t.table[static_cast<std::size_t>(slot[i]) * stride];
+        for (int l = 0; l < stride; ++l) row[l] += w[l];
+      }
+      std::copy(row, row + K, m.begin() + static_cast<std::ptrdiff_t>(v * static_cast<std::size_t>(K)));
+    }
+  }
+  return m;
+}
+
+struct Candidate {
+  std::uint32_t voxel = 0;
+  Eigen::Vector3d position;  ///< refined, voxel units relative to the grid origin
+  double response = 0.0;
+};
+
+/// Quadratic fit D(x) ≈ d0 + gᵀx + ½ xᵀHx (least squares, minimum norm) over the extremum and its
+/// occupied neighbours, x relative to the extremum's centroid. On a surface the data do not
+/// constrain the normal direction: the minimum-norm solution leaves it flat, so the tests below
+/// act in the directions the samples span, as SIFT's 2D tests act on an image.
+struct QuadraticFit {
+  Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();
+  bool ok = false;
+};
+
+QuadraticFit fit_quadratic(const std::vector<Eigen::Vector3d>& x, const std::vector<double>& d) {
+  QuadraticFit f;
+  const auto n = static_cast<Eigen::Index>(x.size());
+  if (n < 10) return f;
+  Eigen::MatrixXd A(n, 10);
+  Eigen::VectorXd b(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Vector3d& p = x[static_cast<std::size_t>(i)];
+    A.row(i) << 1.0, p.x(), p.y(), p.z(), 0.5 * p.x() * p.x(), 0.5 * p.y() * p.y(), 0.5 * p.z() * p.z(), p.x() * p.y(),
+        p.x() * p.z(), p.y() * p.z();
+    b[i] = d[static_cast<std::size_t>(i)];
+  }
+  const Eigen::VectorXd s = A.completeOrthogonalDecomposition().solve(b);
+  if (!s.allFinite()) return f;
+  f.gradient = s.segment<3>(1);
+  f.hessian << s[4], s[7], s[8], s[7], s[5], s[9], s[8], s[9], s[6];
+  f.ok = true;
+  return f;
+}
+
+}  // namespace
+
+int voxel_sift_descriptor_size(const VoxelSiftConfig& config) { return 8 * 3 * config.descriptor_bins; }
+
+Descriptors describe_voxel_sift(const cloud::PointCloud& cloud, const std::vector<Eigen::Vector3d>& positions,
+                                const VoxelSiftConfig& config) {
+  check(config);
+  const double cell = config.descriptor_cell > 0.0 ? config.descriptor_cell : config.voxel_size;
+  const SparseVoxels g = detail::build_sparse_voxels(cloud, cell, config.max_voxels);
+  return detail::describe_keypoints(cloud, g, positions, config);
+}
+
+Keypoints detect_voxel_sift(const cloud::PointCloud& cloud, const VoxelSiftConfig& config) {
+  check(config);
+  Keypoints out;
+  if (config.describe) out.descriptors.resize(0, voxel_sift_descriptor_size(config));
+  const SparseVoxels g = detail::build_sparse_voxels(cloud, config.voxel_size, config.max_voxels);
+  if (g.size() == 0) return out;
+  const int K = config.levels;
+  const GaussianTable table = make_table(config);
+  const std::vector<Eigen::Vector3f> c = centroids(cloud, g);
+  const std::vector<float> m = scale_space(g, c, table);
+  // Eq. 7, scale-normalised: DoG_j = (M_{j+1} − M_j) (σ_mid/δ)^p. p = 1 gives Lindeberg's σ²∇²;
+  // p = 2 also undoes the 1/σ fall-off of a blurred surface (LiDAR points sample surfaces).
+  std::vector<float> norm(static_cast<std::size_t>(K - 1));
+  for (int j = 0; j + 1 < K; ++j) norm[static_cast<std::size_t>(j)] = static_cast<float>(std::pow(j + 1.5, config.scale_exponent));
+  const auto dog = [&](std::size_t v, int j) {
+    const float* row = &m[v * static_cast<std::size_t>(K)];
+    return (row[j + 1] - row[j]) * norm[static_cast<std::size_t>(j)];
+  };
+
+  std::vector<Candidate> found;
+  std::int64_t nbr[27];
+  std::vector<Eigen::Vector3d> fit_x;
+  std::vector<double> fit_d;
+  for (std::size_t v = 0; v < g.size(); ++v) {
+    bool looked_up = false;
+    for (int j = 1; j + 1 < K - 1; ++j) {
+      const float d = dog(v, j);
+      if (std::fabs(d) < config.contrast_threshold) continue;
+      // Its own adjacent scales first: no neighbour lookup needed, and most voxels fail here.
+      const float below = dog(v, j - 1), above = dog(v, j + 1);
+      if (d > 0 ? (below >= d || above >= d) : (below <= d || above <= d)) continue;
+      if (!looked_up) {
+        int q = 0;
+        for (int z = -1; z <= 1; ++z)
+          for (int y = -1; y <= 1; ++y)
+            for (int x = -1; x <= 1; ++x) nbr[q++] = g.find(g.coords[v] + Eigen::Vector3i(x, y, z));
+        looked_up = true;
+      }
+      // Extremum over the 3x3x3 voxels of its own and both adjacent scales (the occupied ones:
+      // the scale space is sampled on the surface, where keypoints must lie).
+      bool extremum = true;
+      for (int q = 0; q < 27 && extremum; ++q) {
+        if (nbr[q] < 0) continue;
+        const auto u = static_cast<std::size_t>(nbr[q]);
+        for (int l = j - 1; l <= j + 1; ++l) {
+          if (u == v && l == j) continue;
+          const float o = dog(u, l);
+          if (d > 0 ? o >= d : o <= d) {
+            extremum = false;
+            break;
+          }
+        }
+      }
+      if (!extremum) continue;
+      // Sub-voxel refinement and edge test from a quadratic fit over the neighbourhood.
+      fit_x.clear();
+      fit_d.clear();
+      for (int q = 0; q < 27; ++q) {
+        if (nbr[q] < 0) continue;
+        const auto u = static_cast<std::size_t>(nbr[q]);
+        fit_x.push_back((c[u] - c[v]).cast<double>());
+        fit_d.push_back(dog(u, j));
+      }
+      Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+      double response = std::fabs(d);
+      const QuadraticFit f = fit_quadratic(fit_x, fit_d);
+      if (f.ok) {
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+        es.computeDirect(f.hessian);
+        // Curvatures signed so that an extremum has positive ones; the two strongest must both be
+        // positive and of similar size (SIFT's edge test), the third may be flat (a surface).
+        Eigen::Vector3d e = d > 0 ? Eigen::Vector3d(-es.eigenvalues()) : Eigen::Vector3d(es.eigenvalues());
+        std::sort(e.data(), e.data() + 3, [](double a, double b) { return std::fabs(a) > std::fabs(b); });
+        if (!(e[0] > 0.0 && e[1] > 0.0) || e[0] > config.edge_ratio * e[1]) continue;
+        // Newton step in the well-curved directions only (the flat one is undetermined).
+        const Eigen::Matrix3d V = es.eigenvectors();
+        for (int a = 0; a < 3; ++a) {
+          const double lambda = es.eigenvalues()[a];
+          if (std::fabs(lambda) > 1e-3 * std::fabs(e[0])) offset -= V.col(a) * (V.col(a).dot(f.gradient) / lambda);
+        }
+        if (!offset.allFinite() || offset.cwiseAbs().maxCoeff() > config.max_offset) continue;
+        response = std::fabs(d + 0.5 * f.gradient.dot(offset));
+        if (response < config.contrast_threshold) continue;
+      }
+      found.push_back({static_cast<std::uint32_t>(v), c[v].cast<double>() + offset, response});
+    }
+  }
+  // One keypoint per voxel (its strongest scale).
+  std::sort(found.begin(), found.end(), [](const Candidate& a, const Candidate& b) {
+    return a.voxel != b.voxel ? a.voxel < b.voxel : a.response > b.response;
+  });
+  found.erase(std::unique(found.begin(), found.end(), [](const Candidate& a, const Candidate& b) { return a.voxel == b.voxel; }),
+              found.end());
+
+  // Back to the cloud: the input point nearest the refined extremum, within its 3x3x3 voxels.
+  std::vector<std::uint8_t> taken;
+  for (const Candidate& e : found) {
+    const Eigen::Vector3d target = g.origin + e.position * g.voxel_size;
+    double best = std::numeric_limits<double>::infinity();
+    std::size_t best_index = 0;
+    const Eigen::Vector3i cv = g.coords[e.voxel];
+    g.for_each_in_box(cv - Eigen::Vector3i::Ones(), cv + Eigen::Vector3i::Ones(), [&](std::uint32_t v) {
+      for (std::uint32_t k = g.point_begin[v]; k < g.point_begin[v + 1]; ++k) {
+        const double d2 = (cloud.points[g.point_index[k]] - target).squaredNorm();
+        if (d2 < best) {
+          best = d2;
+          best_index = g.point_index[k];
+        }
+      }
+    });
+    if (std::find(out.source_index.begin(), out.source_index.end(), best_index) != out.source_index.end()) continue;
+    out.points.push_back(cloud.points[best_index]);
+    out.source_index.push_back(best_index);
+    out.response.push_back(static_cast<float>(e.response));
+  }
+  if (config.describe) out.descriptors = detail::describe_keypoints(cloud, g, out.points, config);
+  return out;
+}
+
+}  // namespace fednav::features
