@@ -42,7 +42,7 @@ fuzz: deps
 	@cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
 	  -DCMAKE_CXX_COMPILER=clang++ -DFEDNAV_FUZZ=ON -DFEDNAV_BUILD_TESTS=OFF -DFEDNAV_BUILD_BENCH=OFF \
 	  -DFEDNAV_BUILD_APPS=OFF >/dev/null
-	@cmake --build build-fuzz -j $(JOBS)
+	@cmake --build build-fuzz -j $(JOBS) --target fuzzers
 	@bash scripts/run_fuzzers.sh build-fuzz $(FUZZ_SECONDS)
 
 bench: build

@@ -3,7 +3,11 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nanoflann REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
+# HDF5 (serial, Debian's libhdf5-dev) reads the BROAD trials inside src/io/broad_hdf5.cpp only.
+find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(PNG REQUIRED)     # io: PNG images (inside io/image_png.cpp)
+find_package(embree 3 REQUIRED) # sim: ray casting (inside sim/embree_ray_caster.cpp)
 
 # PCL is used only for PCD I/O (inside one .cpp of io/) and, in tests and benchmarks, as the
 # reference implementation we compare against.

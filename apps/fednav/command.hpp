@@ -23,5 +23,9 @@ void print_json(const nlohmann::json& object);
 
 // One function per subcommand, each in its own cmd_<name>.cpp.
 // (none yet)
+void add_eval_command(CLI::App& app);
+void add_simulate_command(CLI::App& app);
+void add_register_command(CLI::App& app);
+void add_features_command(CLI::App& app);
 
 }  // namespace fednav::cli

@@ -10,6 +10,10 @@ int main(int argc, char** argv) {
       "prints one JSON object on stdout. Errors: one line on stderr, non-zero exit."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "fednav 0.1.0");
+  fednav::cli::add_eval_command(app);
+  fednav::cli::add_simulate_command(app);
+  fednav::cli::add_register_command(app);
+  fednav::cli::add_features_command(app);
   CLI11_PARSE(app, argc, argv);
   return 0;
 }

@@ -1,0 +1,90 @@
+// fednav simulate: writes a dataset (fednav layout, ../shared/docs/DESIGN.md) from the built-in or a
+// YAML world, a path, the simulated sensors and a seed; deterministic per seed.
+#include "command.hpp"
+
+#include <fednav/io/sensors_yaml.hpp>
+#include <fednav/sim/simulator.hpp>
+
+#include <fmt/format.h>
+
+#include <iostream>
+#include <memory>
+#include <string>
+
+namespace fednav::cli {
+namespace {
+
+struct SimulateOptions {
+  std::string world = "office";
+  std::string path = "zigzag";
+  std::uint64_t seed = 1;
+  double duration = 0.0;
+  std::string faults;
+  std::string sensors;
+  std::string out;
+  bool no_camera = false, no_lidar = false, no_pictures = false, rolling_shutter = false;
+  bool json = false;
+};
+
+void progress_bar(double fraction) {
+  static int last = -1;
+  const int percent = static_cast<int>(fraction * 100.0);
+  if (percent == last) return;
+  last = percent;
+  const int filled = percent * 40 / 100;
+  std::cerr << "\r[" << std::string(static_cast<std::size_t>(filled), '#') << std::string(static_cast<std::size_t>(40 - filled), ' ')
+            << "] " << percent << "%" << (percent >= 100 ? "\n" : "") << std::flush;
+}
+
+int run(const SimulateOptions& o) {
+  sim::SimulationConfig config;
+  config.world = o.world;
+  config.path = o.path;
+  config.seed = o.seed;
+  if (o.duration > 0.0) config.duration = o.duration;
+  config.faults = sim::parse_faults(o.faults);
+  if (!o.sensors.empty()) sim::apply(io::read_sensors_yaml(o.sensors), config.sensors);
+  if (o.no_camera) config.sensors.use_camera = false;
+  if (o.no_lidar) config.sensors.use_lidar = false;
+  if (o.rolling_shutter) config.sensors.camera.line_delay = 30e-6;
+  config.pictures = !o.no_pictures;
+  const sim::SimulationResult r =
+      sim::simulate(config, o.out, stderr_is_terminal() ? std::function<void(double)>(progress_bar) : nullptr);
+  std::cerr << fmt::format("fednav simulate: {:.1f} s of '{}' on path '{}' (seed {}) -> {}\n"
+                           "  imu {} samples, magnetometer {}, lidar {} scans, camera {} frames, ground truth {}\n"
+                           "  {:.1f} s wall clock (imu {:.1f} s, lidar {:.1f} s, camera {:.1f} s)\n",
+                           r.duration, o.world, o.path, o.seed, r.out, r.imu, r.mag, r.lidar, r.camera, r.groundtruth,
+                           r.seconds_total, r.seconds_imu, r.seconds_lidar, r.seconds_camera);
+  if (o.json) print_json({{"out", r.out}, {"imu", r.imu}, {"lidar", r.lidar}, {"camera", r.camera}, {"mag", r.mag},
+                          {"groundtruth", r.groundtruth}, {"duration", r.duration}, {"seconds", r.seconds_total}});
+  return 0;
+}
+
+}  // namespace
+
+void add_simulate_command(CLI::App& app) {
+  auto options = std::make_shared<SimulateOptions>();
+  add_command(
+      app, "simulate",
+      "Simulate the robot (IMU 200 Hz, magnetometer, 16-beam LiDAR 10 Hz, camera 30 Hz, ground truth) in an\n"
+      "indoor world and write a dataset folder (EuRoC-style fednav layout) plus preview pictures in OUT/preview/.",
+      [options](CLI::App& sub) {
+        sub.add_option("--world", options->world, "built-in world (office, box_room) or world YAML file")->capture_default_str();
+        sub.add_option("--path", options->path, "built-in path (zigzag, circle) or path YAML file")->capture_default_str();
+        sub.add_option("--seed", options->seed, "random seed: same seed, same bytes")->capture_default_str();
+        sub.add_option("--duration", options->duration, "simulated seconds (default: the whole path)");
+        sub.add_option("--faults", options->faults,
+                       "faults kind:start:duration, comma-separated; kinds camera-blackout, camera-freeze, "
+                       "lidar-dropout, imu-gap (e.g. camera-blackout:60:20,imu-gap:30:0.5)");
+        sub.add_option("--sensors", options->sensors, "sensors.yaml overriding rates, intrinsics, mounting, noise");
+        sub.add_flag("--no-camera", options->no_camera, "leave the camera out");
+        sub.add_flag("--no-lidar", options->no_lidar, "leave the LiDAR out");
+        sub.add_flag("--rolling-shutter", options->rolling_shutter, "expose rows 30 us apart (rolling shutter)");
+        sub.add_flag("--no-pictures", options->no_pictures, "do not write OUT/preview/*.png");
+        sub.add_option("--out", options->out, "output folder (created; an existing dataset is overwritten)")->required();
+        sub.add_flag("--json", options->json, "print {\"out\",\"imu\",\"lidar\",\"camera\",...} on stdout");
+      },
+      [options]() { return run(*options); });
+}
+
+}  // namespace fednav::cli

@@ -1,0 +1,36 @@
+#pragma once
+/// @file
+/// Worlds from YAML (strict: unknown keys, missing fields, empty or degenerate geometry are errors
+/// naming the file and the key). The layout:
+///
+///     name: office
+///     floor: {min: [x, y], max: [x, y], material: carpet}     # metres
+///     ceiling: {height: 3.0, material: ceiling}
+///     materials:
+///       - {name: white, texture: plain|poster|wood|carpet|brick|concrete, albedo: 0.85, reflectivity: 0.8}
+///     objects:
+///       - {type: wall, from: [x, y], to: [x, y], thickness: 0.2, height: 3.0, z0: 0, material: white}
+///       - {type: box, center: [x, y, z], size: [sx, sy, sz], yaw_deg: 0, material: wood}
+///       - {type: desk, center: [x, y], size: [w, d], height: 0.75, yaw_deg: 0, material: wood}
+///       - {type: cylinder, center: [x, y], radius: 0.3, height: 3.0, z0: 0, material: concrete}
+///
+/// The built-in worlds (`office`, `box_room`) are also in configs/worlds/*.yaml.
+
+#include <fednav/sim/world.hpp>
+
+#include <string>
+#include <vector>
+
+namespace fednav::sim {
+
+/// Parses world YAML text; `source` names it in errors.
+[[nodiscard]] World parse_world(const std::string& text, const std::string& source);
+/// A built-in world by name, or a world file. Throws FileError naming the file and key.
+[[nodiscard]] World load_world(const std::string& name_or_file);
+
+/// The YAML text of a built-in world; empty when `name` is not built in.
+[[nodiscard]] std::string builtin_world_yaml(const std::string& name);
+/// Names of the built-in worlds.
+[[nodiscard]] std::vector<std::string> builtin_world_names();
+
+}  // namespace fednav::sim
