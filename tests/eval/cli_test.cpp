@@ -29,8 +29,11 @@ struct CliRun {
 };
 
 CliRun run(const std::string& args) {
+  // CTest runs each test case as its own process, in parallel: the folder is named after the case.
   static int counter = 0;
-  const std::string dir = test::scratch_dir("eval_cli_run_" + std::to_string(counter++));
+  const std::string dir = test::scratch_dir(std::string("eval_cli_") +
+                                            ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
+                                            std::to_string(counter++));
   const std::string command = kBinary + " eval " + args + " >" + dir + "/out 2>" + dir + "/err";
   const int status = std::system(command.c_str());
   CliRun r;
