@@ -18,6 +18,28 @@ ConfigMap::ConfigMap(std::shared_ptr<Node> node, std::string source, std::string
 
 ConfigMap::~ConfigMap() = default;
 
+namespace {
+
+// Every mapping key must be a plain name: YAML also allows lists or mappings as keys ("? [a]: 1"),
+// which no config uses and which the key lookups below could not name in an error.
+void check_plain_keys(const YAML::Node& node, const std::string& source, const std::string& path) {
+  if (node.IsMap()) {
+    for (const auto& entry : node) {
+      if (!entry.first.IsScalar()) {
+        throw FileError(source, (path.empty() ? std::string("top level") : "key '" + path + "'") +
+                                    ": a key is not a plain name");
+      }
+      const std::string key = entry.first.Scalar();
+      check_plain_keys(entry.second, source, path.empty() ? key : path + "." + key);
+    }
+  } else if (node.IsSequence()) {
+    std::size_t index = 0;
+    for (const auto& item : node) check_plain_keys(item, source, path + "[" + std::to_string(index++) + "]");
+  }
+}
+
+}  // namespace
+
 ConfigMap ConfigMap::parse(const std::string& text, const std::string& source) {
   auto node = std::make_shared<Node>();
   try {
@@ -27,6 +49,7 @@ ConfigMap ConfigMap::parse(const std::string& text, const std::string& source) {
   }
   if (node->yaml.IsNull()) node->yaml = YAML::Node(YAML::NodeType::Map);
   if (!node->yaml.IsMap()) throw FileError(source, "the top level is not a mapping of keys to values");
+  check_plain_keys(node->yaml, source, "");
   return ConfigMap(std::move(node), source, "");
 }
 
@@ -42,7 +65,7 @@ bool ConfigMap::has(const std::string& key) const { return static_cast<bool>(nod
 
 std::vector<std::string> ConfigMap::keys() const {
   std::vector<std::string> result;
-  for (const auto& entry : node_->yaml) result.push_back(entry.first.as<std::string>());
+  for (const auto& entry : node_->yaml) result.push_back(entry.first.Scalar());
   return result;
 }
 
@@ -168,7 +191,7 @@ std::vector<ConfigMap> ConfigMap::children(const std::string& key) {
 
 void ConfigMap::reject_unknown_keys() const {
   for (const auto& entry : node_->yaml) {
-    const std::string key = entry.first.as<std::string>();
+    const std::string key = entry.first.Scalar();
     if (!used_.contains(key)) fail(key, "unknown key");
   }
 }

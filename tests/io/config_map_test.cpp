@@ -60,6 +60,10 @@ TEST(ConfigMap, NamesFileAndKeyOnErrors) {
               HasSubstr("key 'b': required but missing"));
   EXPECT_THAT(error_of([] { (void)ConfigMap::parse("a: [1, 2\n", "bad.yaml"); }), HasSubstr("bad.yaml: malformed YAML"));
   EXPECT_THAT(error_of([] { (void)ConfigMap::parse("- 1\n- 2\n", "list.yaml"); }), HasSubstr("not a mapping"));
+  // Found by the fuzzer: a list used as a mapping key.
+  EXPECT_THAT(error_of([] { (void)ConfigMap::parse("?  :: :[1a,\xba:[1a\x9e", "odd.yaml"); }), HasSubstr("odd.yaml"));
+  EXPECT_THAT(error_of([] { (void)ConfigMap::parse("a:\n  ? [1, 2]\n  : 3\n", "k.yaml"); }),
+              HasSubstr("k.yaml: key 'a': a key is not a plain name"));
   EXPECT_THAT(error_of([] { (void)ConfigMap::load_file("/nonexistent/x.yaml"); }),
               HasSubstr("/nonexistent/x.yaml: cannot open file"));
   EXPECT_THAT(error_of([] {
