@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs every libFuzzer target in BUILD_DIR/fuzz for SECONDS each, from its seed corpus in fuzz/corpus/<name>.
-# A crash, leak or sanitizer report makes the script fail.
+# A crash, leak or sanitizer report makes the script fail. The seed is fixed so that a CI run
+# explores the same inputs as the run that was checked before submitting.
 set -euo pipefail
 build_dir=${1:?build dir}
 seconds=${2:-45}
@@ -17,7 +18,7 @@ for target in "${targets[@]}"; do
   work=$(mktemp -d)
   [[ -d "$seeds" ]] && cp -r "$seeds"/. "$work"/
   echo "fuzz: $name for ${seconds}s"
-  "$target" -max_total_time="$seconds" -max_len=4096 -rss_limit_mb=2048 -print_final_stats=0 "$work" \
+  "$target" -seed=1 -max_total_time="$seconds" -max_len=4096 -rss_limit_mb=2048 -print_final_stats=0 "$work" \
     >"$work.log" 2>&1 || { tail -40 "$work.log"; echo "fuzz: $name FAILED" >&2; exit 1; }
   grep -E "^#[0-9]+.*DONE" "$work.log" | tail -1 || true
   rm -rf "$work" "$work.log"

@@ -7,11 +7,13 @@
 #include <pcl/exceptions.h>
 #include <pcl/io/pcd_io.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
 namespace fednav::io {
@@ -28,6 +30,46 @@ struct PcdHeader {
   std::string data;
   std::size_t data_offset = 0;  ///< first byte after the DATA line
 };
+
+/// Checks that ASCII data has one record of numbers per line, each with the header's number of values
+/// (the sum of COUNT): PCL's ASCII reader crashes on some malformed records (found by fuzz_pcd).
+void check_ascii_records(const std::string& path, std::string_view data, const PcdHeader& h) {
+  long long values_per_record = 0;
+  for (long long count : h.counts) values_per_record += count;
+  unsigned long long records = 0;
+  std::size_t pos = 0;
+  while (pos < data.size() && records < h.points) {
+    const std::size_t end = std::min(data.find('\n', pos), data.size());
+    const std::string_view line = data.substr(pos, end - pos);
+    pos = end + 1;
+    long long values = 0;
+    std::size_t i = 0;
+    while (i < line.size()) {
+      while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+      if (i >= line.size()) break;
+      std::size_t j = i;
+      while (j < line.size() && line[j] != ' ' && line[j] != '\t' && line[j] != '\r') ++j;
+      double value = 0.0;
+      const auto [ptr, ec] = std::from_chars(line.data() + i, line.data() + j, value);
+      if (ec != std::errc() || ptr != line.data() + j) {
+        throw FileError(path, "ASCII PCD record " + std::to_string(records + 1) + ": '" +
+                                  std::string(line.substr(i, std::min<std::size_t>(j - i, 20))) + "' is not a number");
+      }
+      ++values;
+      i = j;
+    }
+    if (values == 0) continue;  // blank line
+    if (values != values_per_record) {
+      throw FileError(path, "ASCII PCD record " + std::to_string(records + 1) + " has " + std::to_string(values) +
+                                " values, the header declares " + std::to_string(values_per_record));
+    }
+    ++records;
+  }
+  if (records < h.points) {
+    throw FileError(path, "truncated PCD: " + std::to_string(records) + " ASCII records, the header declares " +
+                              std::to_string(h.points));
+  }
+}
 
 /// Reads and checks the header of `path`; also checks that the binary data is all there. PCL's
 /// own reader trusts the header (and can read past the end on a lying binary_compressed block).
@@ -126,6 +168,7 @@ PcdHeader check_pcd(const std::string& path) {
     }
   } else if (h.data == "ascii") {
     if (h.points > available) throw FileError(path, "truncated PCD: fewer bytes than declared points");
+    check_ascii_records(path, std::string_view(bytes).substr(h.data_offset), h);
   } else {
     throw FileError(path, "unknown PCD DATA kind '" + h.data + "'");
   }
