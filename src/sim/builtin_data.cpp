@@ -1,6 +1,6 @@
 // The built-in worlds and paths, embedded so that `--world office` and `--path zigzag` need no
 // files. Copies of configs/worlds/*.yaml and configs/paths/*.yaml: edit both;
-// tests/sim/builtin_test.cpp checks that they stay identical.
+// tests/sim/world_path_yaml_test.cpp (WorldYaml.BuiltInsAreTheFilesInConfigs) checks that they stay identical.
 #include <fednav/sim/path_yaml.hpp>
 #include <fednav/sim/world_yaml.hpp>
 
@@ -124,6 +124,9 @@ objects:
 std::string builtin_path_yaml(const std::string& name) {
   if (name == "zigzag") return R"yaml(# The paper's zigzag path (Table 2), in the open-plan area of the built-in office world
 # (also compiled into the program: `--path zigzag`). Start at the first waypoint, end at the last.
+# Six zigzag legs across the open-plan area, then north through the east opening into the corridor
+# and west into its featureless stretch (x = 10..24.5 m: plain walls, plain floor), where it ends:
+# about 12 s of driving there (and the final standstill), for the degeneracy handling downstream.
 name: zigzag
 waypoints:
   - {x: 4, y: 4}
@@ -133,6 +136,9 @@ waypoints:
   - {x: 20, y: 3}
   - {x: 24, y: 7.5}
   - {x: 28, y: 3}
+  - {x: 31.5, y: 7}
+  - {x: 31.5, y: 11.25}
+  - {x: 20, y: 11.25}
 corner_radius: 0.6
 cruise_speed: 0.4
 max_acceleration: 0.25

@@ -116,12 +116,14 @@ CameraFrame CameraRenderer::render(Time t, const std::function<SE3(Time)>& T_wor
   if (samples == 1) {
     render_radiance(t, T_world_camera, radiance_);
   } else {
-    std::fill(radiance_.begin(), radiance_.end(), 0.0F);
+    // Summed in double: exact for float samples, so a still camera gives the unblurred image.
+    sum_.assign(n, 0.0);
     sample_.resize(n);
     for (int k = 0; k < samples; ++k) {
       render_radiance(t + config_.exposure_time * (k / (samples - 1.0) - 0.5), T_world_camera, sample_);
-      for (std::size_t i = 0; i < n; ++i) radiance_[i] += sample_[i] / static_cast<float>(samples);
+      for (std::size_t i = 0; i < n; ++i) sum_[i] += sample_[i];
     }
+    for (std::size_t i = 0; i < n; ++i) radiance_[i] = static_cast<float>(sum_[i] / samples);
   }
   // Slow exposure changes: two incommensurate sinusoids with per-seed phases.
   const double exposure = 1.0 + config_.exposure_variation * (0.6 * std::sin(2 * std::numbers::pi * t / 23.0 + phase1_) +

@@ -5,8 +5,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 
 namespace fednav::sim {
@@ -14,6 +16,26 @@ namespace {
 
 void check_range(const io::ConfigMap& m, const std::string& key, double v, double lo, double hi) {
   if (!(v >= lo && v <= hi)) m.fail(key, fmt::format("must be in [{}, {}], got {}", lo, hi, v));
+}
+
+// Where on the described path a place lies: the nearest leg of the waypoints, or the angle on the circle.
+std::string place_on_path(const PathSpec& path, const Eigen::Vector2d& xy) {
+  if (path.is_circle) {
+    const Eigen::Vector2d d = xy - path.center;
+    return fmt::format("at {:.0f}° on the circle", std::atan2(d.y(), d.x()) * 180.0 / std::numbers::pi);
+  }
+  std::size_t best = 0;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < path.waypoints.size(); ++i) {
+    const Eigen::Vector2d a = path.waypoints[i], ab = path.waypoints[i + 1] - a;
+    const double f = std::clamp((xy - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    const double distance = (a + f * ab - xy).norm();
+    if (distance < best_distance) {
+      best_distance = distance;
+      best = i;
+    }
+  }
+  return fmt::format("between waypoints[{}] and waypoints[{}]", best, best + 1);
 }
 
 }  // namespace
@@ -95,8 +117,8 @@ void check_path_in_world(const PathSpec& path, const GroundTruth& truth, const W
     const Eigen::Vector2d xy = p.head<2>();
     if ((xy.array() - robot_radius < world.floor_min.array()).any() ||
         (xy.array() + robot_radius > world.floor_max.array()).any()) {
-      throw Error(fmt::format("{}: the path leaves the floor of world '{}' at ({:.2f}, {:.2f}), t = {:.1f} s", where,
-                              world.name, xy.x(), xy.y(), t));
+      throw Error(fmt::format("{}: the path leaves the floor of world '{}' {} at ({:.2f}, {:.2f}), t = {:.1f} s", where,
+                              world.name, place_on_path(path, xy), xy.x(), xy.y(), t));
     }
     // A ring of horizontal rays at two heights: anything closer than the robot's radius is a collision.
     for (double z : {0.08, 0.35}) {
@@ -105,8 +127,9 @@ void check_path_in_world(const PathSpec& path, const GroundTruth& truth, const W
         const Eigen::Vector3d origin(xy.x(), xy.y(), z);
         const auto hit = caster.intersect(origin, {std::cos(a), std::sin(a), 0.0}, robot_radius);
         if (hit) {
-          throw Error(fmt::format("{}: the path runs into an obstacle ({}) at ({:.2f}, {:.2f}), t = {:.1f} s", where,
-                                  world.materials[static_cast<std::size_t>(hit->material)].name, xy.x(), xy.y(), t));
+          throw Error(fmt::format("{}: the path runs into an obstacle ({}) {} at ({:.2f}, {:.2f}), t = {:.1f} s", where,
+                                  world.materials[static_cast<std::size_t>(hit->material)].name,
+                                  place_on_path(path, xy), xy.x(), xy.y(), t));
         }
       }
     }

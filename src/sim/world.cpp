@@ -116,6 +116,12 @@ void add_desk(World& world, const Eigen::Vector2d& center, const Eigen::Vector2d
   }
 }
 
+void add_mesh(World& world, const TriangleMesh& mesh, int material) {
+  for (const auto& t : mesh.triangles) {
+    add_polygon(world, {mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]}, material);
+  }
+}
+
 void add_floor_and_ceiling(World& world, int floor_material, int ceiling_material) {
   const Eigen::Vector2d a = world.floor_min, b = world.floor_max;
   const double h = world.ceiling_height;

@@ -129,3 +129,47 @@ TEST_F(MarkerRoom, RollingShutterExposesRowsAtTheirOwnTimes) {
 
 }  // namespace
 }  // namespace fednav::sim
+
+namespace fednav::sim {
+namespace {
+
+// Sum of squared differences between horizontal neighbours: high for sharp edges.
+double gradient_energy(const CameraFrame& f) {
+  double e = 0.0;
+  for (int v = 0; v < f.height; ++v)
+    for (int u = 0; u + 1 < f.width; ++u) {
+      const double d = f.pixels[static_cast<std::size_t>(v) * f.width + u + 1] - f.pixels[static_cast<std::size_t>(v) * f.width + u];
+      e += d * d;
+    }
+  return e;
+}
+
+TEST_F(MarkerRoom, MotionBlurSmoothsAMovingEdgeAndLeavesAStillImageAsItIs) {
+  CameraRenderConfig blurred = config;
+  blurred.blur_samples = 8;
+  blurred.exposure_time = 0.02;
+  const auto still = [&](Time) { return T_world_camera; };
+  // Panning at 1.5 rad/s about the camera's own vertical axis: ~14 px of smear over the exposure.
+  const auto panning = [&](Time t) { return T_world_camera * SE3(SO3::rot_y(1.5 * t), Eigen::Vector3d::Zero()); };
+  CameraRenderer sharp(world, *caster, textures, info, config, 1), smeared(world, *caster, textures, info, blurred, 1);
+  EXPECT_EQ(sharp.render(0.0, still).pixels, smeared.render(0.0, still).pixels);
+  const CameraFrame sharp_frame = sharp.render(0.0, panning), blurred_frame = smeared.render(0.0, panning);
+  const double e_sharp = gradient_energy(sharp_frame), e_blur = gradient_energy(blurred_frame);
+  EXPECT_LT(e_blur, 0.5 * e_sharp) << "sharp " << e_sharp << ", blurred " << e_blur;
+  // The black box's vertical edge: a step in the sharp frame, a ramp over several pixels when blurred.
+  const PinholeRadtan camera(info);
+  const Eigen::Vector2d edge = *camera.project(T_world_camera.inverse() * Eigen::Vector3d(5.8, 2.3, 1.0));
+  const auto transition = [&](const CameraFrame& f) {  // pixels strictly between black and the wall's grey
+    const std::size_t row = static_cast<std::size_t>(std::lround(edge.y())) * f.width;
+    int n = 0;
+    for (int u = std::max(0, static_cast<int>(edge.x()) - 40); u < std::min(f.width, static_cast<int>(edge.x()) + 40); ++u) {
+      n += f.pixels[row + u] > 20 && f.pixels[row + u] < 150;
+    }
+    return n;
+  };
+  EXPECT_LE(transition(sharp_frame), 2);
+  EXPECT_GE(transition(blurred_frame), 6);
+}
+
+}  // namespace
+}  // namespace fednav::sim

@@ -119,6 +119,27 @@ TEST(PathYaml, BuiltInPathsFitTheOffice) {
   }
 }
 
+// The featureless corridor stretch of the office (x = 10..24.5 m between the corridor walls) is
+// where feature-based vision and LiDAR registration degenerate: the zigzag drives through it.
+TEST(PathYaml, ZigzagDrivesThroughTheFeaturelessCorridor) {
+  const PathSpec p = load_path("zigzag");
+  const GroundTruth truth(p.route(), p.motion);
+  double moving = 0.0, still = 0.0;
+  const double dt = 0.01;
+  for (double t = 0.0; t <= truth.duration(); t += dt) {
+    const NavState s = truth.at(t);
+    const Eigen::Vector3d x = s.T_world_body.translation();
+    if (x.x() < 10.0 || x.x() > 24.5 || x.y() < 10.075 || x.y() > 12.425) continue;
+    (s.v_world.norm() > 0.05 ? moving : still) += dt;
+  }
+  EXPECT_GT(moving, 10.0);
+  EXPECT_LT(moving, 15.0);
+  EXPECT_GE(still, p.motion.standstill);  // it ends there
+  const PathSpec c = load_path("circle");
+  const GroundTruth circle(c.route(), c.motion);
+  for (double t = 0.0; t <= circle.duration(); t += 0.1) EXPECT_LT(circle.at(t).T_world_body.translation().y(), 10.0);
+}
+
 }  // namespace
 }  // namespace fednav::sim
 

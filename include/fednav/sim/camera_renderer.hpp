@@ -70,6 +70,7 @@ class CameraRenderer {
   std::vector<float> face_light_;
   std::vector<float> noise_table_;
   std::vector<float> radiance_, sample_;  // reused buffers
+  std::vector<double> sum_;               // motion blur accumulator
   Rng rng_;
   double phase1_, phase2_;
   std::size_t rays_ = 0;

@@ -51,7 +51,7 @@ struct PathSpec {
 
 /// Checks that the robot (a disc of `robot_radius` m) stays on the floor and clear of every
 /// obstacle along the ground truth; throws fednav::Error naming the path's source, its geometry
-/// key, the time and the place.
+/// key, the leg between two waypoints (or the angle on the circle), the time and the place.
 void check_path_in_world(const PathSpec& path, const GroundTruth& truth, const World& world, const RayCaster& caster,
                          double robot_radius = 0.18);
 

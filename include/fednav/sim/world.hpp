@@ -4,6 +4,8 @@
 /// primitives (walls, boxes, desks, cylinders) by the functions below or from YAML
 /// (sim/world_yaml.hpp). World frame: ENU-like, x east, y north, z up, metres; the floor is z = 0.
 
+#include <fednav/sim/mesh_io.hpp>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -77,6 +79,9 @@ void add_cylinder(World& world, const Eigen::Vector2d& center, double radius, do
 /// A desk: a 4 cm top at `height` over two side panels.
 void add_desk(World& world, const Eigen::Vector2d& center, const Eigen::Vector2d& size, double height,
               double yaw, int material);
+/// Every triangle of a mesh, already placed in the world frame, as a face of its own (normals by
+/// the right-hand rule of the corner order). Throws fednav::Error for a degenerate triangle.
+void add_mesh(World& world, const TriangleMesh& mesh, int material);
 /// The floor (z = 0, facing up) and ceiling (facing down) over the floor rectangle.
 void add_floor_and_ceiling(World& world, int floor_material, int ceiling_material);
 
