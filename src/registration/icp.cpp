@@ -23,7 +23,9 @@ void check_config(const IcpConfig& c) {
   if (c.kernel != RobustKernel::none && !(c.kernel_scale > 0.0)) bad("kernel_scale must be > 0");
   if (c.min_correspondences < 6) bad("min_correspondences must be >= 6");
   if (!(c.min_fitness >= 0.0 && c.min_fitness <= 1.0)) bad("min_fitness must be in [0, 1]");
+  if (!(c.min_close_fitness >= 0.0 && c.min_close_fitness <= 1.0)) bad("min_close_fitness must be in [0, 1]");
   if (c.num_threads < 1) bad("num_threads must be >= 1");
+  if (!(c.local_search_motion > 0.0)) bad("local_search_motion must be > 0");
 }
 
 double kernel_weight(RobustKernel kernel, double k, double e) {
@@ -44,11 +46,13 @@ double kernel_weight(RobustKernel kernel, double k, double e) {
 struct Accumulator {
   Matrix6d H = Matrix6d::Zero();        // Σ w Jᵀ J of the method
   Vector6d b = Vector6d::Zero();        // Σ w Jᵀ r
-  Matrix6d H_plane = Matrix6d::Zero();  // point-to-plane Σ Jᵀ J (degeneracy), when normals exist
+  Matrix6d H_plane = Matrix6d::Zero();  // point-to-plane Σ Jᵀ J (degeneracy), when kept apart from H
   std::size_t count = 0;
+  std::size_t close_count = 0;          // pairs within the final correspondence distance
   double squared_distance = 0.0;        // Σ ‖T p − q‖²
 
   void add(const Accumulator& o) {
+    close_count += o.close_count;
     H += o.H;
     b += o.b;
     H_plane += o.H_plane;
@@ -59,39 +63,58 @@ struct Accumulator {
 
 constexpr std::size_t kNone = static_cast<std::size_t>(-1);
 
-// `previous[i]`: the target index paired with source point i at the last iteration (kNone if
-// none). Its distance bounds the search, which then visits only the nearby part of the tree; the
-// result is still the exact nearest neighbour.
-void accumulate(const std::vector<Eigen::Vector3d>& source, std::size_t begin, std::size_t end, const IcpTarget& target,
-                const Eigen::Matrix3d& R, const Eigen::Vector3d& t, double max_distance, const IcpConfig& config,
-                std::vector<std::size_t>& previous, Accumulator& acc) {
-  const double width = std::max(config.kernel_scale, max_distance / 3.0);
-  const bool plane = config.method == IcpMethod::point_to_plane;
-  const bool normals = target.has_normals();
+// Correspondence search over source points [begin, end). `partner[i]`: the target index paired
+// with source point i at the last iteration (kNone if none), updated in place.
+// Exact search: the partner's distance bounds the tree search, which then visits only the nearby
+// part of the tree; the result is still the exact nearest neighbour within `max_distance`.
+// Local search: descent on the target's k-NN graph from the partner (points without one: exact).
+void search(const std::vector<Eigen::Vector3d>& source, std::size_t begin, std::size_t end, const IcpTarget& target,
+            const Eigen::Matrix3d& R, const Eigen::Vector3d& t, double max_distance, bool local,
+            std::vector<std::size_t>& partner) {
   const auto& tp = target.points();
   for (std::size_t i = begin; i < end; ++i) {
     const Eigen::Vector3d x = R * source[i] + t;
-    double bound = max_distance;
-    if (previous[i] != kNone) {
-      bound = std::min(bound, (x - target.points()[previous[i]]).norm() * (1.0 + 1e-9) + 1e-12);
+    std::optional<cloud::Neighbor> nn;
+    if (partner[i] == kNone) {
+      nn = target.nearest_within(x, max_distance);
+    } else if (local) {
+      nn = target.nearest_near(x, partner[i], max_distance);
+    } else {
+      const double bound = std::min(max_distance, (x - tp[partner[i]]).norm() * (1.0 + 1e-9) + 1e-12);
+      nn = target.nearest_within(x, bound);
     }
-    const std::optional<cloud::Neighbor> nn = target.nearest_within(x, bound);
-    previous[i] = nn ? nn->index : kNone;
-    if (!nn) continue;
-    const Eigen::Vector3d& q = tp[nn->index];
+    partner[i] = nn ? nn->index : kNone;
+  }
+}
+
+// Normal equations over the pairs of source points [begin, end).
+void accumulate(const std::vector<Eigen::Vector3d>& source, std::size_t begin, std::size_t end, const IcpTarget& target,
+                const Eigen::Matrix3d& R, const Eigen::Vector3d& t, double max_distance, double close_distance,
+                const IcpConfig& config, const std::vector<std::size_t>& partner, Accumulator& acc) {
+  const double close2 = close_distance * close_distance;
+  const double width = std::max(config.kernel_scale, max_distance / 3.0);
+  const bool plane = config.method == IcpMethod::point_to_plane;
+  const bool normals = target.has_normals();
+  // Point-to-plane without a kernel: H is already the unweighted point-to-plane matrix.
+  const bool separate_plane = normals && (!plane || config.kernel != RobustKernel::none);
+  const auto& tp = target.points();
+  for (std::size_t i = begin; i < end; ++i) {
+    if (partner[i] == kNone) continue;
+    const Eigen::Vector3d x = R * source[i] + t;
+    const Eigen::Vector3d& q = tp[partner[i]];
     const Eigen::Vector3d d = x - q;
-    Eigen::Matrix<double, 1, 6> J_plane;
     if (normals) {
-      const Eigen::Vector3d& n = target.normals()[nn->index];
+      const Eigen::Vector3d& n = target.normals()[partner[i]];
       if (plane && n.isZero()) continue;  // no plane known there
       // r = nᵀ (x − q); left perturbation x ← x + ρ + φ × x gives J = [nᵀ, (x × n)ᵀ].
-      J_plane << n.transpose(), x.cross(n).transpose();
-      acc.H_plane.noalias() += J_plane.transpose() * J_plane;
+      Vector6d J;
+      J << n, x.cross(n);
+      if (separate_plane) acc.H_plane.selfadjointView<Eigen::Lower>().rankUpdate(J);
       if (plane) {
         const double r = n.dot(d);
         const double w = kernel_weight(config.kernel, width, r);
-        acc.H.noalias() += w * J_plane.transpose() * J_plane;
-        acc.b.noalias() += (w * r) * J_plane.transpose();
+        acc.H.selfadjointView<Eigen::Lower>().rankUpdate(J, w);
+        acc.b.noalias() += (w * r) * J;
       }
     }
     if (!plane) {
@@ -99,38 +122,66 @@ void accumulate(const std::vector<Eigen::Vector3d>& source, std::size_t begin, s
       const double w = kernel_weight(config.kernel, width, d.norm());
       const Eigen::Matrix3d X = hat(x);
       acc.H.topLeftCorner<3, 3>().diagonal().array() += w;
-      acc.H.topRightCorner<3, 3>() -= w * X;
       acc.H.bottomLeftCorner<3, 3>() += w * X;
       acc.H.bottomRightCorner<3, 3>() -= w * X * X;
       acc.b.head<3>() += w * d;
       acc.b.tail<3>() += w * x.cross(d);
     }
     ++acc.count;
-    acc.squared_distance += d.squaredNorm();
+    const double d2 = d.squaredNorm();
+    acc.squared_distance += d2;
+    if (d2 < close2) ++acc.close_count;
   }
 }
 
-Accumulator accumulate_all(const std::vector<Eigen::Vector3d>& source, const IcpTarget& target, const SE3& T,
-                           double max_distance, const IcpConfig& config, std::vector<std::size_t>& previous) {
-  const Eigen::Matrix3d R = T.rotation().matrix();
-  const Eigen::Vector3d& t = T.translation();
-  const std::size_t n = source.size();
-  const auto threads = static_cast<std::size_t>(config.num_threads);
+// Runs body(begin, end, k) over `threads` chunks of [0, n) (inline when one thread suffices).
+template <class Body>
+void parallel_chunks(std::size_t n, std::size_t threads, const Body& body) {
   if (threads <= 1 || n < 2000) {
-    Accumulator acc;
-    accumulate(source, 0, n, target, R, t, max_distance, config, previous, acc);
-    return acc;
+    body(0, n, 0);
+    return;
   }
-  std::vector<Accumulator> parts(threads);
   std::vector<std::thread> workers;
   const std::size_t chunk = (n + threads - 1) / threads;
   for (std::size_t k = 0; k < threads; ++k) {
     const std::size_t begin = std::min(n, k * chunk), end = std::min(n, begin + chunk);
-    workers.emplace_back([&, k, begin, end] { accumulate(source, begin, end, target, R, t, max_distance, config, previous, parts[k]); });
+    workers.emplace_back([&body, begin, end, k] { body(begin, end, k); });
   }
   for (std::thread& w : workers) w.join();
+}
+
+struct Timers {
+  double search = 0.0, solve = 0.0;
+};
+
+Accumulator accumulate_all(const std::vector<Eigen::Vector3d>& source, const IcpTarget& target, const SE3& T,
+                           double max_distance, double close_distance, bool local, const IcpConfig& config,
+                           std::vector<std::size_t>& partner, Timers& timers) {
+  const Eigen::Matrix3d R = T.rotation().matrix();
+  const Eigen::Vector3d& t = T.translation();
+  const std::size_t n = source.size();
+  const auto threads = static_cast<std::size_t>(config.num_threads);
+  auto t0 = std::chrono::steady_clock::now();
+  parallel_chunks(n, threads, [&](std::size_t begin, std::size_t end, std::size_t /*k*/) {
+    search(source, begin, end, target, R, t, max_distance, local, partner);
+  });
+  auto t1 = std::chrono::steady_clock::now();
+  timers.search += std::chrono::duration<double>(t1 - t0).count();
+  std::vector<Accumulator> parts(threads <= 1 || n < 2000 ? 1 : threads);
+  parallel_chunks(n, threads, [&](std::size_t begin, std::size_t end, std::size_t k) {
+    accumulate(source, begin, end, target, R, t, max_distance, close_distance, config, partner, parts[k]);
+  });
   Accumulator acc;
   for (const Accumulator& p : parts) acc.add(p);
+  // Only the lower triangles were accumulated (rankUpdate, the point-to-point blocks).
+  acc.H = acc.H.selfadjointView<Eigen::Lower>();
+  const bool plane = config.method == IcpMethod::point_to_plane;
+  if (target.has_normals() && plane && config.kernel == RobustKernel::none) {
+    acc.H_plane = acc.H;
+  } else {
+    acc.H_plane = acc.H_plane.selfadjointView<Eigen::Lower>();
+  }
+  timers.solve += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   return acc;
 }
 
@@ -142,9 +193,12 @@ RegistrationResult icp(const std::vector<Eigen::Vector3d>& source, const IcpTarg
   const auto start = std::chrono::steady_clock::now();
   RegistrationResult result;
   result.T_target_source = initial_guess;
+  Timers timers;
   const auto finish = [&](RegistrationResult& r) -> RegistrationResult& {
     r.timings.fine_icp = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     r.timings.total = r.timings.fine_icp;
+    r.timings.correspondences = timers.search;
+    r.timings.solve = timers.solve;
     return r;
   };
   if (source.size() < config.min_correspondences || target.size() < config.min_correspondences) {
@@ -164,10 +218,18 @@ RegistrationResult icp(const std::vector<Eigen::Vector3d>& source, const IcpTarg
   double distance = config.max_correspondence_distance;
   SE3 T = initial_guess;
   Accumulator last;
-  std::vector<std::size_t> previous(source.size(), kNone);
+  std::vector<std::size_t> partner(source.size(), kNone);
+  double source_radius = 0.0;  // bounds how far a rotation moves a point
+  for (const Eigen::Vector3d& p : source) source_radius = std::max(source_radius, p.norm());
+  // Point-to-point slides slowly along planes: its local and exact partners keep disagreeing.
+  const bool can_search_locally =
+      config.local_search && config.method == IcpMethod::point_to_plane && target.has_neighbor_graph();
+  bool local = false;  // the first iteration, and every confirmation, searches exactly
+  bool confirming = false;
+  int failed_confirmations = 0;  // after two, the local search stays off (it is missing partners)
   bool converged = false;
   for (int iteration = 1; iteration <= config.max_iterations; ++iteration) {
-    last = accumulate_all(source, target, T, distance, config, previous);
+    last = accumulate_all(source, target, T, distance, final_distance, local, config, partner, timers);
     result.iterations = iteration;
     if (last.count < config.min_correspondences) {
       result.failure = Failure::no_overlap;
@@ -192,10 +254,22 @@ RegistrationResult icp(const std::vector<Eigen::Vector3d>& source, const IcpTarg
     const bool settled = next_distance <= final_distance || next_distance > 0.99 * distance;
     if (settled && delta.head<3>().norm() < config.translation_epsilon &&
         delta.tail<3>().norm() < config.rotation_epsilon) {
-      converged = true;
-      break;
+      if (!local) {
+        converged = true;
+        break;
+      }
+      local = false;  // confirm with exact nearest neighbours at the new estimate
+      confirming = true;
+      distance = next_distance;
+      continue;
     }
+    if (confirming) ++failed_confirmations;
+    confirming = false;
     distance = next_distance;
+    // The step moved every point by at most ‖δρ‖ + ‖δφ‖ r (r bounds ‖x‖): small → the partners'
+    // graph neighbourhoods hold the new nearest points.
+    const double motion = delta.head<3>().norm() + delta.tail<3>().norm() * (source_radius + T.translation().norm());
+    local = can_search_locally && failed_confirmations < 2 && motion < config.local_search_motion;
   }
 
   result.T_target_source = T;
@@ -215,6 +289,18 @@ RegistrationResult icp(const std::vector<Eigen::Vector3d>& source, const IcpTarg
     result.failure_reason = "no_overlap: only " + std::to_string(last.count) + " of " + std::to_string(source.size()) +
                             " source points paired (fitness " + std::to_string(result.fitness) + " < " +
                             std::to_string(config.min_fitness) + ")";
+    return finish(result);
+  }
+  // A wrong basin (a road or corridor matched a few metres off) still pairs most points within the
+  // wide distance it never shrank from; few lie within the final distance.
+  const double close_fitness = static_cast<double>(last.close_count) / static_cast<double>(source.size());
+  if (close_fitness < config.min_close_fitness) {
+    result.failure = Failure::no_overlap;
+    result.failure_reason = "no_overlap: converged, but only " + std::to_string(last.close_count) + " of " +
+                            std::to_string(source.size()) + " source points lie within " +
+                            std::to_string(final_distance) + " m of the target (fraction " +
+                            std::to_string(close_fitness) + " < " + std::to_string(config.min_close_fitness) +
+                            "): a wrong basin or too little overlap";
     return finish(result);
   }
   if (config.fail_on_degenerate) {

@@ -57,6 +57,7 @@ IcpConfig default_keypoint_icp_config() {
   c.final_correspondence_distance = 0.0;
   c.min_correspondences = 6;
   c.min_fitness = 0.0;
+  c.min_close_fitness = 0.0;
   c.fail_on_degenerate = false;
   return c;
 }
@@ -96,6 +97,20 @@ RegistrationResult register_keypoints(const features::Keypoints& source_keypoint
   start = Clock::now();
   RegistrationResult ransac = ransac_rigid(source_keypoints.points, target_keypoints.points, matches, config.ransac);
   timings.ransac = seconds_since(start);
+  if (!ransac.converged && config.fallback_matching) {
+    // Few keypoints (a room seen at 170°: 7 mutual matches, 4 right): the looser matching keeps
+    // more right matches; RANSAC and the fine ICP's checks still reject a wrong consensus.
+    start = Clock::now();
+    const std::vector<Correspondence> more =
+        match_descriptors(source_keypoints.descriptors, target_keypoints.descriptors, *config.fallback_matching);
+    timings.matching += seconds_since(start);
+    if (more.size() > matches.size()) {
+      start = Clock::now();
+      RegistrationResult retry = ransac_rigid(source_keypoints.points, target_keypoints.points, more, config.ransac);
+      timings.ransac += seconds_since(start);
+      if (retry.converged || retry.num_inliers > ransac.num_inliers) ransac = std::move(retry);
+    }
+  }
   if (!ransac.converged) {
     ransac.timings = timings;
     return ransac;
@@ -114,6 +129,8 @@ RegistrationResult register_keypoints(const features::Keypoints& source_keypoint
   // Fig. 2: transform P to P', ICP on the full clouds.
   result = icp(source_points, target, T, config.fine_icp);
   timings.fine_icp = result.timings.fine_icp;
+  timings.correspondences = result.timings.correspondences;
+  timings.solve = result.timings.solve;
   result.timings = timings;
   return result;
 }
@@ -145,6 +162,8 @@ RegistrationResult register_clouds(const cloud::PointCloud& source, const cloud:
   stage = Clock::now();
   const IcpTarget prepared(target_ds, needs_normals(config) ? config.normal_neighbors : 0);
   timings.prepare = seconds_since(stage);
+  timings.kdtree = prepared.tree_seconds();
+  timings.normals = prepared.normals_seconds();
 
   if (config.method == Method::voxel_sift) {
     stage = Clock::now();
@@ -160,6 +179,8 @@ RegistrationResult register_clouds(const cloud::PointCloud& source, const cloud:
     result = icp(source_ds.points, prepared, initial_guess, fine_config(config));
     timings.fine_icp = result.timings.fine_icp;
   }
+  timings.correspondences = result.timings.correspondences;
+  timings.solve = result.timings.solve;
   timings.total = seconds_since(start);
   result.timings = timings;
   return result;

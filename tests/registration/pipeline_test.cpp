@@ -140,6 +140,27 @@ TEST_P(RealScanSweep, VoxelSiftPipelineRecoversTheMotion) {
 
 INSTANTIATE_TEST_SUITE_P(Yaw, RealScanSweep, ::testing::Values(0.0, 45.0, 120.0, 180.0));
 
+// The room scan at 170° gives ~23 keypoints and 7 mutual matches, 4 of them right: the first
+// RANSAC finds no consensus, the looser fallback matching must recover the motion.
+TEST(RegisterClouds, RoomScanAt170DegreesNeedsTheFallbackMatching) {
+  FEDNAV_REQUIRE_SHARED_DATA("lidar/pcl_room_scan_pair/room_scan1.pcd");
+  const cloud::PointCloud raw = io::read_cloud(fednav::test::shared_data("lidar/pcl_room_scan_pair/room_scan1.pcd"));
+  const SE3 T_true(SO3::rot_z(170.0 * M_PI / 180.0), {1.0, 1.0, 0.0});
+  cloud::PointCloud moved = cloud::transformed(raw, T_true);
+  std::mt19937 rng(1701);  // the sweep's seed at 170°
+  std::normal_distribution<double> noise(0.0, 0.01);
+  for (auto& p : moved.points) p += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+  PipelineConfig config;
+  const RegistrationResult r = register_clouds(raw, moved, config);
+  ASSERT_TRUE(r.converged) << r.failure_reason;
+  EXPECT_LT(test::rotation_error_deg(r.T_target_source, T_true), 0.5);
+  EXPECT_LT(test::translation_error(r.T_target_source, T_true), 0.05);
+  config.fallback_matching.reset();
+  const RegistrationResult without = register_clouds(raw, moved, config);
+  EXPECT_FALSE(without.converged) << "the case no longer needs the fallback; pick another";
+  EXPECT_EQ(without.failure, Failure::no_consensus) << without.failure_reason;
+}
+
 TEST(RegisterClouds, IdenticalRealScansGiveIdentity) {
   FEDNAV_REQUIRE_SHARED_DATA("lidar/sad_16line_ring/first.pcd");
   const cloud::PointCloud scan = io::read_cloud(fednav::test::shared_data("lidar/sad_16line_ring/first.pcd"));

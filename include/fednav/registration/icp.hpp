@@ -66,9 +66,26 @@ struct IcpConfig {
   /// A converged result with fewer than this fraction of source points paired is reported as
   /// Failure::no_overlap. Range [0, 1].
   double min_fitness = 0.05;
+  /// A converged result with fewer than this fraction of source points within the final
+  /// correspondence distance of the target is reported as Failure::no_overlap ("a wrong basin or
+  /// too little overlap"): ICP stuck a few metres off on a road keeps most pairs within the wide
+  /// start distance but few within the final one (MulRan keyframes 0.1 m voxels, final 0.3 m:
+  /// right 0.63–0.81, wrong 0.36–0.46). Range [0, 1]; 0 → off.
+  double min_close_fitness = 0.5;
   /// Report degenerate geometry as a failure (the degeneracy measure is filled in either way).
   bool fail_on_degenerate = true;
   DegeneracyThresholds degeneracy;
+  /// After a step that moved every source point by less than `local_search_motion` (m), search
+  /// the next correspondences locally: descent on the target's k-NN graph from each point's last
+  /// partner (IcpTarget::nearest_near), a few distance evaluations instead of a tree search. A
+  /// result that converged on local searches is confirmed by one more iteration with exact (tree)
+  /// nearest neighbours, which must also meet the epsilons; the reported fitness, rmse and
+  /// information come from exact pairs; after two failed confirmations the search stays exact.
+  /// Point-to-plane only (point-to-point slides slowly along planes, its local and exact partners
+  /// keep disagreeing); no effect on targets without a graph (IcpTarget built from given normals).
+  bool local_search = true;
+  /// Largest point motion of the last step for a local search (m). > 0; lower → more exact searches.
+  double local_search_motion = 0.1;
   /// Threads for the correspondence search and the normal equations. ≥ 1.
   int num_threads = 1;
 };
@@ -94,8 +111,20 @@ class IcpTarget {
   [[nodiscard]] const std::vector<Eigen::Vector3d>& normals() const;
   [[nodiscard]] bool has_normals() const { return !normals().empty(); }
   [[nodiscard]] std::size_t size() const { return points().size(); }
+  /// Wall-clock time spent building the k-d tree (s).
+  [[nodiscard]] double tree_seconds() const;
+  /// Wall-clock time spent estimating the normals (s); 0 when they were given or not computed.
+  [[nodiscard]] double normals_seconds() const;
   /// The nearest target point within `max_distance` (m) of `query`, if any.
   [[nodiscard]] std::optional<cloud::Neighbor> nearest_within(const Eigen::Vector3d& query, double max_distance) const;
+  /// True when the normals were estimated here: their neighbourhoods are kept as a k-NN graph.
+  [[nodiscard]] bool has_neighbor_graph() const;
+  /// A local nearest neighbour within `max_distance` of `query`: greedy descent on the k-NN graph
+  /// from target point `hint` (last iteration's partner), a few distance evaluations instead of a
+  /// tree search. Exact when the true nearest point is reachable downhill from `hint` (small
+  /// motions); without a graph, nearest_within. Throws fednav::Error when `hint` is out of range.
+  [[nodiscard]] std::optional<cloud::Neighbor> nearest_near(const Eigen::Vector3d& query, std::size_t hint,
+                                                            double max_distance) const;
 
  private:
   struct Impl;

@@ -15,6 +15,7 @@
 #include <fednav/registration/ransac.hpp>
 #include <fednav/registration/registration_result.hpp>
 
+#include <optional>
 #include <string>
 
 namespace fednav::registration {
@@ -48,6 +49,9 @@ struct PipelineConfig {
   /// Fewer keypoints than this in either cloud → Failure::too_few_keypoints. ≥ 3.
   std::size_t min_keypoints = 10;
   MatchConfig matching;
+  /// When RANSAC finds no consensus on `matching`'s matches, matching is repeated with these
+  /// looser settings (no mutual check, ratio 0.95) and RANSAC run again; nullopt → no second try.
+  std::optional<MatchConfig> fallback_matching = MatchConfig{0.95, false, 0};
   RansacConfig ransac;
   /// ICP on the keypoint clouds, from the RANSAC transform: point-to-point, pairs within the
   /// RANSAC inlier threshold. Its failure is not fatal (the RANSAC transform is kept).

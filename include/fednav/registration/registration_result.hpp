@@ -56,6 +56,11 @@ struct StageTimings {
   double prepare = 0.0;       ///< k-d tree and normals of the full target
   double fine_icp = 0.0;      ///< ICP on the full (downsampled) clouds
   double total = 0.0;         ///< the whole call
+  // Finer counters (parts of the stages above).
+  double kdtree = 0.0;           ///< part of `prepare`: building the target's k-d tree
+  double normals = 0.0;          ///< part of `prepare`: the target's PCA normals
+  double correspondences = 0.0;  ///< part of the last ICP: nearest-neighbour searches, all iterations
+  double solve = 0.0;            ///< part of the last ICP: normal equations and their solution, all iterations
 };
 
 /// The result of registering a source cloud to a target cloud.

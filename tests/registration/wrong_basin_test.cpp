@@ -1,0 +1,67 @@
+// A plain ICP that converges into a wrong basin must come back as a failure, not as a success:
+// MulRan Riverside02 keyframes 37 → 36 (4.4 m apart along a road), point-to-plane ICP from the
+// identity, used to stop 4.3 m off and report converged. A right basin (46 → 45) stays a success.
+#include <fednav/cloud/voxel_grid.hpp>
+#include <fednav/io/cloud_io.hpp>
+#include <fednav/registration/pipeline.hpp>
+
+#include "support/test_data.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fednav::registration {
+namespace {
+
+const std::string kDir = "lidar/mulran_riverside02_keyframes/";
+
+// Rows of 12 numbers (KITTI pose format), T_world_keyframe.
+std::vector<SE3> read_poses(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<SE3> poses;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+    for (int i = 0; i < 12; ++i) ls >> T(i / 4, i % 4);
+    poses.push_back(SE3(T));
+  }
+  return poses;
+}
+
+cloud::PointCloud keyframe(int index) {
+  const std::string name = std::to_string(index);
+  return io::read_cloud(fednav::test::shared_data(kDir + "scans/" + std::string(6 - name.size(), '0') + name + ".pcd"));
+}
+
+RegistrationResult icp_plane_from_identity(int source, int target) {
+  PipelineConfig config;
+  config.method = Method::icp_plane;
+  return register_clouds(keyframe(source), keyframe(target), config);
+}
+
+TEST(WrongBasin, MulranPairStuckOnTheRoadIsAFailure) {
+  FEDNAV_REQUIRE_SHARED_DATA(kDir + "optimized_poses.txt");
+  const std::vector<SE3> poses = read_poses(fednav::test::shared_data(kDir + "optimized_poses.txt"));
+  ASSERT_GT(poses.size(), 46u);
+
+  const RegistrationResult wrong = icp_plane_from_identity(37, 36);
+  const SE3 T_wrong = poses[36].inverse() * poses[37];
+  ASSERT_GT((wrong.T_target_source.translation() - T_wrong.translation()).norm(), 1.0)
+      << "the case no longer ends in a wrong basin; pick another";
+  EXPECT_FALSE(wrong.converged);
+  EXPECT_EQ(wrong.failure, Failure::no_overlap) << wrong.failure_reason;
+  EXPECT_NE(wrong.failure_reason.find("wrong basin"), std::string::npos) << wrong.failure_reason;
+
+  const RegistrationResult right = icp_plane_from_identity(46, 45);
+  const SE3 T_right = poses[45].inverse() * poses[46];
+  ASSERT_TRUE(right.converged) << right.failure_reason;
+  EXPECT_LT((right.T_target_source.translation() - T_right.translation()).norm(), 0.1);
+}
+
+}  // namespace
+}  // namespace fednav::registration
