@@ -36,6 +36,7 @@
 #include <iostream>
 #include <numbers>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -240,7 +241,22 @@ struct Row {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
+  // bench_keypoints [REPEATS] [--only WORD[,WORD...]]: --only runs the detectors whose name holds
+  // one of the words (e.g. "Voxel,PCL ISS") and prints the rows without writing docs/.
+  int repeats = 5;
+  std::vector<std::string> only;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--only" && i + 1 < argc) {
+      std::stringstream list(argv[++i]);
+      for (std::string word; std::getline(list, word, ',');) only.push_back(word);
+    } else {
+      repeats = std::max(1, std::atoi(arg.c_str()));
+    }
+  }
+  const auto selected = [&](const std::string& name) {
+    return only.empty() || std::any_of(only.begin(), only.end(), [&](const std::string& w) { return name.find(w) != std::string::npos; });
+  };
   std::vector<Pair> pairs = load_pairs();
   std::vector<Row> rows;
   for (Pair& pair : pairs) {
@@ -270,6 +286,7 @@ int main(int argc, char** argv) {
     double pcl_iss_seconds = 0.0;
     std::vector<Row> block;
     for (const Detector& d : detectors) {
+      if (!selected(d.name)) continue;
       std::vector<double> times;
       std::vector<Eigen::Vector3d> ka_points;
       for (int r = 0; r < d.repeats; ++r) {
@@ -303,6 +320,14 @@ int main(int argc, char** argv) {
     rows.insert(rows.end(), block.begin(), block.end());
   }
 
+  if (!only.empty()) {
+    for (const Row& r : rows) {
+      std::cout << fmt::format("{} | {} | {} | {} kp | {:.1f} ms | rep {:.3f} (raw {:.3f}, chance {:.3f}) | match {:.3f}\n",
+                               r.scan, r.kind, r.method, r.keypoints, r.seconds * 1e3, r.rep.corrected, r.rep.raw,
+                               r.rep.chance, r.match.precision);
+    }
+    return 0;
+  }
   const std::string docs = std::string(FEDNAV_SOURCE_DIR) + "/docs";
   std::filesystem::create_directories(docs);
   std::ofstream csv(docs + "/features_table.csv");

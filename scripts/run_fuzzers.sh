@@ -12,13 +12,8 @@ if [[ ${#targets[@]} -eq 0 ]]; then
   echo "fuzz: no targets found in $build_dir/fuzz" >&2
   exit 1
 fi
-# fuzz_pcd is built but not run here: PCL 1.13's ASCII PCD reader (pcl::PCDReader::read) still
-# segfaults on some malformed records that pass our checks in src/io/pcd_pcl.cpp; the fix (reading
-# ASCII PCD ourselves) is open work in issue 4. Run it by hand: build-fuzz/fuzz/fuzz_pcd fuzz/corpus/pcd
-skip="fuzz_pcd"
 for target in "${targets[@]}"; do
   name=$(basename "$target")
-  if [[ " $skip " == *" $name "* ]]; then echo "fuzz: $name skipped (known PCL ASCII reader crash, issue 4)"; continue; fi
   seeds="$root/fuzz/corpus/${name#fuzz_}"
   work=$(mktemp -d)
   [[ -d "$seeds" ]] && cp -r "$seeds"/. "$work"/

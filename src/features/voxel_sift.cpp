@@ -81,17 +81,57 @@ std::vector<Eigen::Vector3f> centroids(const cloud::PointCloud& cloud, const Spa
   return c;
 }
 
+/// Indices of the 3x3x3 voxels around each occupied voxel (−1 where empty), x fastest; row v at
+/// 27 v. Looked up once: the mass, the extremum test and the quadratic fit all use them.
+std::vector<std::int32_t> neighbours27(const SparseVoxels& g) {
+  std::vector<std::int32_t> nbr(g.size() * 27);
+  for (std::size_t v = 0; v < g.size(); ++v) {
+    int q = 0;
+    for (int z = -1; z <= 1; ++z)
+      for (int y = -1; y <= 1; ++y)
+        for (int x = -1; x <= 1; ++x) nbr[27 * v + static_cast<std::size_t>(q++)] =
+            static_cast<std::int32_t>(g.find(g.coords[v] + Eigen::Vector3i(x, y, z)));
+  }
+  return nbr;
+}
+
+/// Mass of each occupied voxel: its points, each weighing 1/ρ, the local point density, so that M
+/// measures surface (or line) extent, not sampling density nor how the grid cuts the surfaces:
+/// m_v = 2π n_v / ρ_v, ρ_v = Σ_u n_u exp(−‖c_u − c_v‖² / 2) over the 3x3x3 voxels u (centroids c
+/// in voxel units; 2π = ∫ exp(−‖d‖²/2) over a plane, so that a voxel of a densely sampled plane
+/// holds about one unit, as with occupancy). A voxel's mass moves smoothly with its points — one point crossing a voxel face
+/// moves 1/ρ of mass, where binary occupancy would switch a whole unit on or off — and, since a
+/// plane tilted to the grid shares its points among more voxels (|n|₁ per unit area), ρ stays
+/// and the mass per unit area is the same for every orientation.
+std::vector<float> density_mass(const SparseVoxels& g, const std::vector<Eigen::Vector3f>& c,
+                                const std::vector<std::int32_t>& nbr) {
+  std::vector<float> mass(g.size(), 1.f);
+  for (std::size_t v = 0; v < g.size(); ++v) {
+    float rho = 0.f;
+    for (int q = 0; q < 27; ++q) {
+      const std::int32_t u = nbr[27 * v + static_cast<std::size_t>(q)];
+      if (u < 0) continue;
+      const auto uu = static_cast<std::size_t>(u);
+      const float n = static_cast<float>(g.point_begin[uu + 1] - g.point_begin[uu]);
+      rho += n * std::exp(-0.5f * (c[uu] - c[v]).squaredNorm());
+    }
+    mass[v] = 2.f * std::numbers::pi_v<float> * static_cast<float>(g.point_begin[v + 1] - g.point_begin[v]) / rho;
+  }
+  return mass;
+}
+
 /// Eq. 5: M_k = M ⊗ G_k at every occupied voxel (M = occupancy, one unit of mass at each voxel's
 /// centroid). Blockwise: each 8x8x8 block gathers the occupied voxels within the kernel radius once
 /// (structure of arrays, so the distance pass vectorises). Row-major [voxel][level].
-std::vector<float> scale_space(const SparseVoxels& g, const std::vector<Eigen::Vector3f>& c, const GaussianTable& t) {
+std::vector<float> scale_space(const SparseVoxels& g, const std::vector<Eigen::Vector3f>& c, const std::vector<float>& mass,
+                               const GaussianTable& t) {
   const int K = t.levels;
   // Centroids lie inside their voxels, so sources within the radius differ in voxel coordinates
   // by at most floor(radius) + 1.
   const auto reach = static_cast<int>(std::floor(t.radius)) + 1;
   const float max_r2 = static_cast<float>(t.entries() - 1) / table_steps;
   std::vector<float> m(g.size() * static_cast<std::size_t>(K), 0.f);
-  std::vector<float> sx, sy, sz, r2;
+  std::vector<float> sx, sy, sz, sw, r2, slot_w;
   std::vector<std::uint32_t> slot;
   for (std::size_t b = 0; b < g.block_coords.size(); ++b) {
     const Eigen::Vector3i lo = g.block_coords[b] * detail::block_size - Eigen::Vector3i::Constant(reach);
@@ -99,14 +139,17 @@ std::vector<float> scale_space(const SparseVoxels& g, const std::vector<Eigen::V
     sx.clear();
     sy.clear();
     sz.clear();
+    sw.clear();
     g.for_each_in_box(lo, hi, [&](std::uint32_t v) {
       sx.push_back(c[v].x());
       sy.push_back(c[v].y());
       sz.push_back(c[v].z());
+      sw.push_back(mass[v]);
     });
     const std::size_t n = sx.size();
     r2.resize(n);
     slot.resize(n + 1);
+    slot_w.resize(n + 1);
     for (std::uint32_t k = g.block_begin[b]; k < g.block_begin[b + 1]; ++k) {
       const std::uint32_t v = g.block_voxels[k];
       const float ax = c[v].x(), ay = c[v].y(), az = c[v].z();
@@ -117,13 +160,15 @@ std::vector<float> scale_space(const SparseVoxels& g, const std::vector<Eigen::V
       // Branch-free compaction of the sources within the radius (about a tenth of the box).
       std::size_t inside = 0;
       for (std::size_t i = 0; i < n; ++i) {
-        slot[inside] = static_cast<std::uint32_t>(r2[i] * table_steps + 0.5f);
+        slot[inside] = static_cast<std::uint32_t>(std::min(r2[i], max_r2) * table_steps + 0.5f);
+        slot_w[inside] = sw[i];
         inside += r2[i] <= max_r2 ? 1 : 0;
       }
       float row[stride] = {};  // fixed size: the compiler keeps it in registers
       for (std::size_t i = 0; i < inside; ++i) {
         const float* w = &t.table[static_cast<std::size_t>(slot[i]) * stride];
-        for (int l = 0; l < stride; ++l) row[l] += w[l];
+        const float a = slot_w[i];
+        for (int l = 0; l < stride; ++l) row[l] += a * w[l];
       }
       std::copy(row, row + K, m.begin() + static_cast<std::ptrdiff_t>(v * static_cast<std::size_t>(K)));
     }
@@ -188,7 +233,9 @@ Keypoints detect_voxel_sift(const cloud::PointCloud& cloud, const VoxelSiftConfi
   const int K = config.levels;
   const GaussianTable table = make_table(config);
   const std::vector<Eigen::Vector3f> c = centroids(cloud, g);
-  const std::vector<float> m = scale_space(g, c, table);
+  const std::vector<std::int32_t> nbr27 = neighbours27(g);
+  const std::vector<float> mass = config.density_mass ? density_mass(g, c, nbr27) : std::vector<float>(g.size(), 1.f);
+  const std::vector<float> m = scale_space(g, c, mass, table);
   // Eq. 7, scale-normalised: DoG_j = (M_{j+1} − M_j) (σ_mid/δ)^p. p = 1 gives Lindeberg's σ²∇²;
   // p = 2 also undoes the 1/σ fall-off of a blurred surface (LiDAR points sample surfaces).
   std::vector<float> norm(static_cast<std::size_t>(K - 1));
@@ -199,24 +246,16 @@ Keypoints detect_voxel_sift(const cloud::PointCloud& cloud, const VoxelSiftConfi
   };
 
   std::vector<Candidate> found;
-  std::int64_t nbr[27];
   std::vector<Eigen::Vector3d> fit_x;
   std::vector<double> fit_d;
   for (std::size_t v = 0; v < g.size(); ++v) {
-    bool looked_up = false;
     for (int j = 1; j + 1 < K - 1; ++j) {
       const float d = dog(v, j);
       if (std::fabs(d) < config.contrast_threshold) continue;
       // Its own adjacent scales first: no neighbour lookup needed, and most voxels fail here.
       const float below = dog(v, j - 1), above = dog(v, j + 1);
       if (d > 0 ? (below >= d || above >= d) : (below <= d || above <= d)) continue;
-      if (!looked_up) {
-        int q = 0;
-        for (int z = -1; z <= 1; ++z)
-          for (int y = -1; y <= 1; ++y)
-            for (int x = -1; x <= 1; ++x) nbr[q++] = g.find(g.coords[v] + Eigen::Vector3i(x, y, z));
-        looked_up = true;
-      }
+      const std::int32_t* nbr = &nbr27[27 * v];
       // Extremum over the 3x3x3 voxels of its own and both adjacent scales (the occupied ones:
       // the scale space is sampled on the surface, where keypoints must lie).
       bool extremum = true;

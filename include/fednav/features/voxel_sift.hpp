@@ -37,6 +37,10 @@ struct VoxelSiftConfig {
   double base_scale = 0.6;
   /// K, number of Gaussian levels, [4, 8]: K − 1 DoG levels, extrema on the K − 3 inner ones.
   int levels = 5;
+  /// Mass of M: true → each voxel holds its points weighted by 1/(local point density), a smooth
+  /// surface measure (one point crossing a voxel face moves a small share of mass; tilted walls
+  /// weigh the same as aligned ones); false → one unit per occupied voxel (binary occupancy).
+  bool density_mass = false;
   /// Gaussian kernels are cut at this many σ. Higher → more exact, slower. [2, 4].
   double kernel_extent = 2.5;
   /// DoG_k is multiplied by (σ_mid/δ)^p. p = 1: Lindeberg's σ²∇² normalisation of a volume;

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// Point cloud files: PCD (ASCII, binary, binary_compressed; read and written through PCL's io,
-/// inside one .cpp), PLY (ASCII and binary), KITTI Velodyne `.bin` (float32 x y z reflectance) and
+/// Point cloud files: PCD (ASCII, binary, binary_compressed; read by our own code, written through
+/// PCL's io inside one .cpp), PLY (ASCII and binary), KITTI Velodyne `.bin` (float32 x y z reflectance) and
 /// the fednav `.bin` of DESIGN.md (float32 x y z intensity ring t per point, little-endian).
 ///
 /// Fields mapped: x y z, intensity (PLY also `scalar_intensity`), ring (any integer or integral
@@ -43,8 +43,10 @@ void write_cloud(const std::string& path, const cloud::PointCloud& cloud, CloudF
 
 // Per-format parsers of a file's bytes (`source` names it in errors). They keep non-finite points.
 
-/// PCD through PCL (pcl::PCLPointCloud2 + pcl::io::loadPCDFile), after our own header and size
-/// check so that truncated or inconsistent files are refused with a clear message.
+/// PCD (ascii, binary, binary_compressed), read by our own code, which checks the header and data
+/// so that truncated or inconsistent files are refused with a clear message naming the file (and
+/// the line, for header lines and ASCII records). PCL's reader is not used: it crashes on malformed
+/// files (found by fuzz_pcd).
 [[nodiscard]] cloud::PointCloud read_pcd(const std::string& path);
 /// Writes PCD `DATA binary` through PCL.
 void write_pcd(const std::string& path, const cloud::PointCloud& cloud);
