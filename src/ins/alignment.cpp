@@ -35,6 +35,8 @@ std::vector<TimeInterval> detect_still_intervals(const std::vector<ImuSample>& i
     sum[i + 1] = sum[i] + v;
     sum2[i + 1] = sum2[i] + v.cwiseProduct(v);
   }
+  if (!(c.mean_shift_max > 0.0)) throw Error("still detector: mean_shift_max must be positive");
+  Eigen::Vector3d first_mean = Eigen::Vector3d::Zero();  // mean f of the current interval's first window
   std::size_t j = 0;
   for (std::size_t i = 0; i < n; ++i) {
     j = std::max(j, i);
@@ -48,10 +50,13 @@ std::vector<TimeInterval> detect_still_intervals(const std::vector<ImuSample>& i
                        std::abs(mean.tail<3>().norm() - c.gravity) <= c.gravity_tolerance;
     if (!still) continue;
     const TimeInterval w{imu[i].time, imu[j].time};
-    if (!intervals.empty() && w.begin <= intervals.back().end) {
+    const bool continues = !intervals.empty() && w.begin <= intervals.back().end;
+    if (continues && (mean.tail<3>() - first_mean).norm() > c.mean_shift_max) continue;
+    if (continues) {
       intervals.back().end = std::max(intervals.back().end, w.end);
     } else {
       intervals.push_back(w);
+      first_mean = mean.tail<3>();
     }
   }
   return intervals;

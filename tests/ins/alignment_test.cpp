@@ -70,6 +70,27 @@ TEST(Alignment, StillDetectorFindsTheStillStretches) {
   EXPECT_NEAR(still[1].end, 9.0, 0.01);
 }
 
+// A ground robot pulling away gently: 0.25 m/s² forward, no rotation, no vibration. The variance
+// tests see nothing; the still interval must still end where the motion starts, not run on
+// through the steady acceleration (and the constant-velocity cruise after it).
+TEST(Alignment, StillDetectorEndsAtASteadyGentleAcceleration) {
+  std::mt19937 rng(5);
+  std::vector<ImuSample> imu = still_imu(SO3(), 5.0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.005, 1e-3, rng);
+  for (int k = 1; k * kT <= 10.0; ++k) {
+    ImuSample s;
+    s.time = 5.0 + k * kT;
+    const double a = k * kT <= 1.6 ? 0.25 : 0.0;  // then cruise at 0.4 m/s
+    s.specific_force = Eigen::Vector3d(a, 0.0, kG) + gaussian3(rng, 0.005);
+    s.angular_velocity = gaussian3(rng, 1e-3);
+    imu.push_back(s);
+  }
+  const auto still = detect_still_intervals(imu);
+  ASSERT_FALSE(still.empty());
+  EXPECT_NEAR(still[0].begin, 0.0, 1e-12);
+  EXPECT_GT(still[0].end, 4.5);
+  EXPECT_LT(still[0].end, 5.3);  // the robot has moved 1 cm by 5.3 s
+}
+
 TEST(Alignment, HeadingFromTiltedMagnetometer) {
   for (double yaw : {-2.5, -0.3, 0.0, 1.2, 3.0}) {
     for (double roll : {-0.3, 0.0, 0.2}) {

@@ -28,12 +28,18 @@ struct TimeInterval {
 };
 
 /// When the IMU counts as still: over a sliding window, the standard deviations of each rate and
-/// specific-force axis stay below the thresholds and |mean f| is near g.
+/// specific-force axis stay below the thresholds, |mean f| is near g and the mean f has not moved
+/// from that of the interval's first window.
 struct StillDetectorConfig {
   double window = 1.0;            ///< s, length of the test window (> 0)
   double gyro_std_max = 0.01;     ///< rad/s, per-axis std of the rate; higher → more permissive
   double accel_std_max = 0.08;    ///< m/s², per-axis std of the specific force; higher → more permissive
   double gravity_tolerance = 0.3; ///< m/s², allowed | |mean f| − g |
+  /// m/s², largest change of the window's mean specific force from that of the interval's first
+  /// window. A gentle, steady acceleration (a ground robot pulling away at 0.25 m/s²) has no
+  /// variance and keeps |f| ≈ g, but tilts the mean f: without this test a still interval would
+  /// run on into the motion. Higher → more permissive.
+  double mean_shift_max = 0.05;
   double gravity = 9.80665;       ///< m/s², the local g
 };
 
