@@ -1,9 +1,12 @@
 // Comparison of the main-filter modes on the synthetic zigzag and circle paths of the fusion tests
-// (tests/fusion/synthetic_scenario.hpp): horizontal error (mean, 95th percentile; medians over
-// seeds) without faults, with a 20 s camera blackout and with a 10 s LiDAR degeneracy, beside
-// LiDAR-only and VO-only (INS + that sub-filter), and the cost of the fusion per second of data.
+// (tests/fusion/synthetic_scenario.hpp, drifting LiDAR odometry, fixes stamped between IMU samples):
+// horizontal error (mean, 95th percentile; medians over seeds) without faults, with a 20 s camera
+// blackout and with a 10 s LiDAR degeneracy, beside LiDAR-only and VO-only (INS + that sub-filter),
+// and the cost of the fusion per second of data. Every method runs on the same data (same seeds).
 //
-//   build/bench/bench_fusion [seeds=5] [duration_s=120]
+//   build/bench/bench_fusion [seeds=5] [duration_s=120] [method-name filter, "" = all] [first_seed=1]
+// (the hybrid's one tuned setting, hybrid_consistency_probability, was chosen on seeds 1-3; quote
+// figures from other seeds, e.g. first_seed = 11)
 #include "fusion/synthetic_scenario.hpp"
 
 #include <chrono>
@@ -23,6 +26,7 @@ struct Method {
   bool lidar = true;
   bool visual = true;
   bool split_local = true;  ///< MainFilterConfig::split_local_states
+  DegeneracyHandling degeneracy = DegeneracyHandling::kInflate;
 };
 
 struct Fault {
@@ -33,6 +37,7 @@ struct Fault {
 
 struct Figures {
   double mean = 0.0, p95 = 0.0;
+  double window_mean = 0.0;  ///< mean error inside the fault window (median over seeds)
 };
 
 double median(std::vector<double> v) {
@@ -46,23 +51,28 @@ struct Timing {
   std::size_t imu = 0, fixes = 0;
 };
 
+int first_seed = 1;
+
 Figures run(const Method& m, synthetic::Path path, const Fault& fault, int seeds, double duration, Timing* timing) {
-  std::vector<double> means, p95s;
-  for (int s = 1; s <= seeds; ++s) {
+  std::vector<double> means, p95s, window_means;
+  for (int s = first_seed; s < first_seed + seeds; ++s) {
     synthetic::Config c;
     c.path = path;
     c.duration = duration;
     c.seed = static_cast<unsigned>(s);
     c.camera_blackout = fault.camera;
     c.lidar_degenerate = fault.lidar;
+    c.lidar_model = synthetic::LidarModel::kOdometry;
+    c.fix_time_offset = 0.0025;  // fixes stamped half-way between IMU samples
     const synthetic::Scenario sc = synthetic::make_scenario(c);
     NavigatorConfig nc = synthetic::matching_config(c, m.mode);
     nc.use_lidar = m.lidar;
     nc.use_visual = m.visual;
     nc.main.split_local_states = m.split_local;
+    nc.lidar.degenerate_handling = m.degeneracy;
     nc.record_history = false;
     FederatedNavigator nav(nc, sc.initial);
-    std::vector<double> err;
+    std::vector<double> err, in_window;
     err.reserve(sc.imu.size());
     std::size_t li = 0, vi = 0;
     using clock = std::chrono::steady_clock;
@@ -78,6 +88,7 @@ Figures run(const Method& m, synthetic::Path path, const Fault& fault, int seeds
       t_imu += std::chrono::duration<double>(b - a).count();
       t_fix += std::chrono::duration<double>(e - b).count();
       err.push_back((nav.state().T_world_body.translation() - sc.truth[k].T_world_body.translation()).head<2>().norm());
+      if (fault.camera.contains(t) || fault.lidar.contains(t)) in_window.push_back(err.back());
     }
     if (timing) {
       timing->imu_seconds += t_imu;
@@ -88,8 +99,9 @@ Figures run(const Method& m, synthetic::Path path, const Fault& fault, int seeds
     }
     means.push_back(synthetic::mean(err));
     p95s.push_back(synthetic::percentile(err, 0.95));
+    window_means.push_back(synthetic::mean(in_window));
   }
-  return {median(means), median(p95s)};
+  return {median(means), median(p95s), median(window_means)};
 }
 
 }  // namespace
@@ -97,10 +109,14 @@ Figures run(const Method& m, synthetic::Path path, const Fault& fault, int seeds
 int main(int argc, char** argv) {
   const int seeds = argc > 1 ? std::atoi(argv[1]) : 5;
   const double duration = argc > 2 ? std::atof(argv[2]) : 120.0;
-  const std::vector<Method> methods = {
+  const std::string only = argc > 3 ? argv[3] : "";
+  first_seed = argc > 4 ? std::atoi(argv[4]) : 1;
+  std::vector<Method> methods = {
       {"lidar-only (INS+SF1)", MainFilterMode::kClassic, true, false},
       {"vo-only (INS+SF2)", MainFilterMode::kClassic, false, true},
-      {"paper-wls (hybrid)", MainFilterMode::kPaperWls},
+      {"hybrid", MainFilterMode::kHybrid},
+      {"hybrid, degen. drop", MainFilterMode::kHybrid, true, true, true, DegeneracyHandling::kDrop},
+      {"paper-wls (printed)", MainFilterMode::kPaperWls},
       {"paper-wls keep-local", MainFilterMode::kPaperWls, true, true, false},
       {"classic (reset)", MainFilterMode::kClassic},
       {"classic keep-local", MainFilterMode::kClassic, true, true, false},
@@ -108,14 +124,23 @@ int main(int argc, char** argv) {
       {"adaptive", MainFilterMode::kAdaptive},
       {"centralized EKF", MainFilterMode::kCentralized},
   };
+  if (!only.empty()) {
+    std::vector<Method> kept(methods.begin(), methods.begin() + 2);
+    for (std::size_t i = 2; i < methods.size(); ++i) {
+      if (methods[i].name.find(only) != std::string::npos || i + 1 == methods.size()) kept.push_back(methods[i]);
+    }
+    methods = kept;
+  }
   const std::vector<Fault> faults = {
       {"no fault", {}, {}},
       {"camera blackout 20 s", {0.35 * duration, 20.0}, {}},
       {"LiDAR degeneracy 10 s", {}, {0.6 * duration, 10.0}},
   };
-  std::printf("fusion benchmark: %d seeds x %.0f s, 200 Hz IMU (MPU-9250 class), LiDAR 10 Hz (GM drift 0.5 m, tau 120 s),\n"
-              "VO ~28.6 Hz (scale +10 %%, 0.05 m/s); horizontal error, medians over seeds of the per-run mean / p95 [m]\n\n",
-              seeds, duration);
+  std::printf("fusion benchmark: %d seeds (from %d) x %.0f s, 200 Hz IMU (MPU-9250 class), LiDAR odometry 10 Hz (heading walk\n"
+              "0.0015 rad/sqrt(m), position walk 0.05 m/sqrt(m), white 2 cm / 5 cm/s / 5 mrad), VO ~28.6 Hz (scale +10 %%,\n"
+              "0.05 m/s), fixes stamped 2.5 ms before their IMU sample; horizontal error, medians over seeds of the\n"
+              "per-run mean / p95 [m]\n\n",
+              seeds, first_seed, duration);
   for (synthetic::Path path : {synthetic::Path::kZigzag, synthetic::Path::kCircle}) {
     std::printf("%s path\n", path == synthetic::Path::kZigzag ? "zigzag" : "circle");
     std::printf("%-22s", "method");
@@ -133,16 +158,20 @@ int main(int argc, char** argv) {
       table.push_back(row);
     }
     const double lidar_only = table[0][0].mean, central = table.back()[0].mean;
-    std::printf("targets (no fault): hybrid/lidar-only <= 0.5, hybrid/centralized <= 1.10, fault increase < 10 %%\n");
+    std::printf("targets (no fault): hybrid/lidar-only <= 0.5, hybrid/centralized <= 1.10, fault increase < 10 %%;\n"
+                "  [in-window]: mean error inside the blackout / degeneracy window (lidar-only: %.3f / %.3f m)\n",
+                table[0][1].window_mean, table[0][2].window_mean);
     for (std::size_t i = 2; i < methods.size(); ++i) {
-      std::printf("  %-20s vs lidar-only %.2f, vs centralized %.2f, blackout %+.1f %%, degeneracy %+.1f %%\n",
+      std::printf("  %-20s vs lidar-only %.2f, vs centralized %.2f, blackout %+.1f %% [%.3f], degeneracy %+.1f %% [%.3f]\n",
                   methods[i].name.c_str(), table[i][0].mean / lidar_only, table[i][0].mean / central,
-                  100.0 * (table[i][1].mean / table[i][0].mean - 1.0), 100.0 * (table[i][2].mean / table[i][0].mean - 1.0));
+                  100.0 * (table[i][1].mean / table[i][0].mean - 1.0), table[i][1].window_mean,
+                  100.0 * (table[i][2].mean / table[i][0].mean - 1.0), table[i][2].window_mean);
     }
     std::printf("\n");
   }
+  if (!only.empty()) return 0;
   std::printf("cost (zigzag, no fault, %d seeds):\n", seeds);
-  for (const Method& m : {methods[2], methods[7], methods[8]}) {
+  for (const Method& m : {methods[2], methods[6], methods.back()}) {
     Timing t;
     (void)run(m, synthetic::Path::kZigzag, faults[0], seeds, duration, &t);
     std::printf("  %-20s %.2f us per IMU sample, %.1f us per fix (update + fusion + feedback), "

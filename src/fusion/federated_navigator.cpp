@@ -124,11 +124,20 @@ void FederatedNavigator::fuse_and_feed_back() {
     P_global_ = f.common_P();
     return;
   }
+  // A re-admitted sub-filter is fused as it is: while excluded it was only monitored and
+  // resynchronised, so its common block is a copy P_g/β_nominal, counted twice at the epoch it
+  // re-enters. Splitting the information afresh at re-entry instead is worse: in the no-reset
+  // modes it takes the share from the filter that holds the information for good (the VO filter's
+  // position variance doubles at every re-admission), and in the reset modes it halves the lone
+  // filter's information, local states included (docs/fusion.md, "Re-admission").
   std::vector<LocalEstimate> inputs;
   std::vector<int> ids;
   for (int id : {kLidar, kVisual}) {
     if (!monitors_[id].healthy()) continue;
-    inputs.push_back({id, filters_[id].common_x(), filters_[id].common_P(), monitors_[id].innovation_ratio()});
+    inputs.push_back({id, filters_[id].common_x(), filters_[id].common_P(), monitors_[id].innovation_ratio(),
+                      config_.mode == MainFilterMode::kHybrid
+                          ? monitors_[id].innovation_scale(config_.main.wls_decay, config_.main.hybrid_consistency_probability)
+                          : 1.0});
     ids.push_back(id);
   }
   Eigen::VectorXd x_g = Eigen::VectorXd::Zero(layout_.size);
@@ -167,8 +176,10 @@ void FederatedNavigator::fuse_and_feed_back() {
   }
 }
 
-FixReport FederatedNavigator::process_fix(int sensor, Time time, bool finite, bool sensor_ok,
-                                          const std::function<LinearMeasurement(int, int)>& build) {
+FixReport FederatedNavigator::process_fix(
+    int sensor, Time time, bool finite, bool sensor_ok,
+    const std::function<LinearMeasurement(const ins::InsState&, int, int)>& build,
+    const std::function<void(SubFilter&)>& prepare) {
   ++stats_.fixes[sensor];
   FixReport report;
   report.health = monitors_[sensor].health();
@@ -197,7 +208,8 @@ FixReport FederatedNavigator::process_fix(int sensor, Time time, bool finite, bo
   } else {
     SubFilter& f = centralized() ? filters_[0] : filters_[sensor];
     const int offset = centralized() && sensor == kVisual ? f.n_ins() + lidar_states_ : f.n_ins();
-    const LinearMeasurement meas = build(offset, f.size());
+    if (prepare) prepare(f);
+    const LinearMeasurement meas = build(ins_state_at(time), offset, f.size());
     const int m = static_cast<int>(meas.z.size());
     report.dof = m;
     // isolation needs another healthy source (health_monitor.hpp)
@@ -230,16 +242,69 @@ FixReport FederatedNavigator::process_fix(int sensor, Time time, bool finite, bo
 FixReport FederatedNavigator::add_lidar(const LidarFix& fix) {
   const bool finite = fix.p_nav.allFinite() && fix.v_nav.allFinite() && fix.covariance.allFinite() &&
                       fix.R_nav_body.quaternion().coeffs().allFinite();
-  return process_fix(kLidar, fix.time, finite, !fix.degenerate, [&](int offset, int n_total) {
-    return make_lidar_measurement(layout_, ins_.state(), fix, config_.lidar, offset, n_total);
-  });
+  const bool inflate = fix.degenerate && config_.lidar.degenerate_handling == DegeneracyHandling::kInflate;
+  const bool sensor_ok = !fix.degenerate || inflate;
+  const std::optional<Time> previous = last_fix_time_[kLidar];
+  return process_fix(
+      kLidar, fix.time, finite, sensor_ok,
+      [&](const ins::InsState& ins, int offset, int n_total) {
+        LidarFix corrected = fix;
+        corrected.p_nav -= lidar_offset_;
+        return make_lidar_measurement(layout_, ins, corrected, config_.lidar, offset, n_total);
+      },
+      [&](SubFilter& f) { inflate_degenerate_slide(f, fix, previous); });
+}
+
+void FederatedNavigator::inflate_degenerate_slide(SubFilter& f, const LidarFix& fix, std::optional<Time> previous) {
+  if (!fix.degenerate || config_.lidar.degenerate_handling != DegeneracyHandling::kInflate) {
+    if (degenerate_since_) absorb_degenerate_slide(f);  // the spell is over: keep its slide
+    degenerate_since_.reset();
+    degenerate_elapsed_ = 0.0;
+    return;
+  }
+  degenerate_axes_ = degenerate_axes(layout_, fix);
+  absorb_degenerate_slide(f);
+  // the spell began after the previous (good) fix
+  if (!degenerate_since_) degenerate_since_ = std::min(fix.time, previous.value_or(fix.time));
+  const double T = fix.time - *degenerate_since_;
+  const double v = config_.lidar.degenerate_slide_speed;
+  const double added = v * v * (T * T - degenerate_elapsed_ * degenerate_elapsed_);  // Σ = (v T)² over the spell
+  degenerate_elapsed_ = T;
+  if (!(added > 0.0)) return;
+  f.add_local_covariance(0, added * degenerate_axes_ * degenerate_axes_.transpose());  // X_L position rows come first
+}
+
+void FederatedNavigator::absorb_degenerate_slide(SubFilter& f) {
+  const int axes = layout_.axes();
+  if (degenerate_axes_.rows() != axes) return;
+  const Eigen::VectorXd x_p = f.filter().x().segment(f.local_offset(), axes);  // X_L position (LiDAR − truth)
+  const Eigen::VectorXd slide = degenerate_axes_ * (degenerate_axes_.transpose() * x_p);
+  f.shift_local(0, slide);
+  lidar_offset_.head(axes) += slide;
 }
 
 FixReport FederatedNavigator::add_visual(const VisualFix& fix) {
   const bool finite = fix.velocity.allFinite() && fix.covariance.allFinite();
-  return process_fix(kVisual, fix.time, finite, fix.tracking_ok, [&](int offset, int n_total) {
-    return make_visual_measurement(layout_, ins_.state(), fix, config_.visual, offset, n_total);
+  return process_fix(kVisual, fix.time, finite, fix.tracking_ok, [&](const ins::InsState& ins, int offset, int n_total) {
+    return make_visual_measurement(layout_, ins, fix, config_.visual, offset, n_total);
   });
+}
+
+ins::InsState FederatedNavigator::ins_state_at(Time time) const {
+  ins::InsState s = ins_.state();
+  const double dt = time - s.time;  // < 0: the fix is older than the INS
+  const auto& sample = ins_.last_sample();
+  if (dt == 0.0 || !sample) return s;
+  const Eigen::Vector3d omega = sample->angular_velocity - s.gyro_bias;
+  const Eigen::Vector3d a_nav =
+      s.R_nav_body * (sample->specific_force - s.accel_bias) + ins::gravity_nav(config_.strapdown.frame);
+  Eigen::Vector3d a = a_nav;
+  if (config_.strapdown.hold_vertical) a.z() = 0.0;
+  s.p_nav += s.v_nav * dt + 0.5 * a * dt * dt;
+  s.v_nav += a * dt;
+  s.R_nav_body = s.R_nav_body * SO3::exp(omega * dt);
+  s.time = time;
+  return s;
 }
 
 NavState FederatedNavigator::state() const { return ins::to_nav_state(ins_.state()); }

@@ -3,6 +3,9 @@
 #include <fednav/core/error.hpp>
 #include <fednav/fusion/chi_square.hpp>
 
+#include <algorithm>
+#include <cmath>
+
 namespace fednav::fusion {
 
 std::string to_string(Health health) {
@@ -94,6 +97,22 @@ double HealthMonitor::innovation_ratio() const {
     dof += dim;
   }
   return dof > 0 ? sum / dof : 1.0;
+}
+
+double HealthMonitor::innovation_scale(double decay, double probability) const {
+  double w = 1.0, sum_nis = 0.0, sum_m = 0.0, sum_w2m = 0.0;
+  for (auto it = window_.rbegin(); it != window_.rend(); ++it, w *= decay) {
+    sum_nis += w * it->first;
+    sum_m += w * it->second;
+    sum_w2m += w * w * it->second;
+  }
+  if (!(sum_m > 0.0) || !std::isfinite(sum_nis)) return 1.0;
+  const double s = sum_nis / sum_m;
+  const double nu = std::round(100.0 * sum_m * sum_m / sum_w2m) / 100.0;
+  const long key = std::lround(100.0 * nu);
+  auto it = scale_cache_.find(key);
+  if (it == scale_cache_.end()) it = scale_cache_.emplace(key, chi_square_quantile(probability, nu) / nu).first;
+  return std::max(1.0, s / it->second);
 }
 
 }  // namespace fednav::fusion

@@ -73,6 +73,30 @@ class AdaptiveMainFilter final : public MainFilter {
   MainFilterConfig config_;
 };
 
+// The hybrid filter, corrected (docs/fusion.md, "hybrid"): eq. 18 X = a X̂₁ + b X̂₂ with a + b = I
+// read as matrix weights, chosen by minimum variance, a_i = P_g (s_i P_i)⁻¹ with
+// P_g⁻¹ = Σ (s_i P_i)⁻¹; s_i ≥ 1 is each sub-filter's innovation-covariance scale estimated by
+// weighted least squares over its last k innovations (recent ones weigh more, the role eq. 19 gives
+// its window), so a degrading sensor loses weight. β_i = tr(a_i)/n, floored at min_beta, are the
+// dynamic information-distribution factors of the fusion reset P_i = P_g/β_i, Q_i = Q/β_i.
+class HybridMainFilter final : public MainFilter {
+ public:
+  explicit HybridMainFilter(const MainFilterConfig& config) : config_(config) {}
+  FusedEstimate fuse(const std::vector<LocalEstimate>& inputs) override {
+    if (inputs.size() == 1) return pass_through(inputs[0]);
+    std::vector<double> scale;
+    for (const auto& in : inputs) scale.push_back(std::isfinite(in.innovation_scale) ? std::max(1.0, in.innovation_scale) : 1.0);
+    FusedEstimate out = information_fusion(inputs, scale);
+    out.beta = normalise(out.beta, config_.min_beta);
+    out.reset = true;
+    return out;
+  }
+  [[nodiscard]] double nominal_beta(int /*id*/) const override { return 0.5; }
+
+ private:
+  MainFilterConfig config_;
+};
+
 // eqs. 18–19 as printed: X = Σ a_i X̂_i with Σ a_i = 1, the a_i minimising
 //   Σ_t w_t ‖X_INS(t) − Σ_i a_i X̂_i(t)‖²  over the last k epochs, w_t = decay^(age).
 // With X̂_i = X_INS − δx̂_i (the INS corrected by sub-filter i) the residual is Σ_i a_i δx̂_i, so
@@ -151,7 +175,7 @@ MainFilterMode parse_main_filter_mode(const std::string& name) {
     if (to_string(mode) == name) return mode;
   }
   throw Error("unknown main-filter mode '" + name +
-              "' (valid: paper-wls, classic, classic-no-reset, adaptive, centralized)");
+              "' (valid: paper-wls, hybrid, classic, classic-no-reset, adaptive, centralized)");
 }
 
 std::string to_string(MainFilterMode mode) {
@@ -161,12 +185,13 @@ std::string to_string(MainFilterMode mode) {
     case MainFilterMode::kClassicNoReset: return "classic-no-reset";
     case MainFilterMode::kAdaptive: return "adaptive";
     case MainFilterMode::kCentralized: return "centralized";
+    case MainFilterMode::kHybrid: return "hybrid";
   }
   return "unknown";
 }
 
 std::vector<MainFilterMode> all_main_filter_modes() {
-  return {MainFilterMode::kPaperWls, MainFilterMode::kClassic, MainFilterMode::kClassicNoReset,
+  return {MainFilterMode::kPaperWls, MainFilterMode::kHybrid, MainFilterMode::kClassic, MainFilterMode::kClassicNoReset,
           MainFilterMode::kAdaptive, MainFilterMode::kCentralized};
 }
 
@@ -178,11 +203,15 @@ std::unique_ptr<MainFilter> make_main_filter(MainFilterMode mode, const MainFilt
     throw Error("main filter: wls_decay must be in (0, 1] and wls_window at least 1");
   }
   if (!(config.min_beta >= 0.0 && config.min_beta < 0.5)) throw Error("main filter: min_beta must be in [0, 0.5)");
+  if (!(config.hybrid_consistency_probability > 0.0 && config.hybrid_consistency_probability < 1.0)) {
+    throw Error("main filter: hybrid_consistency_probability must be in (0, 1)");
+  }
   switch (mode) {
     case MainFilterMode::kPaperWls: return std::make_unique<PaperWlsMainFilter>(config);
     case MainFilterMode::kClassic: return std::make_unique<ClassicMainFilter>(config, true);
     case MainFilterMode::kClassicNoReset: return std::make_unique<ClassicMainFilter>(config, false);
     case MainFilterMode::kAdaptive: return std::make_unique<AdaptiveMainFilter>(config);
+    case MainFilterMode::kHybrid: return std::make_unique<HybridMainFilter>(config);
     case MainFilterMode::kCentralized: break;
   }
   throw Error("main filter: the centralized mode has no main filter (the navigator runs one EKF)");

@@ -91,7 +91,28 @@ LinearMeasurement make_lidar_measurement(const InsLayout& layout, const ins::Ins
   meas.H.block(2 * axes, layout.attitude, 3, 3) = J_euler_error_wrt_misalignment(ins.R_nav_body);
   meas.H.block(0, local_offset, m, m) = -Eigen::MatrixXd::Identity(m, m);  // −I₇ (eq. 12)
   meas.R = pick_covariance<9>(fix.covariance, cov_rows, fallback);
+  if (fix.degenerate && config.degenerate_handling == DegeneracyHandling::kInflate) {
+    const Eigen::MatrixXd D = degenerate_axes(layout, fix);  // the registration may slide along D
+    const double q = config.degenerate_slide_speed * config.degenerate_slide_speed;
+    meas.R.block(axes, axes, axes, axes) += q * D * D.transpose();
+  }
   return meas;
+}
+
+Eigen::MatrixXd degenerate_axes(const InsLayout& layout, const LidarFix& fix) {
+  const int axes = layout.axes();
+  Eigen::Vector3d d = fix.degenerate_direction;
+  d.z() = 0.0;  // a ground robot's registration degenerates horizontally
+  if (!d.allFinite() || d.norm() < 1e-9) {
+    Eigen::MatrixXd D = Eigen::MatrixXd::Zero(axes, 2);
+    D(0, 0) = 1.0;
+    D(1, 1) = 1.0;
+    return D;
+  }
+  d.normalize();
+  Eigen::MatrixXd D(axes, 1);
+  for (int a = 0; a < axes; ++a) D(a, 0) = d[a];
+  return D;
 }
 
 LinearMeasurement make_visual_measurement(const InsLayout& layout, const ins::InsState& ins, const VisualFix& fix,

@@ -37,7 +37,7 @@ CovarianceCheck SubFilter::predict(const Eigen::MatrixXd& Phi_ins, const Eigen::
   Q.topLeftCorner(n_ins_, n_ins_) = q_scale * Q_ins;
   for (int i = 0; i < local_.size(); ++i) {
     Phi(n_ins_ + i, n_ins_ + i) = phi_l[i];
-    Q(n_ins_ + i, n_ins_ + i) = q_scale * q_l[i];
+    Q(n_ins_ + i, n_ins_ + i) = q_l[i];  // local states are not shared: no β split
   }
   return filter_.predict(Phi, Q);
 }
@@ -51,6 +51,23 @@ UpdateResult SubFilter::update(const LinearMeasurement& meas, double gate) {
 }
 
 void SubFilter::shift_common(const Eigen::VectorXd& dx) { filter_.x().head(n_ins_) -= dx; }
+
+void SubFilter::add_local_covariance(int first_local, const Eigen::MatrixXd& dP) {
+  const int k = static_cast<int>(dP.rows());
+  if (first_local < 0 || first_local + k > size() - n_ins_ || dP.cols() != k) {
+    throw Error("sub-filter: local covariance block out of range");
+  }
+  if (!dP.allFinite()) return;
+  Eigen::MatrixXd P = filter_.P();
+  P.block(n_ins_ + first_local, n_ins_ + first_local, k, k) += 0.5 * (dP + dP.transpose());
+  filter_.set(filter_.x(), P);
+}
+
+void SubFilter::shift_local(int first_local, const Eigen::VectorXd& dx) {
+  const int k = static_cast<int>(dx.size());
+  if (first_local < 0 || first_local + k > size() - n_ins_) throw Error("sub-filter: local state block out of range");
+  if (dx.allFinite()) filter_.x().segment(n_ins_ + first_local, k) -= dx;
+}
 
 void SubFilter::reset_common(const Eigen::VectorXd& x_c, const Eigen::MatrixXd& P_c, double inflation,
                              bool split_local) {

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <limits>
 
 namespace fednav::fusion {
@@ -170,7 +171,61 @@ TEST(Navigator, UnflaggedLidarFaultIsCaughtByTheChiSquareTest) {
   // without isolation the fused position would follow the 2 m slide; with it the error stays small
   const double worst = synthetic::percentile(with_fdi.horizontal, 1.0);
   EXPECT_LT(worst, 0.6);
-  EXPECT_LT(synthetic::mean(with_fdi.horizontal), 2.0 * synthetic::mean(clean.horizontal) + 0.05);
+  // isolation has a price: the slow slide passes the test and is taken into X_L; the test fires at
+  // the jump back when the spell ends, and the excluded filter (no updates) keeps that X_L, which
+  // decays only with τ: it stays on probation until ~56 s (VO + INS meanwhile) and then pulls the
+  // fused position by what is left of it (measured: 2.75x the clean mean + 0.05; 2x held while the
+  // X_L process noise was wrongly scaled by 1/β, which let its variance grow twice as fast)
+  EXPECT_LT(synthetic::mean(with_fdi.horizontal), 3.0 * synthetic::mean(clean.horizontal) + 0.05);
+}
+
+TEST(Navigator, RepeatedExclusionsDoNotDrainTheInformation) {
+  // the LiDAR flags 1 s of every 4 s as degenerate and drops it: 15 exclusions and re-admissions.
+  // A re-admission must hand the information back: a split at every re-entry took a share from
+  // the filter that held it (no-reset modes: the VO filter never regains position information and
+  // its position variance doubled at every re-admission; reset modes: the lone filter's local
+  // states were drained): σ 3-7 m at the end instead of 0.2-0.7 m, mean errors up to 2.7 m.
+  Config c;
+  c.duration = 60.0;
+  const synthetic::Scenario clean = synthetic::make_scenario(c);
+  synthetic::Scenario flagged = clean;
+  for (LidarFix& f : flagged.lidar) f.degenerate = std::fmod(f.time, 4.0) >= 2.0 && std::fmod(f.time, 4.0) < 3.0;
+  for (MainFilterMode mode : all_main_filter_modes()) {
+    NavigatorConfig nc = synthetic::matching_config(c, mode);
+    nc.lidar.degenerate_handling = DegeneracyHandling::kDrop;
+    nc.record_history = false;
+    struct Outcome {
+      double sigma = 0.0;  // horizontal position σ just before the last spell (57.99 s), m
+      double error = 0.0;  // mean horizontal error, m
+      std::size_t readmissions = 0;
+      bool finite = true;
+    };
+    auto run = [&](const synthetic::Scenario& sc) {
+      FederatedNavigator nav(nc, sc.initial);
+      Outcome out;
+      const synthetic::RunErrors e = synthetic::run(nav, sc, [&](const FederatedNavigator& n, const NavState& t) {
+        if (std::abs(t.time - 57.99) < 1e-6) out.sigma = std::sqrt(n.covariance().topLeftCorner(2, 2).trace());
+      });
+      out.error = synthetic::mean(e.horizontal);
+      out.readmissions = nav.monitor(0).stats().readmissions;
+      out.finite = all_finite(nav);
+      return out;
+    };
+    const Outcome reference = run(clean);
+    const Outcome dropped = run(flagged);
+    std::cout << to_string(mode) << ": horizontal σ " << reference.sigma << " -> " << dropped.sigma
+              << " m, mean error " << reference.error << " -> " << dropped.error << " m\n";
+    EXPECT_TRUE(dropped.finite) << to_string(mode);
+    // paper-wls as printed diverges with the consistent split of the local states (see above) and
+    // the LiDAR is not re-admitted every time
+    if (mode == MainFilterMode::kPaperWls) continue;
+    EXPECT_GE(dropped.readmissions, 15u) << to_string(mode);
+    // measured: centralized 1.06x, hybrid 1.3x, classic / classic-no-reset / adaptive 2.8-3.0x (the
+    // federated modes still lose some information at each exclusion, docs/fusion.md); the split at
+    // re-entry gave 14-26x
+    EXPECT_LT(dropped.sigma, 4.0 * reference.sigma) << to_string(mode);
+    EXPECT_LT(dropped.error, 3.0 * reference.error + 0.05) << to_string(mode);
+  }
 }
 
 TEST(Navigator, WorksWithAnySubsetOfSensors) {

@@ -2,9 +2,17 @@
 // A synthetic ground-robot run for the fusion tests and benchmark (no simulator dependency): an
 // analytic truth (zigzag or circle, 0.2-0.5 m/s, level), a 200 Hz IMU derived from it (perfect, or
 // with white noise, random-walk biases and turn-on biases of the configured IMU), LiDAR-odometry
-// fixes at 10 Hz = truth + first-order Gauss-Markov drift + white noise (the statistics sub-filter 1
-// assumes), VO fixes at 30 Hz = (1 + δk) × body velocity + white noise, and optional faults.
-// Fix times lie on the IMU grid, so a fix meets the INS at its own time.
+// fixes at 10 Hz, VO fixes at ~28.6 Hz = (1 + δk) × body velocity + white noise, and optional faults.
+// Two LiDAR error models:
+// - kGaussMarkov: truth + first-order Gauss-Markov drift + white noise (exactly what sub-filter 1
+//   assumes);
+// - kOdometry: a drifting odometry, the LiDAR module's real behaviour: the pose is integrated from
+//   the true increments with a heading error that random-walks with the distance travelled
+//   (σ_ψ √s), plus a position random walk with distance (σ_p √s), so the error grows with the
+//   distance (≈ 1–1.5 % of it with the defaults); the velocity is the true one seen through the
+//   drifted heading; white noise on top. Sub-filter 1 models it only approximately (Gauss-Markov).
+// Fix times lie on the IMU grid unless `fix_time_offset` stamps them that much before the IMU
+// sample they arrive with (their values then belong to their own time).
 
 #include <fednav/core/euler.hpp>
 #include <fednav/core/nav_state.hpp>
@@ -63,6 +71,8 @@ struct Window {
   [[nodiscard]] bool contains(double t) const { return start >= 0.0 && t >= start && t < start + duration; }
 };
 
+enum class LidarModel { kGaussMarkov, kOdometry };
+
 struct Config {
   Path path = Path::kZigzag;
   double duration = 120.0;      ///< s
@@ -81,6 +91,10 @@ struct Config {
   double lidar_pos_noise = 0.02;    ///< m
   double lidar_vel_noise = 0.05;    ///< m/s
   double lidar_att_noise = 0.005;   ///< rad
+  LidarModel lidar_model = LidarModel::kGaussMarkov;
+  double odometry_position_walk = 0.05;  ///< m/√m (kOdometry): position random walk per √(distance)
+  double odometry_heading_walk = 0.0015; ///< rad/√m (kOdometry): heading random walk per √(distance)
+  double fix_time_offset = 0.0;          ///< s, in [0, 1/imu_rate): fixes stamped before their IMU sample
   // VO errors (what sub-filter 2 models)
   double scale_constant = 0.1;      ///< the random constant δk_c
   double scale_markov = 0.02;       ///< σ of δk_m
@@ -88,7 +102,9 @@ struct Config {
   double visual_noise = 0.05;       ///< m/s per axis
   // faults
   Window camera_blackout;           ///< VO reports tracking lost
-  Window lidar_degenerate;          ///< LiDAR flags degeneracy and its output drifts at 0.2 m/s along x
+  /// LiDAR flags degeneracy (direction x) and its output slides at 0.2 m/s along x; the slide
+  /// vanishes after the spell (kGaussMarkov) or stays in the odometry (kOdometry)
+  Window lidar_degenerate;
   bool flag_degeneracy = true;      ///< false: the degenerate output is not flagged (χ² must catch it)
   unsigned seed = 1;
 };
@@ -136,6 +152,10 @@ inline Scenario make_scenario(const Config& c) {
   const double visual_dt = c.visual_every * dt;
   const double scale_phi = std::exp(-visual_dt / c.scale_tau);
   Eigen::Vector3d degenerate_offset = Eigen::Vector3d::Zero();
+  // kOdometry: integrated pose and its heading error
+  Eigen::Vector3d odometry_p = truth_at(c.path, 0.0).p;
+  Eigen::Vector3d previous_true_p = odometry_p;
+  double heading_drift = 0.0;
   for (int k = 0; k < samples; ++k) {
     const double t = k * dt;
     const Truth s = truth_at(c.path, t);
@@ -153,30 +173,54 @@ inline Scenario make_scenario(const Config& c) {
     }
     out.imu.push_back(imu);
     if (k > 0 && k % c.lidar_every == 0) {
+      const double tf = t - c.fix_time_offset;
+      const Truth sf = truth_at(c.path, tf);
       for (int i = 0; i < 9; ++i) {
         drift[i] = lidar_phi * drift[i] + drift_sigma[i] * std::sqrt(1.0 - lidar_phi * lidar_phi) * N(rng);
       }
       LidarFix fix;
-      fix.time = t;
-      fix.p_nav = s.p + drift.head<3>() + c.lidar_pos_noise * randn3();
-      fix.v_nav = s.v + drift.segment<3>(3) + c.lidar_vel_noise * randn3();
-      const Eigen::Vector3d ypr = Eigen::Vector3d(s.yaw, 0.0, 0.0) + drift.tail<3>() + c.lidar_att_noise * randn3();
-      fix.R_nav_body = from_euler_zyx({ypr[0], ypr[1], ypr[2]});
-      if (c.lidar_degenerate.contains(t)) {
-        degenerate_offset.x() += 0.2 * lidar_dt;  // the registration slides along the corridor
-        fix.degenerate = c.flag_degeneracy;
+      fix.time = tf;
+      const bool degenerate = c.lidar_degenerate.contains(t);
+      if (c.lidar_model == LidarModel::kOdometry) {
+        const Eigen::Vector3d step = sf.p - previous_true_p;
+        previous_true_p = sf.p;
+        const double ds = step.head<2>().norm();
+        heading_drift += c.odometry_heading_walk * std::sqrt(ds) * N(rng);
+        odometry_p += SO3::rot_z(heading_drift) * step;
+        odometry_p.head<2>() += c.odometry_position_walk * std::sqrt(ds) * Eigen::Vector2d(N(rng), N(rng));
+        if (degenerate) odometry_p.x() += 0.2 * lidar_dt;  // the registration slides along the corridor, for good
+        fix.p_nav = odometry_p + c.lidar_pos_noise * randn3();
+        fix.v_nav = SO3::rot_z(heading_drift) * sf.v + c.lidar_vel_noise * randn3();
+        if (degenerate) fix.v_nav.x() += 0.2;
+        const Eigen::Vector3d ypr = Eigen::Vector3d(sf.yaw + heading_drift, drift[7], drift[8]) +
+                                    c.lidar_att_noise * randn3();
+        fix.R_nav_body = from_euler_zyx({ypr[0], ypr[1], ypr[2]});
       } else {
-        degenerate_offset.setZero();
+        fix.p_nav = sf.p + drift.head<3>() + c.lidar_pos_noise * randn3();
+        fix.v_nav = sf.v + drift.segment<3>(3) + c.lidar_vel_noise * randn3();
+        const Eigen::Vector3d ypr = Eigen::Vector3d(sf.yaw, 0.0, 0.0) + drift.tail<3>() + c.lidar_att_noise * randn3();
+        fix.R_nav_body = from_euler_zyx({ypr[0], ypr[1], ypr[2]});
+        if (degenerate) {
+          degenerate_offset.x() += 0.2 * lidar_dt;  // the registration slides along the corridor
+        } else {
+          degenerate_offset.setZero();
+        }
+        fix.p_nav += degenerate_offset;
       }
-      fix.p_nav += degenerate_offset;
+      if (degenerate) {
+        fix.degenerate = c.flag_degeneracy;
+        if (c.flag_degeneracy) fix.degenerate_direction = Eigen::Vector3d::UnitX();
+      }
       out.lidar.push_back(fix);
     }
     if (k > 0 && k % c.visual_every == 0) {
       scale_m = scale_phi * scale_m + c.scale_markov * std::sqrt(1.0 - scale_phi * scale_phi) * N(rng);
+      const double tf = t - c.fix_time_offset;
+      const Truth sf = truth_at(c.path, tf);
       VisualFix fix;
-      fix.time = t;
+      fix.time = tf;
       fix.frame = VelocityFrame::kBody;
-      fix.velocity = (1.0 + c.scale_constant + scale_m) * (R.inverse() * s.v) + c.visual_noise * randn3();
+      fix.velocity = (1.0 + c.scale_constant + scale_m) * (SO3::rot_z(sf.yaw).inverse() * sf.v) + c.visual_noise * randn3();
       fix.tracking_ok = !c.camera_blackout.contains(t);
       if (!fix.tracking_ok) fix.velocity.setZero();
       out.visual.push_back(fix);
@@ -204,6 +248,14 @@ inline NavigatorConfig matching_config(const Config& c, MainFilterMode mode) {
   n.lidar.position_noise = c.lidar_pos_noise;
   n.lidar.velocity_noise = c.lidar_vel_noise;
   n.lidar.attitude_noise = c.lidar_att_noise;
+  if (c.lidar_model == LidarModel::kOdometry) {
+    // a Gauss-Markov stand-in for the odometry's random walks over ~τ at ~0.35 m/s: σ² ≈ walk² · v τ / 2
+    const double distance = 0.35 * c.lidar_tau / 2.0;
+    n.lidar.position_drift_sigma =
+        std::hypot(c.odometry_position_walk * std::sqrt(distance), c.odometry_heading_walk * std::pow(distance, 1.5));
+    n.lidar.attitude_drift_sigma = std::max(c.lidar_att_drift, c.odometry_heading_walk * std::sqrt(distance));
+    n.lidar.velocity_drift_sigma = std::max(c.lidar_vel_drift, 0.4 * n.lidar.attitude_drift_sigma);
+  }
   n.visual.scale_constant_sigma = std::max(0.2, std::abs(c.scale_constant) * 2.0);
   n.visual.scale_markov_sigma = c.scale_markov;
   n.visual.scale_tau = c.scale_tau;

@@ -70,7 +70,9 @@ struct NavigatorConfig {
   MainFilterConfig main;             ///< main-filter settings
   bool use_lidar = true;             ///< run sub-filter 1 (false: its fixes are ignored)
   bool use_visual = true;            ///< run sub-filter 2 (false: its fixes are ignored)
-  double max_fix_latency = 0.02;     ///< s, largest |fix time − INS time| accepted
+  /// s, largest |fix time − INS time| accepted; the fix is compared with the INS moved to the fix's
+  /// own time with the last IMU sample's rates (a fix between two IMU samples is not misaligned).
+  double max_fix_latency = 0.02;
   bool van_loan_every_step = false;  ///< discretise every IMU step by Van Loan (default: first order)
   bool record_history = true;        ///< keep the state after every IMU sample (history(), trajectory())
 };
@@ -145,8 +147,21 @@ class FederatedNavigator {
   [[nodiscard]] const InsLayout& layout() const { return layout_; }
 
  private:
+  // `build` makes the measurement from the INS state at the fix time; `prepare` (optional) acts on
+  // the filter that takes it before the update (the LiDAR's degenerate slide).
   FixReport process_fix(int sensor, Time time, bool finite, bool sensor_ok,
-                        const std::function<LinearMeasurement(int offset, int n_total)>& build);
+                        const std::function<LinearMeasurement(const ins::InsState&, int offset, int n_total)>& build,
+                        const std::function<void(SubFilter&)>& prepare = {});
+  // The INS state moved from the INS time back (or forward) to `time` with the last IMU sample's
+  // rates: a fix between IMU samples is compared with the INS at its own time.
+  [[nodiscard]] ins::InsState ins_state_at(Time time) const;
+  // A degenerate LiDAR fix (DegeneracyHandling::kInflate): X_L's position may have slid along the
+  // degenerate axes by up to v_slide · (time since the spell began, at the previous fix's time).
+  // During the spell and at the first fix after it, the estimated slide (X_L along those axes) is
+  // moved into lidar_offset_, which is taken out of every later LiDAR position: an odometry keeps
+  // its slide for good, while the Gauss-Markov X_L would decay it towards zero (τ).
+  void inflate_degenerate_slide(SubFilter& f, const LidarFix& fix, std::optional<Time> previous);
+  void absorb_degenerate_slide(SubFilter& f);
   void predict_to_ins_time();
   void fuse_and_feed_back();
   void feed_back(const Eigen::VectorXd& dx);
@@ -164,6 +179,10 @@ class FederatedNavigator {
   std::array<double, 2> beta_{};
   std::array<std::optional<Time>, 2> last_fix_time_;
   int lidar_states_ = 0;
+  std::optional<Time> degenerate_since_;  // start of the current degenerate LiDAR spell
+  double degenerate_elapsed_ = 0.0;       // s, of that spell at the last degenerate fix
+  Eigen::MatrixXd degenerate_axes_;       // of the current (or last) spell, measured axes
+  Eigen::Vector3d lidar_offset_ = Eigen::Vector3d::Zero();  // estimated odometry slide, nav
   Eigen::MatrixXd Phi_acc_;
   Eigen::MatrixXd Q_acc_;
   Eigen::MatrixXd P_global_;

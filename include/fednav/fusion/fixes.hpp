@@ -21,6 +21,9 @@ struct LidarFix {
   /// (Z-Y-X Euler, rad)]. All zero = "not given": the filter's configured noise is used.
   Eigen::Matrix<double, 9, 9> covariance = Eigen::Matrix<double, 9, 9>::Zero();
   bool degenerate = false;  ///< the registration flagged a degenerate geometry (corridor, open space)
+  /// Unit vector (nav axes) along which a degenerate registration is unconstrained (a corridor's
+  /// axis); zero = not known (every horizontal direction is treated as unconstrained).
+  Eigen::Vector3d degenerate_direction = Eigen::Vector3d::Zero();
 };
 
 /// The frame a visual-odometry velocity is expressed in.

@@ -66,6 +66,11 @@ class HealthMonitor {
   [[nodiscard]] bool healthy() const { return health_ == Health::kHealthy; }
   /// Mean NIS / m over the window (1 for a consistent filter; 1 when empty).
   [[nodiscard]] double innovation_ratio() const;
+  /// Covariance scale of the recent innovations beyond what a consistent filter shows: the
+  /// weighted least-squares estimate ŝ = Σ w_j NIS_j / Σ w_j m_j of E[NIS_j] = s m_j over the window
+  /// (w_j = decay^age, newest 1), divided by χ²_p(ν)/ν (ν = (Σ w m)²/Σ w² m, its effective dof)
+  /// and floored at 1. 1 when the window is empty.
+  [[nodiscard]] double innovation_scale(double decay, double probability) const;
   [[nodiscard]] const HealthStats& stats() const { return stats_; }
 
  private:
@@ -80,6 +85,7 @@ class HealthMonitor {
   HealthStats stats_;
   mutable std::map<int, double> gate_cache_;
   mutable std::map<int, double> window_cache_;
+  mutable std::map<long, double> scale_cache_;  // χ²_p(ν)/ν by round(100 ν)
 };
 
 }  // namespace fednav::fusion

@@ -43,6 +43,15 @@ struct GaussMarkovStates {
   void discretize(double dt, Eigen::VectorXd& phi, Eigen::VectorXd& qd) const;
 };
 
+/// What sub-filter 1 does with a fix flagged `degenerate`.
+enum class DegeneracyHandling {
+  kDrop,     ///< the whole fix is refused and the sub-filter flagged (excluded until it recovers)
+  /// the fix is used along the constrained directions: the LiDAR position error X_L may slide along
+  /// the degenerate direction (its variance grows by (v_slide T)² over a degenerate spell of length
+  /// T) and the velocity rows along it get v_slide² more noise; heading, pitch, roll are kept.
+  kInflate,
+};
+
 /// LiDAR error model and noise of sub-filter 1.
 struct LidarErrorConfig {
   double tau = 120.0;                   ///< s, correlation time of X_L (the paper: 100–150 s)
@@ -55,6 +64,8 @@ struct LidarErrorConfig {
   /// Prior σ of X_L at start as a fraction of the stationary σ: the odometry starts at the known
   /// initial pose, so its errors start near zero. 1 = stationary prior.
   double initial_fraction = 0.1;
+  DegeneracyHandling degenerate_handling = DegeneracyHandling::kInflate;  ///< use of degenerate fixes
+  double degenerate_slide_speed = 0.3;  ///< m/s, v_slide: fastest plausible slide of a degenerate registration
 };
 
 /// Scale-factor model and noise of sub-filter 2.
@@ -71,10 +82,16 @@ struct VisualErrorConfig {
 [[nodiscard]] GaussMarkovStates visual_scale_states(const VisualErrorConfig& config);
 
 /// The measurement of eqs. 12–13. The LiDAR error states start at column `local_offset` of an
-/// `n_total`-column H.
+/// `n_total`-column H. A degenerate fix with DegeneracyHandling::kInflate gets v_slide² more noise on
+/// its velocity rows along the degenerate direction (degenerate_axes).
 [[nodiscard]] LinearMeasurement make_lidar_measurement(const InsLayout& layout, const ins::InsState& ins,
                                                        const LidarFix& fix, const LidarErrorConfig& config,
                                                        int local_offset, int n_total);
+
+/// The unconstrained directions of a degenerate fix in the measured axes (2 for k12, 3 for k15), as
+/// orthonormal columns: the horizontal part of `degenerate_direction`, or every horizontal axis
+/// when it is zero.
+[[nodiscard]] Eigen::MatrixXd degenerate_axes(const InsLayout& layout, const LidarFix& fix);
 
 /// The measurement of eqs. 16–17. The two scale states start at column `scale_offset`.
 [[nodiscard]] LinearMeasurement make_visual_measurement(const InsLayout& layout, const ins::InsState& ins,

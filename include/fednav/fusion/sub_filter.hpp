@@ -46,6 +46,13 @@ class SubFilter {
   void reset_common(const Eigen::VectorXd& x_c, const Eigen::MatrixXd& P_c, double inflation = 1.0,
                     bool split_local = true);
 
+  /// Adds the PSD matrix dP to the covariance of the local states first_local .. first_local +
+  /// dP.rows() − 1 (0 = the first local state), e.g. a LiDAR error that may slide.
+  void add_local_covariance(int first_local, const Eigen::MatrixXd& dP);
+  /// Moves the local states first_local .. first_local + dx.size() − 1 by −dx (their mean only: the
+  /// caller takes dx out of the sensor's output instead, e.g. a LiDAR offset held constant).
+  void shift_local(int first_local, const Eigen::VectorXd& dx);
+
   [[nodiscard]] int n_ins() const { return n_ins_; }
   [[nodiscard]] int size() const { return filter_.size(); }
   /// Column of the first local state.

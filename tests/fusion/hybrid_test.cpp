@@ -1,0 +1,179 @@
+// The hybrid main filter (corrected eqs. 18–19), the weighted least-squares innovation scale that
+// drives it, the use of degenerate LiDAR fixes along their constrained directions, and fixes
+// compared with the INS at their own time.
+#include "fusion/synthetic_scenario.hpp"
+
+#include <fednav/fusion/chi_square.hpp>
+#include <fednav/fusion/health_monitor.hpp>
+#include <fednav/fusion/main_filter.hpp>
+#include <fednav/fusion/sub_filter.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace fednav::fusion {
+namespace {
+
+LocalEstimate estimate(int id, const Eigen::Vector2d& x, const Eigen::Matrix2d& P, double scale = 1.0) {
+  LocalEstimate e;
+  e.id = id;
+  e.x = x;
+  e.P = P;
+  e.innovation_scale = scale;
+  return e;
+}
+
+TEST(HybridMainFilter, ConsistentSubFiltersFuseByMinimumVariance) {
+  const auto hybrid = make_main_filter(MainFilterMode::kHybrid, {});
+  const auto classic = make_main_filter(MainFilterMode::kClassic, {});
+  Eigen::Matrix2d P1, P2;
+  P1 << 1.0, 0.3, 0.3, 0.5;
+  P2 << 0.2, -0.05, -0.05, 2.0;
+  const std::vector<LocalEstimate> in = {estimate(0, {1.0, -1.0}, P1), estimate(1, {0.5, 2.0}, P2)};
+  const FusedEstimate h = hybrid->fuse(in);
+  const FusedEstimate c = classic->fuse(in);
+  EXPECT_LT((h.x - c.x).norm(), 1e-12);  // a = P_g P₁⁻¹, b = P_g P₂⁻¹, a + b = I
+  EXPECT_LT((h.P - c.P).norm(), 1e-12);
+  EXPECT_TRUE(h.reset);
+  EXPECT_NEAR(h.beta[0] + h.beta[1], 1.0, 1e-12);
+  // β are the information shares tr(a_i)/n
+  const Eigen::Matrix2d a = c.P * P1.inverse();
+  EXPECT_NEAR(h.beta[0], a.trace() / 2.0, 1e-9);
+}
+
+TEST(HybridMainFilter, AnInconsistentSubFilterLosesWeight) {
+  const auto hybrid = make_main_filter(MainFilterMode::kHybrid, {});
+  const Eigen::Matrix2d I = Eigen::Matrix2d::Identity();
+  const FusedEstimate equal = hybrid->fuse({estimate(0, {0.0, 0.0}, I), estimate(1, {1.0, 1.0}, I)});
+  const FusedEstimate skewed = hybrid->fuse({estimate(0, {0.0, 0.0}, I, 4.0), estimate(1, {1.0, 1.0}, I)});
+  EXPECT_NEAR(equal.x[0], 0.5, 1e-12);
+  EXPECT_NEAR(skewed.x[0], 0.8, 1e-12);  // weights 1/4 : 1
+  EXPECT_NEAR(skewed.beta[0], 0.2, 1e-12);
+  // a scale below one (over-dispersed by chance the other way) is not used to sharpen a sub-filter
+  const FusedEstimate low = hybrid->fuse({estimate(0, {0.0, 0.0}, I, 0.25), estimate(1, {1.0, 1.0}, I)});
+  EXPECT_NEAR(low.x[0], 0.5, 1e-12);
+}
+
+TEST(HealthMonitor, InnovationScaleIsAWeightedLeastSquaresEstimateBeyondChance) {
+  HealthMonitor consistent;
+  for (int k = 0; k < 10; ++k) consistent.record(7.0, 7);  // NIS = m: a consistent filter
+  EXPECT_DOUBLE_EQ(consistent.innovation_scale(0.8, 0.99), 1.0);
+  EXPECT_DOUBLE_EQ(HealthMonitor().innovation_scale(0.8, 0.99), 1.0);  // no innovations yet
+
+  // the estimate is ŝ = Σ w NIS / Σ w m divided by the consistency allowance χ²_p(ν)/ν
+  // (redundant = false: the windowed test does not exclude and clear the window)
+  HealthMonitor large;
+  for (int k = 0; k < 10; ++k) large.record(70.0, 7, false);
+  double sw = 0.0, sw2 = 0.0, w = 1.0;
+  for (int k = 0; k < 10; ++k, w *= 0.8) {
+    sw += w * 7.0;
+    sw2 += w * w * 7.0;
+  }
+  const double nu = sw * sw / sw2;
+  EXPECT_NEAR(large.innovation_scale(0.8, 0.99), 10.0 / (chi_square_quantile(0.99, nu) / nu), 1e-2);
+
+  // recent innovations weigh more: a fault that is ending scores lower than one that is starting
+  HealthMonitor ending, starting;
+  for (int k = 0; k < 10; ++k) {
+    ending.record(k < 5 ? 100.0 : 7.0, 7, false);
+    starting.record(k < 5 ? 7.0 : 100.0, 7, false);
+  }
+  EXPECT_GT(starting.innovation_scale(0.8, 0.99), 2.0 * ending.innovation_scale(0.8, 0.99));
+  EXPECT_GT(ending.innovation_scale(0.8, 0.99), 1.0);
+}
+
+TEST(SubFilter, LocalStatesKeepTheirOwnProcessNoise) {
+  // the information-sharing factor splits the common process noise only: the local states (the
+  // LiDAR's drift, the VO scale) are not shared, so their driving noise is not inflated by 1/β.
+  GaussMarkovStates local;
+  local.tau = {10.0};
+  local.sigma = {1.0};
+  local.initial_sigma = {0.0};
+  const Eigen::MatrixXd P0 = Eigen::MatrixXd::Identity(2, 2);
+  SubFilter f(2, local, P0);
+  const double p_local0 = f.filter().P()(2, 2);
+  f.predict(Eigen::MatrixXd::Identity(2, 2), 0.1 * Eigen::MatrixXd::Identity(2, 2), 4.0, 1.0);
+  Eigen::VectorXd phi, q;
+  local.discretize(1.0, phi, q);
+  EXPECT_NEAR(f.filter().P()(2, 2), phi[0] * phi[0] * p_local0 + q[0], 1e-12);
+  EXPECT_NEAR(f.filter().P()(0, 0), 1.0 + 4.0 * 0.1, 1e-12);  // common block: Q/β
+}
+
+synthetic::RunErrors run(const synthetic::Config& c, const NavigatorConfig& nc, std::vector<Health>* lidar_health = nullptr) {
+  const synthetic::Scenario sc = synthetic::make_scenario(c);
+  FederatedNavigator nav(nc, sc.initial);
+  synthetic::RunErrors e = synthetic::run(nav, sc);
+  if (lidar_health) {
+    for (const FixReport& r : e.lidar_reports) lidar_health->push_back(r.health);
+  }
+  return e;
+}
+
+TEST(Navigator, DegenerateLidarFixesAreUsedAlongTheirConstrainedDirections) {
+  synthetic::Config c;
+  c.duration = 60.0;
+  c.seed = 3;
+  c.lidar_model = synthetic::LidarModel::kOdometry;
+  c.lidar_degenerate = {25.0, 10.0};  // slides 2 m along x, for good
+  NavigatorConfig nc = synthetic::matching_config(c, MainFilterMode::kHybrid);
+  std::vector<Health> health;
+  const auto inflate = run(c, nc, &health);
+  std::size_t updated = 0, during = 0;
+  for (std::size_t i = 0; i < inflate.lidar_reports.size(); ++i) {
+    const double t = 0.1 * static_cast<double>(i + 1);
+    if (!c.lidar_degenerate.contains(t)) continue;
+    ++during;
+    updated += inflate.lidar_reports[i].outcome == FixOutcome::kUpdated;
+  }
+  EXPECT_GT(during, 90u);
+  EXPECT_GT(updated, during * 9 / 10);  // the degenerate fixes still update (heading, the other axis)
+  EXPECT_EQ(health.back(), Health::kHealthy);
+  // the permanent 2 m slide of the odometry does not reach the fused position
+  EXPECT_LT(synthetic::percentile(inflate.horizontal, 1.0), 0.4);
+  // dropping the fixes instead loses the LiDAR for good: after the spell its output is 2 m off and
+  // it never passes the re-admission test
+  nc.lidar.degenerate_handling = DegeneracyHandling::kDrop;
+  std::vector<Health> dropped;
+  (void)run(c, nc, &dropped);
+  EXPECT_EQ(dropped.back(), Health::kProbation);
+}
+
+// Largest horizontal error after the first second of a scenario.
+double max_error_after_1s(const synthetic::Scenario& sc, const NavigatorConfig& nc) {
+  FederatedNavigator nav(nc, sc.initial);
+  const synthetic::RunErrors e = synthetic::run(nav, sc);
+  double worst = 0.0;
+  for (std::size_t k = 200; k < e.horizontal.size(); ++k) worst = std::max(worst, e.horizontal[k]);
+  for (const FixReport& r : e.lidar_reports) EXPECT_EQ(r.outcome, FixOutcome::kUpdated);
+  return worst;
+}
+
+TEST(Navigator, FixesAreComparedWithTheInsAtTheirOwnTime) {
+  // perfect IMU and error-free fixes stamped 3.5 ms before the IMU sample they arrive with, a filter
+  // that trusts them to 0.1 mm: the INS moved back to each fix's time agrees with them, while fixes
+  // taken at the INS time would hold the solution 3.5 ms behind (1.2 mm at 0.35 m/s).
+  synthetic::Config c;
+  c.path = synthetic::Path::kCircle;
+  c.duration = 6.0;
+  c.imu_noise = false;
+  c.lidar_pos_drift = c.lidar_vel_drift = c.lidar_att_drift = 0.0;
+  c.lidar_pos_noise = c.lidar_vel_noise = c.lidar_att_noise = 0.0;
+  c.fix_time_offset = 0.0035;
+  NavigatorConfig nc = synthetic::matching_config(c, MainFilterMode::kCentralized);
+  nc.use_visual = false;
+  nc.lidar.position_drift_sigma = nc.lidar.velocity_drift_sigma = nc.lidar.attitude_drift_sigma = 1e-6;
+  nc.lidar.position_noise = 1e-4;
+  nc.lidar.velocity_noise = 1e-4;
+  nc.lidar.attitude_noise = 1e-5;
+  nc.faults.gate_probability = 0.0;
+  const synthetic::Scenario sc = synthetic::make_scenario(c);
+  EXPECT_LT(max_error_after_1s(sc, nc), 1e-5);
+  // the same fixes stamped with their arrival time (the IMU sample after them): 3.5 ms behind
+  synthetic::Scenario late = sc;
+  for (LidarFix& f : late.lidar) f.time += c.fix_time_offset;
+  EXPECT_GT(max_error_after_1s(late, nc), 1e-3);
+}
+
+}  // namespace
+}  // namespace fednav::fusion
