@@ -1,0 +1,226 @@
+// bench_lidar_odometry: the scan-to-map LiDAR odometry (lidar::Odometry) on simulated office
+// datasets, full length, against ground truth from the known initial pose; beside it, in the same
+// process, plain frame-to-frame point-to-plane ICP from the registration module (the baseline) and,
+// when it was built as a peer (bench/lidar_odometry.cmake), KISS-ICP's C++ pipeline, single thread.
+// Figures per method: horizontal position error mean / p95 (m), relative translation error (% of
+// 10 m segments, KITTI style), final horizontal error, ms per scan (median, wall clock), failures.
+//
+// Usage: bench_lidar_odometry [DATASET_DIR ...] [--scans N]
+//        default datasets: /work/simdata/office_zigzag /work/simdata/office_circle
+#include <fednav/cloud/voxel_grid.hpp>
+#include <fednav/core/trajectory.hpp>
+#include <fednav/io/dataset.hpp>
+#include <fednav/lidar/odometry.hpp>
+#include <fednav/registration/icp.hpp>
+
+#ifdef FEDNAV_HAVE_KISS_ICP
+#include <kiss_icp/pipeline/KissICP.hpp>
+#endif
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <numeric>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace fednav;
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
+
+struct Run {
+  std::string method;
+  std::vector<double> times;  // the instant each pose refers to
+  std::vector<SE3> poses;     // T_world_body
+  std::vector<double> ms;
+  int failures = 0;
+  int degenerate = 0;
+};
+
+struct Metrics {
+  double mean = 0, p95 = 0, final = 0, rte = 0, ms = 0;
+};
+
+Metrics evaluate(const Run& run, const Trajectory& gt) {
+  Metrics m;
+  std::vector<double> err;
+  std::vector<SE3> ref;
+  for (std::size_t i = 0; i < run.poses.size(); ++i) {
+    const auto T = gt.interpolate(std::min(run.times[i], gt.times().back()));
+    ref.push_back(T ? *T : gt.poses().back());
+    err.push_back((run.poses[i].translation() - ref.back().translation()).head<2>().norm());
+  }
+  m.mean = err.empty() ? 0 : std::accumulate(err.begin(), err.end(), 0.0) / static_cast<double>(err.size());
+  m.p95 = percentile(err, 0.95);
+  m.final = err.empty() ? 0 : err.back();
+  // Relative translation error over 10 m of ground-truth path, from every scan.
+  std::vector<double> dist(ref.size(), 0.0);
+  for (std::size_t i = 1; i < ref.size(); ++i) dist[i] = dist[i - 1] + (ref[i].translation() - ref[i - 1].translation()).norm();
+  double sum = 0;
+  int n = 0;
+  for (std::size_t i = 0, j = 0; i < ref.size(); ++i) {
+    while (j < ref.size() && dist[j] - dist[i] < 10.0) ++j;
+    if (j >= ref.size()) break;
+    const SE3 d_gt = ref[i].inverse() * ref[j];
+    const SE3 d_est = run.poses[i].inverse() * run.poses[j];
+    sum += (d_gt.inverse() * d_est).translation().norm() / (dist[j] - dist[i]);
+    ++n;
+  }
+  m.rte = n > 0 ? 100.0 * sum / n : 0.0;
+  m.ms = median(run.ms);
+  return m;
+}
+
+template <class F>
+double wall_ms(F&& f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  f();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Run run_fednav(const io::Dataset& data, std::size_t scans, const SE3& T_bl, const SE3& T0) {
+  Run run;
+  run.method = "fednav scan-to-map";
+  lidar::Odometry odometry({}, T_bl, T0);
+  for (std::size_t i = 0; i < scans; ++i) {
+    const LidarScan scan = data.load_lidar_scan(i);
+    lidar::OdometryResult r;
+    run.ms.push_back(wall_ms([&] { r = odometry.process(scan); }));
+    run.times.push_back(r.time);
+    run.poses.push_back(r.T_world_body);
+    run.failures += r.valid ? 0 : 1;
+    run.degenerate += r.degenerate ? 1 : 0;
+  }
+  return run;
+}
+
+// The baseline: each scan (0.25 m voxels, not de-skewed) registered to the previous one with
+// point-to-plane ICP from the constant-velocity guess.
+Run run_frame_to_frame(const io::Dataset& data, std::size_t scans, const SE3& T_bl, const SE3& T0) {
+  Run run;
+  run.method = "frame-to-frame ICP";
+  registration::IcpConfig config;
+  config.max_correspondence_distance = 1.0;
+  config.final_correspondence_distance = 0.3;
+  config.fail_on_degenerate = false;
+  std::optional<registration::IcpTarget> target;
+  SE3 pose = T0, delta;  // delta: T_prev_curr of the LiDAR
+  for (std::size_t i = 0; i < scans; ++i) {
+    const LidarScan scan = data.load_lidar_scan(i);
+    run.ms.push_back(wall_ms([&] {
+      cloud::PointCloud cloud;
+      for (const LidarPoint& p : scan.points) {
+        const Eigen::Vector3d q(p.x, p.y, p.z);
+        if (q.allFinite() && q.norm() > 0.5 && q.norm() < 30.0) cloud.points.push_back(q);
+      }
+      cloud = cloud::voxel_downsample(cloud, 0.25);
+      if (target) {
+        const registration::RegistrationResult r = registration::icp(cloud.points, *target, delta, config);
+        if (r.converged) {
+          delta = r.T_target_source;
+        } else {
+          ++run.failures;
+        }
+        pose = pose * T_bl * delta * T_bl.inverse();
+      }
+      target.emplace(cloud, 10);
+    }));
+    run.times.push_back(scan.time);
+    run.poses.push_back(pose);
+  }
+  return run;
+}
+
+#ifdef FEDNAV_HAVE_KISS_ICP
+// KISS-ICP, its indoor settings (voxel = max_range / 100 with max_range 30 m → 0.3 m would be its
+// default rule; 0.5 m as ours), one thread. Its pose refers to the sweep's end (it de-skews there).
+Run run_kiss(const io::Dataset& data, std::size_t scans, const SE3& T_bl, const SE3& T0) {
+  Run run;
+  run.method = "KISS-ICP (peer)";
+  kiss_icp::pipeline::KISSConfig config;
+  config.voxel_size = 0.5;
+  config.max_range = 30.0;
+  config.min_range = 0.5;
+  config.max_num_threads = 1;
+  kiss_icp::pipeline::KissICP kiss(config);
+  for (std::size_t i = 0; i < scans; ++i) {
+    const LidarScan scan = data.load_lidar_scan(i);
+    double t_end = 0.0;
+    run.ms.push_back(wall_ms([&] {
+      std::vector<Eigen::Vector3d> frame;
+      std::vector<double> stamps;
+      frame.reserve(scan.points.size());
+      for (const LidarPoint& p : scan.points) {
+        frame.emplace_back(p.x, p.y, p.z);
+        stamps.push_back(p.time_offset);
+        t_end = std::max(t_end, static_cast<double>(p.time_offset));
+      }
+      kiss.RegisterFrame(frame, stamps);
+    }));
+    const Eigen::Matrix4d M = kiss.pose().matrix();
+    run.times.push_back(scan.time + t_end);
+    run.poses.push_back(T0 * T_bl * SE3(M) * T_bl.inverse());
+  }
+  return run;
+}
+#endif
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> dirs;
+  std::size_t max_scans = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--scans" && i + 1 < argc) {
+      max_scans = std::stoul(argv[++i]);
+    } else {
+      dirs.push_back(a);
+    }
+  }
+  if (dirs.empty()) dirs = {"/work/simdata/office_zigzag", "/work/simdata/office_circle"};
+
+  std::printf("| dataset | method | scans | horiz. err mean (m) | p95 (m) | final (m) | RTE %% / 10 m | ms/scan median | failed | degenerate |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const std::string& dir : dirs) {
+    const io::Dataset data = io::Dataset::open(dir);
+    if (!data.sensors().lidar || data.groundtruth().empty()) {
+      std::fprintf(stderr, "%s: no lidar0 or no ground truth, skipped\n", dir.c_str());
+      continue;
+    }
+    Trajectory gt;
+    for (const NavState& s : data.groundtruth()) gt.push_back(s.time, s.T_world_body);
+    const SE3 T_bl = data.sensors().lidar->T_body_sensor;
+    std::size_t scans = data.lidar_index().size();
+    if (max_scans > 0) scans = std::min(scans, max_scans);
+    const double t0 = data.lidar_index().front().time;
+    const SE3 T0 = gt.interpolate(t0).value_or(gt.poses().front());
+    std::vector<Run> runs;
+    runs.push_back(run_fednav(data, scans, T_bl, T0));
+    runs.push_back(run_frame_to_frame(data, scans, T_bl, T0));
+#ifdef FEDNAV_HAVE_KISS_ICP
+    runs.push_back(run_kiss(data, scans, T_bl, T0));
+#endif
+    std::string name = dir.substr(dir.find_last_of('/') + 1);
+    for (const Run& run : runs) {
+      const Metrics m = evaluate(run, gt);
+      std::printf("| %s | %s | %zu | %.3f | %.3f | %.3f | %.2f | %.1f | %d | %d |\n", name.c_str(), run.method.c_str(),
+                  run.poses.size(), m.mean, m.p95, m.final, m.rte, m.ms, run.failures, run.degenerate);
+    }
+    std::fflush(stdout);
+  }
+  return 0;
+}

@@ -1,0 +1,128 @@
+#pragma once
+/// @file
+/// LiDAR odometry: each scan is de-skewed and registered against a local map of the previous
+/// scans (scan-to-map), giving the pose, velocity and attitude of the body that sub-filter 1 of
+/// the federated filter takes (NOTES.md §5, eqs. 9–13), with a covariance and the registration's
+/// degeneracy flag (a featureless corridor constrains nothing along it).
+///
+/// CONTRACT (the pipeline codes against these names; the lidar helper owns the inside and may add
+/// fields, not rename or remove them).
+
+#include <fednav/core/se3.hpp>
+#include <fednav/core/sensor_data.hpp>
+#include <fednav/core/time.hpp>
+#include <fednav/lidar/adaptive_threshold.hpp>
+#include <fednav/lidar/scan_to_map.hpp>
+#include <fednav/lidar/voxel_map.hpp>
+#include <fednav/registration/registration_result.hpp>
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace fednav::lidar {
+
+/// Settings; defaults for a 16-line LiDAR indoors at ground-robot speeds. Each scan: range filter →
+/// de-skew (constant velocity, or the given prediction) → subsample at `frame_voxel_size` (what
+/// enters the map) and at `registration_voxel_size` (what is registered) → ICP against the local
+/// map from the prediction → map update and crop.
+struct OdometryConfig {
+  /// Returns closer than this to the LiDAR are dropped (m): the robot itself. ≥ 0.
+  double min_range = 0.5;
+  /// Returns farther than this are dropped (m). > min_range. Also the lever arm of the adaptive
+  /// threshold's rotation term.
+  double max_range = 30.0;
+  /// Motion compensation of each sweep (deskew.hpp). false → points used as measured.
+  bool deskew = true;
+  /// The pose refers to scan.time + this fraction of the sweep's span (its largest point time
+  /// offset). Range [0, 1]; 0.5, the middle, keeps the constant-velocity loop stable (deskew.hpp).
+  double reference_fraction = 0.5;
+  /// Subsampling of the de-skewed scan before it enters the map (m). > 0; about half the map voxel.
+  double frame_voxel_size = 0.25;
+  /// Subsampling of the scan that is registered (m). > 0; larger → faster, less precise.
+  double registration_voxel_size = 0.5;
+  /// The local map: voxel size, points per voxel, crop radius around the robot, plane tests.
+  VoxelMapConfig map;
+  /// The correspondence distance, adapted to the prediction's errors.
+  AdaptiveThresholdConfig threshold;
+  /// The scan-to-map ICP (kernel, iterations, degeneracy thresholds and handling).
+  ScanToMapConfig icp;
+  /// Fewer returns than this within the range limits → the scan is rejected (valid = false). ≥ 1.
+  std::size_t min_points = 100;
+  /// The pose covariance is scale · σ² H⁻¹ (σ² the robust residual variance, H the normal
+  /// equations); > 0. ICP's own covariance ignores the map's errors: raise it to be conservative.
+  double covariance_scale = 1.0;
+  /// Floors added to the covariance's diagonal: position (m) ...
+  double min_position_sigma = 0.005;
+  /// ... and rotation (rad).
+  double min_rotation_sigma = 0.001;
+  /// Standard deviation given to the position along a direction where the registration was
+  /// degenerate and the prediction was held (m): the odometry knows nothing there. > 0.
+  double degenerate_sigma = 1.0;
+};
+
+/// The odometry's estimate after one scan.
+struct OdometryResult {
+  Time time = 0.0;        ///< s, the instant the pose refers to (the scan is de-skewed to it)
+  SE3 T_world_body;       ///< body pose in the odometry's world frame (= the initial pose's frame)
+  Eigen::Vector3d velocity_world = Eigen::Vector3d::Zero();  ///< body velocity, m/s, world axes
+  /// Covariance of the pose error, [position (m, world axes); rotation (rad, world axes)].
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity();
+  bool valid = false;       ///< false: registration failed, the pose is a prediction only
+  bool degenerate = false;  ///< the registration was poorly constrained in some direction
+  /// Smallest / largest eigenvalue of the translation block of the ICP normal equations (the
+  /// dimensionless part: rotation eigenvalues are in m²); 0 → unconstrained, 1 → isotropic.
+  double degeneracy = 0.0;
+  std::string status;       ///< "ok", or why not
+  double seconds = 0.0;     ///< CPU time of this scan
+
+  // Diagnostics.
+  registration::Degeneracy degeneracy_detail;  ///< eigenvalues and weakest directions of H / Σw
+  int iterations = 0;                   ///< ICP iterations
+  std::size_t correspondences = 0;      ///< ICP pairs at the last iteration
+  std::size_t planar_correspondences = 0;  ///< of which point-to-plane
+  double correspondence_distance = 0.0;  ///< the adaptive threshold used (m)
+  std::size_t input_points = 0;         ///< returns within the range limits
+  std::size_t registered_points = 0;    ///< points registered after subsampling
+  std::size_t map_points = 0;           ///< points in the local map after this scan
+};
+
+/// Scan-to-map LiDAR odometry.
+class Odometry {
+ public:
+  /// `T_body_lidar`: the LiDAR's mounting; `T_world_body0`: the pose of the body at the first scan.
+  /// Throws fednav::Error when the configuration is out of range.
+  explicit Odometry(const OdometryConfig& config = {}, const SE3& T_body_lidar = SE3(),
+                    const SE3& T_world_body0 = SE3());
+  ~Odometry();
+  Odometry(const Odometry&) = delete;
+  Odometry& operator=(const Odometry&) = delete;
+  Odometry(Odometry&&) noexcept;
+  Odometry& operator=(Odometry&&) noexcept;
+
+  /// Processes one scan (points in the LiDAR frame, per-point time offsets). `predicted_T_world_body`
+  /// (e.g. from the INS at the result time) replaces the constant-velocity guess when given.
+  /// An empty or unusable scan gives a result with valid = false and the reason in status; the
+  /// odometry then goes on from the prediction (the map is not updated). The result refers to
+  /// reference_time(scan): points are de-skewed to it and the prediction is wanted there.
+  /// A scan not later than the previous one is rejected the same way.
+  OdometryResult process(const LidarScan& scan, const std::optional<SE3>& predicted_T_world_body = std::nullopt);
+
+  /// The instant a result for `scan` refers to: scan.time + reference_fraction × the sweep's span
+  /// (the span of the previous scans when this one has no points).
+  [[nodiscard]] Time reference_time(const LidarScan& scan) const;
+
+  /// The local map's points (world frame).
+  [[nodiscard]] std::vector<Eigen::Vector3d> map_points() const;
+  [[nodiscard]] const OdometryConfig& config() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fednav::lidar

@@ -1,0 +1,29 @@
+#pragma once
+/// @file
+/// From a LidarScan to the point sets the odometry works on: the returns within the range limits
+/// with their time offsets, and voxel subsampling that keeps one original point per voxel (the
+/// first met; KISS-ICP's choice: no averaging across surfaces, and cheap).
+
+#include <fednav/core/sensor_data.hpp>
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace fednav::lidar {
+
+/// Points in the LiDAR frame with the time of each after the sweep's start (s).
+struct TimedPoints {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<double> times;
+};
+
+/// The finite returns of `scan` with min_range ≤ ‖p‖ ≤ max_range (m, LiDAR frame).
+/// Throws fednav::Error when min_range > max_range.
+[[nodiscard]] TimedPoints scan_points(const LidarScan& scan, double min_range, double max_range);
+
+/// The first point of every occupied voxel of edge `voxel_size` (m), in input order.
+/// Throws fednav::Error when voxel_size is not a positive finite number.
+[[nodiscard]] std::vector<Eigen::Vector3d> voxel_subsample(const std::vector<Eigen::Vector3d>& points, double voxel_size);
+
+}  // namespace fednav::lidar
