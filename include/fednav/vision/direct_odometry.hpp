@@ -1,0 +1,93 @@
+#pragma once
+/// @file
+/// Direct sparse monocular odometry in the manner of DSO (Engel, Koltun, Cremers, "Direct Sparse
+/// Odometry", IEEE TPAMI 2018), the paper's visual front end (NOTES.md §4):
+///
+/// - undistortion by a remap table, image pyramids with gradients;
+/// - region-adaptive selection of high-gradient points (point_selection.hpp);
+/// - the photometric error of each point over DSO's 8-pixel pattern with Huber weights and an affine
+///   brightness transfer cur ≈ e^a · ref + b per frame (DSO eq. 4);
+/// - coarse-to-fine Levenberg–Marquardt tracking of each frame against the latest keyframe (SE(3)
+///   and a, b), from the constant-motion guess or the optional rotation prior;
+/// - monocular initialisation: the first keyframe's inverse depths start at 1 and are optimised
+///   jointly with the pose of each following frame (Schur complement on the depths), regularised
+///   towards 1 until the baseline is large enough (DSO's CoarseInitializer idea);
+/// - a per-point inverse-depth filter: epipolar search while the depth is uncertain, Gauss–Newton
+///   afterwards, fused in information form, with a scale anchor: the points that were mature when
+///   the keyframe was made keep their median inverse depth and each frame's translation is rescaled
+///   to match (without it tracking and depth filter feed each other a slightly short translation and
+///   the map shrinks keyframe by keyframe);
+/// - keyframes on optical flow, lost view or brightness change; new keyframes take their depths
+///   from the previous keyframe's points;
+/// - lost tracking (too few points, too high residual) → tracking_ok false, "lost: ...", and a new
+///   initialisation that continues from the last good pose.
+///
+/// What DSO has and this does not: the sliding-window photometric bundle adjustment with
+/// marginalisation, photometric calibration (response, vignette), exposure times. See docs/vision.md.
+
+#include <fednav/vision/point_selection.hpp>
+#include <fednav/vision/visual_odometry.hpp>
+
+#include <memory>
+
+namespace fednav::vision {
+
+/// Frame-to-keyframe tracking.
+struct DirectTrackingConfig {
+  float huber_threshold = 9.0f;     ///< grey levels (DSO: 9); lower → more robust, slower convergence
+  float outlier_threshold = 40.0f;  ///< grey levels; a pattern residual beyond it is dropped at level 0
+                                    ///< (doubled per coarser level); lower → stricter
+  int iterations_fine = 6;          ///< LM iterations at level 0
+  int iterations_coarse = 12;       ///< LM iterations at the coarsest level (linear in between)
+  double affine_prior = 50.0;       ///< weight (1/σ² in grey² units) pulling a, b to the keyframe's; higher → stiffer
+  double max_rms = 22.0;            ///< grey levels; above → lost
+  double min_inlier_ratio = 0.4;    ///< share of the projected pattern residuals kept; below → lost
+  int min_points = 40;              ///< fewer usable points → lost
+  double max_gain_change = 1.1;     ///< |a| (log gain) against the keyframe; above → lost (a black or
+                                    ///< saturated frame is "explained" by a gain of 0 otherwise)
+  double min_contrast = 3.0;        ///< grey levels, standard deviation of the frame; below → blank, lost
+};
+
+/// Monocular initialisation.
+struct DirectInitConfig {
+  double min_parallax = 0.06;      ///< |t| · median inverse depth to accept (baseline / depth); higher → later, safer
+  int min_frames = 6;              ///< frames after the first before the map may be accepted
+  int max_frames = 90;             ///< restart from the newest frame after this many without success
+  double depth_prior_weight = 1000.0;  ///< information of the prior idepth = 1 of each point while the
+                                       ///< baseline is small (1 % of it afterwards); higher → steadier, slower
+  int min_points = 150;            ///< fewer selected points → "lost: too little texture"
+};
+
+/// Inverse-depth filter of keyframe points.
+struct DirectDepthConfig {
+  float intensity_sigma = 4.0f;      ///< grey levels, noise of one pattern residual (sets depth information)
+  int max_search_steps = 40;         ///< samples of the epipolar search
+  float max_search_rms = 14.0f;      ///< grey levels; a search result worse than this is discarded
+  float mature_relative_sigma = 0.25f;  ///< σ(idepth)/idepth below which a point is used for tracking
+  float max_relative_info = 1e4f;    ///< cap of information · idepth² (no overconfidence)
+  float propagated_info_factor = 0.5f;  ///< information kept when a depth moves to the next keyframe
+};
+
+/// Keyframe creation (flows in share of width + height, as DSO's setting_kfGlobalWeight terms).
+struct DirectKeyframeConfig {
+  double translation_flow = 0.035;  ///< mean flow caused by translation alone; lower → more keyframes
+  double total_flow = 0.12;         ///< mean flow of rotation and translation
+  double min_visible = 0.7;         ///< share of keyframe points still inside the image; higher → more keyframes
+  double max_brightness_change = 0.7;  ///< |a| (log gain) relative to the keyframe
+};
+
+/// All settings of the direct odometry.
+struct DirectConfig {
+  int pyramid_levels = 4;  ///< levels; the coarsest is 640/2^(n−1) px wide
+  PointSelectionConfig selection;
+  DirectTrackingConfig tracking;
+  DirectInitConfig init;
+  DirectDepthConfig depth;
+  DirectKeyframeConfig keyframe;
+};
+
+/// The direct sparse odometry. Throws fednav::Error for an unusable camera (validate()).
+[[nodiscard]] std::unique_ptr<VisualOdometry> make_direct_odometry(const PinholeCamera& camera,
+                                                                   const DirectConfig& config = {});
+
+}  // namespace fednav::vision

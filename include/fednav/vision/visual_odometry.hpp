@@ -1,0 +1,55 @@
+#pragma once
+/// @file
+/// Monocular visual odometry: a direct sparse method in the manner of DSO (the paper's VO) and an
+/// ORB feature-based baseline, behind one interface. Poses are up to an unknown scale; sub-filter 2
+/// of the federated filter estimates that scale's error (NOTES.md §5, eqs. 14–17).
+///
+/// CONTRACT (the pipeline codes against these names; the vision helper owns the inside and may add
+/// fields, not rename or remove them).
+
+#include <fednav/core/se3.hpp>
+#include <fednav/core/so3.hpp>
+#include <fednav/core/sensor_data.hpp>
+#include <fednav/core/time.hpp>
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace fednav::vision {
+
+/// Pinhole camera with radial-tangential (OpenCV plumb-bob k1, k2, p1, p2) distortion. Camera
+/// frame: z forward, x right, y down.
+struct PinholeCamera {
+  int width = 640;
+  int height = 480;
+  double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;         ///< px
+  std::array<double, 4> distortion{0.0, 0.0, 0.0, 0.0};  ///< k1, k2, p1, p2
+};
+
+/// The odometry's estimate after one frame.
+struct FrameResult {
+  Time time = 0.0;           ///< s, the frame's time
+  bool initialized = false;  ///< a map exists (monocular initialisation done)
+  bool tracking_ok = false;  ///< T_world_cam is an estimate for this frame
+  bool keyframe = false;     ///< the frame became a keyframe
+  SE3 T_world_cam;           ///< camera pose, world = camera frame of the first frame, up to scale
+  int tracked_points = 0;    ///< points (direct) or features (ORB) used for the pose
+  double residual = 0.0;     ///< photometric RMS (direct, grey levels) or reprojection RMS (ORB, px)
+  std::string status;        ///< "ok", "initializing", "lost: ..."
+  double seconds = 0.0;      ///< CPU time of this frame
+};
+
+/// The common interface of both odometries.
+class VisualOdometry {
+ public:
+  virtual ~VisualOdometry() = default;
+  /// Tracks one 8-bit grey frame. `rotation_prior` (optional): R_prev_cur, the camera's rotation
+  /// since the previous frame (e.g. from the gyroscope), as a starting guess.
+  virtual FrameResult track(const CameraFrame& frame, const std::optional<SO3>& rotation_prior = std::nullopt) = 0;
+  /// "direct" or "orb".
+  [[nodiscard]] virtual const char* name() const = 0;
+};
+
+}  // namespace fednav::vision

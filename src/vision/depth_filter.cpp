@@ -1,0 +1,189 @@
+// Inverse-depth filter of keyframe points (the depth update of DSO's immature points, §4.1
+// "Candidate point tracking", in information form): an epipolar search over ±2σ while a point is
+// immature, then Gauss–Newton on its photometric error; each measurement is fused with the prior.
+#include "vision/photometric.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace fednav::vision::detail {
+
+namespace {
+
+struct Projection {
+  float u = 0, v = 0, du_dd = 0, dv_dd = 0;
+  bool ok = false;
+};
+
+Projection project(const Eigen::Matrix3f& R, const Eigen::Vector3f& t, const KeyframePoint& p, float d,
+                   const PyramidLevel& cur) {
+  Projection out;
+  const Eigen::Vector3f pc = R * p.ray + t * d;
+  if (pc.z() <= 1e-4f) {
+    return out;
+  }
+  const float xs = pc.x() / pc.z(), ys = pc.y() / pc.z();
+  out.u = cur.fx * xs + cur.cx;
+  out.v = cur.fy * ys + cur.cy;
+  out.du_dd = cur.fx * (t.x() - xs * t.z()) / pc.z();
+  out.dv_dd = cur.fy * (t.y() - ys * t.z()) / pc.z();
+  out.ok = cur.inside(out.u, out.v, kPatternMargin);
+  return out;
+}
+
+// Sum of squared pattern residuals at a projection (no robust weight: the search compares shapes).
+float pattern_ssd(const KeyframePoint& p, const Projection& q, const PyramidLevel& cur, float ea, float b) {
+  float ssd = 0;
+  for (int k = 0; k < kPatternSize; ++k) {
+    const float r = cur.sample_intensity(q.u + static_cast<float>(kPattern[k][0]), q.v + static_cast<float>(kPattern[k][1])) -
+                    (ea * p.reference[k] + b);
+    ssd += r * r;
+  }
+  return ssd;
+}
+
+}  // namespace
+
+DepthUpdate update_depths(Keyframe& kf, const PyramidLevel& cur, const SE3& T_cur_kf, const Affine& affine,
+                          const DirectDepthConfig& config) {
+  const Eigen::Matrix3f R = T_cur_kf.rotation().matrix().cast<float>();
+  const Eigen::Vector3f t = T_cur_kf.translation().cast<float>();
+  const float ea = static_cast<float>(std::exp(affine.a)), b = static_cast<float>(affine.b);
+  const float sigma2 = config.intensity_sigma * config.intensity_sigma;
+  const float max_ssd = config.max_search_rms * config.max_search_rms * kPatternSize;
+  std::vector<float> depths;
+  for (const KeyframePoint& p : kf.points) {
+    depths.push_back(p.idepth);
+  }
+  std::nth_element(depths.begin(), depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2), depths.end());
+  const float median = depths.empty() ? 1.0f : depths[depths.size() / 2];
+  const float max_idepth = 20.0f * median;
+
+  // This frame's measurement of each point (information 0: none).
+  std::vector<float> measured(kf.points.size(), 0.0f), measured_info(kf.points.size(), 0.0f);
+  for (std::size_t i = 0; i < kf.points.size(); ++i) {
+    KeyframePoint& p = kf.points[i];
+    const float sigma = p.info > 0 ? 1.0f / std::sqrt(p.info) : max_idepth;
+    float d = p.idepth;
+    if (!is_mature(p, config)) {
+      // Epipolar search over [d − 2σ, d + 2σ], uniform in inverse depth.
+      const float d_min = std::max(1e-4f, d - 2 * sigma), d_max = std::min(max_idepth, d + 2 * sigma);
+      const Projection a = project(R, t, p, d_min, cur), c = project(R, t, p, d_max, cur);
+      if (!a.ok && !c.ok) {
+        continue;
+      }
+      const float length = std::hypot(c.u - a.u, c.v - a.v);
+      if (length < 1.0f) {
+        continue;  // no parallax yet: nothing to learn
+      }
+      const int steps = std::clamp(static_cast<int>(std::ceil(length)), 2, config.max_search_steps);
+      std::vector<float> ssd(static_cast<std::size_t>(steps) + 1, std::numeric_limits<float>::infinity());
+      int best = -1;
+      for (int s = 0; s <= steps; ++s) {
+        const float ds = d_min + (d_max - d_min) * static_cast<float>(s) / static_cast<float>(steps);
+        const Projection q = project(R, t, p, ds, cur);
+        if (!q.ok) {
+          continue;
+        }
+        ssd[static_cast<std::size_t>(s)] = pattern_ssd(p, q, cur, ea, b);
+        if (best < 0 || ssd[static_cast<std::size_t>(s)] < ssd[static_cast<std::size_t>(best)]) {
+          best = s;
+        }
+      }
+      if (best < 0 || ssd[static_cast<std::size_t>(best)] > max_ssd) {
+        ++p.failures;
+        continue;
+      }
+      // Unique: no other minimum (2 samples away) nearly as good.
+      float second = std::numeric_limits<float>::infinity();
+      for (int s = 0; s <= steps; ++s) {
+        if (std::abs(s - best) > 2) {
+          second = std::min(second, ssd[static_cast<std::size_t>(s)]);
+        }
+      }
+      if (second < 1.5f * ssd[static_cast<std::size_t>(best)] + 1.0f * kPatternSize) {
+        continue;  // ambiguous along the line (repeated texture, edge along the epipolar line)
+      }
+      d = d_min + (d_max - d_min) * static_cast<float>(best) / static_cast<float>(steps);
+    }
+    // Gauss–Newton on the inverse depth alone, from the search result or the current estimate.
+    float hdd = 0, ssd = 0;
+    bool ok = true;
+    for (int it = 0; it < 3 && ok; ++it) {
+      const Projection q = project(R, t, p, d, cur);
+      if (!q.ok) {
+        ok = false;
+        break;
+      }
+      float g = 0;
+      hdd = 0;
+      ssd = 0;
+      for (int k = 0; k < kPatternSize; ++k) {
+        const IntensityGradient s =
+            cur.sample(q.u + static_cast<float>(kPattern[k][0]), q.v + static_cast<float>(kPattern[k][1]));
+        const float r = s[0] - (ea * p.reference[k] + b);
+        const float jd = s[1] * q.du_dd + s[2] * q.dv_dd;
+        const float w = std::abs(r) < config.max_search_rms ? 1.0f : config.max_search_rms / std::abs(r);
+        hdd += w * jd * jd;
+        g += w * jd * r;
+        ssd += r * r;
+      }
+      if (hdd < 1e-6f) {
+        ok = false;
+        break;
+      }
+      // A step of at most one pixel along the line.
+      const float pixels_per_idepth = std::hypot(q.du_dd, q.dv_dd);
+      const float max_step = pixels_per_idepth > 1e-6f ? 1.0f / pixels_per_idepth : 0.0f;
+      d = std::clamp(d - std::clamp(g / hdd, -max_step, max_step), 1e-4f, max_idepth);
+    }
+    if (!ok) {
+      continue;
+    }
+    if (ssd > max_ssd) {
+      ++p.failures;
+      continue;
+    }
+    p.failures = 0;
+    measured[i] = d;
+    measured_info[i] = hdd / sigma2;
+  }
+  // The scale anchor: how much longer the anchors say this frame's translation is. Only
+  // measurements that fix the depth to better than the maturity threshold take part (a short
+  // baseline says little), judged at the anchor's own depth: judged at the measured one, large
+  // measured inverse depths would pass more often and bias the median upward (the map then grows
+  // instead — 40x over 80 s on the simulated zigzag). Too few of them leave the scale alone.
+  constexpr std::size_t kMinAnchors = 20;
+  const float min_relative_info = 1.0f / (config.mature_relative_sigma * config.mature_relative_sigma);
+  std::vector<float> ratios;
+  for (std::size_t i = 0; i < kf.points.size(); ++i) {
+    const KeyframePoint& p = kf.points[i];
+    if (p.anchor && measured_info[i] * p.idepth * p.idepth > min_relative_info) {
+      ratios.push_back(measured[i] / p.idepth);
+    }
+  }
+  DepthUpdate out;
+  if (ratios.size() >= kMinAnchors) {
+    std::nth_element(ratios.begin(), ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2), ratios.end());
+    out.scale = ratios[ratios.size() / 2];
+  }
+  // Fusion of the rescaled measurements (d → d/s, information · s²).
+  const auto gauge = static_cast<float>(out.scale);
+  for (std::size_t i = 0; i < kf.points.size(); ++i) {
+    KeyframePoint& p = kf.points[i];
+    if (measured_info[i] <= 0) {
+      continue;
+    }
+    const float d = measured[i] / gauge, info_m = measured_info[i] * gauge * gauge;
+    const float info = p.info + info_m;
+    p.idepth = (p.info * p.idepth + info_m * d) / info;
+    p.info = std::min(info, config.max_relative_info / (p.idepth * p.idepth));
+    ++out.updated;
+  }
+  // Points that keep failing see something else now (occlusion, reflection): drop them.
+  std::erase_if(kf.points, [](const KeyframePoint& p) { return p.failures > 4; });
+  return out;
+}
+
+}  // namespace fednav::vision::detail

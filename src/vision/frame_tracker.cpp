@@ -1,0 +1,258 @@
+// Coarse-to-fine photometric tracking of a frame against a keyframe: SE(3) and affine brightness
+// by Levenberg–Marquardt on the Huber-weighted pattern residuals (DSO eqs. 4–5, §4.1 "Frame
+// management": initial tracking against the newest keyframe).
+#include "vision/photometric.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fednav::vision::detail {
+
+bool is_mature(const KeyframePoint& p, const DirectDepthConfig& config) {
+  // σ(idepth)/idepth < threshold  ⇔  info · idepth² > 1/threshold².
+  const float r = config.mature_relative_sigma;
+  return p.info * p.idepth * p.idepth > 1.0f / (r * r);
+}
+
+void sample_reference(const PyramidLevel& level, const Eigen::Vector2f& pixel, std::array<float, kPatternSize>& out) {
+  for (int k = 0; k < kPatternSize; ++k) {
+    out[k] = level.sample_intensity(pixel.x() + static_cast<float>(kPattern[k][0]),
+                                    pixel.y() + static_cast<float>(kPattern[k][1]));
+  }
+}
+
+std::vector<LevelPoint> level_points(const Keyframe& kf, int level, const DirectDepthConfig& config, int min_points) {
+  const auto mature = static_cast<int>(
+      std::count_if(kf.points.begin(), kf.points.end(), [&](const KeyframePoint& p) { return is_mature(p, config); }));
+  const bool all = mature < min_points;
+  const PyramidLevel& L = kf.pyramid.levels[static_cast<std::size_t>(level)];
+  std::vector<LevelPoint> out;
+  if (level == 0) {
+    for (const KeyframePoint& p : kf.points) {
+      if (all || is_mature(p, config)) {
+        out.push_back({p.pixel.x(), p.pixel.y(), p.ray, p.idepth, p.reference});
+      }
+    }
+    return out;
+  }
+  // Coarse depth map: information-weighted mean inverse depth of the points in each pixel.
+  const float scale = std::ldexp(1.0f, -level);
+  std::vector<float> sum(static_cast<std::size_t>(L.width) * L.height, 0.0f), weight(sum.size(), 0.0f);
+  for (const KeyframePoint& p : kf.points) {
+    if (!all && !is_mature(p, config)) {
+      continue;
+    }
+    const int x = static_cast<int>(std::lround((p.pixel.x() + 0.5f) * scale - 0.5f));
+    const int y = static_cast<int>(std::lround((p.pixel.y() + 0.5f) * scale - 0.5f));
+    if (x < 0 || y < 0 || x >= L.width || y >= L.height) {
+      continue;
+    }
+    const float w = std::max(p.info * p.idepth * p.idepth, 1.0f);
+    const std::size_t i = static_cast<std::size_t>(y) * L.width + x;
+    sum[i] += w * p.idepth;
+    weight[i] += w;
+  }
+  const int margin = 3;
+  for (int y = margin; y < L.height - margin; ++y) {
+    for (int x = margin; x < L.width - margin; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * L.width + x;
+      if (weight[i] <= 0) {
+        continue;
+      }
+      LevelPoint q;
+      q.x = static_cast<float>(x);
+      q.y = static_cast<float>(y);
+      q.ray = Eigen::Vector3f((q.x - L.cx) / L.fx, (q.y - L.cy) / L.fy, 1.0f);
+      q.idepth = sum[i] / weight[i];
+      for (int k = 0; k < kPatternSize; ++k) {
+        q.reference[k] = L.at(x + kPattern[k][0], y + kPattern[k][1])[0];
+      }
+      out.push_back(q);
+    }
+  }
+  return out;
+}
+
+namespace {
+
+using Vector8d = Eigen::Matrix<double, 8, 1>;
+using Matrix8d = Eigen::Matrix<double, 8, 8>;
+
+struct Evaluation {
+  double energy = 0.0;
+  double kept_sq = 0.0;  // Σ r² of kept residuals
+  int kept = 0;
+  int projected = 0;     // pattern residuals whose point projected inside
+  int points = 0;
+  Matrix8d H = Matrix8d::Zero();
+  Vector8d g = Vector8d::Zero();
+};
+
+// Huber energy and IRLS weight of one residual.
+inline void huber(float r, float k, float& energy, float& weight) {
+  const float a = std::abs(r);
+  if (a <= k) {
+    energy = r * r;
+    weight = 1.0f;
+  } else {
+    energy = 2.0f * k * a - k * k;
+    weight = k / a;
+  }
+}
+
+// Energy (and, when asked, the normal equations) of the pattern residuals of all points.
+// The geometric Jacobian d(u,v)/dξ is evaluated once per point at its centre and shared by the
+// pattern (DSO's approximation), so H = A (Σ_p w g_p g_pᵀ) Aᵀ per point.
+Evaluation evaluate(const std::vector<LevelPoint>& points, const PyramidLevel& cur, const SE3& T, const Affine& affine,
+                    float huber_k, float cutoff, const DirectTrackingConfig& config, bool jacobians) {
+  Evaluation e;
+  const Eigen::Matrix3f R = T.rotation().matrix().cast<float>();
+  const Eigen::Vector3f t = T.translation().cast<float>();
+  const float ea = static_cast<float>(std::exp(affine.a)), b = static_cast<float>(affine.b);
+  const float fx = cur.fx, fy = cur.fy, cx = cur.cx, cy = cur.cy;
+  const float cutoff_energy = 2.0f * huber_k * cutoff - huber_k * huber_k;
+  for (const LevelPoint& p : points) {
+    const Eigen::Vector3f pc = R * p.ray + t * p.idepth;  // the point scaled by its inverse depth
+    if (pc.z() <= 1e-4f) {
+      e.energy += kPatternSize * cutoff_energy;
+      continue;
+    }
+    const float xs = pc.x() / pc.z(), ys = pc.y() / pc.z(), iz = p.idepth / pc.z();
+    const float u = fx * xs + cx, v = fy * ys + cy;
+    if (!cur.inside(u, v, kPatternMargin)) {
+      e.energy += kPatternSize * cutoff_energy;
+      continue;
+    }
+    ++e.points;
+    // Per-point sums over the pattern: M = Σ w g gᵀ (2x2), ma = Σ w g J_a, mb = Σ w g J_b, and the
+    // affine block and gradient terms.
+    float m00 = 0, m01 = 0, m11 = 0, ma0 = 0, ma1 = 0, mb0 = 0, mb1 = 0, haa = 0, hab = 0, hbb = 0;
+    float gr0 = 0, gr1 = 0, ga = 0, gb = 0;
+    for (int k = 0; k < kPatternSize; ++k) {
+      const float pu = u + static_cast<float>(kPattern[k][0]), pv = v + static_cast<float>(kPattern[k][1]);
+      ++e.projected;
+      const IntensityGradient s = cur.sample(pu, pv);
+      const float r = s[0] - (ea * p.reference[k] + b);
+      if (std::abs(r) > cutoff) {
+        e.energy += cutoff_energy;
+        continue;
+      }
+      float rho = 0, w = 0;
+      huber(r, huber_k, rho, w);
+      e.energy += rho;
+      e.kept_sq += r * r;
+      ++e.kept;
+      if (!jacobians) {
+        continue;
+      }
+      const float gx = s[1], gy = s[2], ja = -ea * p.reference[k];
+      m00 += w * gx * gx;
+      m01 += w * gx * gy;
+      m11 += w * gy * gy;
+      ma0 += w * gx * ja;
+      ma1 += w * gy * ja;
+      mb0 -= w * gx;
+      mb1 -= w * gy;
+      haa += w * ja * ja;
+      hab -= w * ja;
+      hbb += w;
+      gr0 += w * gx * r;
+      gr1 += w * gy * r;
+      ga += w * ja * r;
+      gb -= w * r;
+    }
+    if (!jacobians) {
+      continue;
+    }
+    // A = [du/dξ, dv/dξ] (6x2), left perturbation exp(ξ)·T, ξ = [ρ; φ].
+    Eigen::Matrix<double, 6, 2> A;
+    A.col(0) << fx * iz, 0, -fx * xs * iz, -fx * xs * ys, fx * (1 + xs * xs), -fx * ys;
+    A.col(1) << 0, fy * iz, -fy * ys * iz, -fy * (1 + ys * ys), fy * xs * ys, fy * xs;
+    Eigen::Matrix2d M;
+    M << m00, m01, m01, m11;
+    e.H.topLeftCorner<6, 6>().noalias() += A * M * A.transpose();
+    e.H.block<6, 1>(0, 6).noalias() += A * Eigen::Vector2d(ma0, ma1);
+    e.H.block<6, 1>(0, 7).noalias() += A * Eigen::Vector2d(mb0, mb1);
+    e.H(6, 6) += haa;
+    e.H(6, 7) += hab;
+    e.H(7, 7) += hbb;
+    e.g.head<6>().noalias() += A * Eigen::Vector2d(gr0, gr1);
+    e.g(6) += ga;
+    e.g(7) += gb;
+  }
+  // Affine prior towards the keyframe's brightness (a = b = 0): weak, scaled with the residuals.
+  const double wa = config.affine_prior * std::max(e.kept, 1) * 1e-2;
+  e.energy += wa * (affine.a * affine.a + 1e-4 * affine.b * affine.b);
+  if (jacobians) {
+    e.H.block<2, 6>(6, 0) = e.H.block<6, 2>(0, 6).transpose();
+    e.H(7, 6) = e.H(6, 7);
+    e.H(6, 6) += wa;
+    e.H(7, 7) += wa * 1e-4;
+    e.g(6) += wa * affine.a;
+    e.g(7) += wa * 1e-4 * affine.b;
+  }
+  return e;
+}
+
+}  // namespace
+
+TrackResult track_frame(const std::vector<std::vector<LevelPoint>>& points, const ImagePyramid& cur,
+                        const SE3& T_cur_kf_guess, const Affine& affine_guess, const DirectTrackingConfig& config) {
+  SE3 T = T_cur_kf_guess;
+  Affine affine = affine_guess;
+  const int levels = static_cast<int>(std::min(points.size(), cur.levels.size()));
+  TrackResult result;
+  for (int l = levels - 1; l >= 0; --l) {
+    const auto& pts = points[static_cast<std::size_t>(l)];
+    const PyramidLevel& level = cur.levels[static_cast<std::size_t>(l)];
+    if (pts.size() < 8) {
+      continue;
+    }
+    const int iterations =
+        levels == 1 ? config.iterations_fine
+                    : config.iterations_fine + (config.iterations_coarse - config.iterations_fine) * l / (levels - 1);
+    float cutoff = config.outlier_threshold * (1.0f + 0.5f * static_cast<float>(l));
+    Evaluation current = evaluate(pts, level, T, affine, config.huber_threshold, cutoff, config, true);
+    // As DSO: when most residuals are cut off, the cut-off was too tight for this start; widen it.
+    for (int repeat = 0; repeat < 2 && current.projected > 0 && current.kept < current.projected / 2; ++repeat) {
+      cutoff *= 2.0f;
+      current = evaluate(pts, level, T, affine, config.huber_threshold, cutoff, config, true);
+    }
+    double lambda = 1e-3;
+    for (int it = 0; it < iterations; ++it) {
+      Matrix8d H = current.H;
+      H.diagonal() *= (1.0 + lambda);
+      H.diagonal().array() += 1e-9;
+      const Vector8d delta = -H.ldlt().solve(current.g);
+      if (!delta.allFinite()) {
+        break;
+      }
+      const SE3 T_new = SE3::exp(delta.head<6>()) * T;
+      const Affine affine_new{affine.a + delta(6), affine.b + delta(7)};
+      Evaluation next = evaluate(pts, level, T_new, affine_new, config.huber_threshold, cutoff, config, true);
+      if (next.energy < current.energy) {
+        T = T_new;
+        affine = affine_new;
+        current = std::move(next);
+        lambda = std::max(lambda * 0.5, 1e-6);
+      } else {
+        lambda *= 4.0;
+      }
+      if (delta.head<6>().norm() < 1e-5 || lambda > 1e4) {
+        break;
+      }
+    }
+    if (l == 0) {
+      result.rms = current.kept > 0 ? std::sqrt(current.kept_sq / current.kept) : 0.0;
+      result.points = current.points;
+      result.residuals = current.kept;
+      result.inlier_ratio =
+          current.projected > 0 ? static_cast<double>(current.kept) / current.projected : 0.0;
+    }
+  }
+  result.T_cur_kf = T;
+  result.affine = affine;
+  return result;
+}
+
+}  // namespace fednav::vision::detail
