@@ -24,12 +24,7 @@ test: build
 	@cd build && ctest --output-on-failure -j $(JOBS)
 
 demo: build
-	@if ./build/fednav --help | grep -qE '^ +demo'; then \
-	  ./build/fednav demo; \
-	else \
-	  echo "make demo: 'fednav demo' is not there yet: it comes with the end-to-end pipeline issue." >&2; \
-	  exit 1; \
-	fi
+	@./build/fednav demo --out fednav-demo
 
 asan: deps
 	@cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFEDNAV_SANITIZE=ON \

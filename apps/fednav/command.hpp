@@ -27,5 +27,7 @@ void add_eval_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_register_command(CLI::App& app);
 void add_features_command(CLI::App& app);
+void add_run_command(CLI::App& app);
+void add_demo_command(CLI::App& app);
 
 }  // namespace fednav::cli

@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   fednav::cli::add_simulate_command(app);
   fednav::cli::add_register_command(app);
   fednav::cli::add_features_command(app);
+  fednav::cli::add_run_command(app);
+  fednav::cli::add_demo_command(app);
   CLI11_PARSE(app, argc, argv);
   return 0;
 }

@@ -1,0 +1,86 @@
+// fednav run: every method on one dataset (fednav layout, EuRoC MAV), trajectories + metrics
+// (../shared/docs/DESIGN.md, "Command-line contract").
+#include "command.hpp"
+#include "progress.hpp"
+
+#include <fednav/io/dataset.hpp>
+#include <fednav/pipeline/run.hpp>
+
+#include <fmt/format.h>
+
+#include <iostream>
+#include <memory>
+#include <string>
+
+namespace fednav::cli {
+namespace {
+
+struct RunOptions {
+  std::string dataset;
+  std::string out;
+  std::string methods = "all";
+  std::string federated_mode;
+  bool json = false;
+};
+
+void print_summary(const pipeline::RunResult& result) {
+  std::cerr << fmt::format("fednav run: {} ({:.1f} s of IMU data)\n", result.dataset, result.duration);
+  for (const std::string& note : result.notes) std::cerr << "  note: " << note << "\n";
+  std::cerr << fmt::format("  {:<20} {:>9} {:>9} {:>9} {:>10} {:>8}\n", "method", "mean [m]", "p95 [m]", "ATE [m]",
+                           "align", "CPU [s]");
+  for (const pipeline::MethodRun& m : result.methods) {
+    if (!m.ran) {
+      std::cerr << fmt::format("  {:<20} {}\n", pipeline::to_string(m.method), m.note);
+      continue;
+    }
+    if (m.metrics) {
+      const auto& x = *m.metrics;
+      std::cerr << fmt::format("  {:<20} {:>9.3f} {:>9.3f} {:>9} {:>10} {:>8.2f}\n", pipeline::to_string(m.method),
+                               x.horizontal.mean, x.horizontal.p95,
+                               x.ate ? fmt::format("{:.3f}", x.ate->rmse) : std::string("—"), x.ate_alignment,
+                               m.seconds);
+    } else {
+      std::cerr << fmt::format("  {:<20} {:>9} {:>9} {:>9} {:>10} {:>8.2f}\n", pipeline::to_string(m.method), "—", "—",
+                               "—", "", m.seconds);
+    }
+  }
+}
+
+int run(const RunOptions& o) {
+  const io::Dataset dataset = io::Dataset::open(o.dataset);
+  pipeline::RunConfig config;
+  config.methods = pipeline::parse_methods(o.methods);
+  if (!o.federated_mode.empty()) config.federated_mode = o.federated_mode;
+  const pipeline::RunResult result = pipeline::run(dataset, config, stage_progress());
+  pipeline::write_run(result, o.out);
+  print_summary(result);
+  std::cerr << "  wrote " << o.out << "/<method>.tum and " << o.out << "/metrics.json\n";
+  if (o.json) std::cout << pipeline::metrics_json(result) << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app) {
+  auto options = std::make_shared<RunOptions>();
+  add_command(
+      app, "run",
+      "Run every positioning method on one dataset (fednav layout or EuRoC MAV): free INS, LiDAR odometry,\n"
+      "direct and ORB visual odometry, INS/LiDAR, the federated filters and the centralised EKF. Writes\n"
+      "OUT/<method>.tum and OUT/metrics.json (horizontal error without alignment, ATE after SE(3)/Sim(3)).",
+      [options](CLI::App& sub) {
+        sub.add_option("--dataset", options->dataset, "dataset folder")->required();
+        sub.add_option("--out", options->out, "output folder (created)")->required();
+        sub.add_option("--methods", options->methods,
+                       "comma-separated: all, ins, lidar, visual, visual-orb, lidar-ins, federated, "
+                       "federated-classic, federated-adaptive, centralized")
+            ->capture_default_str();
+        sub.add_option("--federated-mode", options->federated_mode,
+                       "main-filter mode of the 'federated' method: hybrid (default: the paper's hybrid filter,\n"
+                       "corrected), paper-wls (eqs. 18-19 as printed), classic, classic-no-reset, adaptive");
+        sub.add_flag("--json", options->json, "print the metrics object on stdout");
+      },
+      [options]() { return run(*options); });
+}
+
+}  // namespace fednav::cli

@@ -1,0 +1,39 @@
+#pragma once
+/// @file
+/// The methods `fednav run` compares on one dataset (../shared/docs/DESIGN.md, "Command-line
+/// contract"), each giving one trajectory of the body in the navigation frame.
+
+#include <string>
+#include <vector>
+
+namespace fednav::pipeline {
+
+/// One positioning method.
+enum class Method {
+  kIns,                ///< "ins": free-inertial strapdown from the static alignment, no aiding
+  kLidar,              ///< "lidar": LiDAR odometry alone (the paper's "LiDAR odometry only")
+  kVisual,             ///< "visual": direct monocular VO alone, metric scale from its first seconds
+  kVisualOrb,          ///< "visual-orb": the ORB feature-based VO baseline, the same way
+  kLidarIns,           ///< "lidar-ins": sub-filter 1 alone (INS/LiDAR), the camera unused
+  kFederated,          ///< "federated": the paper's hybrid federated filter (dynamic weights)
+  kFederatedClassic,   ///< "federated-classic": Carlson's federated filter, fixed β, fusion-reset
+  kFederatedAdaptive,  ///< "federated-adaptive": minimum-variance weights
+  kCentralized,        ///< "centralized": one EKF over every measurement (the optimal reference)
+};
+
+/// The name of a method, as above.
+[[nodiscard]] std::string to_string(Method method);
+/// All methods, in the order above.
+[[nodiscard]] std::vector<Method> all_methods();
+/// Parses a comma-separated list ("all" = every method); throws fednav::Error naming an unknown
+/// name and the valid ones, or on an empty list.
+[[nodiscard]] std::vector<Method> parse_methods(const std::string& list);
+
+/// True for the methods that need LiDAR scans / camera frames. The federated methods and the
+/// centralised EKF run with any aiding sensor the dataset has (and are skipped with none).
+[[nodiscard]] bool needs_lidar(Method method);
+[[nodiscard]] bool needs_camera(Method method);
+/// True for the methods that run the federated navigator.
+[[nodiscard]] bool is_filter(Method method);
+
+}  // namespace fednav::pipeline

@@ -1,0 +1,68 @@
+#pragma once
+/// @file
+/// `fednav run`: every requested method on one dataset (DESIGN.md, "Command-line contract").
+/// The sensor front ends run once; the inertial methods share the static alignment and the fixes.
+/// Methods whose sensors the dataset lacks are skipped with a note. Without ground truth every
+/// trajectory is still produced, with no error figures.
+
+#include <fednav/core/trajectory.hpp>
+#include <fednav/io/dataset.hpp>
+#include <fednav/lidar/odometry.hpp>
+#include <fednav/pipeline/front_ends.hpp>
+#include <fednav/pipeline/methods.hpp>
+#include <fednav/pipeline/metrics.hpp>
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace fednav::pipeline {
+
+/// Settings of a run.
+struct RunConfig {
+  std::vector<Method> methods = all_methods();
+  lidar::OdometryConfig lidar;          ///< the LiDAR odometry
+  VisualFrontEndConfig visual;          ///< scale fixing and velocity fixes of the VO
+  /// Main-filter mode of the "federated" method: the paper's hybrid filter with its weights read as
+  /// minimum-variance matrix weights ("hybrid", fusion/main_filter.hpp); "paper-wls" is eqs. 18–19
+  /// as printed, which diverges on the office paths (docs/fusion.md).
+  std::string federated_mode = "hybrid";
+  double output_rate = 20.0;            ///< Hz of the inertial methods' trajectories
+  double metrics_rate = 10.0;           ///< Hz of the error evaluation
+};
+
+/// What one method produced.
+struct MethodRun {
+  Method method = Method::kIns;
+  bool ran = false;                       ///< false: skipped, see `note`
+  std::string note;                       ///< why skipped, or remarks (scale, exclusions, ...)
+  Trajectory trajectory;                  ///< body poses in the navigation frame
+  std::optional<MethodMetrics> metrics;   ///< with ground truth
+  double seconds = 0.0;                   ///< CPU time of the method (front end included)
+};
+
+/// The result of a run.
+struct RunResult {
+  std::string dataset;             ///< the folder
+  std::vector<MethodRun> methods;  ///< in the requested order
+  std::vector<std::string> notes;  ///< about the dataset (missing files, absent sensors, alignment)
+  double duration = 0.0;           ///< s of IMU data
+};
+
+/// Stage names and fractions for a progress display.
+using StageProgress = std::function<void(const std::string& stage, double fraction)>;
+
+/// Runs the methods on `dataset`. Throws fednav::Error when the dataset cannot be aligned (no IMU,
+/// no still start); a method that fails is reported in its note, the others go on.
+[[nodiscard]] RunResult run(const io::Dataset& dataset, const RunConfig& config = {},
+                            const StageProgress& progress = nullptr);
+
+/// The metrics object of DESIGN.md: {"dataset", "methods": {name: {"mean", "p95", ...} or
+/// {"skipped": note}}, "notes": [...]}. Serialised JSON text.
+[[nodiscard]] std::string metrics_json(const RunResult& result);
+
+/// Writes OUT/<method>.tum for every method that ran and OUT/metrics.json. Throws FileError.
+void write_run(const RunResult& result, const std::string& out_dir);
+
+}  // namespace fednav::pipeline

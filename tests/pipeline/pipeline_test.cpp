@@ -1,0 +1,162 @@
+// End-to-end properties of the pipeline on small simulated datasets (the office, zigzag path, its
+// first seconds: the still start and the first metres of motion).
+#include "support/test_data.hpp"
+
+#include <fednav/core/error.hpp>
+#include <fednav/io/dataset.hpp>
+#include <fednav/pipeline/front_ends.hpp>
+#include <fednav/pipeline/initial_state.hpp>
+#include <fednav/pipeline/run.hpp>
+#include <fednav/sim/simulator.hpp>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <iostream>
+
+namespace fednav::pipeline {
+namespace {
+
+// Simulates `seconds` of the office zigzag into a fresh folder named after the test.
+io::Dataset simulate(const std::string& name, double seconds, bool camera, bool lidar, bool imu = true) {
+  sim::SimulationConfig config;
+  config.sensors.use_imu = imu;
+  config.duration = seconds;
+  config.pictures = false;
+  config.sensors.use_camera = camera;
+  config.sensors.use_lidar = lidar;
+  // A small camera keeps the test fast; the pipeline only reads intrinsics and poses here.
+  config.sensors.camera.width = 160;
+  config.sensors.camera.height = 120;
+  config.sensors.camera.fx = config.sensors.camera.fy = 115.0;
+  config.sensors.camera.cx = 80.0;
+  config.sensors.camera.cy = 60.0;
+  const std::string dir = test::scratch_dir("pipeline_" + name);
+  (void)sim::simulate(config, dir);
+  return io::Dataset::open(dir);
+}
+
+TEST(InitialState, StartsAtTheGroundTruthPoseLevelledByTheImu) {
+  const io::Dataset data = simulate("initial", 6.0, false, false);
+  const InitialState init = initial_state(data);
+  const auto gt = groundtruth_at(data, init.state.time);
+  ASSERT_TRUE(gt.has_value());
+  EXPECT_EQ(init.heading_source, "groundtruth");
+  EXPECT_LT((init.state.p_nav - gt->T_world_body.translation()).norm(), 1e-9);
+  // Levelling with a biased MEMS accelerometer: tilt within a few mrad of the truth.
+  EXPECT_LT((init.state.R_nav_body.inverse() * gt->T_world_body.rotation()).angle(), 0.01);
+  EXPECT_GE(init.still_window.duration(), 1.0);
+}
+
+TEST(InitialState, RefusesADatasetWithoutImuNamingTheFolder) {
+  const io::Dataset data = simulate("no_imu", 2.0, false, false, false);
+  try {
+    (void)initial_state(data);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(data.root()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("IMU"), std::string::npos) << e.what();
+  }
+}
+
+// A VO that reports the true camera poses shrunk by a factor: what run_visual must undo.
+class ShrunkTruthOdometry final : public vision::VisualOdometry {
+ public:
+  ShrunkTruthOdometry(const io::Dataset& data, double shrink) : data_(data), shrink_(shrink) {}
+  vision::FrameResult track(const CameraFrame& frame, const std::optional<SO3>&) override {
+    const SE3 T_body_cam = data_.sensors().camera->T_body_sensor;
+    const SE3 T_nav_cam = groundtruth_at(data_, frame.time).value().T_world_body * T_body_cam;
+    if (!first_) first_ = T_nav_cam;
+    const SE3 T_w_cam = first_->inverse() * T_nav_cam;
+    vision::FrameResult r;
+    r.time = frame.time;
+    r.initialized = r.tracking_ok = true;
+    r.T_world_cam = SE3(T_w_cam.rotation(), shrink_ * T_w_cam.translation());
+    return r;
+  }
+  const char* name() const override { return "shrunk-truth"; }
+
+ private:
+  const io::Dataset& data_;
+  double shrink_;
+  std::optional<SE3> first_;
+};
+
+TEST(VisualFrontEnd, RecoversTheScaleAndTheBodyVelocity) {
+  const io::Dataset data = simulate("visual", 12.0, true, false);
+  const InitialState init = initial_state(data);
+  Trajectory reference;  // a metric reference: the truth itself
+  for (const NavState& s : data.groundtruth()) reference.push_back(s.time, s.T_world_body);
+  ShrunkTruthOdometry vo(data, 0.25);
+  const SE3 T0 = groundtruth_at(data, data.camera_index().front().time)->T_world_body;
+  const VisualRun run = run_visual(data, vo, T0, reference);
+  ASSERT_TRUE(run.scale_known);
+  EXPECT_NEAR(run.scale, 4.0, 1e-6);
+  ASSERT_GT(run.fixes.size(), 10u);
+  double worst = 0.0;
+  for (const fusion::VisualFix& fix : run.fixes) {
+    ASSERT_TRUE(fix.tracking_ok);
+    const NavState gt = *groundtruth_at(data, fix.time);
+    const Eigen::Vector3d v_body = gt.T_world_body.rotation().inverse() * gt.v_world;
+    worst = std::max(worst, (fix.velocity - v_body).norm());
+  }
+  // A 0.1 s finite difference of a smooth path at ≤ 0.5 m/s: mm/s-level differences.
+  EXPECT_LT(worst, 0.02);
+  // The VO-alone trajectory, put at the known start with the fitted scale, follows the truth.
+  for (std::size_t i = 0; i < run.trajectory.size(); i += 20) {
+    const NavState gt = *groundtruth_at(data, run.trajectory.time(i));
+    EXPECT_LT((run.trajectory.pose(i).translation() - gt.T_world_body.translation()).norm(), 1e-6);
+  }
+  (void)init;
+}
+
+// The whole run on 25 s of the zigzag with IMU and LiDAR (no camera): the LiDAR odometry follows
+// the truth, the INS aided by it does at least as well and far better than the free INS, the
+// visual methods are skipped with a note, and the files and the JSON object say so.
+TEST(Run, LidarAndInertialMethodsEndToEnd) {
+  const io::Dataset data = simulate("run_lidar", 25.0, false, true);
+  RunConfig config;
+  config.methods = parse_methods("ins,lidar,lidar-ins,centralized,visual");
+  const RunResult result = run(data, config);
+  ASSERT_EQ(result.methods.size(), 5u);
+  auto find = [&](Method m) -> const MethodRun& {
+    for (const MethodRun& r : result.methods)
+      if (r.method == m) return r;
+    throw Error("method missing from the result");
+  };
+  const MethodRun& ins = find(Method::kIns);
+  const MethodRun& lidar = find(Method::kLidar);
+  const MethodRun& lidar_ins = find(Method::kLidarIns);
+  const MethodRun& centralized = find(Method::kCentralized);
+  const MethodRun& visual = find(Method::kVisual);
+  for (const MethodRun* r : {&ins, &lidar, &lidar_ins, &centralized}) {
+    ASSERT_TRUE(r->ran) << to_string(r->method) << ": " << r->note;
+    ASSERT_TRUE(r->metrics.has_value()) << to_string(r->method) << ": " << r->note;
+    // the inertial methods start at the end of the still window (5 s of the 25)
+    EXPECT_GT(r->metrics->coverage, 0.7) << to_string(r->method);
+    std::cout << to_string(r->method) << ": mean " << r->metrics->horizontal.mean << " m\n";
+  }
+  EXPECT_FALSE(visual.ran);
+  EXPECT_NE(visual.note.find("skipped"), std::string::npos) << visual.note;
+  // ~8 m of driving in the office: a scan-to-map odometry stays within centimetres.
+  EXPECT_LT(lidar.metrics->horizontal.mean, 0.10);
+  // The aided INS is not worse than its aid (10 % slack for the filter's lag), and a MEMS INS alone
+  // has drifted by metres after 20 s of motion.
+  EXPECT_LT(lidar_ins.metrics->horizontal.mean, 1.1 * lidar.metrics->horizontal.mean + 0.01);
+  EXPECT_LT(centralized.metrics->horizontal.mean, 1.1 * lidar.metrics->horizontal.mean + 0.01);
+  EXPECT_GT(ins.metrics->horizontal.mean, 5.0 * lidar_ins.metrics->horizontal.mean);
+
+  const std::string out = test::scratch_dir("pipeline_run_lidar_out");
+  write_run(result, out);
+  for (const char* name : {"ins", "lidar", "lidar-ins", "centralized"})
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + name + ".tum")) << name;
+  EXPECT_FALSE(std::filesystem::exists(out + "/visual.tum"));
+  const nlohmann::json j = nlohmann::json::parse(metrics_json(result));
+  EXPECT_NEAR(j["methods"]["lidar"]["mean"].get<double>(), lidar.metrics->horizontal.mean, 1e-12);
+  EXPECT_TRUE(j["methods"]["centralized"].contains("p95"));
+  EXPECT_FALSE(j["methods"]["visual"]["ran"].get<bool>());
+}
+
+}  // namespace
+}  // namespace fednav::pipeline
