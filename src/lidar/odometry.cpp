@@ -21,6 +21,7 @@ void check(const OdometryConfig& c) {
   if (!(c.frame_voxel_size > 0.0) || !(c.registration_voxel_size > 0.0)) fail("voxel sizes must be positive");
   if (c.min_points < 1) fail("min_points must be at least 1");
   if (!(c.reference_fraction >= 0.0 && c.reference_fraction <= 1.0)) fail("reference_fraction must be in [0, 1]");
+  if (!(c.map_update_distance >= 0.0) || !(c.map_update_angle >= 0.0)) fail("map update thresholds must be >= 0");
   if (!(c.covariance_scale > 0.0)) fail("covariance_scale must be positive");
   if (!(c.degenerate_sigma > 0.0)) fail("degenerate_sigma must be positive");
   if (!(c.min_position_sigma >= 0.0) || !(c.min_rotation_sigma >= 0.0)) fail("covariance floors must be >= 0");
@@ -56,6 +57,7 @@ struct Odometry::Impl {
   SE3 last_pose;              // T_world_body at last_time
   Vector6d twist = Vector6d::Zero();  // body twist per second, for the constant-velocity model
   double span = 0.0;          // time span of the last sweep with points (s)
+  SE3 last_map_pose;          // T_world_body of the last scan added to the map
 
   Impl(const OdometryConfig& c, const SE3& T_bl, const SE3& T0)
       : config(c), T_body_lidar(T_bl), T_world_body0(T0), map(c.map), threshold(c.threshold, c.max_range) {}
@@ -191,7 +193,14 @@ OdometryResult Odometry::process(const LidarScan& scan, const std::optional<SE3>
     if (!reg.converged) result.status += " (iteration cap reached)";
   }
 
-  m.map.add(transformed(frame, T_estimated));
+  // The map takes the scan after enough motion since the last one it took (see
+  // map_update_distance); the first scan always (the map is empty then).
+  const SE3 since_map = m.last_map_pose.inverse() * T_estimated;
+  if (m.map.empty() || since_map.translation().norm() >= c.map_update_distance ||
+      since_map.rotation().angle() >= c.map_update_angle) {
+    m.map.add(transformed(frame, T_estimated));
+    m.last_map_pose = T_estimated;
+  }
   m.map.crop(T_estimated.translation());
   if (m.started) {
     m.twist = body_twist(m.last_pose, T_estimated, dt);

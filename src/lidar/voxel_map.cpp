@@ -155,7 +155,11 @@ std::optional<MapNeighbor> VoxelMap::nearest(const Eigen::Vector3d& query, doubl
   std::array<const Eigen::Vector3d*, kMaxNeighbors> near{};
   int found = 0;
   std::uint32_t best_voxel = 0;
-  const double bound = max_distance * max_distance;
+  // The correspondence must lie within max_distance, but a neighbour plane's support is a property
+  // of the map, not of the gate: its points are searched up to a voxel away (the reach of the
+  // 3x3x3 search). Else a gate smaller than the map's point spacing (0.1 m against a young map
+  // subsampled at 0.25 m) finds too few neighbours for any plane.
+  const double bound = k > 1 ? std::pow(std::max(max_distance, s), 2) : max_distance * max_distance;
   auto worst = [&] { return found < k ? bound : dist[static_cast<std::size_t>(k - 1)]; };
   for (int dx : kOffsets) {
     const double gx = gap(0, dx);
@@ -186,7 +190,7 @@ std::optional<MapNeighbor> VoxelMap::nearest(const Eigen::Vector3d& query, doubl
       }
     }
   }
-  if (found == 0) return std::nullopt;
+  if (found == 0 || dist[0] > max_distance * max_distance) return std::nullopt;
   const Voxel& voxel = m.voxels[best_voxel];
   MapNeighbor out{*near[0], voxel.normal, voxel.planar, voxel.planar, dist[0]};
   if (!out.planar && m.config.neighbor_plane_points >= 3 && found == k) {

@@ -204,11 +204,13 @@ TEST(Odometry, TheMapStaysBoundedOnALongPath) {
     last = r.T_world_body.translation();
   }
   const Eigen::Vector3d here = seq.at(odometry.reference_time(seq.scans.back())).translation();
-  // Known weakness: in this scene the pitch settles 0.006–0.04 rad off in the first second (at
-  // standstill the floor and ceiling voxels hold single rings, lines that do not constrain pitch)
-  // and the height drifts with distance: 0.59 m after 45 m (1.3 %). The bound catches a map that
-  // loses the track (1.6 m before the degeneracy fix), not that drift.
-  EXPECT_LT((last - here).norm(), 0.015 * 45.0);
+  // 0.25 % of the path. The map was once fed every scan: starting from rest, each floor ring lay in
+  // it several times a few cm apart, the planes fitted across those copies took their slope from
+  // the pose errors, the next scans extrapolated it, and the pitch ran 0.03 rad off in the first
+  // metre: 0.59 m of height error here (1.6 m before the degeneracy fix). With map updates every
+  // 0.2 m (OdometryConfig::map_update_distance) it is 0.05 m (0.003–0.05 m at 1–2 m/s, with or
+  // without the pillars).
+  EXPECT_LT((last - here).norm(), 0.0025 * 45.0);
   for (const auto& p : odometry.map_points()) EXPECT_LT((p - last).norm(), 15.0 + 2.0);
   // The crop keeps the voxels whose first point is within max_distance of the robot: 2 x 15 m of
   // corridor, 61 slices of 0.5 m voxels. In one slice the floor (z = 0) and the ceiling (z = 3) lie
@@ -228,6 +230,9 @@ TEST(Odometry, RejectsBadConfiguration) {
   EXPECT_THROW(Odometry{c}, Error);
   c = {};
   c.registration_voxel_size = 0.0;
+  EXPECT_THROW(Odometry{c}, Error);
+  c = {};
+  c.map_update_distance = -0.1;
   EXPECT_THROW(Odometry{c}, Error);
 }
 

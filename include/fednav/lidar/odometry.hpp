@@ -45,6 +45,16 @@ struct OdometryConfig {
   double frame_voxel_size = 0.25;
   /// Subsampling of the scan that is registered (m). > 0; larger → faster, less precise.
   double registration_voxel_size = 0.5;
+  /// A scan enters the map only when the body has moved at least this far (m) ...
+  /// ≥ 0; 0 → every scan. Scans from almost the same place lay each LiDAR ring twice a few cm
+  /// apart; a plane fitted across the two copies takes its slope from their height difference
+  /// (pose error × range) over their spacing (the motion), and the next scan, registered to that
+  /// slope, extrapolates the error: in a corridor started from rest the pitch ran 0.03 rad off in
+  /// the first metre and the height 0.6 m off after 45 m (0.05 m with 0.2; 0.1 was not enough).
+  /// The sparser young map relies on VoxelMap::nearest seeking plane support beyond the gate.
+  double map_update_distance = 0.2;
+  /// ... or turned at least this far (rad) since the last scan that did. ≥ 0.
+  double map_update_angle = 0.1;
   /// The local map: voxel size, points per voxel, crop radius around the robot, plane tests.
   VoxelMapConfig map;
   /// The correspondence distance, adapted to the prediction's errors.

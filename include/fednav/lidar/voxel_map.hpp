@@ -66,7 +66,7 @@ class VoxelMap {
 
   /// The nearest map point within `max_distance` (m) of `query`, searched in the 3x3x3 voxels
   /// around it, with the plane of its voxel (or of the query's nearest points, see
-  /// neighbor_plane_points).
+  /// neighbor_plane_points: those are searched up to max(max_distance, voxel_size) away).
   [[nodiscard]] std::optional<MapNeighbor> nearest(const Eigen::Vector3d& query, double max_distance) const;
 
   [[nodiscard]] bool empty() const { return num_voxels() == 0; }
