@@ -17,6 +17,7 @@ void validate(const NavigatorConfig& config) {
   }
   if (!(config.max_fix_latency >= 0.0)) throw Error("navigator: max_fix_latency must be ≥ 0");
   if (!(config.lidar.tau > 0.0)) throw Error("navigator: lidar.tau must be > 0 (the paper: 100-150 s)");
+  if (!(config.zupt_sigma > 0.0)) throw Error("navigator: zupt_sigma must be > 0");
 }
 
 }  // namespace
@@ -260,6 +261,7 @@ void FederatedNavigator::inflate_degenerate_slide(SubFilter& f, const LidarFix& 
     if (degenerate_since_) absorb_degenerate_slide(f);  // the spell is over: keep its slide
     degenerate_since_.reset();
     degenerate_elapsed_ = 0.0;
+    degenerate_slide_sigma_ = 0.0;
     return;
   }
   degenerate_axes_ = degenerate_axes(layout_, fix);
@@ -267,9 +269,13 @@ void FederatedNavigator::inflate_degenerate_slide(SubFilter& f, const LidarFix& 
   // the spell began after the previous (good) fix
   if (!degenerate_since_) degenerate_since_ = std::min(fix.time, previous.value_or(fix.time));
   const double T = fix.time - *degenerate_since_;
-  const double v = config_.lidar.degenerate_slide_speed;
-  const double added = v * v * (T * T - degenerate_elapsed_ * degenerate_elapsed_);  // Σ = (v T)² over the spell
+  // σ of the slide grows by v_slide per second of the spell (Σ = (v T)² at a constant v_slide);
+  // v_slide is taken at this fix, for the time since the previous one
+  const double v = degenerate_slide_rate(layout_, fix, degenerate_axes_, config_.lidar);
+  const double sigma = degenerate_slide_sigma_ + v * (T - degenerate_elapsed_);
+  const double added = sigma * sigma - degenerate_slide_sigma_ * degenerate_slide_sigma_;
   degenerate_elapsed_ = T;
+  degenerate_slide_sigma_ = sigma;
   if (!(added > 0.0)) return;
   f.add_local_covariance(0, added * degenerate_axes_ * degenerate_axes_.transpose());  // X_L position rows come first
 }
@@ -288,6 +294,48 @@ FixReport FederatedNavigator::add_visual(const VisualFix& fix) {
   return process_fix(kVisual, fix.time, finite, fix.tracking_ok, [&](const ins::InsState& ins, int offset, int n_total) {
     return make_visual_measurement(layout_, ins, fix, config_.visual, offset, n_total);
   });
+}
+
+FixReport FederatedNavigator::add_zero_velocity(Time time) {
+  FixReport report;
+  if (!std::isfinite(time)) {
+    report.outcome = FixOutcome::kRefusedNonFinite;
+    return report;
+  }
+  if (!started_ || ins_.stats().propagated == 0) {
+    report.outcome = FixOutcome::kRefusedNoImu;
+    return report;
+  }
+  if ((last_zupt_time_ && time <= *last_zupt_time_) || std::abs(time - ins_.state().time) > config_.max_fix_latency) {
+    report.outcome = FixOutcome::kRefusedTime;
+    return report;
+  }
+  last_zupt_time_ = time;
+  predict_to_ins_time();
+  const ins::InsState ins = ins_state_at(time);
+  const int axes = layout_.axes();
+  for (std::size_t i = 0; i < filters_.size(); ++i) {
+    SubFilter& f = filters_[i];
+    LinearMeasurement meas;
+    meas.z = ins.v_nav.head(axes);
+    meas.H = Eigen::MatrixXd::Zero(axes, f.size());
+    for (int a = 0; a < axes; ++a) meas.H(a, layout_.velocity[a]) = 1.0;
+    // R/β_i: the sub-filters share the measurement's information as they share the process noise
+    const double variance = config_.zupt_sigma * config_.zupt_sigma / (centralized() ? 1.0 : share(static_cast<int>(i)));
+    meas.R = Eigen::MatrixXd::Identity(axes, axes) * variance;
+    const UpdateResult result = f.update(meas, 0.0);
+    count_repair(result.covariance);
+    if (!result.innovation.valid || result.covariance.rejected) {
+      report.outcome = FixOutcome::kRefusedNumerics;
+      continue;
+    }
+    if (i == 0) {
+      report.nis = result.innovation.nis;
+      report.dof = axes;
+    }
+  }
+  fuse_and_feed_back();
+  return report;
 }
 
 ins::InsState FederatedNavigator::ins_state_at(Time time) const {

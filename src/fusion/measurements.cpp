@@ -93,10 +93,34 @@ LinearMeasurement make_lidar_measurement(const InsLayout& layout, const ins::Ins
   meas.R = pick_covariance<9>(fix.covariance, cov_rows, fallback);
   if (fix.degenerate && config.degenerate_handling == DegeneracyHandling::kInflate) {
     const Eigen::MatrixXd D = degenerate_axes(layout, fix);  // the registration may slide along D
-    const double q = config.degenerate_slide_speed * config.degenerate_slide_speed;
+    const double v = degenerate_slide_rate(layout, fix, D, config);
+    const double q = v * v;
     meas.R.block(axes, axes, axes, axes) += q * D * D.transpose();
   }
   return meas;
+}
+
+Eigen::Matrix<double, 9, 9> lidar_fix_covariance(const Eigen::Matrix<double, 6, 6>& pose_covariance,
+                                                 const SO3& R_nav_body,
+                                                 const std::optional<Eigen::Matrix3d>& previous_position_covariance,
+                                                 double dt) {
+  constexpr double kUnknownVelocitySigma = 10.0;  // m/s: no velocity information
+  // the fix's error rows [δp_k, δv_k, δeuler_k] as a linear map A of [δp_k, ε_k, δp_k−1] ~ N(0, S)
+  using Matrix9d = Eigen::Matrix<double, 9, 9>;
+  Matrix9d A = Matrix9d::Zero();
+  Matrix9d S = Matrix9d::Zero();
+  S.topLeftCorner<6, 6>() = pose_covariance;
+  A.block<3, 3>(0, 0).setIdentity();
+  A.block<3, 3>(6, 3) = J_euler_wrt_left_rotation(R_nav_body);
+  const bool differenced = previous_position_covariance.has_value() && dt > 0.0;
+  if (differenced) {
+    S.block<3, 3>(6, 6) = *previous_position_covariance;
+    A.block<3, 3>(3, 0) = Eigen::Matrix3d::Identity() / dt;
+    A.block<3, 3>(3, 6) = -Eigen::Matrix3d::Identity() / dt;
+  }
+  Matrix9d P = A * S * A.transpose();
+  if (!differenced) P.block<3, 3>(3, 3) = Eigen::Matrix3d::Identity() * (kUnknownVelocitySigma * kUnknownVelocitySigma);
+  return 0.5 * (P + P.transpose());
 }
 
 Eigen::MatrixXd degenerate_axes(const InsLayout& layout, const LidarFix& fix) {
@@ -113,6 +137,13 @@ Eigen::MatrixXd degenerate_axes(const InsLayout& layout, const LidarFix& fix) {
   Eigen::MatrixXd D(axes, 1);
   for (int a = 0; a < axes; ++a) D(a, 0) = d[a];
   return D;
+}
+
+double degenerate_slide_rate(const InsLayout& layout, const LidarFix& fix, const Eigen::MatrixXd& D,
+                             const LidarErrorConfig& config) {
+  const Eigen::VectorXd v = fix.v_nav.head(layout.axes());
+  const double own = D.rows() == v.size() && v.allFinite() ? (D.transpose() * v).norm() : 0.0;
+  return config.degenerate_slide_speed + own;
 }
 
 LinearMeasurement make_visual_measurement(const InsLayout& layout, const ins::InsState& ins, const VisualFix& fix,

@@ -1,8 +1,10 @@
 #include <fednav/core/error.hpp>
+#include <fednav/fusion/measurements.hpp>
 #include <fednav/pipeline/front_ends.hpp>
 
 #include <algorithm>
 #include <ctime>
+#include <optional>
 
 namespace fednav::pipeline {
 namespace {
@@ -77,6 +79,9 @@ LidarRun run_lidar(const io::Dataset& dataset, const lidar::OdometryConfig& conf
   lidar::Odometry odometry(config, dataset.sensors().lidar->T_body_sensor, T_nav_body0);
   LidarRun run;
   const auto& index = dataset.lidar_index();
+  // the previous result, rejected ones included: the odometry's velocity is taken from its pose
+  std::optional<Eigen::Matrix3d> previous_position_cov;
+  Time previous_time = 0.0;
   for (std::size_t i = 0; i < index.size(); ++i) {
     const LidarScan scan = dataset.load_lidar_scan(i);
     const double start = cpu_seconds();
@@ -88,6 +93,9 @@ LidarRun run_lidar(const io::Dataset& dataset, const lidar::OdometryConfig& conf
       fix.p_nav = r.T_world_body.translation();
       fix.v_nav = r.velocity_world;
       fix.R_nav_body = r.T_world_body.rotation();
+      // [p, ε] → [p, v, Euler]; the velocity is the odometry's pose difference (measurements.hpp)
+      fix.covariance = fusion::lidar_fix_covariance(r.covariance, r.T_world_body.rotation(), previous_position_cov,
+                                                    r.time - previous_time);
       fix.degenerate = r.degenerate;
       // the scan-to-map normal equations are in world (= nav) axes: so is their weakest direction
       if (r.degenerate) fix.degenerate_direction = r.degeneracy_detail.weakest_translation;
@@ -95,6 +103,10 @@ LidarRun run_lidar(const io::Dataset& dataset, const lidar::OdometryConfig& conf
       run.trajectory.push_back(r.time, r.T_world_body);
     }
     if (r.degenerate) ++run.degenerate;
+    if (r.time > previous_time || !previous_position_cov) {  // a refused out-of-order scan keeps the old one
+      previous_position_cov = r.covariance.topLeftCorner<3, 3>();
+      previous_time = r.time;
+    }
     run.results.push_back(std::move(r));
     if (progress) progress(static_cast<double>(i + 1) / static_cast<double>(index.size()));
   }

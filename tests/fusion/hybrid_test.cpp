@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace fednav::fusion {
@@ -137,6 +138,31 @@ TEST(Navigator, DegenerateLidarFixesAreUsedAlongTheirConstrainedDirections) {
   std::vector<Health> dropped;
   (void)run(c, nc, &dropped);
   EXPECT_EQ(dropped.back(), Health::kProbation);
+}
+
+// A corridor where the odometry holds its constant-velocity guess along the axis while the robot
+// slows down: relative to the truth it slides at 1 m/s (0.2 m/s of the scenario + 0.8 m/s), 10 m
+// over the spell, kept for good. Its own velocity says so along the axis, so v_slide covers the
+// slide and the INS carries the position along x; with v_slide = the configured 0.3 m/s alone the
+// fixes drag the fused position along (0.55 m here).
+TEST(Navigator, DegenerateLidarHoldingItsOwnVelocityDoesNotDragTheFusedPosition) {
+  synthetic::Config c;
+  c.duration = 60.0;
+  c.seed = 4;
+  c.lidar_model = synthetic::LidarModel::kOdometry;
+  c.lidar_degenerate = {25.0, 10.0};
+  synthetic::Scenario sc = synthetic::make_scenario(c);
+  constexpr double kHeld = 0.8;  // m/s, the guess held beyond the scenario's own 0.2 m/s slide
+  for (LidarFix& f : sc.lidar) {
+    const double inside = std::clamp(f.time - c.lidar_degenerate.start, 0.0, c.lidar_degenerate.duration);
+    f.p_nav.x() += kHeld * inside;
+    if (c.lidar_degenerate.contains(f.time)) f.v_nav.x() += kHeld;
+  }
+  const NavigatorConfig nc = synthetic::matching_config(c, MainFilterMode::kClassic);
+  FederatedNavigator nav(nc, sc.initial);
+  const synthetic::RunErrors e = synthetic::run(nav, sc);
+  EXPECT_LT(synthetic::percentile(e.horizontal, 1.0), 0.3);  // v_slide = 0.3 m/s alone: 0.55 m
+  EXPECT_EQ(nav.health(0), Health::kHealthy);
 }
 
 // Largest horizontal error after the first second of a scenario.

@@ -4,6 +4,7 @@
 #include <fednav/fusion/attitude_jacobian.hpp>
 #include <fednav/fusion/measurements.hpp>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include <random>
@@ -142,6 +143,68 @@ TEST(Measurements, FixCovarianceIsUsedWhenGivenAndRotatedForBodyVelocities) {
   const LinearMeasurement vis = make_visual_measurement(L, s, vf, {}, 15, 17);
   EXPECT_NEAR(vis.R(0, 0), 4.0, 1e-12);  // body y (σ² = 4) points east after a 90° yaw
   EXPECT_NEAR(vis.R(1, 1), 1.0, 1e-12);
+}
+
+// The odometry's [p; ε] covariance mapped to the fix's [p, v, Euler] rows: the Euler rows by the
+// finite-difference Jacobian of Euler(exp(ε) R), the velocity as the pose difference over dt.
+TEST(Measurements, LidarFixCovarianceFromOdometryPoseCovariances) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  auto random_pd = [&](int k) {
+    Eigen::MatrixXd A(k, k);
+    for (int i = 0; i < k; ++i)
+      for (int j = 0; j < k; ++j) A(i, j) = n(rng);
+    return Eigen::MatrixXd(A * A.transpose() + 0.1 * Eigen::MatrixXd::Identity(k, k));
+  };
+  constexpr double h = 1e-6;
+  constexpr double dt = 0.1;
+  for (const SO3& R : sample_attitudes()) {
+    const Eigen::Matrix<double, 6, 6> S = random_pd(6);
+    const Eigen::Matrix3d S_prev = random_pd(3);
+    Eigen::Matrix3d J;  // ∂ Euler / ∂ε, numerically
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d e = Eigen::Vector3d::Unit(k) * h;
+      Eigen::Vector3d d = euler_zyx_vector(SO3::exp(e) * R) - euler_zyx_vector(SO3::exp(-e) * R);
+      for (int i = 0; i < 3; ++i) d[i] = wrap_angle(d[i]);
+      J.col(k) = d / (2 * h);
+    }
+    const Eigen::Matrix<double, 9, 9> P = lidar_fix_covariance(S, R, S_prev, dt);
+    const double tol = 1e-5 * (1.0 + J.norm() * J.norm()) * S.norm();
+    EXPECT_LT((P.block<3, 3>(0, 0) - S.block<3, 3>(0, 0)).norm(), 1e-12);
+    EXPECT_LT((P.block<3, 3>(6, 6) - J * S.block<3, 3>(3, 3) * J.transpose()).norm(), tol);
+    EXPECT_LT((P.block<3, 3>(0, 6) - S.block<3, 3>(0, 3) * J.transpose()).norm(), tol);
+    EXPECT_LT((P.block<3, 3>(3, 3) - (S.block<3, 3>(0, 0) + S_prev) / (dt * dt)).norm(), 1e-9);
+    EXPECT_LT((P.block<3, 3>(3, 0) - S.block<3, 3>(0, 0) / dt).norm(), 1e-10);
+    EXPECT_LT((P.block<3, 3>(3, 6) - S.block<3, 3>(0, 3) * J.transpose() / dt).norm(), tol / dt);
+    EXPECT_LT((P - P.transpose()).norm(), 1e-12);
+    using Matrix9d = Eigen::Matrix<double, 9, 9>;
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix9d>(P).eigenvalues().minCoeff(), 0.0);
+    // no previous pose: the velocity is not measured, and not correlated with the rest
+    const Matrix9d first = lidar_fix_covariance(S, R, std::nullopt, dt);
+    const Eigen::Matrix3d velocity = first.block<3, 3>(3, 3);
+    EXPECT_TRUE(velocity.isApprox(Eigen::Matrix3d::Identity() * 100.0, 1e-15));
+    const Eigen::Matrix3d v_p = first.block<3, 3>(3, 0);
+    const Eigen::Matrix3d v_euler = first.block<3, 3>(3, 6);
+    EXPECT_TRUE(v_p.isZero(0.0));
+    EXPECT_TRUE(v_euler.isZero(0.0));
+  }
+}
+
+// Along its degenerate axis the odometry holds its own velocity: v_slide includes that speed.
+TEST(Measurements, DegenerateSlideRateIncludesTheOdometrysSpeedAlongTheAxis) {
+  const InsLayout L = make_ins_layout(ins::ErrorModelKind::k12);
+  LidarErrorConfig config;
+  LidarFix fix;
+  fix.degenerate = true;
+  fix.degenerate_direction = Eigen::Vector3d::UnitX();
+  fix.v_nav = Eigen::Vector3d(-0.9, 0.2, 0.0);
+  const Eigen::MatrixXd D = degenerate_axes(L, fix);
+  EXPECT_NEAR(degenerate_slide_rate(L, fix, D, config), config.degenerate_slide_speed + 0.9, 1e-12);
+  ins::InsState s;
+  const LinearMeasurement m = make_lidar_measurement(L, s, fix, config, 12, 19);
+  const double v = config.degenerate_slide_speed + 0.9;
+  EXPECT_NEAR(m.R(2, 2), config.velocity_noise * config.velocity_noise + v * v, 1e-12);  // east velocity row
+  EXPECT_NEAR(m.R(3, 3), config.velocity_noise * config.velocity_noise, 1e-12);          // north: unchanged
 }
 
 }  // namespace

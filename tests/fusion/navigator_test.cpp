@@ -295,6 +295,52 @@ TEST(Navigator, BadInputIsRefusedAndNoNanReachesTheOutput) {
   EXPECT_FALSE(nav.trajectory().empty());
 }
 
+// A robot standing still for 30 s in a corridor: the LiDAR odometry holds 0.9 m/s along the axis
+// (flagged degenerate along x) and the accelerometer has an unestimated 0.02 m/s² bias along x.
+// Zero-velocity updates hold the fused position (4-6 cm after 30 s); without them nothing tells the
+// filter the robot is still and it ends 22 m off (the bias, and the fixes' pull along the axis).
+double still_corridor_error(MainFilterMode mode, bool zupt) {
+  NavigatorConfig nc;
+  nc.mode = mode;
+  nc.record_history = false;
+  ins::InsState initial;
+  FederatedNavigator nav(nc, initial);
+  const double g = nc.strapdown.frame.gravity_constant;
+  const double dt = 1.0 / 200.0;
+  FixReport last_zupt;
+  for (int k = 1; k <= 200 * 30; ++k) {
+    const double t = k * dt;
+    ImuSample s;
+    s.time = t;
+    s.specific_force = Eigen::Vector3d(0.02, 0.0, g);
+    (void)nav.add_imu(s);
+    if (k % 20 != 0) continue;  // 10 Hz fixes
+    LidarFix fix;
+    fix.time = t;
+    fix.p_nav = Eigen::Vector3d(-0.9 * t, 0.0, 0.0);
+    fix.v_nav = Eigen::Vector3d(-0.9, 0.0, 0.0);
+    fix.degenerate = true;
+    fix.degenerate_direction = Eigen::Vector3d::UnitX();
+    (void)nav.add_lidar(fix);
+    if (zupt) last_zupt = nav.add_zero_velocity(t);
+  }
+  if (zupt) {
+    EXPECT_EQ(last_zupt.outcome, FixOutcome::kUpdated);
+  }
+  return nav.state().T_world_body.translation().head<2>().norm();
+}
+
+TEST(Navigator, ZeroVelocityUpdatesHoldAStandingRobot) {
+  for (MainFilterMode mode : {MainFilterMode::kCentralized, MainFilterMode::kClassic, MainFilterMode::kHybrid}) {
+    SCOPED_TRACE(to_string(mode));
+    EXPECT_LT(still_corridor_error(mode, true), 0.1);
+    EXPECT_GT(still_corridor_error(mode, false), 5.0);  // 22 m
+  }
+  // refused like a fix: before any IMU sample, and out of order
+  FederatedNavigator nav(NavigatorConfig{}, ins::InsState{});
+  EXPECT_EQ(nav.add_zero_velocity(0.0).outcome, FixOutcome::kRefusedNoImu);
+}
+
 TEST(Navigator, RejectsInconsistentConfig) {
   NavigatorConfig nc;
   nc.strapdown.hold_vertical = false;  // the 12-state model has no vertical channel
@@ -302,6 +348,9 @@ TEST(Navigator, RejectsInconsistentConfig) {
   nc = NavigatorConfig{};
   nc.main.classic_beta_lidar = 0.0;
   nc.mode = MainFilterMode::kClassic;
+  EXPECT_THROW(FederatedNavigator(nc, ins::InsState{}), Error);
+  nc = NavigatorConfig{};
+  nc.zupt_sigma = 0.0;
   EXPECT_THROW(FederatedNavigator(nc, ins::InsState{}), Error);
 }
 

@@ -73,6 +73,9 @@ struct NavigatorConfig {
   /// s, largest |fix time − INS time| accepted; the fix is compared with the INS moved to the fix's
   /// own time with the last IMU sample's rates (a fix between two IMU samples is not misaligned).
   double max_fix_latency = 0.02;
+  /// m/s, σ per axis of a zero-velocity update (add_zero_velocity): the residual motion of a robot
+  /// the IMU detector calls still (> 0)
+  double zupt_sigma = 0.01;
   bool van_loan_every_step = false;  ///< discretise every IMU step by Van Loan (default: first order)
   bool record_history = true;        ///< keep the state after every IMU sample (history(), trajectory())
 };
@@ -124,6 +127,13 @@ class FederatedNavigator {
   FixReport add_lidar(const LidarFix& fix);
   /// Sub-filter 2 (eqs. 14–17).
   FixReport add_visual(const VisualFix& fix);
+  /// Zero-velocity update: the caller knows (e.g. from the IMU's still detector) that the body is
+  /// standing still at `time`, so z = v_ins − 0 (the measured axes), H = [0 I 0], R = σ² I with
+  /// σ = zupt_sigma. It is a measurement of the common INS states, not of a sensor: each federated
+  /// sub-filter takes it with R/β_i (their information sums to R⁻¹, as the process noise is
+  /// shared), the centralised EKF with R; then the fusion and feedback follow as after a fix. No
+  /// health monitor sees it and it is not gated. Refused (kRefusedTime, ...) as a fix would be.
+  FixReport add_zero_velocity(Time time);
 
   /// The fused navigation state (the corrected INS).
   [[nodiscard]] NavState state() const;
@@ -156,7 +166,8 @@ class FederatedNavigator {
   // rates: a fix between IMU samples is compared with the INS at its own time.
   [[nodiscard]] ins::InsState ins_state_at(Time time) const;
   // A degenerate LiDAR fix (DegeneracyHandling::kInflate): X_L's position may have slid along the
-  // degenerate axes by up to v_slide · (time since the spell began, at the previous fix's time).
+  // degenerate axes by up to ∫ v_slide dt since the spell began (at the previous fix's time;
+  // v_slide from degenerate_slide_rate).
   // During the spell and at the first fix after it, the estimated slide (X_L along those axes) is
   // moved into lidar_offset_, which is taken out of every later LiDAR position: an odometry keeps
   // its slide for good, while the Gauss-Markov X_L would decay it towards zero (τ).
@@ -178,9 +189,11 @@ class FederatedNavigator {
   std::array<HealthMonitor, 2> monitors_;
   std::array<double, 2> beta_{};
   std::array<std::optional<Time>, 2> last_fix_time_;
+  std::optional<Time> last_zupt_time_;
   int lidar_states_ = 0;
   std::optional<Time> degenerate_since_;  // start of the current degenerate LiDAR spell
   double degenerate_elapsed_ = 0.0;       // s, of that spell at the last degenerate fix
+  double degenerate_slide_sigma_ = 0.0;   // m, σ of the slide X_L was given over that spell
   Eigen::MatrixXd degenerate_axes_;       // of the current (or last) spell, measured axes
   Eigen::Vector3d lidar_offset_ = Eigen::Vector3d::Zero();  // estimated odometry slide, nav
   Eigen::MatrixXd Phi_acc_;

@@ -21,6 +21,7 @@
 
 #include <Eigen/Core>
 
+#include <optional>
 #include <vector>
 
 namespace fednav::fusion {
@@ -47,8 +48,10 @@ struct GaussMarkovStates {
 enum class DegeneracyHandling {
   kDrop,     ///< the whole fix is refused and the sub-filter flagged (excluded until it recovers)
   /// the fix is used along the constrained directions: the LiDAR position error X_L may slide along
-  /// the degenerate direction (its variance grows by (v_slide T)² over a degenerate spell of length
-  /// T) and the velocity rows along it get v_slide² more noise; heading, pitch, roll are kept.
+  /// the degenerate direction (its standard deviation grows by v_slide per second of a degenerate
+  /// spell) and the velocity rows along it get v_slide² more noise; heading, pitch, roll are kept.
+  /// v_slide (degenerate_slide_rate) is the configured speed plus the odometry's own speed along
+  /// the direction: there it holds its constant-velocity guess, which the robot need not follow.
   kInflate,
 };
 
@@ -65,7 +68,9 @@ struct LidarErrorConfig {
   /// initial pose, so its errors start near zero. 1 = stationary prior.
   double initial_fraction = 0.1;
   DegeneracyHandling degenerate_handling = DegeneracyHandling::kInflate;  ///< use of degenerate fixes
-  double degenerate_slide_speed = 0.3;  ///< m/s, v_slide: fastest plausible slide of a degenerate registration
+  /// m/s, fastest plausible slide of a degenerate registration beyond its own speed along the
+  /// degenerate direction (degenerate_slide_rate)
+  double degenerate_slide_speed = 0.3;
 };
 
 /// Scale-factor model and noise of sub-filter 2.
@@ -83,15 +88,36 @@ struct VisualErrorConfig {
 
 /// The measurement of eqs. 12–13. The LiDAR error states start at column `local_offset` of an
 /// `n_total`-column H. A degenerate fix with DegeneracyHandling::kInflate gets v_slide² more noise on
-/// its velocity rows along the degenerate direction (degenerate_axes).
+/// its velocity rows along the degenerate direction (degenerate_axes, degenerate_slide_rate). The
+/// fix's covariance, when given, is used for the measured rows (configured noise otherwise).
 [[nodiscard]] LinearMeasurement make_lidar_measurement(const InsLayout& layout, const ins::InsState& ins,
                                                        const LidarFix& fix, const LidarErrorConfig& config,
                                                        int local_offset, int n_total);
+
+/// The 9x9 LidarFix::covariance, [p, v, yaw, pitch, roll], of a pose-differencing odometry (scan-
+/// to-map LiDAR odometry) from its 6x6 pose covariance [p; ε] (nav axes, rotation error on the
+/// left: R' = exp([ε×]) R) at this result and the 3x3 position covariance of its previous result,
+/// `dt` s before. The Euler rows are J ε with J = ∂(ψ, θ, γ)/∂ε at R_nav_body (attitude_jacobian.
+/// hpp). The odometry's velocity is its pose difference over dt, so its error is (δp_k − δp_{k−1})
+/// / dt with the two results' errors taken as independent: Σ_v = (Σ_p,k + Σ_p,k−1) / dt², and
+/// Σ_vp = Σ_p,k / dt, Σ_vε = Σ_pε,k / dt. Along a direction the registration could not fix (held
+/// at its guess with a large σ) the velocity is then as uncertain as the position. Without a
+/// previous result (or dt ≤ 0) the velocity is unmeasured: σ = 10 m/s, uncorrelated.
+[[nodiscard]] Eigen::Matrix<double, 9, 9> lidar_fix_covariance(
+    const Eigen::Matrix<double, 6, 6>& pose_covariance, const SO3& R_nav_body,
+    const std::optional<Eigen::Matrix3d>& previous_position_covariance, double dt);
 
 /// The unconstrained directions of a degenerate fix in the measured axes (2 for k12, 3 for k15), as
 /// orthonormal columns: the horizontal part of `degenerate_direction`, or every horizontal axis
 /// when it is zero.
 [[nodiscard]] Eigen::MatrixXd degenerate_axes(const InsLayout& layout, const LidarFix& fix);
+
+/// v_slide of a degenerate fix (m/s): the configured degenerate_slide_speed plus the norm of the
+/// fix's velocity along its degenerate axes (`D`, from degenerate_axes). Along them the odometry
+/// holds its constant-velocity guess: when the robot slows down or stops (a corridor's end of a
+/// run) the slide relative to the truth is that whole speed.
+[[nodiscard]] double degenerate_slide_rate(const InsLayout& layout, const LidarFix& fix, const Eigen::MatrixXd& D,
+                                           const LidarErrorConfig& config);
 
 /// The measurement of eqs. 16–17. The two scale states start at column `scale_offset`.
 [[nodiscard]] LinearMeasurement make_visual_measurement(const InsLayout& layout, const ins::InsState& ins,

@@ -4,7 +4,9 @@
 /// filters are loosely coupled: the same fixes go into each, so their comparison is fair).
 ///
 /// LiDAR: the scan-to-map odometry, started at the known initial pose; each result becomes a
-/// LidarFix of sub-filter 1 (eqs. 9–13).
+/// LidarFix of sub-filter 1 (eqs. 9–13) with its covariance (fusion::lidar_fix_covariance, from the
+/// pose covariances of this result and the previous one) and, when flagged degenerate, the
+/// registration's weakest translation as the degenerate direction.
 ///
 /// Camera: the monocular VO, whose world frame is the camera at its first frame. Its unknown scale
 /// is fixed once, from the path length of a metric reference (the LiDAR odometry, or the free INS
