@@ -46,8 +46,7 @@ struct LidarRun {
 
 /// Settings of the visual front end.
 struct VisualFrontEndConfig {
-  double scale_window = 5.0;      ///< s of VO motion after initialisation used to fix the scale
-  double min_scale_path = 0.5;    ///< m of reference path needed in that window
+  double min_scale_path = 0.5;    ///< m of reference path over which a VO segment's scale is fixed
   int velocity_span = 3;          ///< frames per velocity fix (30 Hz camera → 10 Hz fixes)
 };
 
