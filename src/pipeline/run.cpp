@@ -87,6 +87,7 @@ MethodRun run_method(Method method, const io::Dataset& dataset, const RunConfig&
   if (method == Method::kIns) {
     r.trajectory = fe.free_ins->trajectory;
     r.seconds = fe.free_ins->seconds;
+    r.note = "free inertial from the static alignment, no aiding";
   } else if (method == Method::kLidar) {
     if (!fe.lidar) return skipped(method, "no LiDAR scans");
     r.trajectory = fe.lidar->trajectory;
