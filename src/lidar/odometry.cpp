@@ -1,5 +1,6 @@
 #include <fednav/lidar/odometry.hpp>
 
+#include <fednav/core/cpu_time.hpp>
 #include <fednav/core/error.hpp>
 #include <fednav/lidar/deskew.hpp>
 #include <fednav/lidar/scan_points.hpp>
@@ -9,7 +10,6 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
-#include <ctime>
 #include <string>
 
 namespace fednav::lidar {
@@ -29,12 +29,6 @@ void check(const OdometryConfig& c) {
       !(c.threshold.min_motion >= 0.0)) {
     fail("threshold settings out of range");
   }
-}
-
-double thread_cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 std::vector<Eigen::Vector3d> transformed(const std::vector<Eigen::Vector3d>& points, const SE3& T) {

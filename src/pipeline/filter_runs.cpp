@@ -1,13 +1,11 @@
+#include <fednav/core/cpu_time.hpp>
 #include <fednav/core/error.hpp>
 #include <fednav/ins/strapdown.hpp>
 #include <fednav/pipeline/filter_runs.hpp>
 
-#include <ctime>
 
 namespace fednav::pipeline {
 namespace {
-
-double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 // Appends a pose when at least 1/rate has passed since the last one.
 void record(Trajectory& trajectory, const NavState& state, double rate) {
@@ -36,14 +34,14 @@ FilterRun run_free_ins(const io::Dataset& dataset, const ins::InsState& initial,
   ins::StrapdownConfig config = navigator_config(dataset, fusion::MainFilterMode::kClassic).strapdown;
   ins::Strapdown ins(config, initial);
   FilterRun run;
-  const double start = cpu_seconds();
+  const double start = thread_cpu_seconds();
   record(run.trajectory, ins::to_nav_state(ins.state()), output_rate);
   for (const ImuSample& sample : dataset.imu()) {
     if (sample.time <= initial.time) continue;
     ins.propagate(sample);
     record(run.trajectory, ins::to_nav_state(ins.state()), output_rate);
   }
-  run.seconds = cpu_seconds() - start;
+  run.seconds = thread_cpu_seconds() - start;
   return run;
 }
 
@@ -52,7 +50,7 @@ FilterRun run_navigator(const io::Dataset& dataset, const fusion::NavigatorConfi
                         const std::vector<fusion::VisualFix>& visual, double output_rate) {
   fusion::FederatedNavigator navigator(config, initial);
   FilterRun run;
-  const double start = cpu_seconds();
+  const double start = thread_cpu_seconds();
   std::size_t next_lidar = 0, next_visual = 0;
   auto skip_before = [&](auto& list, std::size_t& next) {
     while (next < list.size() && list[next].time <= initial.time) ++next;
@@ -77,7 +75,7 @@ FilterRun run_navigator(const io::Dataset& dataset, const fusion::NavigatorConfi
     }
     record(run.trajectory, navigator.state(), output_rate);
   }
-  run.seconds = cpu_seconds() - start;
+  run.seconds = thread_cpu_seconds() - start;
   run.stats = navigator.stats();
   run.scale_error = navigator.scale_error();
   return run;

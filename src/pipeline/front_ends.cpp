@@ -1,15 +1,13 @@
+#include <fednav/core/cpu_time.hpp>
 #include <fednav/core/error.hpp>
 #include <fednav/fusion/measurements.hpp>
 #include <fednav/pipeline/front_ends.hpp>
 
 #include <algorithm>
-#include <ctime>
 #include <optional>
 
 namespace fednav::pipeline {
 namespace {
-
-double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 // The gyro reading nearest to t (zero without IMU samples).
 Eigen::Vector3d angular_velocity_at(const std::vector<ImuSample>& imu, Time t) {
@@ -84,9 +82,9 @@ LidarRun run_lidar(const io::Dataset& dataset, const lidar::OdometryConfig& conf
   Time previous_time = 0.0;
   for (std::size_t i = 0; i < index.size(); ++i) {
     const LidarScan scan = dataset.load_lidar_scan(i);
-    const double start = cpu_seconds();
+    const double start = thread_cpu_seconds();
     lidar::OdometryResult r = odometry.process(scan);
-    run.seconds += cpu_seconds() - start;
+    run.seconds += thread_cpu_seconds() - start;
     if (r.valid) {
       fusion::LidarFix fix;
       fix.time = r.time;
@@ -137,9 +135,9 @@ VisualRun run_visual(const io::Dataset& dataset, vision::VisualOdometry& odometr
   const auto& index = dataset.camera_index();
   for (std::size_t i = 0; i < index.size(); ++i) {
     const CameraFrame frame = dataset.load_camera_frame(i);
-    const double start = cpu_seconds();
+    const double start = thread_cpu_seconds();
     run.frames.push_back(odometry.track(frame));
-    run.seconds += cpu_seconds() - start;
+    run.seconds += thread_cpu_seconds() - start;
     if (run.frames.back().tracking_ok) ++run.tracked;
     if (progress) progress(static_cast<double>(i + 1) / static_cast<double>(index.size()));
   }

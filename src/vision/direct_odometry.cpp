@@ -1,7 +1,7 @@
 // The direct odometry's frame loop: initialisation, tracking, depth filtering, keyframes, loss.
-#include "vision/cpu_time.hpp"
 #include "vision/photometric.hpp"
 
+#include <fednav/core/cpu_time.hpp>
 #include <fednav/vision/camera.hpp>
 #include <fednav/vision/direct_odometry.hpp>
 
@@ -316,7 +316,7 @@ void DirectOdometry::step_tracking(const ImagePyramid& pyramid, const SE3& T_pre
 }
 
 FrameResult DirectOdometry::track(const CameraFrame& frame, const std::optional<SO3>& rotation_prior) {
-  const double t0 = detail::thread_cpu_seconds();
+  const double t0 = thread_cpu_seconds();
   FrameResult result;
   result.time = frame.time;
   result.T_world_cam = T_world_last_good_;
@@ -333,7 +333,7 @@ FrameResult DirectOdometry::track(const CameraFrame& frame, const std::optional<
     // A blank (black, saturated, covered) frame: nothing to track; start again afterwards.
     result.status = "lost: blank frame (contrast " + std::to_string(frame_contrast) + ")";
     state_ = State::empty;
-    result.seconds = detail::thread_cpu_seconds() - t0;
+    result.seconds = thread_cpu_seconds() - t0;
     return result;
   }
   switch (state_) {
@@ -355,7 +355,7 @@ FrameResult DirectOdometry::track(const CameraFrame& frame, const std::optional<
   if (!result.tracking_ok) {
     result.T_world_cam = T_world_last_good_;
   }
-  result.seconds = detail::thread_cpu_seconds() - t0;
+  result.seconds = thread_cpu_seconds() - t0;
   return result;
 }
 

@@ -1,6 +1,6 @@
 // The ORB feature-based baseline (OpenCV stays inside this file).
-#include "vision/cpu_time.hpp"
 
+#include <fednav/core/cpu_time.hpp>
 #include <fednav/vision/camera.hpp>
 #include <fednav/vision/orb_odometry.hpp>
 
@@ -452,7 +452,7 @@ void OrbOdometry::track_pose(Features f, const std::optional<SO3>& rotation_prio
 }
 
 FrameResult OrbOdometry::track(const CameraFrame& frame, const std::optional<SO3>& rotation_prior) {
-  const double t0 = detail::thread_cpu_seconds();
+  const double t0 = thread_cpu_seconds();
   FrameResult result;
   result.time = frame.time;
   const ImageF undistorted = undistorter_.apply(frame);
@@ -478,7 +478,7 @@ FrameResult OrbOdometry::track(const CameraFrame& frame, const std::optional<SO3
   } else {
     result.T_world_cam = T_world_last_good_;
   }
-  result.seconds = detail::thread_cpu_seconds() - t0;
+  result.seconds = thread_cpu_seconds() - t0;
   return result;
 }
 
