@@ -11,6 +11,7 @@
 #include <fednav/cloud/kdtree.hpp>
 #include <fednav/cloud/resolution.hpp>
 #include <fednav/cloud/voxel_grid.hpp>
+#include <fednav/core/cpu_time.hpp>
 #include <fednav/features/iss.hpp>
 #include <fednav/features/quality.hpp>
 #include <fednav/features/voxel_sift.hpp>
@@ -232,7 +233,8 @@ std::vector<Pair> load_pairs() {
 struct Row {
   std::string scan, kind, method;
   std::size_t points = 0, keypoints = 0;
-  double seconds = 0.0;
+  double seconds = 0.0;      ///< wall clock
+  double cpu_seconds = 0.0;  ///< CPU time of the thread (what one core spends, whatever the machine's load)
   features::Repeatability rep;
   features::MatchPrecision match;
   double speedup_vs_pcl_iss = 0.0;
@@ -241,15 +243,26 @@ struct Row {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // bench_keypoints [REPEATS] [--only WORD[,WORD...]]: --only runs the detectors whose name holds
-  // one of the words (e.g. "Voxel,PCL ISS") and prints the rows without writing docs/.
+  // bench_keypoints [REPEATS] [--only WORD[,WORD...]] [--set FIELD=VALUE]...: --only runs the
+  // detectors whose name holds one of the words (e.g. "Voxel,PCL ISS") and prints the rows without
+  // writing docs/; --set changes a Voxel-SIFT field for every scan (a tuning loop without
+  // rebuilding; voxel_scale multiplies each scan's voxel) and also leaves docs/ alone.
   int repeats = 5;
   std::vector<std::string> only;
+  std::vector<std::pair<std::string, double>> overrides;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--only" && i + 1 < argc) {
       std::stringstream list(argv[++i]);
       for (std::string word; std::getline(list, word, ',');) only.push_back(word);
+    } else if (arg == "--set" && i + 1 < argc) {
+      const std::string kv = argv[++i];
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos) {
+        std::cerr << "--set wants FIELD=VALUE, got " << kv << "\n";
+        return 2;
+      }
+      overrides.emplace_back(kv.substr(0, eq), std::atof(kv.c_str() + eq + 1));
     } else {
       repeats = std::max(1, std::atoi(arg.c_str()));
     }
@@ -257,6 +270,13 @@ int main(int argc, char** argv) {
   const auto selected = [&](const std::string& name) {
     return only.empty() || std::any_of(only.begin(), only.end(), [&](const std::string& w) { return name.find(w) != std::string::npos; });
   };
+  // The machine may be shared: its load average goes into the table's header, beside the times.
+  const auto load_average = [] {
+    std::ifstream in("/proc/loadavg");
+    std::string one;
+    return in >> one ? one : std::string("unknown");
+  };
+  const std::string load_before = load_average();
   std::vector<Pair> pairs = load_pairs();
   std::vector<Row> rows;
   for (Pair& pair : pairs) {
@@ -264,6 +284,22 @@ int main(int argc, char** argv) {
     features::VoxelSiftConfig vs;
     vs.voxel_size = pair.voxel;
     vs.describe = true;
+    for (const auto& [field, value] : overrides) {
+      if (field == "voxel_scale") vs.voxel_size *= value;
+      else if (field == "base_scale") vs.base_scale = value;
+      else if (field == "levels") vs.levels = static_cast<int>(value);
+      else if (field == "mass") vs.mass = static_cast<features::VoxelMass>(static_cast<int>(value));  // 0, 1, 2: occupancy, density, points
+      else if (field == "kernel_extent") vs.kernel_extent = value;
+      else if (field == "scale_exponent") vs.scale_exponent = value;
+      else if (field == "contrast_threshold") vs.contrast_threshold = value;
+      else if (field == "edge_ratio") vs.edge_ratio = value;
+      else if (field == "max_offset") vs.max_offset = value;
+      else if (field == "descriptor_bins") vs.descriptor_bins = static_cast<int>(value);
+      else {
+        std::cerr << "--set: unknown Voxel-SIFT field " << field << "\n";
+        return 2;
+      }
+    }
     features::VoxelSiftConfig vs_b = vs;
     vs_b.viewpoint = pair.viewpoint_b;
     bool use_b = false;  // which viewpoint the Voxel-SIFT detector/descriptor is run with
@@ -287,13 +323,15 @@ int main(int argc, char** argv) {
     std::vector<Row> block;
     for (const Detector& d : detectors) {
       if (!selected(d.name)) continue;
-      std::vector<double> times;
+      std::vector<double> times, cpu_times;
       std::vector<Eigen::Vector3d> ka_points;
       for (int r = 0; r < d.repeats; ++r) {
         use_b = false;
+        const double cpu_start = thread_cpu_seconds();
         const auto start = std::chrono::steady_clock::now();
         ka_points = d.run(pair.a, res);
         times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        cpu_times.push_back(thread_cpu_seconds() - cpu_start);
       }
       use_b = true;
       const std::vector<Eigen::Vector3d> kb_points = d.run(pair.b, res);
@@ -309,6 +347,7 @@ int main(int argc, char** argv) {
       row.points = pair.a.size();
       row.keypoints = ka.size();
       row.seconds = median(times);
+      row.cpu_seconds = median(cpu_times);
       row.rep = features::repeatability(ka, kb, pair.T_b_a, pair.a, pair.b);
       row.match = features::match_precision(ka, kb, pair.T_b_a);
       if (d.name == "PCL ISSKeypoint3D") pcl_iss_seconds = row.seconds;
@@ -320,38 +359,42 @@ int main(int argc, char** argv) {
     rows.insert(rows.end(), block.begin(), block.end());
   }
 
-  if (!only.empty()) {
+  if (!only.empty() || !overrides.empty()) {
     for (const Row& r : rows) {
-      std::cout << fmt::format("{} | {} | {} | {} kp | {:.1f} ms | rep {:.3f} (raw {:.3f}, chance {:.3f}) | match {:.3f}\n",
-                               r.scan, r.kind, r.method, r.keypoints, r.seconds * 1e3, r.rep.corrected, r.rep.raw,
-                               r.rep.chance, r.match.precision);
+      std::cout << fmt::format("{} | {} | {} | {} kp | {:.1f} ms (CPU {:.1f} ms) | rep {:.3f} (raw {:.3f}, chance {:.3f}) | match {:.3f}\n",
+                               r.scan, r.kind, r.method, r.keypoints, r.seconds * 1e3, r.cpu_seconds * 1e3, r.rep.corrected,
+                               r.rep.raw, r.rep.chance, r.match.precision);
     }
     return 0;
   }
   const std::string docs = std::string(FEDNAV_SOURCE_DIR) + "/docs";
   std::filesystem::create_directories(docs);
   std::ofstream csv(docs + "/features_table.csv");
-  csv << "scan,pair,method,points,keypoints,total_ms,ms_per_100_points,points_per_second,repeatability_raw,"
+  csv << "scan,pair,method,points,keypoints,total_ms,cpu_ms,ms_per_100_points,points_per_second,repeatability_raw,"
          "repeatability_chance,repeatability_corrected,match_precision,speedup_vs_pcl_iss\n";
   std::string md =
-      "| scan | pair | method | points | keypoints | total ms | ms / 100 pts | rep. raw | chance | rep. corrected | "
-      "match precision | x PCL ISS speed |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "| scan | pair | method | points | keypoints | total ms | CPU ms | ms / 100 pts | rep. raw | chance | rep. corrected | "
+      "match precision | x PCL ISS speed |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Row& r : rows) {
     const double per100 = r.seconds * 1e3 / (static_cast<double>(r.points) / 100.0);
-    csv << fmt::format("\"{}\",\"{}\",\"{}\",{},{},{:.3f},{:.5f},{:.0f},{:.4f},{:.4f},{:.4f},{:.4f},{:.2f}\n", r.scan, r.kind,
-                       r.method, r.points, r.keypoints, r.seconds * 1e3, per100, r.points / r.seconds, r.rep.raw,
+    csv << fmt::format("\"{}\",\"{}\",\"{}\",{},{},{:.3f},{:.3f},{:.5f},{:.0f},{:.4f},{:.4f},{:.4f},{:.4f},{:.2f}\n", r.scan,
+                       r.kind, r.method, r.points, r.keypoints, r.seconds * 1e3, r.cpu_seconds * 1e3, per100, r.points / r.seconds, r.rep.raw,
                        r.rep.chance, r.rep.corrected, r.match.precision, r.speedup_vs_pcl_iss);
-    md += fmt::format("| {} | {} | {} | {} | {} | {:.1f} | {:.4f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.1f} |\n", r.scan,
-                      r.kind, r.method, r.points, r.keypoints, r.seconds * 1e3, per100, r.rep.raw, r.rep.chance,
+    md += fmt::format("| {} | {} | {} | {} | {} | {:.1f} | {:.1f} | {:.4f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.1f} |\n", r.scan,
+                      r.kind, r.method, r.points, r.keypoints, r.seconds * 1e3, r.cpu_seconds * 1e3, per100, r.rep.raw, r.rep.chance,
                       r.rep.corrected, r.match.precision, r.speedup_vs_pcl_iss);
   }
   std::ofstream(docs + "/features_table.md")
       << "# Table 1 reproduced: keypoint detectors on real and simulated scans\n\n"
-         "Generated by `build/bench/bench_keypoints " << repeats << "` (bench/keypoints.cpp). Times: wall clock, median of "
+         "Generated by `build/bench/bench_keypoints " << repeats << "` (bench/keypoints.cpp). Times: wall clock and CPU "
+         "time of the thread, medians of "
       << repeats << " runs (our ISS and PCL: " << std::max(1, repeats / 2)
       << "), one thread, no file I/O; Voxel-SIFT times include its descriptors. Repeatability: ε = 0.2 m, "
          "corrected = (raw − chance)/(1 − chance), chance from as many random points. Match precision: nearest "
-         "neighbour in the Voxel-SIFT descriptor space, computed at every detector's keypoints.\n\n"
+         "neighbour in the Voxel-SIFT descriptor space, computed at every detector's keypoints. 1-minute load "
+         "average of the machine at the start and end of the run: "
+      << load_before << " / " << load_average() << " (when it exceeds the number of cores, other jobs shared them and "
+         "the wall times are inflated, the CPU times less so; compare times within one run).\n\n"
       << md;
   std::cout << md;
   return 0;

@@ -94,12 +94,23 @@ SparseVoxels build_sparse_voxels(const cloud::PointCloud& cloud, double voxel_si
   std::vector<std::uint32_t> voxel_of_point(cloud.size(), std::numeric_limits<std::uint32_t>::max());
   std::vector<std::uint32_t> counts;
   g.voxel_index.reserve(cloud.size() / 4 + 16);
+  // Consecutive points of a scan mostly share a voxel: the last key found skips most hash probes.
+  std::uint64_t last_key = ~std::uint64_t{0};
+  std::uint32_t last_voxel = 0;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3d& p = cloud.points[i];
     if (!p.allFinite()) continue;
     const Eigen::Vector3i c = ((p - g.origin) * inv).array().floor().cast<int>();
+    const std::uint64_t key = pack(c);
+    if (key == last_key) {
+      ++counts[last_voxel];
+      voxel_of_point[i] = last_voxel;
+      continue;
+    }
     const auto id = static_cast<std::uint32_t>(g.coords.size());
-    const std::uint32_t v = g.voxel_index.find_or_insert(pack(c), id);
+    const std::uint32_t v = g.voxel_index.find_or_insert(key, id);
+    last_key = key;
+    last_voxel = v;
     if (v == id) {
       if (g.coords.size() >= max_voxels) {
         throw Error("voxel grid: more than " + std::to_string(max_voxels) + " occupied voxels of " +
@@ -141,6 +152,46 @@ SparseVoxels build_sparse_voxels(const cloud::PointCloud& cloud, double voxel_si
   std::vector<std::uint32_t> bfill(g.block_begin.begin(), g.block_begin.end() - 1);
   for (std::size_t v = 0; v < g.coords.size(); ++v) g.block_voxels[bfill[block_of_voxel[v]]++] = static_cast<std::uint32_t>(v);
   return g;
+}
+
+std::vector<std::int32_t> neighbours27(const SparseVoxels& g) {
+  constexpr int cells = block_size * block_size * block_size;
+  constexpr int mask = block_size - 1;
+  const auto cell = [](int x, int y, int z) {
+    return static_cast<std::size_t>(((z & mask) * block_size + (y & mask)) * block_size + (x & mask));
+  };
+  std::vector<std::int32_t> local(g.block_coords.size() * cells, -1);
+  for (std::size_t b = 0; b < g.block_coords.size(); ++b) {
+    for (std::uint32_t k = g.block_begin[b]; k < g.block_begin[b + 1]; ++k) {
+      const std::uint32_t v = g.block_voxels[k];
+      const Eigen::Vector3i& c = g.coords[v];
+      local[b * cells + cell(c.x(), c.y(), c.z())] = static_cast<std::int32_t>(v);
+    }
+  }
+  std::vector<std::int32_t> nbr(g.size() * 27);
+  std::int64_t around[27];  // the blocks around b, x fastest (−1: empty)
+  for (std::size_t b = 0; b < g.block_coords.size(); ++b) {
+    int q = 0;
+    for (int z = -1; z <= 1; ++z)
+      for (int y = -1; y <= 1; ++y)
+        for (int x = -1; x <= 1; ++x) around[q++] = g.find_block(g.block_coords[b] + Eigen::Vector3i(x, y, z));
+    for (std::uint32_t k = g.block_begin[b]; k < g.block_begin[b + 1]; ++k) {
+      const std::uint32_t v = g.block_voxels[k];
+      const Eigen::Vector3i l = g.coords[v].unaryExpr([](int x) { return x & mask; });
+      std::int32_t* row = &nbr[27 * static_cast<std::size_t>(v)];
+      int n = 0;
+      for (int z = l.z() - 1; z <= l.z() + 1; ++z)
+        for (int y = l.y() - 1; y <= l.y() + 1; ++y)
+          for (int x = l.x() - 1; x <= l.x() + 1; ++x) {
+            // The neighbouring block on each axis: −1, 0 or +1 (one voxel's step leaves the block
+            // at most once).
+            const std::int64_t nb =
+                around[((z >> block_shift) + 1) * 9 + ((y >> block_shift) + 1) * 3 + (x >> block_shift) + 1];
+            row[n++] = nb < 0 ? -1 : local[static_cast<std::size_t>(nb) * cells + cell(x, y, z)];
+          }
+    }
+  }
+  return nbr;
 }
 
 }  // namespace fednav::features::detail

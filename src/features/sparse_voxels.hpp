@@ -75,6 +75,11 @@ struct SparseVoxels {
   }
 };
 
+/// Indices of the 3x3x3 voxels around each occupied voxel (−1 where empty), x fastest; row v at
+/// 27 v. Through a dense 8x8x8 table per block (2 KB each, blocks ≤ voxels), so each voxel's 27
+/// neighbours cost array reads, not 27 hash probes (which took a fifth of Voxel-SIFT's time).
+[[nodiscard]] std::vector<std::int32_t> neighbours27(const SparseVoxels& g);
+
 /// Largest voxel count per axis (the packed key holds 21 bits per axis).
 inline constexpr int max_axis_voxels = (1 << 21) - 64;
 

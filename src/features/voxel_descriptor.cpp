@@ -15,25 +15,20 @@ namespace {
 /// Half-width of the descriptor region in cells (the region is 8 cells wide).
 constexpr double region_half_cells = 4.0;
 
-/// Per-voxel point moments, relative to the grid origin, for normals of 3x3x3-voxel neighbourhoods.
-struct Moments {
-  std::vector<Eigen::Vector3d> sum;
-  std::vector<Eigen::Matrix3d> outer;
-  std::vector<std::uint32_t> count;
-};
+/// Per-voxel point moments relative to the grid origin, for normals of 3x3x3-voxel neighbourhoods:
+/// count, Σp (3) and the upper triangle of Σppᵀ (xx xy xz yy yz zz), one record per voxel, so that
+/// the 27-voxel sums read 27 contiguous records (this sum is most of the descriptor's time).
+using Moment = Eigen::Matrix<double, 10, 1>;
 
-Moments moments_of(const cloud::PointCloud& cloud, const SparseVoxels& g) {
-  Moments m;
-  m.sum.assign(g.size(), Eigen::Vector3d::Zero());
-  m.outer.assign(g.size(), Eigen::Matrix3d::Zero());
-  m.count.assign(g.size(), 0);
+std::vector<Moment> moments_of(const cloud::PointCloud& cloud, const SparseVoxels& g) {
+  std::vector<Moment> m(g.size(), Moment::Zero());
   for (std::size_t v = 0; v < g.size(); ++v) {
     for (std::uint32_t k = g.point_begin[v]; k < g.point_begin[v + 1]; ++k) {
       const Eigen::Vector3d p = cloud.points[g.point_index[k]] - g.origin;
-      m.sum[v] += p;
-      m.outer[v].noalias() += p * p.transpose();
+      m[v] += (Moment() << 1.0, p.x(), p.y(), p.z(), p.x() * p.x(), p.x() * p.y(), p.x() * p.z(), p.y() * p.y(),
+               p.y() * p.z(), p.z() * p.z())
+                  .finished();
     }
-    m.count[v] = g.point_begin[v + 1] - g.point_begin[v];
   }
   return m;
 }
@@ -41,23 +36,19 @@ Moments moments_of(const cloud::PointCloud& cloud, const SparseVoxels& g) {
 /// Normals of occupied voxels, computed on first use from the points of the 3x3x3 voxels around.
 class VoxelNormals {
  public:
-  VoxelNormals(const SparseVoxels& g, const Moments& m) : g_(g), m_(m), normal_(g.size()), state_(g.size(), 0) {}
+  VoxelNormals(const std::vector<Moment>& m, const std::vector<std::int32_t>& neighbours)
+      : m_(m), neighbours_(neighbours), normal_(m.size()), state_(m.size(), 0) {}
 
   const std::optional<Eigen::Vector3d>& operator()(std::uint32_t v) {
     if (state_[v] == 0) {
-      Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
-      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-      std::size_t count = 0;
-      for (int z = -1; z <= 1; ++z)
-        for (int y = -1; y <= 1; ++y)
-          for (int x = -1; x <= 1; ++x) {
-            const std::int64_t u = g_.find(g_.coords[v] + Eigen::Vector3i(x, y, z));
-            if (u < 0) continue;
-            outer += m_.outer[static_cast<std::size_t>(u)];
-            sum += m_.sum[static_cast<std::size_t>(u)];
-            count += m_.count[static_cast<std::size_t>(u)];
-          }
-      const cloud::PlaneFit fit = cloud::fit_plane(outer, sum, count);
+      Moment total = Moment::Zero();
+      const std::int32_t* nbr = &neighbours_[27 * static_cast<std::size_t>(v)];
+      for (int q = 0; q < 27; ++q) {
+        if (nbr[q] >= 0) total += m_[static_cast<std::size_t>(nbr[q])];
+      }
+      Eigen::Matrix3d outer;
+      outer << total[4], total[5], total[6], total[5], total[7], total[8], total[6], total[8], total[9];
+      const cloud::PlaneFit fit = cloud::fit_plane(outer, total.segment<3>(1), static_cast<std::size_t>(total[0]));
       if (fit.normal != Eigen::Vector3d::Zero()) normal_[v] = fit.normal;
       state_[v] = 1;
     }
@@ -65,8 +56,8 @@ class VoxelNormals {
   }
 
  private:
-  const SparseVoxels& g_;
-  const Moments& m_;
+  const std::vector<Moment>& m_;
+  const std::vector<std::int32_t>& neighbours_;
   std::vector<std::optional<Eigen::Vector3d>> normal_;
   std::vector<std::uint8_t> state_;
 };
@@ -89,7 +80,8 @@ struct Sample {
 }  // namespace
 
 Descriptors describe_keypoints(const cloud::PointCloud& cloud, const SparseVoxels& detection_grid,
-                               const std::vector<Eigen::Vector3d>& keypoints, const VoxelSiftConfig& config) {
+                               const std::vector<Eigen::Vector3d>& keypoints, const VoxelSiftConfig& config,
+                               const std::vector<std::int32_t>* grid_neighbours) {
   const int bins = config.descriptor_bins;
   const int length = voxel_sift_descriptor_size(config);
   Descriptors out = Descriptors::Zero(static_cast<Eigen::Index>(keypoints.size()), length);
@@ -98,8 +90,10 @@ Descriptors describe_keypoints(const cloud::PointCloud& cloud, const SparseVoxel
   std::optional<SparseVoxels> own;
   if (cell != detection_grid.voxel_size) own = build_sparse_voxels(cloud, cell, config.max_voxels);
   const SparseVoxels& g = own ? *own : detection_grid;
-  const Moments moments = moments_of(cloud, g);
-  VoxelNormals normal_of(g, moments);
+  const std::vector<Moment> moments = moments_of(cloud, g);
+  const bool reuse = !own && grid_neighbours != nullptr;
+  const std::vector<std::int32_t> own_neighbours = reuse ? std::vector<std::int32_t>{} : neighbours27(g);
+  VoxelNormals normal_of(moments, reuse ? *grid_neighbours : own_neighbours);
 
   // The region: the sphere inscribed in the 8x8x8-cell cube (rotation-invariant support).
   const double radius = region_half_cells * cell;
@@ -112,7 +106,7 @@ Descriptors describe_keypoints(const cloud::PointCloud& cloud, const SparseVoxel
     Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
     double weight_sum = 0.0;
     g.for_each_in_box(c - Eigen::Vector3i::Constant(reach), c + Eigen::Vector3i::Constant(reach), [&](std::uint32_t v) {
-      const Eigen::Vector3d centroid = moments.sum[v] / moments.count[v] + g.origin;
+      const Eigen::Vector3d centroid = moments[v].segment<3>(1) / moments[v][0] + g.origin;
       const Eigen::Vector3d d = centroid - kp;
       const double r = d.norm();
       if (r >= radius) return;

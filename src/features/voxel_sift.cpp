@@ -81,20 +81,6 @@ std::vector<Eigen::Vector3f> centroids(const cloud::PointCloud& cloud, const Spa
   return c;
 }
 
-/// Indices of the 3x3x3 voxels around each occupied voxel (−1 where empty), x fastest; row v at
-/// 27 v. Looked up once: the mass, the extremum test and the quadratic fit all use them.
-std::vector<std::int32_t> neighbours27(const SparseVoxels& g) {
-  std::vector<std::int32_t> nbr(g.size() * 27);
-  for (std::size_t v = 0; v < g.size(); ++v) {
-    int q = 0;
-    for (int z = -1; z <= 1; ++z)
-      for (int y = -1; y <= 1; ++y)
-        for (int x = -1; x <= 1; ++x) nbr[27 * v + static_cast<std::size_t>(q++)] =
-            static_cast<std::int32_t>(g.find(g.coords[v] + Eigen::Vector3i(x, y, z)));
-  }
-  return nbr;
-}
-
 /// Mass of each occupied voxel: its points, each weighing 1/ρ, the local point density, so that M
 /// measures surface (or line) extent, not sampling density nor how the grid cuts the surfaces:
 /// m_v = 2π n_v / ρ_v, ρ_v = Σ_u n_u exp(−‖c_u − c_v‖² / 2) over the 3x3x3 voxels u (centroids c
@@ -104,12 +90,13 @@ std::vector<std::int32_t> neighbours27(const SparseVoxels& g) {
 /// plane tilted to the grid shares its points among more voxels (|n|₁ per unit area), ρ stays
 /// and the mass per unit area is the same for every orientation.
 std::vector<float> density_mass(const SparseVoxels& g, const std::vector<Eigen::Vector3f>& c,
-                                const std::vector<std::int32_t>& nbr) {
+                                const std::vector<std::int32_t>& neighbours) {
   std::vector<float> mass(g.size(), 1.f);
   for (std::size_t v = 0; v < g.size(); ++v) {
+    const std::int32_t* nbr = &neighbours[27 * v];
     float rho = 0.f;
     for (int q = 0; q < 27; ++q) {
-      const std::int32_t u = nbr[27 * v + static_cast<std::size_t>(q)];
+      const std::int32_t u = nbr[q];
       if (u < 0) continue;
       const auto uu = static_cast<std::size_t>(u);
       const float n = static_cast<float>(g.point_begin[uu + 1] - g.point_begin[uu]);
@@ -120,9 +107,25 @@ std::vector<float> density_mass(const SparseVoxels& g, const std::vector<Eigen::
   return mass;
 }
 
-/// Eq. 5: M_k = M ⊗ G_k at every occupied voxel (M = occupancy, one unit of mass at each voxel's
+/// Mass of each occupied voxel: its point count over the mean count per occupied voxel. The
+/// Gaussian sum over voxel centroids weighted by counts is then (to second order in the spread of
+/// a voxel's points) the sum over the points themselves, which does not depend on how the grid
+/// cuts the cloud: turning the cloud moves the samples, not the function. Occupancy (one unit per
+/// voxel) does depend on it: a wall turned 30° to the grid occupies 1.37x as many voxels per metre.
+/// Dividing by the mean keeps the contrast threshold in occupancy-like units for any density.
+std::vector<float> point_mass(const SparseVoxels& g) {
+  std::vector<float> mass(g.size());
+  const float mean = static_cast<float>(g.point_index.size()) / static_cast<float>(g.size());
+  for (std::size_t v = 0; v < g.size(); ++v) mass[v] = static_cast<float>(g.point_begin[v + 1] - g.point_begin[v]) / mean;
+  return mass;
+}
+
+/// Eq. 5: M_k = M ⊗ G_k at every occupied voxel (M: the voxel masses above, each at its voxel's
 /// centroid). Blockwise: each 8x8x8 block gathers the occupied voxels within the kernel radius once
-/// (structure of arrays, so the distance pass vectorises). Row-major [voxel][level].
+/// (structure of arrays, so the distance pass vectorises), sorted into shells by their distance to
+/// the block's centre; a voxel at distance d from the centre visits only the shells up to radius + d
+/// (about half the box), and keeps the indices of the sources within the radius (one store per
+/// source: that compaction, not the arithmetic, is what costs). Row-major [voxel][level].
 std::vector<float> scale_space(const SparseVoxels& g, const std::vector<Eigen::Vector3f>& c, const std::vector<float>& mass,
                                const GaussianTable& t) {
   const int K = t.levels;
@@ -130,44 +133,64 @@ std::vector<float> scale_space(const SparseVoxels& g, const std::vector<Eigen::V
   // by at most floor(radius) + 1.
   const auto reach = static_cast<int>(std::floor(t.radius)) + 1;
   const float max_r2 = static_cast<float>(t.entries() - 1) / table_steps;
+  const float radius = std::sqrt(max_r2);
+  // Shells of one voxel's width around the block centre, out to the box's corners.
+  const int shells = static_cast<int>(std::ceil(std::sqrt(3.0) * (0.5 * detail::block_size + reach))) + 1;
   std::vector<float> m(g.size() * static_cast<std::size_t>(K), 0.f);
-  std::vector<float> sx, sy, sz, sw, r2, slot_w;
-  std::vector<std::uint32_t> slot;
+  std::vector<std::uint32_t> box, shell, shell_end(static_cast<std::size_t>(shells) + 1), fill, inside_index;
+  std::vector<float> sx, sy, sz, sw, r2;
   for (std::size_t b = 0; b < g.block_coords.size(); ++b) {
     const Eigen::Vector3i lo = g.block_coords[b] * detail::block_size - Eigen::Vector3i::Constant(reach);
     const Eigen::Vector3i hi = lo + Eigen::Vector3i::Constant(detail::block_size - 1 + 2 * reach);
-    sx.clear();
-    sy.clear();
-    sz.clear();
-    sw.clear();
-    g.for_each_in_box(lo, hi, [&](std::uint32_t v) {
-      sx.push_back(c[v].x());
-      sy.push_back(c[v].y());
-      sz.push_back(c[v].z());
-      sw.push_back(mass[v]);
-    });
-    const std::size_t n = sx.size();
+    const Eigen::Vector3f centre =
+        (g.block_coords[b] * detail::block_size).cast<float>() + Eigen::Vector3f::Constant(0.5f * detail::block_size);
+    box.clear();
+    g.for_each_in_box(lo, hi, [&](std::uint32_t v) { box.push_back(v); });
+    const std::size_t n = box.size();
+    // Counting sort of the sources by shell.
+    std::fill(shell_end.begin(), shell_end.end(), 0u);
+    shell.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      shell[i] = static_cast<std::uint32_t>(std::min((c[box[i]] - centre).norm(), static_cast<float>(shells - 1)));
+      ++shell_end[shell[i] + 1];
+    }
+    for (std::size_t s = 1; s < shell_end.size(); ++s) shell_end[s] += shell_end[s - 1];
+    fill.assign(shell_end.begin(), shell_end.end() - 1);
+    sx.resize(n);
+    sy.resize(n);
+    sz.resize(n);
+    sw.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t j = fill[shell[i]]++;
+      const std::uint32_t u = box[i];
+      sx[j] = c[u].x();
+      sy[j] = c[u].y();
+      sz[j] = c[u].z();
+      sw[j] = mass[u];
+    }
     r2.resize(n);
-    slot.resize(n + 1);
-    slot_w.resize(n + 1);
+    inside_index.resize(n);
     for (std::uint32_t k = g.block_begin[b]; k < g.block_begin[b + 1]; ++k) {
       const std::uint32_t v = g.block_voxels[k];
       const float ax = c[v].x(), ay = c[v].y(), az = c[v].z();
-      for (std::size_t i = 0; i < n; ++i) {
+      // Sources in shells beyond radius + |voxel − centre| cannot lie within the radius.
+      const auto last_shell = std::min(static_cast<int>(radius + (c[v] - centre).norm()) + 1, shells);
+      const std::size_t reachable = shell_end[static_cast<std::size_t>(last_shell)];
+      for (std::size_t i = 0; i < reachable; ++i) {
         const float dx = sx[i] - ax, dy = sy[i] - ay, dz = sz[i] - az;
         r2[i] = dx * dx + dy * dy + dz * dz;
       }
-      // Branch-free compaction of the sources within the radius (about a tenth of the box).
+      // Branch-free compaction of the sources within the radius.
       std::size_t inside = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        slot[inside] = static_cast<std::uint32_t>(std::min(r2[i], max_r2) * table_steps + 0.5f);
-        slot_w[inside] = sw[i];
+      for (std::size_t i = 0; i < reachable; ++i) {
+        inside_index[inside] = static_cast<std::uint32_t>(i);
         inside += r2[i] <= max_r2 ? 1 : 0;
       }
       float row[stride] = {};  // fixed size: the compiler keeps it in registers
-      for (std::size_t i = 0; i < inside; ++i) {
-        const float* w = &t.table[static_cast<std::size_t>(slot[i]) * stride];
-        const float a = slot_w[i];
+      for (std::size_t q = 0; q < inside; ++q) {
+        const std::uint32_t i = inside_index[q];
+        const float* w = &t.table[static_cast<std::size_t>(r2[i] * table_steps + 0.5f) * stride];
+        const float a = sw[i];
         for (int l = 0; l < stride; ++l) row[l] += a * w[l];
       }
       std::copy(row, row + K, m.begin() + static_cast<std::ptrdiff_t>(v * static_cast<std::size_t>(K)));
@@ -233,8 +256,10 @@ Keypoints detect_voxel_sift(const cloud::PointCloud& cloud, const VoxelSiftConfi
   const int K = config.levels;
   const GaussianTable table = make_table(config);
   const std::vector<Eigen::Vector3f> c = centroids(cloud, g);
-  const std::vector<std::int32_t> nbr27 = neighbours27(g);
-  const std::vector<float> mass = config.density_mass ? density_mass(g, c, nbr27) : std::vector<float>(g.size(), 1.f);
+  const std::vector<std::int32_t> neighbours = detail::neighbours27(g);
+  const std::vector<float> mass = config.mass == VoxelMass::density ? density_mass(g, c, neighbours)
+                                  : config.mass == VoxelMass::points  ? point_mass(g)
+                                                                      : std::vector<float>(g.size(), 1.f);
   const std::vector<float> m = scale_space(g, c, mass, table);
   // Eq. 7, scale-normalised: DoG_j = (M_{j+1} − M_j) (σ_mid/δ)^p. p = 1 gives Lindeberg's σ²∇²;
   // p = 2 also undoes the 1/σ fall-off of a blurred surface (LiDAR points sample surfaces).
@@ -255,7 +280,7 @@ Keypoints detect_voxel_sift(const cloud::PointCloud& cloud, const VoxelSiftConfi
       // Its own adjacent scales first: no neighbour lookup needed, and most voxels fail here.
       const float below = dog(v, j - 1), above = dog(v, j + 1);
       if (d > 0 ? (below >= d || above >= d) : (below <= d || above <= d)) continue;
-      const std::int32_t* nbr = &nbr27[27 * v];
+      const std::int32_t* nbr = &neighbours[27 * v];
       // Extremum over the 3x3x3 voxels of its own and both adjacent scales (the occupied ones:
       // the scale space is sampled on the surface, where keypoints must lie).
       bool extremum = true;
@@ -333,7 +358,7 @@ Keypoints detect_voxel_sift(const cloud::PointCloud& cloud, const VoxelSiftConfi
     out.source_index.push_back(best_index);
     out.response.push_back(static_cast<float>(e.response));
   }
-  if (config.describe) out.descriptors = detail::describe_keypoints(cloud, g, out.points, config);
+  if (config.describe) out.descriptors = detail::describe_keypoints(cloud, g, out.points, config, &neighbours);
   return out;
 }
 

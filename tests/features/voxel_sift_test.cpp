@@ -101,6 +101,46 @@ TEST(VoxelSift, RepeatsOnARealScanTurnedAndMovedWithNoise) {
   EXPECT_GT(m.precision, 0.2);
 }
 
+/// Repeatability of the detector with `config` on sad_16line_ring/first.pcd and the same scan moved by
+/// T with 1 cm noise (as bench_keypoints' synthetic pairs).
+Repeatability real_scan_repeatability(const SE3& T, VoxelSiftConfig config) {
+  const cloud::PointCloud a = io::read_cloud(test::shared_data("lidar/sad_16line_ring/first.pcd"));
+  cloud::PointCloud b = cloud::transformed(a, T);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  for (auto& p : b.points) p += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+  config.describe = false;
+  VoxelSiftConfig cb = config;
+  cb.viewpoint = T * config.viewpoint;
+  return repeatability(detect_voxel_sift(a, config), detect_voxel_sift(b, cb), T, a, b);
+}
+
+TEST(VoxelSift, PointMassRepeatsBetterThanOccupancyOnARealScan) {
+  // Point counts make M (nearly) the Gaussian sum over the points themselves, whatever the grid:
+  // turning the scan moves the samples, not the function. Occupancy changes with how the grid
+  // cuts the surfaces, so its keypoints come and go. PCL's ISSKeypoint3D reaches 0.60 here
+  // (docs/features_table.md).
+  FEDNAV_REQUIRE_SHARED_DATA("lidar/sad_16line_ring/first.pcd");
+  const SE3 T(SO3::rot_z(30.0 * std::numbers::pi / 180.0), Eigen::Vector3d(1.0, 0.0, 0.0));
+  VoxelSiftConfig points;
+  ASSERT_EQ(points.mass, VoxelMass::points);  // the default
+  VoxelSiftConfig occupancy;
+  occupancy.mass = VoxelMass::occupancy;
+  const Repeatability rp = real_scan_repeatability(T, points);
+  const Repeatability ro = real_scan_repeatability(T, occupancy);
+  EXPECT_GT(rp.corrected, 0.62) << "raw " << rp.raw << " chance " << rp.chance;
+  EXPECT_GT(rp.corrected, ro.corrected + 0.1) << "occupancy: " << ro.corrected;
+}
+
+TEST(VoxelSift, KeypointsStayWhenTheGridCutsTheScanDifferently) {
+  // A shift by a fraction of a voxel moves every point relative to the voxel faces: with point
+  // mass the keypoints move with the cloud.
+  FEDNAV_REQUIRE_SHARED_DATA("lidar/sad_16line_ring/first.pcd");
+  const SE3 T(SO3{}, Eigen::Vector3d(0.11, 0.07, 0.05));
+  const Repeatability r = real_scan_repeatability(T, VoxelSiftConfig{});
+  EXPECT_GT(r.corrected, 0.7) << "raw " << r.raw << " chance " << r.chance;
+}
+
 TEST(VoxelSift, DegenerateCloudsGiveNoKeypoints) {
   EXPECT_TRUE(detect_voxel_sift(cloud::PointCloud{}).empty());
   cloud::PointCloud single;

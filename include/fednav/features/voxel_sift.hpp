@@ -2,15 +2,15 @@
 /// @file
 /// Voxel-SIFT, the paper's keypoint detector and descriptor (NOTES.md §2, eqs. 5–7).
 ///
-/// Detector: the cloud becomes a sparse voxel grid M (occupancy: one unit of mass per occupied
-/// voxel, at the centroid of its points); the scale space is M_k = M ⊗ G(kδ), k = 1..K, with the
-/// 3D Gaussian of eq. 6 (a product of three 1D Gaussians); DoG_k = M_{k+1} − M_k (eq. 7),
-/// scale-normalised. The scale space is sampled where keypoints can be, at the occupied voxels,
-/// found through an 8x8x8 block index (memory grows with the number of points, never with the
-/// cloud's extent). Keypoints are DoG extrema over the 3x3x3 voxels of their own and both adjacent
-/// scales with enough contrast; a quadratic fit over the neighbourhood gives the sub-voxel
-/// position and the Hessian for SIFT's edge test (the two strongest curvatures of one sign and
-/// ratio below edge_ratio); each keypoint is the input point nearest its refined position.
+/// Detector: the cloud becomes a sparse voxel grid M (by default each occupied voxel holds its
+/// point count, normalised, at the centroid of its points; see VoxelMass); the scale space is
+/// M_k = M ⊗ G(kδ), k = 1..K, with the 3D Gaussian of eq. 6 (a product of three 1D Gaussians);
+/// DoG_k = M_{k+1} − M_k (eq. 7), scale-normalised. The scale space is sampled where keypoints can
+/// be, at the occupied voxels, found through an 8x8x8 block index (memory grows with the number of
+/// points, never with the cloud's extent). Keypoints are DoG extrema over the 3x3x3 voxels of their
+/// own and both adjacent scales with enough contrast; a quadratic fit over the neighbourhood gives
+/// the sub-voxel position and the Hessian for SIFT's edge test (the two strongest curvatures of one
+/// sign and ratio below edge_ratio); each keypoint is the input point nearest its refined position.
 ///
 /// Descriptor: the region of 8x8x8 cells centred on the keypoint (as its inscribed sphere), with a
 /// z axis from PCA of the region turned towards the viewpoint, split into 8 sub-regions (the
@@ -28,6 +28,19 @@
 
 namespace fednav::features {
 
+/// What one voxel of M holds (NOTES.md §2 step 1: "occupancy or point count per voxel").
+enum class VoxelMass {
+  /// One unit per occupied voxel: depends on how the grid cuts the surfaces (a wall turned 30° to
+  /// the grid occupies 1.37x as many voxels per metre), so keypoints move when the cloud turns.
+  occupancy,
+  /// The voxel's points weighted by 1/(local point density): a surface-area measure.
+  density,
+  /// The voxel's point count over the mean count per occupied voxel: the Gaussian sum then equals
+  /// (to second order) the sum over the points themselves, independent of the grid; keypoints
+  /// follow the points' density as well as the geometry.
+  points,
+};
+
 /// Voxel-SIFT parameters; the defaults suit a 16-line spinning LiDAR scan (ranges to ~60 m).
 struct VoxelSiftConfig {
   // --- grid and scale space
@@ -37,19 +50,18 @@ struct VoxelSiftConfig {
   double base_scale = 0.6;
   /// K, number of Gaussian levels, [4, 8]: K − 1 DoG levels, extrema on the K − 3 inner ones.
   int levels = 5;
-  /// Mass of M: true → each voxel holds its points weighted by 1/(local point density), a smooth
-  /// surface measure (one point crossing a voxel face moves a small share of mass; tilted walls
-  /// weigh the same as aligned ones); false → one unit per occupied voxel (binary occupancy).
-  bool density_mass = false;
+  /// Mass of M (see VoxelMass). points: the most repeatable under motion (chance-corrected 0.73
+  /// vs 0.53 for occupancy on sad_16line_ring/first turned 30°, docs/features.md).
+  VoxelMass mass = VoxelMass::points;
   /// Gaussian kernels are cut at this many σ. Higher → more exact, slower. [2, 4].
   double kernel_extent = 2.5;
   /// DoG_k is multiplied by (σ_mid/δ)^p. p = 1: Lindeberg's σ²∇² normalisation of a volume;
   /// p = 2 also undoes the 1/σ fall-off of a blurred surface (LiDAR points sample surfaces). [0, 4].
   double scale_exponent = 2.0;
   // --- keypoint selection
-  /// Minimum |scale-normalised DoG| (occupancy units) of an extremum, before and after
-  /// refinement. Higher → fewer, stronger keypoints. ≥ 0.
-  double contrast_threshold = 0.03;
+  /// Minimum |scale-normalised DoG| (mass units: an average voxel weighs one) of an extremum,
+  /// before and after refinement. Higher → fewer, stronger keypoints. ≥ 0.
+  double contrast_threshold = 0.02;
   /// Maximum ratio of the largest to the smallest |eigenvalue| of the spatial Hessian of DoG
   /// (SIFT's edge test in 3D; also rejects plane-like responses). Lower → stricter. ≥ 1.
   double edge_ratio = 12.0;
