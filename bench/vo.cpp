@@ -3,8 +3,10 @@
 // Figures per sequence and method: ATE RMSE after Sim(3) alignment (the scale is unobservable),
 // share of frames tracked, CPU ms per frame (median and 95th percentile), keyframes, losses.
 //
-//   bench_vo [--seconds S] [--methods direct,orb] [--csv-dir DIR] [sequence ...]
+//   bench_vo [--seconds S] [--methods direct,orb] [--csv-dir DIR] [--gyro] [sequence ...]
 //
+// --gyro: each frame gets the camera's rotation since the previous frame from the dataset's gyro
+// (imu0, integrated without bias correction) as its rotation prior, as `fednav run` does.
 // A sequence is a fednav dataset folder (cam0/ + sensors.yaml + groundtruth/) or the TUM RGB-D
 // folder tum_fr3_teddy_first200 (frames.txt, groundtruth.txt; colour PNGs read as grey). Default:
 // /work/simdata/office_zigzag, /work/simdata/office_circle, shared/data/vision/tum_fr3_teddy_first200.
@@ -14,6 +16,7 @@
 #include <fednav/eval/ate.hpp>
 #include <fednav/io/dataset.hpp>
 #include <fednav/io/image_png.hpp>
+#include <fednav/ins/gyro_integration.hpp>
 #include <fednav/io/trajectory_io.hpp>
 #include <fednav/vision/direct_odometry.hpp>
 #include <fednav/vision/orb_odometry.hpp>
@@ -39,9 +42,11 @@ struct Sequence {
   std::vector<Time> times;
   std::function<CameraFrame(std::size_t)> load;
   std::vector<StampedPose> groundtruth;  // T_world_cam
+  /// R_prev_cur of the camera from the gyro, for frame i > 0 (empty: no IMU or --gyro not given)
+  std::function<std::optional<SO3>(std::size_t)> rotation_prior;
 };
 
-Sequence open_fednav(const std::string& dir, double seconds, std::shared_ptr<io::Dataset>& keep) {
+Sequence open_fednav(const std::string& dir, double seconds, bool gyro, std::shared_ptr<io::Dataset>& keep) {
   keep = std::make_shared<io::Dataset>(io::Dataset::open(dir));
   const io::Dataset& ds = *keep;
   if (!ds.sensors().camera) {
@@ -62,6 +67,14 @@ Sequence open_fednav(const std::string& dir, double seconds, std::shared_ptr<io:
   s.load = [p](std::size_t i) { return p->load_camera_frame(i); };
   for (const NavState& g : ds.groundtruth()) {
     s.groundtruth.push_back({g.time, g.T_world_body * c.T_body_sensor});
+  }
+  if (gyro && !ds.imu().empty()) {
+    const SO3 R_bc = c.T_body_sensor.rotation();
+    s.rotation_prior = [p, R_bc, times = s.times](std::size_t i) -> std::optional<SO3> {
+      const std::optional<SO3> R_b = ins::integrate_gyro(p->imu(), times[i - 1], times[i]);
+      if (!R_b) return std::nullopt;
+      return R_bc.inverse() * *R_b * R_bc;
+    };
   }
   return s;
 }
@@ -119,14 +132,15 @@ void run_sequence(const Sequence& seq, const std::vector<std::string>& methods, 
     r.vo = m == "orb" ? vision::make_orb_odometry(seq.camera) : vision::make_direct_odometry(seq.camera);
     if (!csv_dir.empty()) {
       r.csv.open(csv_dir + "/" + seq.name + "_" + m + ".csv");
-      r.csv << "# time tracking_ok keyframe tracked_points residual ms status\n";
+      r.csv << "# time tracking_ok keyframe tracked_points residual ms x y z status\n";
     }
     runs.push_back(std::move(r));
   }
   for (std::size_t i = 0; i < seq.times.size(); ++i) {
     const CameraFrame frame = seq.load(i);
     for (Run& r : runs) {
-      const vision::FrameResult res = r.vo->track(frame);
+      const std::optional<SO3> prior = seq.rotation_prior && i > 0 ? seq.rotation_prior(i) : std::nullopt;
+      const vision::FrameResult res = r.vo->track(frame, prior);
       r.ms.push_back(1e3 * res.seconds);
       if (res.tracking_ok) {
         ++r.tracked;
@@ -138,7 +152,8 @@ void run_sequence(const Sequence& seq, const std::vector<std::string>& methods, 
       r.keyframes += res.keyframe ? 1 : 0;
       if (r.csv.is_open()) {
         r.csv << std::fixed << res.time << ' ' << res.tracking_ok << ' ' << res.keyframe << ' ' << res.tracked_points
-              << ' ' << res.residual << ' ' << 1e3 * res.seconds << " \"" << res.status << "\"\n";
+              << ' ' << res.residual << ' ' << 1e3 * res.seconds << ' ' << res.T_world_cam.translation().transpose()
+              << " \"" << res.status << "\"\n";
       }
     }
   }
@@ -178,6 +193,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> methods{"direct", "orb"};
   std::vector<std::string> sequences;
   std::string csv_dir;
+  bool gyro = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--seconds" && i + 1 < argc) {
@@ -191,6 +207,8 @@ int main(int argc, char** argv) {
     } else if (a == "--csv-dir" && i + 1 < argc) {
       csv_dir = argv[++i];
       std::filesystem::create_directories(csv_dir);
+    } else if (a == "--gyro") {
+      gyro = true;
     } else {
       sequences.push_back(a);
     }
@@ -207,7 +225,7 @@ int main(int argc, char** argv) {
     try {
       std::shared_ptr<io::Dataset> keep;
       const Sequence seq = std::filesystem::exists(dir + "/frames.txt") ? open_tum(dir, seconds)
-                                                                           : open_fednav(dir, seconds, keep);
+                                                                           : open_fednav(dir, seconds, gyro, keep);
       run_sequence(seq, methods, csv_dir);
     } catch (const std::exception& e) {
       std::printf("| %s | skipped: %s |\n", dir.c_str(), e.what());

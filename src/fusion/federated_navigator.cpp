@@ -2,6 +2,7 @@
 
 #include <fednav/core/error.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -291,9 +292,45 @@ void FederatedNavigator::absorb_degenerate_slide(SubFilter& f) {
 
 FixReport FederatedNavigator::add_visual(const VisualFix& fix) {
   const bool finite = fix.velocity.allFinite() && fix.covariance.allFinite();
-  return process_fix(kVisual, fix.time, finite, fix.tracking_ok, [&](const ins::InsState& ins, int offset, int n_total) {
-    return make_visual_measurement(layout_, ins, fix, config_.visual, offset, n_total);
-  });
+  const bool scale_ok = !(finite && fix.tracking_ok) || visual_scale_plausible(fix);
+  return process_fix(kVisual, fix.time, finite, fix.tracking_ok && scale_ok,
+                     [&](const ins::InsState& ins, int offset, int n_total) {
+                       return make_visual_measurement(layout_, ins, fix, config_.visual, offset, n_total);
+                     });
+}
+
+bool FederatedNavigator::visual_scale_plausible(const VisualFix& fix) {
+  const double r = config_.visual.max_scale_ratio;
+  if (!(r > 1.0) || !started_) return true;
+  const ins::InsState ins = ins_state_at(fix.time);
+  const Eigen::Vector3d v = fix.frame == VelocityFrame::kBody ? Eigen::Vector3d(ins.R_nav_body.inverse() * ins.v_nav)
+                                                              : ins.v_nav;
+  // the 12-state model has no vertical channel: horizontal speeds
+  const auto horizontal_or_3d = [&](const Eigen::Vector3d& x) { return layout_.axes() == 2 ? x.head<2>().norm() : x.norm(); };
+  const double speed = horizontal_or_3d(v);
+  if (speed >= config_.visual.scale_test_min_speed) {
+    visual_speed_ratios_.push_back(horizontal_or_3d(fix.velocity) / speed);
+    if (static_cast<int>(visual_speed_ratios_.size()) > config_.visual.scale_test_window) visual_speed_ratios_.pop_front();
+  }
+  bool ok = true;
+  if (static_cast<int>(visual_speed_ratios_.size()) == config_.visual.scale_test_window) {
+    std::vector<double> sorted(visual_speed_ratios_.begin(), visual_speed_ratios_.end());
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+    const double median = sorted[sorted.size() / 2];
+    ok = median > 1.0 / r && median < r;
+  }
+  if (!ok) {
+    ++stats_.scale_faults;
+    if (!visual_scale_fault_) {
+      // The scale states knew a scale that is gone: when the VO comes back they learn it anew.
+      SubFilter& f = centralized() ? filters_[0] : filters_[kVisual];
+      const GaussMarkovStates prior = visual_scale_states(config_.visual);
+      f.restart_local(centralized() ? lidar_states_ : 0,
+                      Eigen::Map<const Eigen::VectorXd>(prior.sigma.data(), static_cast<Eigen::Index>(prior.sigma.size())));
+    }
+  }
+  visual_scale_fault_ = !ok;
+  return ok;
 }
 
 FixReport FederatedNavigator::add_zero_velocity(Time time) {

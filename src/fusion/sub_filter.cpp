@@ -69,6 +69,19 @@ void SubFilter::shift_local(int first_local, const Eigen::VectorXd& dx) {
   if (dx.allFinite()) filter_.x().segment(n_ins_ + first_local, k) -= dx;
 }
 
+void SubFilter::restart_local(int first_local, const Eigen::VectorXd& sigma) {
+  const int k = static_cast<int>(sigma.size());
+  if (first_local < 0 || first_local + k > size() - n_ins_) throw Error("sub-filter: local state block out of range");
+  Eigen::VectorXd x = filter_.x();
+  Eigen::MatrixXd P = filter_.P();
+  const int i = n_ins_ + first_local;
+  x.segment(i, k).setZero();
+  P.middleRows(i, k).setZero();
+  P.middleCols(i, k).setZero();
+  P.block(i, i, k, k).diagonal() = sigma.array().square().matrix();
+  filter_.set(x, P);
+}
+
 void SubFilter::reset_common(const Eigen::VectorXd& x_c, const Eigen::MatrixXd& P_c, double inflation,
                              bool split_local) {
   const int nl = size() - n_ins_;

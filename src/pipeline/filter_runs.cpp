@@ -27,6 +27,12 @@ fusion::NavigatorConfig navigator_config(const io::Dataset& dataset, fusion::Mai
     if (imu->gyroscope_random_walk > 0.0) config.imu_noise.gyro_bias_random_walk = imu->gyroscope_random_walk;
     if (imu->accelerometer_random_walk > 0.0) config.imu_noise.accel_bias_random_walk = imu->accelerometer_random_walk;
   }
+  // Sub-filter 2 as our direct VO behaves on the simulated office (docs/pipeline.md): velocity
+  // errors of 0.07–0.15 m/s (median, 3-frame differences) and a scale that wanders by tens of per
+  // cent over a minute, not the paper's few per cent.
+  config.visual.velocity_noise = 0.15;
+  config.visual.scale_markov_sigma = 0.3;
+  config.visual.scale_tau = 30.0;
   return config;
 }
 

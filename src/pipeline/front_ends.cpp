@@ -1,6 +1,7 @@
 #include <fednav/core/cpu_time.hpp>
 #include <fednav/core/error.hpp>
 #include <fednav/fusion/measurements.hpp>
+#include <fednav/ins/gyro_integration.hpp>
 #include <fednav/pipeline/front_ends.hpp>
 
 #include <algorithm>
@@ -133,10 +134,16 @@ VisualRun run_visual(const io::Dataset& dataset, vision::VisualOdometry& odometr
   VisualRun run;
   run.method = odometry.name();
   const auto& index = dataset.camera_index();
+  const SO3 R_bc = T_body_cam.rotation();
   for (std::size_t i = 0; i < index.size(); ++i) {
     const CameraFrame frame = dataset.load_camera_frame(i);
+    std::optional<SO3> prior;
+    if (config.gyro_rotation_prior && i > 0) {
+      const std::optional<SO3> R_body = ins::integrate_gyro(dataset.imu(), index[i - 1].time, frame.time);
+      if (R_body) prior = R_bc.inverse() * *R_body * R_bc;  // R_prevcam_curcam
+    }
     const double start = thread_cpu_seconds();
-    run.frames.push_back(odometry.track(frame));
+    run.frames.push_back(odometry.track(frame, prior));
     run.seconds += thread_cpu_seconds() - start;
     if (run.frames.back().tracking_ok) ++run.tracked;
     if (progress) progress(static_cast<double>(i + 1) / static_cast<double>(index.size()));
@@ -146,7 +153,6 @@ VisualRun run_visual(const io::Dataset& dataset, vision::VisualOdometry& odometr
   // first starts at the known initial pose.
   SE3 T_nav_cam_start = T_nav_body0 * T_body_cam;
   const Eigen::Vector3d t_bc = T_body_cam.translation();
-  const SO3 R_bc = T_body_cam.rotation();
   for (const Segment& segment : segments_of(run.frames)) {
     const auto fit = fit_scale(run.frames, segment, reference, T_body_cam, config.min_scale_path);
     const double scale = fit ? fit->scale : run.scale;

@@ -55,7 +55,8 @@ class DirectOdometry final : public VisualOdometry {
   [[nodiscard]] bool start_keyframe(ImagePyramid pyramid, const SE3& T_world_kf, std::string& why);
   void begin_initialisation(ImagePyramid pyramid, FrameResult& result);
   void step_initialisation(const ImagePyramid& pyramid, const SE3& T_prev_cur_guess, FrameResult& result);
-  void step_tracking(const ImagePyramid& pyramid, const SE3& T_prev_cur_guess, FrameResult& result);
+  void step_tracking(const ImagePyramid& pyramid, const SE3& T_prev_cur_guess, bool rotation_known,
+                     FrameResult& result);
   [[nodiscard]] bool need_keyframe(const SE3& T_cur_kf, const Affine& affine) const;
   // Makes the current frame the keyframe, its depths propagated from the previous one.
   void switch_keyframe(ImagePyramid pyramid, const SE3& T_world_cur);
@@ -257,7 +258,8 @@ void DirectOdometry::switch_keyframe(ImagePyramid pyramid, const SE3& T_world_cu
   affine_ = Affine{};
 }
 
-void DirectOdometry::step_tracking(const ImagePyramid& pyramid, const SE3& T_prev_cur_guess, FrameResult& result) {
+void DirectOdometry::step_tracking(const ImagePyramid& pyramid, const SE3& T_prev_cur_guess, bool rotation_known,
+                                   FrameResult& result) {
   const int levels = static_cast<int>(std::min(pyramid.levels.size(), kf_.pyramid.levels.size()));
   std::vector<std::vector<detail::LevelPoint>> points(static_cast<std::size_t>(levels));
   for (int l = 0; l < levels; ++l) {
@@ -279,11 +281,15 @@ void DirectOdometry::step_tracking(const ImagePyramid& pyramid, const SE3& T_pre
     return {};
   };
   const SE3 T_cur_kf_guess = (T_world_prev_ * T_prev_cur_guess).inverse() * kf_.T_world_kf;
-  detail::TrackResult r = detail::track_frame(points, pyramid, T_cur_kf_guess, affine_, config_.tracking);
+  const std::optional<SO3> R_prior = rotation_known ? std::optional<SO3>(T_cur_kf_guess.rotation()) : std::nullopt;
+  detail::TrackResult r = detail::track_frame(points, pyramid, T_cur_kf_guess, affine_, config_.tracking, R_prior);
   std::string why = failure(r);
   if (!why.empty()) {
-    // The motion guess may be wrong (a sudden stop or turn): try again from no motion.
-    detail::TrackResult again = detail::track_frame(points, pyramid, T_cur_kf_, affine_, config_.tracking);
+    // The motion guess may be wrong (a sudden stop or turn): try again from no translation (and,
+    // without a prior, no rotation) since the last frame.
+    SE3 restart = T_cur_kf_;
+    if (R_prior) restart.rotation() = *R_prior;
+    detail::TrackResult again = detail::track_frame(points, pyramid, restart, affine_, config_.tracking, R_prior);
     const std::string why_again = failure(again);
     if (why_again.empty() || again.rms < r.rms) {
       r = again;
@@ -344,7 +350,7 @@ FrameResult DirectOdometry::track(const CameraFrame& frame, const std::optional<
       step_initialisation(pyramid, T_prev_cur, result);
       break;
     case State::tracking:
-      step_tracking(pyramid, T_prev_cur, result);
+      step_tracking(pyramid, T_prev_cur, rotation_prior.has_value(), result);
       if (state_ == State::empty) {
         // Lost: this frame may already start a new initialisation (it keeps the "lost" status).
         FrameResult restart;

@@ -194,14 +194,28 @@ Evaluation evaluate(const std::vector<LevelPoint>& points, const PyramidLevel& c
   return e;
 }
 
+// The prior on the rotation, w ‖r‖² with r = log(R R_prior⁻¹); under the left perturbation
+// exp(φ) R, r moves by ≈ φ (r is small), so its Jacobian is the identity on the φ block.
+void add_rotation_prior(Evaluation& e, const SE3& T, const SO3& R_prior, double w) {
+  if (!(w > 0.0)) return;
+  const Eigen::Vector3d r = (T.rotation() * R_prior.inverse()).log();
+  e.energy += w * r.squaredNorm();
+  e.H.block<3, 3>(3, 3).diagonal().array() += w;
+  e.g.segment<3>(3) += w * r;
+}
+
 }  // namespace
 
 TrackResult track_frame(const std::vector<std::vector<LevelPoint>>& points, const ImagePyramid& cur,
-                        const SE3& T_cur_kf_guess, const Affine& affine_guess, const DirectTrackingConfig& config) {
+                        const SE3& T_cur_kf_guess, const Affine& affine_guess, const DirectTrackingConfig& config,
+                        const std::optional<SO3>& R_cur_kf_prior) {
   SE3 T = T_cur_kf_guess;
   Affine affine = affine_guess;
   const int levels = static_cast<int>(std::min(points.size(), cur.levels.size()));
   TrackResult result;
+  const double prior_weight = config.rotation_prior_sigma > 0.0
+                                  ? std::pow(config.photometric_sigma / config.rotation_prior_sigma, 2)
+                                  : 0.0;
   for (int l = levels - 1; l >= 0; --l) {
     const auto& pts = points[static_cast<std::size_t>(l)];
     const PyramidLevel& level = cur.levels[static_cast<std::size_t>(l)];
@@ -212,11 +226,16 @@ TrackResult track_frame(const std::vector<std::vector<LevelPoint>>& points, cons
         levels == 1 ? config.iterations_fine
                     : config.iterations_fine + (config.iterations_coarse - config.iterations_fine) * l / (levels - 1);
     float cutoff = config.outlier_threshold * (1.0f + 0.5f * static_cast<float>(l));
-    Evaluation current = evaluate(pts, level, T, affine, config.huber_threshold, cutoff, config, true);
+    const auto energy = [&](const SE3& pose, const Affine& a) {
+      Evaluation e = evaluate(pts, level, pose, a, config.huber_threshold, cutoff, config, true);
+      if (R_cur_kf_prior) add_rotation_prior(e, pose, *R_cur_kf_prior, prior_weight);
+      return e;
+    };
+    Evaluation current = energy(T, affine);
     // As DSO: when most residuals are cut off, the cut-off was too tight for this start; widen it.
     for (int repeat = 0; repeat < 2 && current.projected > 0 && current.kept < current.projected / 2; ++repeat) {
       cutoff *= 2.0f;
-      current = evaluate(pts, level, T, affine, config.huber_threshold, cutoff, config, true);
+      current = energy(T, affine);
     }
     double lambda = 1e-3;
     for (int it = 0; it < iterations; ++it) {
@@ -229,7 +248,7 @@ TrackResult track_frame(const std::vector<std::vector<LevelPoint>>& points, cons
       }
       const SE3 T_new = SE3::exp(delta.head<6>()) * T;
       const Affine affine_new{affine.a + delta(6), affine.b + delta(7)};
-      Evaluation next = evaluate(pts, level, T_new, affine_new, config.huber_threshold, cutoff, config, true);
+      Evaluation next = energy(T_new, affine_new);
       if (next.energy < current.energy) {
         T = T_new;
         affine = affine_new;

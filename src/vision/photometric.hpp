@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <optional>
 #include <vector>
 
 namespace fednav::vision::detail {
@@ -71,10 +72,13 @@ struct TrackResult {
   double inlier_ratio = 0.0;  ///< kept / projected pattern residuals at level 0
 };
 
-/// Coarse-to-fine LM tracking of `cur` against the keyframe's points (SE(3) + affine).
+/// Coarse-to-fine LM tracking of `cur` against the keyframe's points (SE(3) + affine). With
+/// `R_cur_kf_prior` the energy gains w ‖log(R R_prior⁻¹)‖², w = (photometric_sigma /
+/// rotation_prior_sigma)² (when that σ > 0).
 [[nodiscard]] TrackResult track_frame(const std::vector<std::vector<LevelPoint>>& points, const ImagePyramid& cur,
                                       const SE3& T_cur_kf_guess, const Affine& affine_guess,
-                                      const DirectTrackingConfig& config);
+                                      const DirectTrackingConfig& config,
+                                      const std::optional<SO3>& R_cur_kf_prior = std::nullopt);
 
 /// Outcome of one initialisation step.
 struct InitStep {

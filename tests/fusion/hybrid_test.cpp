@@ -3,6 +3,7 @@
 // compared with the INS at their own time.
 #include "fusion/synthetic_scenario.hpp"
 
+#include <fednav/core/error.hpp>
 #include <fednav/fusion/chi_square.hpp>
 #include <fednav/fusion/health_monitor.hpp>
 #include <fednav/fusion/main_filter.hpp>
@@ -99,6 +100,32 @@ TEST(SubFilter, LocalStatesKeepTheirOwnProcessNoise) {
   local.discretize(1.0, phi, q);
   EXPECT_NEAR(f.filter().P()(2, 2), phi[0] * phi[0] * p_local0 + q[0], 1e-12);
   EXPECT_NEAR(f.filter().P()(0, 0), 1.0 + 4.0 * 0.1, 1e-12);  // common block: Q/β
+}
+
+TEST(SubFilter, RestartedLocalStatesForgetTheirEstimateAndCorrelations) {
+  GaussMarkovStates local;
+  local.tau = {10.0, 20.0};
+  local.sigma = {0.5, 0.3};
+  SubFilter f(2, local, Eigen::MatrixXd::Identity(2, 2));
+  // a measurement of common state 0 plus local state 0 correlates them and moves both
+  LinearMeasurement m;
+  m.z = Eigen::VectorXd::Constant(1, 1.0);
+  m.H = Eigen::MatrixXd::Zero(1, 4);
+  m.H(0, 0) = 1.0;
+  m.H(0, 2) = 1.0;
+  m.R = Eigen::MatrixXd::Constant(1, 1, 0.01);
+  ASSERT_TRUE(f.update(m, 0.0).applied);
+  ASSERT_NE(f.filter().P()(0, 2), 0.0);
+  const Eigen::VectorXd x_common = f.filter().x().head(2);
+  const Eigen::Matrix2d P_common = f.filter().P().topLeftCorner(2, 2);
+  f.restart_local(0, Eigen::Vector2d(0.5, 0.3));
+  EXPECT_EQ(f.filter().x().tail(2), Eigen::Vector2d::Zero());
+  EXPECT_EQ(f.filter().P().bottomRightCorner(2, 2), Eigen::Vector2d(0.25, 0.09).asDiagonal().toDenseMatrix());
+  EXPECT_EQ(f.filter().P().topRightCorner(2, 2), Eigen::Matrix2d::Zero());
+  EXPECT_EQ(f.filter().P().bottomLeftCorner(2, 2), Eigen::Matrix2d::Zero());
+  EXPECT_EQ(f.filter().x().head(2), x_common);  // the common states keep what they learnt
+  EXPECT_EQ(f.filter().P().topLeftCorner(2, 2), P_common);
+  EXPECT_THROW(f.restart_local(1, Eigen::Vector2d(1.0, 1.0)), Error);
 }
 
 synthetic::RunErrors run(const synthetic::Config& c, const NavigatorConfig& nc, std::vector<Health>* lidar_health = nullptr) {

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <tuple>
 
 namespace fednav::fusion {
 namespace {
@@ -177,6 +178,61 @@ TEST(Navigator, UnflaggedLidarFaultIsCaughtByTheChiSquareTest) {
   // fused position by what is left of it (measured: 2.75x the clean mean + 0.05; 2x held while the
   // X_L process noise was wrongly scaled by 1/β, which let its variance grow twice as fast)
   EXPECT_LT(synthetic::mean(with_fdi.horizontal), 3.0 * synthetic::mean(clean.horizontal) + 0.05);
+}
+
+TEST(Navigator, CollapsedVoScaleIsCaughtByTheScaleTest) {
+  // From 30 s the VO reports a tenth of its speed and does not notice; from 40 s to 60 s the LiDAR
+  // is degenerate along x (a corridor), so along x only the VO and the INS are left — the case of
+  // the simulated office zigzag. With a scale model loose enough for our real VO (σ_m 0.3, τ 30 s,
+  // as the pipeline sets it) the χ² test cannot see the collapse: the wide scale prior explains the
+  // innovations and the scale state follows it. The scale test flags the VO instead.
+  Config c;
+  c.duration = 90.0;
+  c.scale_collapse = {30.0, 60.0};
+  c.lidar_degenerate = {40.0, 20.0};
+  const synthetic::Scenario sc = synthetic::make_scenario(c);
+  auto run = [&](double max_scale_ratio, bool visual) {
+    NavigatorConfig nc = synthetic::matching_config(c, MainFilterMode::kHybrid);
+    nc.visual.scale_markov_sigma = 0.3;
+    nc.visual.scale_tau = 30.0;
+    nc.visual.velocity_noise = 0.15;
+    nc.visual.max_scale_ratio = max_scale_ratio;
+    nc.use_visual = visual;
+    nc.record_history = false;
+    FederatedNavigator nav(nc, sc.initial);
+    const synthetic::RunErrors e = synthetic::run(nav, sc);
+    std::size_t flagged_late = 0, late = 0;
+    for (const FixReport& r : e.visual_reports) {
+      if (r.outcome == FixOutcome::kIgnored) continue;
+      ++late;
+      flagged_late += r.outcome == FixOutcome::kFlagged;
+    }
+    return std::tuple{synthetic::mean(e.horizontal), nav.stats().scale_faults, flagged_late};
+  };
+  const auto [tested, faults, flagged] = run(3.0, true);
+  const auto [untested, no_faults, unflagged] = run(0.0, true);
+  const auto [lidar_only, unused, none] = run(3.0, false);
+  EXPECT_GT(faults, 1000u);  // most of the 60 s × 28.6 Hz collapsed fixes
+  EXPECT_EQ(no_faults, 0u);
+  EXPECT_GT(flagged, 1000u);
+  EXPECT_LT(tested, 1.2 * lidar_only) << "with the test " << tested << " m, LiDAR only " << lidar_only << " m";
+  EXPECT_GT(untested, 1.5 * tested) << "without the test " << untested << " m, with it " << tested << " m";
+  (void)unflagged;
+  (void)unused;
+  (void)none;
+}
+
+TEST(Navigator, ScaleTestLeavesAnOffsetButSteadyVoAlone) {
+  // a VO 40 % slow from the start is a scale error the scale states model, not a collapse
+  Config c;
+  c.duration = 60.0;
+  c.scale_constant = -0.4;
+  const synthetic::Scenario sc = synthetic::make_scenario(c);
+  NavigatorConfig nc = synthetic::matching_config(c, MainFilterMode::kHybrid);
+  FederatedNavigator nav(nc, sc.initial);
+  (void)synthetic::run(nav, sc);
+  EXPECT_EQ(nav.stats().scale_faults, 0u);
+  EXPECT_NEAR(nav.scale_error(), -0.4, 0.05);
 }
 
 TEST(Navigator, RepeatedExclusionsDoNotDrainTheInformation) {

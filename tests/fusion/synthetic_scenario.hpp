@@ -106,6 +106,10 @@ struct Config {
   /// vanishes after the spell (kGaussMarkov) or stays in the odometry (kOdometry)
   Window lidar_degenerate;
   bool flag_degeneracy = true;      ///< false: the degenerate output is not flagged (χ² must catch it)
+  /// the VO's scale collapses (a monocular failure it does not notice): its velocities are
+  /// multiplied by collapsed_scale inside the window, tracking_ok stays true
+  Window scale_collapse;
+  double collapsed_scale = 0.1;
   unsigned seed = 1;
 };
 
@@ -220,7 +224,9 @@ inline Scenario make_scenario(const Config& c) {
       VisualFix fix;
       fix.time = tf;
       fix.frame = VelocityFrame::kBody;
-      fix.velocity = (1.0 + c.scale_constant + scale_m) * (SO3::rot_z(sf.yaw).inverse() * sf.v) + c.visual_noise * randn3();
+      const double collapse = c.scale_collapse.contains(t) ? c.collapsed_scale : 1.0;
+      fix.velocity = collapse * (1.0 + c.scale_constant + scale_m) * (SO3::rot_z(sf.yaw).inverse() * sf.v) +
+                     c.visual_noise * randn3();
       fix.tracking_ok = !c.camera_blackout.contains(t);
       if (!fix.tracking_ok) fix.velocity.setZero();
       out.visual.push_back(fix);

@@ -3,13 +3,16 @@
 // ratio of estimated to true path length late in the sequence matches the one early on. Before the
 // depth filter had a scale anchor the map shrank with every keyframe (late/early ≈ 0.5 here, and
 // to a few per cent within 20 s on the simulated office circle).
+// The gyro rotation prior is a constraint on the tracked rotation (last test).
 #include "rendered_scene.hpp"
 
 #include <fednav/vision/direct_odometry.hpp>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <numbers>
 #include <vector>
 
@@ -57,6 +60,61 @@ TEST(DirectScale, PathLengthRatioStaysOverFifteenSeconds) {
   const double late = path_ratio(results, seq.T_world_cam, 330, 450);
   ASSERT_GT(early, 0.0);
   EXPECT_NEAR(late / early, 1.0, 0.25) << "scale early " << early << " map units per m, late " << late;
+}
+
+// A ground robot driving a circle (radius 1 m at 0.3 m/s, 17°/s of yaw) with its camera looking
+// ahead, as on the simulated office circle: most of the flow is yaw, and a small yaw error looks
+// like a sideways step.
+SE3 circling(Time t) {
+  const double w = 0.3, a = w * t;
+  return test::looking_along_x({3.0 + std::sin(a), 2.0 - std::cos(a), 1.2}, a);
+}
+
+struct CircleRun {
+  double rotation_error = 0.0;  // rad, mean over consecutive tracked frames of the relative rotation error
+};
+
+// The direct VO on the circle, with or without the true camera rotation since the previous frame as
+// its prior (what the gyro gives the pipeline), optionally off by `prior_yaw_bias` rad per frame.
+CircleRun run_circle(bool rotation_prior, double prior_yaw_bias = 0.0) {
+  constexpr int kFrames = 8 * 30;
+  static const test::RenderedSequence seq = test::render_sequence(kFrames, circling);
+  auto vo = make_direct_odometry(seq.camera);
+  std::vector<FrameResult> results;
+  for (std::size_t i = 0; i < seq.frames.size(); ++i) {
+    std::optional<SO3> prior;
+    if (rotation_prior && i > 0) {
+      prior = (seq.T_world_cam[i - 1].inverse() * seq.T_world_cam[i]).rotation() * SO3::exp({0.0, prior_yaw_bias, 0.0});
+    }
+    results.push_back(vo->track(seq.frames[i], prior));
+  }
+  CircleRun run;
+  int tracked = 0, pairs = 0;
+  for (std::size_t i = 1; i < results.size(); ++i) {
+    if (!results[i].tracking_ok || !results[i - 1].tracking_ok) continue;
+    ++tracked;
+    const SO3 est = (results[i - 1].T_world_cam.inverse() * results[i].T_world_cam).rotation();
+    const SO3 truth = (seq.T_world_cam[i - 1].inverse() * seq.T_world_cam[i]).rotation();
+    run.rotation_error += (est.inverse() * truth).angle();
+    ++pairs;
+  }
+  EXPECT_GT(tracked, kFrames * 3 / 4);
+  run.rotation_error /= std::max(pairs, 1);
+  return run;
+}
+
+// The prior is a constraint, not only a start: with the true rotation the frame-to-frame rotation
+// error falls from ~9e-4 to ~3e-5 rad, and a prior that is off by 2e-4 rad per frame is followed.
+// (The scale itself is kept on the office circle — bench_vo --gyro, docs/vision.md —; this room's
+// near walls do not make the photometric error trade yaw for a sideways step enough to show it.)
+TEST(DirectScale, GyroRotationPriorHoldsTheRotationToIt) {
+  constexpr double kBias = 2e-4;
+  const CircleRun without = run_circle(false);
+  const CircleRun with_prior = run_circle(true);
+  const CircleRun biased = run_circle(true, kBias);
+  EXPECT_LT(with_prior.rotation_error, 0.1 * without.rotation_error)
+      << "with " << with_prior.rotation_error << " rad, without " << without.rotation_error << " rad per frame";
+  EXPECT_NEAR(biased.rotation_error, kBias, 0.3 * kBias);
 }
 
 }  // namespace

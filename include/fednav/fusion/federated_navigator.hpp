@@ -33,6 +33,7 @@
 
 #include <array>
 #include <cstddef>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -110,6 +111,7 @@ struct NavigatorStats {
   std::array<std::size_t, 2> fixes{};          ///< offered, [LiDAR, VO]
   std::array<std::size_t, 2> updates{};        ///< applied
   std::array<std::size_t, 2> refused{};        ///< refused for time, no IMU, non-finite, numerics
+  std::size_t scale_faults = 0;                ///< VO fixes flagged by the scale test (VisualErrorConfig::max_scale_ratio)
 };
 
 /// The federated (or centralised) navigator.
@@ -173,6 +175,10 @@ class FederatedNavigator {
   // its slide for good, while the Gauss-Markov X_L would decay it towards zero (τ).
   void inflate_degenerate_slide(SubFilter& f, const LidarFix& fix, std::optional<Time> previous);
   void absorb_degenerate_slide(SubFilter& f);
+  // The VO's speed against the INS's (median of the last scale_test_window ratios) within
+  // [1/max_scale_ratio, max_scale_ratio] (VisualErrorConfig); the first failure restarts the scale
+  // states.
+  [[nodiscard]] bool visual_scale_plausible(const VisualFix& fix);
   void predict_to_ins_time();
   void fuse_and_feed_back();
   void feed_back(const Eigen::VectorXd& dx);
@@ -196,6 +202,8 @@ class FederatedNavigator {
   double degenerate_slide_sigma_ = 0.0;   // m, σ of the slide X_L was given over that spell
   Eigen::MatrixXd degenerate_axes_;       // of the current (or last) spell, measured axes
   Eigen::Vector3d lidar_offset_ = Eigen::Vector3d::Zero();  // estimated odometry slide, nav
+  std::deque<double> visual_speed_ratios_;  // |v_VO| / |v_INS| of the latest fixes
+  bool visual_scale_fault_ = false;         // the last VO fix failed the scale test
   Eigen::MatrixXd Phi_acc_;
   Eigen::MatrixXd Q_acc_;
   Eigen::MatrixXd P_global_;

@@ -79,6 +79,14 @@ struct VisualErrorConfig {
   double scale_markov_sigma = 0.02;   ///< stationary σ of the Markov part δk_m
   double scale_tau = 60.0;            ///< s, τ_c of δk_m
   double velocity_noise = 0.05;       ///< m/s, white noise σ per axis when a fix carries no covariance
+  /// Scale test, before each update: a VO whose speed is off the INS's by more than a factor r
+  /// (median |v_VO| / |v_INS| over the last scale_test_window fixes made above
+  /// scale_test_min_speed) has failed — a monocular scale collapse, not a drift the Markov state
+  /// models, and one the χ² test cannot see once the scale prior is wide. Its fixes are treated as
+  /// flagged, and its scale states restart from their prior. ≤ 1 → no test.
+  double max_scale_ratio = 3.0;
+  int scale_test_window = 10;          ///< fixes in the median (≥ 1)
+  double scale_test_min_speed = 0.15;  ///< m/s; slower fixes say little about the scale
 };
 
 /// The seven (k12) or nine (k15) Gauss–Markov LiDAR error states.

@@ -52,6 +52,9 @@ class SubFilter {
   /// Moves the local states first_local .. first_local + dx.size() − 1 by −dx (their mean only: the
   /// caller takes dx out of the sensor's output instead, e.g. a LiDAR offset held constant).
   void shift_local(int first_local, const Eigen::VectorXd& dx);
+  /// Restarts the local states first_local .. first_local + sigma.size() − 1: mean 0, variance
+  /// sigma², uncorrelated with every other state (what the filter knew of them is dropped).
+  void restart_local(int first_local, const Eigen::VectorXd& sigma);
 
   [[nodiscard]] int n_ins() const { return n_ins_; }
   [[nodiscard]] int size() const { return filter_.size(); }

@@ -48,6 +48,10 @@ struct LidarRun {
 struct VisualFrontEndConfig {
   double min_scale_path = 0.5;    ///< m of reference path over which a VO segment's scale is fixed
   int velocity_span = 3;          ///< frames per velocity fix (30 Hz camera → 10 Hz fixes)
+  /// Give the VO the camera's rotation since the previous frame from the gyro (imu0, integrated
+  /// between the frame times): the direct VO holds its rotation to it, which keeps its scale
+  /// (vision/direct_odometry.hpp, rotation_prior_sigma). The VO's translation stays its own.
+  bool gyro_rotation_prior = true;
 };
 
 /// The VO's output over a dataset.

@@ -8,7 +8,8 @@
 /// - the photometric error of each point over DSO's 8-pixel pattern with Huber weights and an affine
 ///   brightness transfer cur ≈ e^a · ref + b per frame (DSO eq. 4);
 /// - coarse-to-fine Levenberg–Marquardt tracking of each frame against the latest keyframe (SE(3)
-///   and a, b), from the constant-motion guess or the optional rotation prior;
+///   and a, b), from the constant-motion guess; an optional rotation prior (the gyro) both starts
+///   and constrains the rotation;
 /// - monocular initialisation: the first keyframe's inverse depths start at 1 and are optimised
 ///   jointly with the pose of each following frame (Schur complement on the depths), regularised
 ///   towards 1 until the baseline is large enough (DSO's CoarseInitializer idea);
@@ -46,6 +47,16 @@ struct DirectTrackingConfig {
   double max_gain_change = 1.1;     ///< |a| (log gain) against the keyframe; above → lost (a black or
                                     ///< saturated frame is "explained" by a gain of 0 otherwise)
   double min_contrast = 3.0;        ///< grey levels, standard deviation of the frame; below → blank, lost
+  /// rad, σ of a rotation prior (track()'s rotation_prior, e.g. the gyro between two frames): the
+  /// rotation is then held to it with weight (photometric_sigma / σ)², not only started from it.
+  /// A narrow forward-looking camera hardly tells a small yaw from a sideways step; left to the
+  /// photometric error alone, the tracker trades one for the other, the translations come out short
+  /// and the map's scale collapses (30x within 6 s on the simulated circle; bench_vo --gyro). The
+  /// photometric energy counts the 8 pattern residuals of ~1000 points as independent and so
+  /// overstates its own rotation information; σ is set in those units, below the gyro's true
+  /// ~3e-5 rad per frame: 5e-5 still let the scale fall 5x in 20 s, 1e-5 held it. ≤ 0 → start only.
+  double rotation_prior_sigma = 1e-5;
+  double photometric_sigma = 6.0;   ///< grey levels, typical residual: the unit of the prior's weight
 };
 
 /// Monocular initialisation.

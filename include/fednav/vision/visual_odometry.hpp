@@ -46,7 +46,8 @@ class VisualOdometry {
  public:
   virtual ~VisualOdometry() = default;
   /// Tracks one 8-bit grey frame. `rotation_prior` (optional): R_prev_cur, the camera's rotation
-  /// since the previous frame (e.g. from the gyroscope), as a starting guess.
+  /// since the previous frame (e.g. from the gyroscope): a starting guess (ORB) or also a
+  /// constraint on the rotation (direct, DirectTrackingConfig::rotation_prior_sigma).
   virtual FrameResult track(const CameraFrame& frame, const std::optional<SO3>& rotation_prior = std::nullopt) = 0;
   /// "direct" or "orb".
   [[nodiscard]] virtual const char* name() const = 0;
