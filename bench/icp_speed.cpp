@@ -4,13 +4,16 @@
 //
 // Clouds: sad_16line_ring/second.pcd (source) → first.pcd (target), all points (no downsampling
 // unless a variant says so). Guess: the pipeline's result moved by (3, −3, 2) cm and 0.5° of yaw.
-// Reference: our point-to-plane ICP from the guess run to ε 1e-8 (≤ 200 iterations); every method's
+// Reference: our point-to-plane ICP from the guess run to ε 1e-8 without the noise-floor stop
+// (≤ 200 iterations); every method's
 // deviation from it is printed.
 //
 // Stopping rules:
-//   ours           default_fine_icp_config(): point-to-plane, ≤ 50 it, 1 m → 0.3 m (3·rmse),
-//                  ε 1e-4 m / 1e-4 rad, one thread, local (k-NN graph) correspondence search after
-//                  small steps, convergence confirmed with exact (k-d tree) neighbours
+//   ours           default_fine_icp_config(): point-to-plane, ≤ 50 it, 1 m → 0.3 m (self-consistent
+//                  3·rmse), ε 1e-4 m / 1e-4 rad or a step within the noise (δᵀHδ < σ²), every 4th
+//                  source point until that converges then all points, one thread, local (k-NN graph)
+//                  correspondence search after small steps, convergence confirmed with exact (k-d
+//                  tree) neighbours
 //   ours-exact     the same with a k-d tree search at every iteration
 //   ours-src-voxelV the source voxel-filtered to V m first, start distance 0.5 m (a close guess)
 //   pcl-icp        pcl::IterativeClosestPoint (point-to-point), ≤ 50 it, 1 m, transformation ε 1e-8
@@ -19,8 +22,9 @@
 //                  1e-6; target normals (10 nearest) estimated beforehand and timed apart; its k-d
 //                  tree of the target is built inside the call; OpenMP threads (CPU time counts all)
 //
-// Each figure is the median of --runs runs (default 11). Stage counters of ours: target k-d tree,
-// target normals, source voxel filter, correspondence search, normal equations + solve.
+// Each figure is the median of --runs runs (default 11) after one untimed warm-up run. Stage
+// counters of ours: target k-d tree, target normals, source voxel filter, correspondence search,
+// normal equations + solve.
 //
 // Usage: bench_icp_speed [--runs N] [--data DIR]
 #include <fednav/cloud/voxel_grid.hpp>
@@ -95,6 +99,7 @@ Summary measure(const Variant& v, int runs) {
   std::vector<double> wall, cpu;
   std::vector<std::vector<double>> stages;
   Summary s;
+  (void)v.run();  // warm-up, untimed: first-touch page faults and caches
   for (int k = 0; k < runs; ++k) {
     const double c0 = cpu_now();
     const auto t0 = Clock::now();
@@ -169,6 +174,8 @@ int main(int argc, char** argv) try {
   const reg::IcpTarget prepared(target, 10);
   reg::IcpConfig tight = ours_config();
   tight.translation_epsilon = tight.rotation_epsilon = 1e-8;
+  tight.noise_floor_step = 0.0;  // epsilons only: the reference runs to the fixed point
+  tight.coarse_stride = 1;       // of the full cloud from the first iteration
   tight.max_iterations = 200;
   const reg::RegistrationResult reference = reg::icp(source.points, prepared, guess, tight);
   std::cout << fmt::format(

@@ -6,9 +6,11 @@
 //
 // Every method gets the same clouds, voxel-downsampled once to 0.1 m outside the timing, and runs
 // from the identity. Stopping rules (identical caps where the methods have the same knob):
-//   ours          Voxel-SIFT + matching + RANSAC (≤ 20000 samples, adaptive, p = 0.999) + keypoint
-//                 ICP (≤ 20 it) + point-to-plane ICP (≤ 50 it, 1 m → 0.3 m, ε 1e-4 m / 1e-4 rad)
-//   ours-icp      point-to-point ICP, ≤ 50 it, 1 m → 0.3 m, ε 1e-4 m / 1e-4 rad
+//   ours          Voxel-SIFT + matching + RANSAC (≤ 20000 samples, adaptive, p = 0.999; 4–5 inliers
+//                 only if the fine ICP verifies them) + keypoint ICP (≤ 20 it) + point-to-plane ICP
+//                 (≤ 50 it, 1 m → 0.3 m, ε 1e-4 m / 1e-4 rad or a step within the noise δᵀHδ < σ²,
+//                 every 4th point until converged, then all)
+//   ours-icp      point-to-point ICP, ≤ 50 it, 1 m → 0.3 m, the same stopping rules
 //   ours-icp-plane point-to-plane ICP, same caps
 //   pcl-icp       pcl::IterativeClosestPoint, ≤ 50 it, 1 m, transformation ε 1e-8 (PCL: squared)
 //   pcl-gicp      pcl::GeneralizedIterativeClosestPoint, ≤ 50 it, 1 m, transformation ε 1e-8

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <thread>
 
@@ -25,7 +26,10 @@ void check_config(const IcpConfig& c) {
   if (!(c.min_fitness >= 0.0 && c.min_fitness <= 1.0)) bad("min_fitness must be in [0, 1]");
   if (!(c.min_close_fitness >= 0.0 && c.min_close_fitness <= 1.0)) bad("min_close_fitness must be in [0, 1]");
   if (c.num_threads < 1) bad("num_threads must be >= 1");
+  if (c.coarse_stride < 1) bad("coarse_stride must be >= 1");
   if (!(c.local_search_motion > 0.0)) bad("local_search_motion must be > 0");
+  if (!(c.noise_floor_step >= 0.0)) bad("noise_floor_step must be >= 0");
+  if (!(c.max_distance_shrink > 0.0 && c.max_distance_shrink <= 1.0)) bad("max_distance_shrink must be in (0, 1]");
 }
 
 double kernel_weight(RobustKernel kernel, double k, double e) {
@@ -50,6 +54,7 @@ struct Accumulator {
   std::size_t count = 0;
   std::size_t close_count = 0;          // pairs within the final correspondence distance
   double squared_distance = 0.0;        // Σ ‖T p − q‖²
+  double squared_residual = 0.0;        // Σ w r² of the method's residuals (r scalar or 3-vector)
 
   void add(const Accumulator& o) {
     close_count += o.close_count;
@@ -58,10 +63,14 @@ struct Accumulator {
     H_plane += o.H_plane;
     count += o.count;
     squared_distance += o.squared_distance;
+    squared_residual += o.squared_residual;
   }
 };
 
 constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+
+// The first multiple of `stride` at or after `begin` (the coarse phase visits every stride-th point).
+std::size_t first_of_stride(std::size_t begin, std::size_t stride) { return (begin + stride - 1) / stride * stride; }
 
 // Correspondence search over source points [begin, end). `partner[i]`: the target index paired
 // with source point i at the last iteration (kNone if none), updated in place.
@@ -69,10 +78,10 @@ constexpr std::size_t kNone = static_cast<std::size_t>(-1);
 // part of the tree; the result is still the exact nearest neighbour within `max_distance`.
 // Local search: descent on the target's k-NN graph from the partner (points without one: exact).
 void search(const std::vector<Eigen::Vector3d>& source, std::size_t begin, std::size_t end, const IcpTarget& target,
-            const Eigen::Matrix3d& R, const Eigen::Vector3d& t, double max_distance, bool local,
+            const Eigen::Matrix3d& R, const Eigen::Vector3d& t, double max_distance, bool local, std::size_t stride,
             std::vector<std::size_t>& partner) {
   const auto& tp = target.points();
-  for (std::size_t i = begin; i < end; ++i) {
+  for (std::size_t i = first_of_stride(begin, stride); i < end; i += stride) {
     const Eigen::Vector3d x = R * source[i] + t;
     std::optional<cloud::Neighbor> nn;
     if (partner[i] == kNone) {
@@ -90,7 +99,8 @@ void search(const std::vector<Eigen::Vector3d>& source, std::size_t begin, std::
 // Normal equations over the pairs of source points [begin, end).
 void accumulate(const std::vector<Eigen::Vector3d>& source, std::size_t begin, std::size_t end, const IcpTarget& target,
                 const Eigen::Matrix3d& R, const Eigen::Vector3d& t, double max_distance, double close_distance,
-                const IcpConfig& config, const std::vector<std::size_t>& partner, Accumulator& acc) {
+                const IcpConfig& config, std::size_t stride, const std::vector<std::size_t>& partner,
+                std::vector<float>& pair_d2, Accumulator& acc) {
   const double close2 = close_distance * close_distance;
   const double width = std::max(config.kernel_scale, max_distance / 3.0);
   const bool plane = config.method == IcpMethod::point_to_plane;
@@ -98,7 +108,8 @@ void accumulate(const std::vector<Eigen::Vector3d>& source, std::size_t begin, s
   // Point-to-plane without a kernel: H is already the unweighted point-to-plane matrix.
   const bool separate_plane = normals && (!plane || config.kernel != RobustKernel::none);
   const auto& tp = target.points();
-  for (std::size_t i = begin; i < end; ++i) {
+  for (std::size_t i = first_of_stride(begin, stride); i < end; i += stride) {
+    pair_d2[i] = std::numeric_limits<float>::infinity();
     if (partner[i] == kNone) continue;
     const Eigen::Vector3d x = R * source[i] + t;
     const Eigen::Vector3d& q = tp[partner[i]];
@@ -115,6 +126,7 @@ void accumulate(const std::vector<Eigen::Vector3d>& source, std::size_t begin, s
         const double w = kernel_weight(config.kernel, width, r);
         acc.H.selfadjointView<Eigen::Lower>().rankUpdate(J, w);
         acc.b.noalias() += (w * r) * J;
+        acc.squared_residual += w * r * r;
       }
     }
     if (!plane) {
@@ -126,9 +138,11 @@ void accumulate(const std::vector<Eigen::Vector3d>& source, std::size_t begin, s
       acc.H.bottomRightCorner<3, 3>() -= w * X * X;
       acc.b.head<3>() += w * d;
       acc.b.tail<3>() += w * x.cross(d);
+      acc.squared_residual += w * d.squaredNorm();
     }
     ++acc.count;
     const double d2 = d.squaredNorm();
+    pair_d2[i] = static_cast<float>(d2);
     acc.squared_distance += d2;
     if (d2 < close2) ++acc.close_count;
   }
@@ -150,26 +164,56 @@ void parallel_chunks(std::size_t n, std::size_t threads, const Body& body) {
   for (std::thread& w : workers) w.join();
 }
 
+// The next correspondence distance: the self-consistent d = factor · rmse(pairs closer than d),
+// searched downwards from the current distance among this iteration's pairs (a smaller d keeps a
+// subset of them, nearest partners do not change), kept within [final, shrink · current]. One
+// pass is the rule d ← factor · rmse; iterating it here settles the distance in one or two ICP
+// iterations instead of the ~10 a real scan pair needs when d follows the shrinking rmse one step
+// per iteration (each change of d moves the optimum, so the updates stay above epsilon meanwhile).
+double settle_distance(const std::vector<float>& pair_d2, double distance, double final_distance,
+                       const IcpConfig& config) {
+  const double floor = std::max(final_distance, config.max_distance_shrink * distance);
+  double d = distance;
+  for (int pass = 0; pass < 32; ++pass) {
+    const double d2_max = d * d;
+    double sum = 0.0;
+    std::size_t count = 0;
+    for (const float e : pair_d2) {
+      if (e < d2_max) {
+        sum += e;
+        ++count;
+      }
+    }
+    if (count == 0) break;
+    const double next = std::clamp(config.distance_rmse_factor * std::sqrt(sum / static_cast<double>(count)), floor, d);
+    if (next > 0.999 * d) return next;
+    d = next;
+  }
+  return d;
+}
+
 struct Timers {
   double search = 0.0, solve = 0.0;
 };
 
 Accumulator accumulate_all(const std::vector<Eigen::Vector3d>& source, const IcpTarget& target, const SE3& T,
-                           double max_distance, double close_distance, bool local, const IcpConfig& config,
-                           std::vector<std::size_t>& partner, Timers& timers) {
+                           double max_distance, double close_distance, bool local, std::size_t stride,
+                           const IcpConfig& config,
+                           std::vector<std::size_t>& partner, std::vector<float>& pair_d2, Timers& timers) {
   const Eigen::Matrix3d R = T.rotation().matrix();
   const Eigen::Vector3d& t = T.translation();
   const std::size_t n = source.size();
   const auto threads = static_cast<std::size_t>(config.num_threads);
   auto t0 = std::chrono::steady_clock::now();
   parallel_chunks(n, threads, [&](std::size_t begin, std::size_t end, std::size_t /*k*/) {
-    search(source, begin, end, target, R, t, max_distance, local, partner);
+    search(source, begin, end, target, R, t, max_distance, local, stride, partner);
   });
   auto t1 = std::chrono::steady_clock::now();
   timers.search += std::chrono::duration<double>(t1 - t0).count();
   std::vector<Accumulator> parts(threads <= 1 || n < 2000 ? 1 : threads);
   parallel_chunks(n, threads, [&](std::size_t begin, std::size_t end, std::size_t k) {
-    accumulate(source, begin, end, target, R, t, max_distance, close_distance, config, partner, parts[k]);
+    accumulate(source, begin, end, target, R, t, max_distance, close_distance, config, stride, partner, pair_d2,
+               parts[k]);
   });
   Accumulator acc;
   for (const Accumulator& p : parts) acc.add(p);
@@ -219,6 +263,11 @@ RegistrationResult icp(const std::vector<Eigen::Vector3d>& source, const IcpTarg
   SE3 T = initial_guess;
   Accumulator last;
   std::vector<std::size_t> partner(source.size(), kNone);
+  // Squared pair distances of the last iteration (infinite: no pair, or not visited).
+  std::vector<float> pair_d2(source.size(), std::numeric_limits<float>::infinity());
+  // Coarse phase: every coarse_stride-th source point only, until it converges; then all points.
+  bool coarse = config.coarse_stride > 1 &&
+                source.size() / static_cast<std::size_t>(config.coarse_stride) >= config.coarse_min_points;
   double source_radius = 0.0;  // bounds how far a rotation moves a point
   for (const Eigen::Vector3d& p : source) source_radius = std::max(source_radius, p.norm());
   // Point-to-point slides slowly along planes: its local and exact partners keep disagreeing.
@@ -229,7 +278,14 @@ RegistrationResult icp(const std::vector<Eigen::Vector3d>& source, const IcpTarg
   int failed_confirmations = 0;  // after two, the local search stays off (it is missing partners)
   bool converged = false;
   for (int iteration = 1; iteration <= config.max_iterations; ++iteration) {
-    last = accumulate_all(source, target, T, distance, final_distance, local, config, partner, timers);
+    // The coarse phase gets at most half of the iterations, so that a slow start still ends on the
+    // full cloud (and its fitness and information describe every point).
+    if (coarse && 2 * iteration > config.max_iterations) {
+      coarse = false;
+      local = false;
+    }
+    const std::size_t stride = coarse ? static_cast<std::size_t>(config.coarse_stride) : 1;
+    last = accumulate_all(source, target, T, distance, final_distance, local, stride, config, partner, pair_d2, timers);
     result.iterations = iteration;
     if (last.count < config.min_correspondences) {
       result.failure = Failure::no_overlap;
@@ -249,11 +305,34 @@ RegistrationResult icp(const std::vector<Eigen::Vector3d>& source, const IcpTarg
       return finish(result);
     }
     T = SE3::exp(delta) * T;
-    const double rmse = std::sqrt(last.squared_distance / static_cast<double>(last.count));
-    const double next_distance = std::clamp(config.distance_rmse_factor * rmse, final_distance, distance);
+    // The step moved every point by at most ‖δρ‖ + ‖δφ‖ r (r bounds ‖x‖): small → the partners'
+    // graph neighbourhoods hold the new nearest points.
+    const double motion = delta.head<3>().norm() + delta.tail<3>().norm() * (source_radius + T.translation().norm());
+    const double next_distance = settle_distance(pair_d2, distance, final_distance, config);
     const bool settled = next_distance <= final_distance || next_distance > 0.99 * distance;
-    if (settled && delta.head<3>().norm() < config.translation_epsilon &&
-        delta.tail<3>().norm() < config.rotation_epsilon) {
+    // The noise floor: δᵀHδ is twice the cost decrease the step predicts; below σ² (the variance of
+    // one residual) the step lies inside the estimate's own uncertainty ellipsoid (covariance
+    // σ² H⁻¹), and further steps change the estimate by less than its noise.
+    const double residuals = static_cast<double>(last.count) * (config.method == IcpMethod::point_to_plane ? 1.0 : 3.0);
+    const double variance = last.squared_residual / std::max(1.0, residuals - 6.0);
+    const double step_noise = delta.dot(last.H * delta);  // δᵀHδ
+    const bool within_noise = config.noise_floor_step > 0.0 && step_noise < config.noise_floor_step * variance;
+    // A step within a few noise levels makes the next iteration likely the last; a last iteration on
+    // local partners would need an exact confirmation after it, so search exactly right away.
+    const bool nearly_done = config.noise_floor_step > 0.0 && step_noise < 10.0 * config.noise_floor_step * variance;
+    if (settled && (within_noise || (delta.head<3>().norm() < config.translation_epsilon &&
+                                     delta.tail<3>().norm() < config.rotation_epsilon))) {
+      if (coarse) {
+        // The subset has converged: continue on every point, exact neighbours for all (the others
+        // have no partner yet; a neighbour's partner as the start of a local search was tried and
+        // pairs badly: consecutive points of a scan need not be neighbours); the full cloud's own
+        // tests decide convergence.
+        coarse = false;
+        local = false;
+        confirming = false;
+        distance = next_distance;
+        continue;
+      }
       if (!local) {
         converged = true;
         break;
@@ -266,10 +345,7 @@ RegistrationResult icp(const std::vector<Eigen::Vector3d>& source, const IcpTarg
     if (confirming) ++failed_confirmations;
     confirming = false;
     distance = next_distance;
-    // The step moved every point by at most ‖δρ‖ + ‖δφ‖ r (r bounds ‖x‖): small → the partners'
-    // graph neighbourhoods hold the new nearest points.
-    const double motion = delta.head<3>().norm() + delta.tail<3>().norm() * (source_radius + T.translation().norm());
-    local = can_search_locally && failed_confirmations < 2 && motion < config.local_search_motion;
+    local = can_search_locally && failed_confirmations < 2 && motion < config.local_search_motion && !nearly_done;
   }
 
   result.T_target_source = T;

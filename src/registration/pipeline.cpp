@@ -3,6 +3,7 @@
 #include <fednav/cloud/voxel_grid.hpp>
 #include <fednav/core/error.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <string>
 
@@ -77,6 +78,12 @@ RegistrationResult register_keypoints(const features::Keypoints& source_keypoint
                                       const std::vector<Eigen::Vector3d>& source_points, const IcpTarget& target,
                                       const PipelineConfig& config) {
   if (config.min_keypoints < 3) throw Error("register_keypoints: min_keypoints must be >= 3");
+  if (config.small_consensus_min_inliers != 0 && config.small_consensus_min_inliers < 3) {
+    throw Error("register_keypoints: small_consensus_min_inliers must be 0 or >= 3");
+  }
+  if (!(config.small_consensus_min_close_fitness >= 0.0 && config.small_consensus_min_close_fitness <= 1.0)) {
+    throw Error("register_keypoints: small_consensus_min_close_fitness must be in [0, 1]");
+  }
   RegistrationResult result;
   StageTimings timings;
   if (source_keypoints.size() < config.min_keypoints || target_keypoints.size() < config.min_keypoints) {
@@ -111,7 +118,12 @@ RegistrationResult register_keypoints(const features::Keypoints& source_keypoint
       if (retry.converged || retry.num_inliers > ransac.num_inliers) ransac = std::move(retry);
     }
   }
-  if (!ransac.converged) {
+  // Below the consensus minimum, a small consensus is tried but must pass the stricter overlap
+  // check of the fine ICP (a wrong motion leaves most of the source far from the target).
+  const bool small_consensus = !ransac.converged && ransac.failure == Failure::no_consensus &&
+                               config.small_consensus_min_inliers > 0 &&
+                               ransac.num_inliers >= config.small_consensus_min_inliers;
+  if (!ransac.converged && !small_consensus) {
     ransac.timings = timings;
     return ransac;
   }
@@ -127,10 +139,17 @@ RegistrationResult register_keypoints(const features::Keypoints& source_keypoint
   timings.keypoint_icp = seconds_since(start);
 
   // Fig. 2: transform P to P', ICP on the full clouds.
-  result = icp(source_points, target, T, config.fine_icp);
+  IcpConfig fine = config.fine_icp;
+  if (small_consensus) fine.min_close_fitness = std::max(fine.min_close_fitness, config.small_consensus_min_close_fitness);
+  result = icp(source_points, target, T, fine);
   timings.fine_icp = result.timings.fine_icp;
   timings.correspondences = result.timings.correspondences;
   timings.solve = result.timings.solve;
+  if (small_consensus && !result.converged) {
+    ransac.failure_reason += "; the small consensus was not verified by the fine ICP (" + result.failure_reason + ")";
+    ransac.timings = timings;
+    return ransac;
+  }
   result.timings = timings;
   return result;
 }

@@ -1,6 +1,9 @@
 #include <fednav/core/error.hpp>
+#include <fednav/io/cloud_io.hpp>
 #include <fednav/registration/icp.hpp>
+#include <fednav/registration/pipeline.hpp>
 
+#include "support/test_data.hpp"
 #include "synthetic_scenes.hpp"
 
 #include <gtest/gtest.h>
@@ -194,6 +197,41 @@ TEST(Icp, NoOverlapAndTooFewPointsFail) {
   EXPECT_FALSE(small.converged);
 }
 
+// Full-cloud point-to-plane ICP of two different real 16-line scans (sad_16line_ring second →
+// first, 24k points each) from a guess 5 cm / 0.5° off: the distance settles and the noise-floor
+// stop ends it within a few iterations (it took 19 when the distance followed the rmse one step
+// per iteration and only the 1e-4 epsilons stopped it), at the full cloud's fixed point within
+// 0.05° / 1 cm (the reference: coarse phase and noise-floor stop off, epsilons 1e-8).
+TEST(Icp, RealScanPairFromACloseGuessConvergesInFewIterations) {
+  FEDNAV_REQUIRE_SHARED_DATA("lidar/sad_16line_ring/second.pcd");
+  const cloud::PointCloud target_cloud = io::read_cloud(fednav::test::shared_data("lidar/sad_16line_ring/first.pcd"));
+  const cloud::PointCloud source = io::read_cloud(fednav::test::shared_data("lidar/sad_16line_ring/second.pcd"));
+  const IcpTarget target(target_cloud, 10);
+  IcpConfig config = default_fine_icp_config();
+  // The guess of bench_icp_speed: the pipeline's result moved by 5 cm and 0.5°.
+  const RegistrationResult global = register_clouds(source, target_cloud);
+  ASSERT_TRUE(global.converged) << global.failure_reason;
+  Vector6d xi;
+  xi << 0.03, -0.03, 0.02, 0.0, 0.0, 0.5 * M_PI / 180.0;
+  const SE3 guess = SE3::exp(xi) * global.T_target_source;
+  IcpConfig reference_config = config;
+  reference_config.translation_epsilon = reference_config.rotation_epsilon = 1e-8;
+  reference_config.noise_floor_step = 0.0;
+  reference_config.coarse_stride = 1;
+  reference_config.max_iterations = 200;
+  const RegistrationResult reference = icp(source.points, target, guess, reference_config);
+  ASSERT_TRUE(reference.converged) << reference.failure_reason;
+  for (bool local : {true, false}) {
+    config.local_search = local;
+    const RegistrationResult r = icp(source.points, target, guess, config);
+    ASSERT_TRUE(r.converged) << r.failure_reason;
+    EXPECT_LE(r.iterations, 10) << "local search " << local;
+    EXPECT_LT(test::rotation_error_deg(r.T_target_source, reference.T_target_source), 0.05) << local;
+    EXPECT_LT(test::translation_error(r.T_target_source, reference.T_target_source), 0.01) << local;
+    EXPECT_GT(r.fitness, 0.8);
+  }
+}
+
 TEST(Icp, BadInputThrows) {
   const Scene a = test::room_with_boxes(5.0, 18);
   const IcpTarget no_normals(a.points);
@@ -201,6 +239,13 @@ TEST(Icp, BadInputThrows) {
   IcpConfig bad;
   bad.max_iterations = 0;
   EXPECT_THROW((void)icp(a.points, IcpTarget(a.points, a.normals), SE3(), bad), Error);
+  for (int k = 0; k < 3; ++k) {
+    IcpConfig c = config_for(IcpMethod::point_to_plane);
+    if (k == 0) c.noise_floor_step = -1.0;
+    if (k == 1) c.max_distance_shrink = 0.0;
+    if (k == 2) c.coarse_stride = 0;
+    EXPECT_THROW((void)icp(a.points, IcpTarget(a.points, a.normals), SE3(), c), Error) << k;
+  }
   EXPECT_THROW(IcpTarget(a.points, std::vector<Eigen::Vector3d>(3)), Error);
 }
 

@@ -87,6 +87,69 @@ TEST(RegisterKeypoints, FailureCasesAreReported) {
   EXPECT_EQ(none.failure, Failure::no_consensus) << none.failure_reason;
 }
 
+// A consensus below RansacConfig::min_inliers (4 matches agreeing, 8 scattered) is kept only when
+// the fine ICP verifies it: the right motion passes, wrong ones are reported as no_consensus,
+// never as converged. (Not covered, and not detectable by overlap: a wrong motion onto a symmetric
+// copy of the scene, e.g. this room turned by 180°, which the ≥ min_inliers path accepts as well.)
+TEST(RegisterKeypoints, SmallConsensusIsKeptOnlyWhenTheFineIcpVerifiesIt) {
+  const Scene a = test::room_with_boxes(30.0, 21);
+  const SE3 T_true(SO3::rot_z(100.0 * M_PI / 180.0), {1.0, 1.0, 0.0});
+  Scene b = test::transformed(a, T_true);
+  test::add_noise(b, 0.01, 22);
+  const IcpTarget target(b.points, b.normals);
+  std::mt19937 rng(23);
+  std::uniform_int_distribution<std::size_t> any(0, a.points.size() - 1);
+  std::uniform_real_distribution<double> u(-6.0, 6.0);
+  std::normal_distribution<float> g(0.0F, 1.0F);
+  // Four well-spread scene points (RANSAC's pre-rejection wants edges of at least 0.5 m).
+  std::vector<Eigen::Vector3d> agreeing;
+  while (agreeing.size() < 4) {
+    const Eigen::Vector3d p = a.points[any(rng)];
+    bool spread = true;
+    for (const Eigen::Vector3d& q : agreeing) spread = spread && (p - q).norm() > 2.0;
+    if (spread) agreeing.push_back(p);
+  }
+  // Wrong motions the overlap check of the normal path (0.5) lets through or ICP cannot repair:
+  // 90° and 5.8 m off (0.58 of the source ends within 0.3 m of the target), 17° and 8 m off.
+  const std::vector<SE3> wrong = {T_true * SE3(SO3::rot_z(M_PI / 2.0), {5.0, 3.0, 0.0}),
+                                  T_true * SE3(SO3::rot_z(0.3), {8.0, 0.0, 0.0})};
+  std::vector<SE3> consensus = {T_true};
+  consensus.insert(consensus.end(), wrong.begin(), wrong.end());
+  for (const SE3& T_consensus : consensus) {
+    features::Keypoints src, tgt;
+    const int count = 12, dim = 8;
+    src.descriptors.resize(count, dim);
+    tgt.descriptors.resize(count, dim);
+    for (int i = 0; i < count; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const Eigen::Vector3d p = k < agreeing.size() ? agreeing[k] : a.points[any(rng)];
+      src.points.push_back(p);
+      tgt.points.push_back(k < agreeing.size() ? T_consensus * p : Eigen::Vector3d(u(rng), u(rng), u(rng)));
+      for (int d = 0; d < dim; ++d) src.descriptors(i, d) = tgt.descriptors(i, d) = g(rng);
+    }
+    PipelineConfig config;
+    const RegistrationResult r = register_keypoints(src, tgt, a.points, target, config);
+    if (T_consensus.translation() == T_true.translation()) {
+      ASSERT_TRUE(r.converged) << r.failure_reason;
+      EXPECT_LT(test::rotation_error_deg(r.T_target_source, T_true), 0.1);
+      EXPECT_LT(test::translation_error(r.T_target_source, T_true), 0.01);
+      config.small_consensus_min_inliers = 0;  // off: 4 inliers are below the minimum of 6
+      const RegistrationResult off = register_keypoints(src, tgt, a.points, target, config);
+      EXPECT_FALSE(off.converged);
+      EXPECT_EQ(off.failure, Failure::no_consensus) << off.failure_reason;
+    } else {
+      EXPECT_FALSE(r.converged) << "a wrong small consensus was reported as converged";
+      EXPECT_EQ(r.failure, Failure::no_consensus) << r.failure_reason;
+      EXPECT_NE(r.failure_reason.find("not verified"), std::string::npos) << r.failure_reason;
+      EXPECT_GT(test::rotation_error_deg(r.T_target_source, T_true), 10.0);
+    }
+  }
+  PipelineConfig bad;
+  bad.small_consensus_min_inliers = 2;
+  features::Keypoints none;
+  EXPECT_THROW((void)register_keypoints(none, none, a.points, target, bad), Error);
+}
+
 TEST(RegisterClouds, IcpMethodsAndBadInput) {
   const SE3 T_true(SO3::rot_z(0.1), {0.3, -0.2, 0.0});
   const Scene a = test::room_with_boxes(40.0, 8);
@@ -140,9 +203,12 @@ TEST_P(RealScanSweep, VoxelSiftPipelineRecoversTheMotion) {
 
 INSTANTIATE_TEST_SUITE_P(Yaw, RealScanSweep, ::testing::Values(0.0, 45.0, 120.0, 180.0));
 
-// The room scan at 170° gives ~23 keypoints and 7 mutual matches, 4 of them right: too few for a
-// consensus, with or without the looser fallback matching. What must hold is that the result is
-// either right or a failure that says so, never a wrong transform reported as converged.
+// The room scan at 170° gave ~23 keypoints and 7 mutual matches, 4 of them right: below the
+// consensus minimum, with or without the looser fallback matching; the small-consensus check
+// (default) lets the fine ICP verify such a case. With the Voxel-SIFT defaults of session 4 the
+// consensus is larger and the motion is recovered either way. It must be recovered with the
+// defaults; without the small consensus, the result must be right or a failure that says so,
+// never a wrong transform reported as converged.
 TEST(RegisterClouds, RoomScanAt170DegreesIsRightOrReportedAsNoConsensus) {
   FEDNAV_REQUIRE_SHARED_DATA("lidar/pcl_room_scan_pair/room_scan1.pcd");
   const cloud::PointCloud raw = io::read_cloud(fednav::test::shared_data("lidar/pcl_room_scan_pair/room_scan1.pcd"));
@@ -152,6 +218,11 @@ TEST(RegisterClouds, RoomScanAt170DegreesIsRightOrReportedAsNoConsensus) {
   std::normal_distribution<double> noise(0.0, 0.01);
   for (auto& p : moved.points) p += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
   PipelineConfig config;
+  const RegistrationResult verified = register_clouds(raw, moved, config);
+  ASSERT_TRUE(verified.converged) << verified.failure_reason;
+  EXPECT_LT(test::rotation_error_deg(verified.T_target_source, T_true), 0.5);
+  EXPECT_LT(test::translation_error(verified.T_target_source, T_true), 0.05);
+  config.small_consensus_min_inliers = 0;
   for (bool fallback : {true, false}) {
     if (!fallback) config.fallback_matching.reset();
     const RegistrationResult r = register_clouds(raw, moved, config);

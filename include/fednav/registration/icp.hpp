@@ -8,8 +8,10 @@
 /// on the (robustly weighted) residuals, T ← exp(δ) T.
 ///
 /// Stopping rules, in this order: (1) fewer than `min_correspondences` pairs → Failure::no_overlap;
-/// (2) ‖δρ‖ < translation_epsilon and ‖δφ‖ < rotation_epsilon once the correspondence distance has
-/// shrunk to its final value (or stopped shrinking) → converged; (3) `max_iterations` steps → Failure::not_converged.
+/// (2) once the correspondence distance has settled (reached its final value or stopped shrinking):
+/// ‖δρ‖ < translation_epsilon and ‖δφ‖ < rotation_epsilon, or the step within the noise
+/// (δᵀHδ < noise_floor_step · σ²) → converged; (3) `max_iterations` steps → Failure::not_converged.
+/// Large sources start on every coarse_stride-th point and finish on all of them (coarse_stride).
 /// A converged result is then checked for overlap (min_fitness) and degeneracy.
 
 #include <fednav/cloud/kdtree.hpp>
@@ -52,10 +54,23 @@ struct IcpConfig {
   /// Multiple of the current pairs' RMS distance used as the next distance. > 0; higher → slower
   /// shrinking.
   double distance_rmse_factor = 3.0;
+  /// After each iteration the distance moves to the self-consistent d = distance_rmse_factor ·
+  /// rmse(pairs closer than d) among the current pairs, but to no less than this fraction of the
+  /// current distance (so a far start still keeps wide pairs for a few iterations). Range (0, 1];
+  /// 1 → the distance stays at max_correspondence_distance; lower → faster settling.
+  double max_distance_shrink = 0.5;
   /// Converged when the last update moved less than this (m) ...
   double translation_epsilon = 1e-4;
   /// ... and rotated less than this (rad).
   double rotation_epsilon = 1e-4;
+  /// Also converged when the step is within the noise: δᵀ H δ < noise_floor_step · σ², σ² the
+  /// variance of one residual (Σ w r² over the residual count − 6), H the normal equations. δᵀHδ is
+  /// twice the cost decrease the step predicts, and δᵀHδ/σ² the step's squared Mahalanobis length
+  /// under the estimate's covariance σ² H⁻¹: at 1 the step is about one standard deviation long, so
+  /// more iterations would move the estimate by less than its own uncertainty. Matters for real scan
+  /// pairs (rmse ~0.1 m: σ large, steps shrinking slowly); clean data still stops on the epsilons.
+  /// ≥ 0; 0 → epsilons only; higher → earlier stop.
+  double noise_floor_step = 1.0;
   RobustKernel kernel = RobustKernel::none;
   /// Kernel width k (m), on the residual (point-to-plane: the signed distance to the plane). The
   /// width used is max(kernel_scale, d / 3), d the current correspondence distance: annealed from
@@ -81,11 +96,19 @@ struct IcpConfig {
   /// result that converged on local searches is confirmed by one more iteration with exact (tree)
   /// nearest neighbours, which must also meet the epsilons; the reported fitness, rmse and
   /// information come from exact pairs; after two failed confirmations the search stays exact.
+  /// After a step within ten noise levels (δᵀHδ < 10 · noise_floor_step · σ²) the next iteration
+  /// is likely the last and searches exactly, which spares the separate confirmation.
   /// Point-to-plane only (point-to-point slides slowly along planes, its local and exact partners
   /// keep disagreeing); no effect on targets without a graph (IcpTarget built from given normals).
   bool local_search = true;
   /// Largest point motion of the last step for a local search (m). > 0; lower → more exact searches.
   double local_search_motion = 0.1;
+  /// Coarse-to-fine: iterate on every coarse_stride-th source point until that subset converges
+  /// (same rules), then go on with every point until the full cloud converges, so the result is the
+  /// full-cloud estimate; the early, large steps cost a fraction of a full iteration. 1 → off.
+  /// Used only when the subset has at least coarse_min_points points. ≥ 1.
+  int coarse_stride = 4;
+  std::size_t coarse_min_points = 1000;
   /// Threads for the correspondence search and the normal equations. ≥ 1.
   int num_threads = 1;
 };

@@ -53,6 +53,15 @@ struct PipelineConfig {
   /// looser settings (no mutual check, ratio 0.95) and RANSAC run again; nullopt → no second try.
   std::optional<MatchConfig> fallback_matching = MatchConfig{0.95, false, 0};
   RansacConfig ransac;
+  /// A RANSAC result short of ransac.min_inliers but with at least this many inliers (a scan with
+  /// few keypoints: the room seen at 170° has 7 matches, 4 of them right) goes on through the ICP
+  /// stages and is kept only when verified there: the fine ICP must converge with at least
+  /// small_consensus_min_close_fitness of the source points within its final correspondence
+  /// distance (instead of fine_icp.min_close_fitness). Else the result stays no_consensus. ≥ 3;
+  /// 0 → off (below min_inliers is always a failure).
+  std::size_t small_consensus_min_inliers = 4;
+  /// Range [0, 1]; higher → fewer small consensus sets accepted.
+  double small_consensus_min_close_fitness = 0.8;
   /// ICP on the keypoint clouds, from the RANSAC transform: point-to-point, pairs within the
   /// RANSAC inlier threshold. Its failure is not fatal (the RANSAC transform is kept).
   IcpConfig keypoint_icp = default_keypoint_icp_config();
