@@ -135,10 +135,21 @@ SparseVoxels build_sparse_voxels(const cloud::PointCloud& cloud, double voxel_si
   std::vector<std::uint32_t> block_of_voxel(g.coords.size());
   std::vector<std::uint32_t> block_counts;
   g.block_index.reserve(g.coords.size() / 8 + 16);
+  // Voxels are numbered in scan order, so consecutive ones mostly share a block, as above.
+  std::uint64_t last_block_key = ~std::uint64_t{0};
+  std::uint32_t last_block = 0;
   for (std::size_t v = 0; v < g.coords.size(); ++v) {
     const Eigen::Vector3i b = g.coords[v].unaryExpr([](int x) { return x >> block_shift; });
+    const std::uint64_t key = pack(b);
+    if (key == last_block_key) {
+      ++block_counts[last_block];
+      block_of_voxel[v] = last_block;
+      continue;
+    }
     const auto id = static_cast<std::uint32_t>(g.block_coords.size());
-    const std::uint32_t k = g.block_index.find_or_insert(pack(b), id);
+    const std::uint32_t k = g.block_index.find_or_insert(key, id);
+    last_block_key = key;
+    last_block = k;
     if (k == id) {
       g.block_coords.push_back(b);
       block_counts.push_back(0);

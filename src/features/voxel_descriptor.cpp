@@ -21,14 +21,25 @@ constexpr double region_half_cells = 4.0;
 using Moment = Eigen::Matrix<double, 10, 1>;
 
 std::vector<Moment> moments_of(const cloud::PointCloud& cloud, const SparseVoxels& g) {
-  std::vector<Moment> m(g.size(), Moment::Zero());
+  // Summed in locals, stored once per voxel: adding into m[v] point by point made every addition
+  // wait for the previous store (more than half of the descriptor's time). Same sums, same order.
+  std::vector<Moment> m(g.size());
   for (std::size_t v = 0; v < g.size(); ++v) {
+    double n = 0.0, x = 0.0, y = 0.0, z = 0.0, xx = 0.0, xy = 0.0, xz = 0.0, yy = 0.0, yz = 0.0, zz = 0.0;
     for (std::uint32_t k = g.point_begin[v]; k < g.point_begin[v + 1]; ++k) {
       const Eigen::Vector3d p = cloud.points[g.point_index[k]] - g.origin;
-      m[v] += (Moment() << 1.0, p.x(), p.y(), p.z(), p.x() * p.x(), p.x() * p.y(), p.x() * p.z(), p.y() * p.y(),
-               p.y() * p.z(), p.z() * p.z())
-                  .finished();
+      n += 1.0;
+      x += p.x();
+      y += p.y();
+      z += p.z();
+      xx += p.x() * p.x();
+      xy += p.x() * p.y();
+      xz += p.x() * p.z();
+      yy += p.y() * p.y();
+      yz += p.y() * p.z();
+      zz += p.z() * p.z();
     }
+    m[v] << n, x, y, z, xx, xy, xz, yy, yz, zz;
   }
   return m;
 }

@@ -7,10 +7,15 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <string>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace fednav::features {
 namespace {
@@ -120,6 +125,28 @@ std::vector<float> point_mass(const SparseVoxels& g) {
   return mass;
 }
 
+#if defined(__SSE2__)
+/// For each 4-bit mask, the lanes whose bit is set, in order (the rest padding): storing
+/// compact_lanes[mask] + i appends the selected indices among i..i+3.
+struct alignas(16) Lanes {
+  std::array<std::int32_t, 4> lane{};
+  int count = 0;  ///< bits set (std::popcount is a library call without -mpopcnt)
+  [[nodiscard]] const std::int32_t* data() const { return lane.data(); }
+};
+constexpr std::array<Lanes, 16> make_compact_lanes() {
+  std::array<Lanes, 16> t{};
+  for (int mask = 0; mask < 16; ++mask) {
+    int n = 0;
+    for (int l = 0; l < 4; ++l) {
+      if (mask & (1 << l)) t[static_cast<std::size_t>(mask)].lane[static_cast<std::size_t>(n++)] = l;
+    }
+    t[static_cast<std::size_t>(mask)].count = n;
+  }
+  return t;
+}
+constexpr std::array<Lanes, 16> compact_lanes = make_compact_lanes();
+#endif
+
 /// Eq. 5: M_k = M ⊗ G_k at every occupied voxel (M: the voxel masses above, each at its voxel's
 /// centroid). Blockwise: each 8x8x8 block gathers the occupied voxels within the kernel radius once
 /// (structure of arrays, so the distance pass vectorises), sorted into shells by their distance to
@@ -169,20 +196,36 @@ std::vector<float> scale_space(const SparseVoxels& g, const std::vector<Eigen::V
       sw[j] = mass[u];
     }
     r2.resize(n);
-    inside_index.resize(n);
+    inside_index.resize(n + 4);  // the 4-wide compaction stores up to 3 lanes past the count
     for (std::uint32_t k = g.block_begin[b]; k < g.block_begin[b + 1]; ++k) {
       const std::uint32_t v = g.block_voxels[k];
       const float ax = c[v].x(), ay = c[v].y(), az = c[v].z();
       // Sources in shells beyond radius + |voxel − centre| cannot lie within the radius.
       const auto last_shell = std::min(static_cast<int>(radius + (c[v] - centre).norm()) + 1, shells);
       const std::size_t reachable = shell_end[static_cast<std::size_t>(last_shell)];
-      for (std::size_t i = 0; i < reachable; ++i) {
+      // Distances and the branch-free compaction of the sources within the radius, fused; four at
+      // a time where SSE2 is there (the scalar compaction's one store and carried add per source
+      // was a third of the scale space's time). The scalar loop's arithmetic, in its order: same results.
+      std::size_t inside = 0;
+      std::size_t i = 0;
+#if defined(__SSE2__)
+      const __m128 vx = _mm_set1_ps(ax), vy = _mm_set1_ps(ay), vz = _mm_set1_ps(az), vmax = _mm_set1_ps(max_r2);
+      for (; i + 4 <= reachable; i += 4) {
+        const __m128 dx = _mm_sub_ps(_mm_loadu_ps(&sx[i]), vx);
+        const __m128 dy = _mm_sub_ps(_mm_loadu_ps(&sy[i]), vy);
+        const __m128 dz = _mm_sub_ps(_mm_loadu_ps(&sz[i]), vz);
+        const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+        _mm_storeu_ps(&r2[i], d2);
+        const int mask = _mm_movemask_ps(_mm_cmple_ps(d2, vmax));
+        const __m128i picked = _mm_add_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(compact_lanes[mask].data())),
+                                             _mm_set1_epi32(static_cast<int>(i)));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(&inside_index[inside]), picked);
+        inside += static_cast<std::size_t>(compact_lanes[mask].count);
+      }
+#endif
+      for (; i < reachable; ++i) {
         const float dx = sx[i] - ax, dy = sy[i] - ay, dz = sz[i] - az;
         r2[i] = dx * dx + dy * dy + dz * dz;
-      }
-      // Branch-free compaction of the sources within the radius.
-      std::size_t inside = 0;
-      for (std::size_t i = 0; i < reachable; ++i) {
         inside_index[inside] = static_cast<std::uint32_t>(i);
         inside += r2[i] <= max_r2 ? 1 : 0;
       }
