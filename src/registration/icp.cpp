@@ -74,23 +74,31 @@ std::size_t first_of_stride(std::size_t begin, std::size_t stride) { return (beg
 
 // Correspondence search over source points [begin, end). `partner[i]`: the target index paired
 // with source point i at the last iteration (kNone if none), updated in place.
-// Exact search: the partner's distance bounds the tree search, which then visits only the nearby
-// part of the tree; the result is still the exact nearest neighbour within `max_distance`.
+// Exact search: graph descent from the partner, certified exact by the graph or else finished by
+// a tree search bounded by its distance (IcpTarget::nearest_from); without a graph, the partner's
+// distance bounds the tree search. Either way the exact nearest neighbour within `max_distance`.
 // Local search: descent on the target's k-NN graph from the partner (points without one: exact).
 void search(const std::vector<Eigen::Vector3d>& source, std::size_t begin, std::size_t end, const IcpTarget& target,
             const Eigen::Matrix3d& R, const Eigen::Vector3d& t, double max_distance, bool local, std::size_t stride,
             std::vector<std::size_t>& partner) {
-  const auto& tp = target.points();
-  for (std::size_t i = first_of_stride(begin, stride); i < end; i += stride) {
+  const bool graph = target.has_neighbor_graph();
+  const std::size_t first = first_of_stride(begin, stride);
+  for (std::size_t i = first; i < end; i += stride) {
     const Eigen::Vector3d x = R * source[i] + t;
+    // A start for the search: the point's last partner, else, on the full cloud, the partner just
+    // found for the previous point of this chunk (consecutive points of a scan are often close: a
+    // start, not a partner; every stride-th point is too far: the descent cost more than the tree).
+    const std::size_t hint = partner[i] != kNone ? partner[i] : (stride == 1 && i > first ? partner[i - 1] : kNone);
     std::optional<cloud::Neighbor> nn;
-    if (partner[i] == kNone) {
+    if (hint == kNone) {
       nn = target.nearest_within(x, max_distance);
-    } else if (local) {
+    } else if (local && partner[i] != kNone) {
       nn = target.nearest_near(x, partner[i], max_distance);
+    } else if (graph) {
+      nn = target.nearest_from(x, hint, max_distance);
     } else {
-      const double bound = std::min(max_distance, (x - tp[partner[i]]).norm() * (1.0 + 1e-9) + 1e-12);
-      nn = target.nearest_within(x, bound);
+      // The partner's distance bounds the tree search (a tight bound prunes most of the tree).
+      nn = target.nearest_within(x, std::min(max_distance, (x - target.points()[hint]).norm() * (1.0 + 1e-9) + 1e-12));
     }
     partner[i] = nn ? nn->index : kNone;
   }

@@ -5,7 +5,9 @@
 
 #include <nanoflann.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -73,6 +75,9 @@ struct IcpTarget::Impl {
   // k-NN graph: row i holds `degree` nearest other target points of point i (padded with i).
   std::vector<std::uint32_t> graph;
   std::size_t degree = 0;
+  // Squared distance of each point's farthest graph neighbour, lowered by more than float
+  // rounding: every target point strictly closer than this to point i is in row i.
+  std::vector<double> graph_radius2;
   double tree_seconds = 0.0;
   double normals_seconds = 0.0;
   explicit Impl(std::vector<Eigen::Vector3d> pts)
@@ -110,6 +115,8 @@ IcpTarget::IcpTarget(const cloud::PointCloud& cloud, int normal_neighbors)
   const bool keep_graph = k >= 2;
   impl_->degree = keep_graph ? k - 1 : 0;
   impl_->graph.assign(pts.size() * impl_->degree, 0);
+  // A row holds all k−1 other nearest points only when the cloud has more than k − 1 others.
+  if (keep_graph) impl_->graph_radius2.assign(pts.size(), 0.0);
   for (std::size_t i = 0; i < pts.size(); ++i) {
     nanoflann::KNNResultSet<TreeScalar, std::uint32_t> result(k);
     result.init(indices.data(), squared.data());
@@ -132,6 +139,12 @@ IcpTarget::IcpTarget(const cloud::PointCloud& cloud, int normal_neighbors)
         if (indices[j] != i) row[filled++] = indices[j];
       }
       for (; filled < impl_->degree; ++filled) row[filled] = static_cast<std::uint32_t>(i);
+      // The k results hold every point closer than the k-th; the row holds them all but i, or,
+      // when a duplicate displaced i from the results, all but the k-th.
+      if (result.size() == k && k < pts.size()) {
+        const bool self_found = std::find(indices.begin(), indices.end(), static_cast<std::uint32_t>(i)) != indices.end();
+        impl_->graph_radius2[i] = static_cast<double>(squared[self_found ? k - 1 : k - 2]) * (1.0 - 1e-5);
+      }
     }
   }
   impl_->normals_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -171,6 +184,43 @@ std::optional<cloud::Neighbor> IcpTarget::nearest_near(const Eigen::Vector3d& qu
   }
   if (!(best_d2 < max_distance * max_distance)) return std::nullopt;
   return cloud::Neighbor{best, best_d2};
+}
+
+std::optional<cloud::Neighbor> IcpTarget::nearest_from(const Eigen::Vector3d& query, std::size_t hint,
+                                                       double max_distance) const {
+  const auto& pts = impl_->points;
+  if (hint >= pts.size()) throw Error("IcpTarget::nearest_from: hint " + std::to_string(hint) + " out of range");
+  if (impl_->degree == 0) return nearest_within(query, max_distance);
+  // The descent of nearest_near, noting whether it ended at a local minimum (no graph neighbour
+  // of its point closer to the query) or on the step cap.
+  std::size_t best = hint;
+  double best_d2 = (pts[best] - query).squaredNorm();
+  bool minimum = false;
+  for (int step = 0; step < 64 && !minimum; ++step) {
+    const std::uint32_t* row = impl_->graph.data() + best * impl_->degree;
+    std::size_t next = best;
+    for (std::size_t j = 0; j < impl_->degree; ++j) {
+      const double d2 = (pts[row[j]] - query).squaredNorm();
+      if (d2 < best_d2) {
+        best_d2 = d2;
+        next = row[j];
+      }
+    }
+    minimum = next == best;
+    best = next;
+  }
+  if (!(best_d2 < max_distance * max_distance)) return nearest_within(query, max_distance);
+  const cloud::Neighbor near{best, best_d2};
+  // At a local minimum q: any point p closer to the query x than r = ‖x − q‖ has ‖p − q‖ < 2r;
+  // when 2r is inside q's graph radius, p would be in q's row, so q is the exact nearest point and
+  // the tree need not be searched.
+  if (minimum && 4.0 * best_d2 < impl_->graph_radius2[best]) return near;
+  // Otherwise the tree, bounded by q's distance (a tight bound prunes most of it).
+  const double bound = std::sqrt(best_d2) * (1.0 + 1e-9) + 1e-12;
+  const std::optional<cloud::Neighbor> exact = nearest_within(query, std::min(max_distance, bound));
+  // Near-ties in the float tree can return a point just outside the double bound: keep q then.
+  if (!exact || exact->squared_distance > best_d2) return near;
+  return exact;
 }
 
 std::optional<cloud::Neighbor> IcpTarget::nearest_within(const Eigen::Vector3d& query, double max_distance) const {

@@ -122,6 +122,35 @@ TEST(Icp, EstimatedNormalsWorkLikeExactOnes) {
   EXPECT_LT(test::translation_error(r.T_target_source, T_true), 0.01);
 }
 
+// nearest_from skips the tree when the graph certifies the descent's point; it must still return
+// the exact nearest neighbour, from near and far hints, queries on and off the cloud, with
+// duplicated points (a duplicate can displace a point from its own neighbour list).
+TEST(Icp, NearestFromIsTheExactNearestNeighbour) {
+  cloud::PointCloud cloud;
+  cloud.points = test::room_with_boxes(60.0, 8).points;
+  for (std::size_t i = 0; i < cloud.points.size(); i += 50) cloud.points.push_back(cloud.points[i]);
+  const IcpTarget target(cloud, 10);
+  ASSERT_TRUE(target.has_neighbor_graph());
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<std::size_t> pick(0, target.size() - 1);
+  std::normal_distribution<double> noise(0.0, 0.1);
+  std::size_t found = 0;
+  for (int k = 0; k < 5000; ++k) {
+    const std::size_t base = pick(rng);
+    const Eigen::Vector3d query = target.points()[base] + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)) * (k % 3);
+    const std::size_t hint = k % 2 == 0 ? base : pick(rng);
+    for (const double max_distance : {0.05, 0.3, 10.0}) {
+      const auto exact = target.nearest_within(query, max_distance);
+      const auto from = target.nearest_from(query, hint, max_distance);
+      ASSERT_EQ(exact.has_value(), from.has_value()) << k;
+      if (!exact) continue;
+      ++found;
+      EXPECT_NEAR(from->squared_distance, exact->squared_distance, 1e-9) << k;
+    }
+  }
+  EXPECT_GT(found, 5000U);
+}
+
 TEST(Icp, ThreadsGiveTheSameResult) {
   const SE3 T_true(SO3::rot_z(0.1), {0.2, 0.1, 0.0});
   const Scene a = test::room_with_boxes(30.0, 10);

@@ -148,6 +148,12 @@ class IcpTarget {
   /// motions); without a graph, nearest_within. Throws fednav::Error when `hint` is out of range.
   [[nodiscard]] std::optional<cloud::Neighbor> nearest_near(const Eigen::Vector3d& query, std::size_t hint,
                                                             double max_distance) const;
+  /// The exact nearest target point within `max_distance` of `query`, starting from target point
+  /// `hint`: the graph descent of nearest_near, accepted without a tree search when the descent's
+  /// point q has every point within 2‖query − q‖ of it in its graph row (then no point can be
+  /// closer), else a tree search bounded by ‖query − q‖. Without a graph, nearest_within.
+  [[nodiscard]] std::optional<cloud::Neighbor> nearest_from(const Eigen::Vector3d& query, std::size_t hint,
+                                                            double max_distance) const;
 
  private:
   struct Impl;
