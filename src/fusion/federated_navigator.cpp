@@ -142,6 +142,19 @@ void FederatedNavigator::fuse_and_feed_back() {
                           : 1.0});
     ids.push_back(id);
   }
+  // Reset modes that fuse by information: a sub-filter whose sensor flagged itself since the last
+  // fusion hands its share of the prior back (docs/fusion.md, "Exclusion"). One excluded by the
+  // χ² test does not: the test cannot tell which sensor is wrong, and a fused solution made
+  // confident on the others would keep a sound sensor out.
+  std::array<bool, 2> share_kept{false, false};
+  if ((config_.mode == MainFilterMode::kHybrid || config_.mode == MainFilterMode::kClassic) && !inputs.empty()) {
+    for (int id : {kLidar, kVisual}) {
+      if (!fused_last_[id] || monitors_[id].health() != Health::kFlagged) continue;
+      // its prior at this epoch, P_g/β_i (it was reset to that and has not been fused since)
+      inputs.push_back({id, Eigen::VectorXd::Zero(layout_.size), P_global_ / share(id), 1.0, 1.0});
+      share_kept[id] = true;
+    }
+  }
   Eigen::VectorXd x_g = Eigen::VectorXd::Zero(layout_.size);
   bool reset = true;
   std::array<double, 2> beta{main_->nominal_beta(kLidar), main_->nominal_beta(kVisual)};
@@ -154,6 +167,7 @@ void FederatedNavigator::fuse_and_feed_back() {
       count_repair(check);
       reset = fused.reset;
       for (std::size_t k = 0; k < ids.size(); ++k) beta[ids[k]] = fused.beta[k];
+      if (share_kept[kLidar] || share_kept[kVisual]) beta = shares_after_exclusion(beta);
       ++stats_.fusions;
     }
   }
@@ -175,7 +189,19 @@ void FederatedNavigator::fuse_and_feed_back() {
       f.shift_common(x_g);
     }
     beta_[id] = fused ? beta[id] : main_->nominal_beta(id);
+    fused_last_[id] = fused && !inputs.empty();
   }
+}
+
+std::array<double, 2> FederatedNavigator::shares_after_exclusion(const std::array<double, 2>& beta) const {
+  // the fused filters share the whole prior from now on; the excluded ones are resynchronised
+  double fused = 0.0;
+  for (int id : {kLidar, kVisual}) fused += monitors_[id].healthy() ? beta[id] : 0.0;
+  std::array<double, 2> out{};
+  for (int id : {kLidar, kVisual}) {
+    out[id] = monitors_[id].healthy() && fused > 0.0 ? beta[id] / fused : main_->nominal_beta(id);
+  }
+  return out;
 }
 
 FixReport FederatedNavigator::process_fix(

@@ -235,6 +235,40 @@ TEST(Navigator, ScaleTestLeavesAnOffsetButSteadyVoAlone) {
   EXPECT_NEAR(nav.scale_error(), -0.4, 0.05);
 }
 
+TEST(Navigator, AFlaggedSensorHandsItsShareOfThePriorBack) {
+  // A camera blackout from 42 s. In the reset modes the LiDAR filter held only its share β_L of the
+  // prior; fused alone, its covariance became the global one and the VO filter's share (≈ 0.65
+  // here) was lost: the horizontal σ jumped 1.7x at the first dark frame and the position stayed
+  // that uncertain after the blackout (mean error +53 % on this path against +9 % for the
+  // centralised EKF). The flagged filter's prior now enters that fusion once.
+  Config c;
+  c.path = Path::kCircle;
+  c.duration = 70.0;
+  c.seed = 11;
+  c.lidar_model = synthetic::LidarModel::kOdometry;
+  c.camera_blackout = {42.0, 20.0};
+  const synthetic::Scenario sc = synthetic::make_scenario(c);
+  for (MainFilterMode mode : {MainFilterMode::kHybrid, MainFilterMode::kClassic, MainFilterMode::kCentralized}) {
+    NavigatorConfig nc = synthetic::matching_config(c, mode);
+    nc.record_history = false;
+    FederatedNavigator nav(nc, sc.initial);
+    double before = 0.0, after = 0.0;
+    Health vo_after = Health::kHealthy;
+    (void)synthetic::run(nav, sc, [&](const FederatedNavigator& n, const NavState& t) {
+      const Eigen::MatrixXd P = n.covariance();
+      const double sigma = std::sqrt(P(0, 0) + P(1, 1));
+      if (std::abs(t.time - 41.9) < 1e-6) before = sigma;
+      if (std::abs(t.time - 42.5) < 1e-6) {
+        after = sigma;
+        vo_after = n.health(1);
+      }
+    });
+    ASSERT_GT(before, 0.0);
+    EXPECT_EQ(vo_after, Health::kFlagged) << to_string(mode);
+    EXPECT_LT(after / before, 1.15) << to_string(mode) << ": σ " << before << " → " << after << " m";
+  }
+}
+
 TEST(Navigator, RepeatedExclusionsDoNotDrainTheInformation) {
   // the LiDAR flags 1 s of every 4 s as degenerate and drops it: 15 exclusions and re-admissions.
   // A re-admission must hand the information back: a split at every re-entry took a share from

@@ -181,6 +181,9 @@ class FederatedNavigator {
   [[nodiscard]] bool visual_scale_plausible(const VisualFix& fix);
   void predict_to_ins_time();
   void fuse_and_feed_back();
+  // β after a fusion that took in the prior share of a just-excluded filter: the fused filters
+  // share the whole prior, the excluded ones get β_nominal (they are resynchronised).
+  [[nodiscard]] std::array<double, 2> shares_after_exclusion(const std::array<double, 2>& beta) const;
   void feed_back(const Eigen::VectorXd& dx);
   [[nodiscard]] bool centralized() const { return config_.mode == MainFilterMode::kCentralized; }
   void count_repair(const CovarianceCheck& check);
@@ -194,6 +197,7 @@ class FederatedNavigator {
   std::vector<SubFilter> filters_;  // federated: [LiDAR, VO]; centralised: one
   std::array<HealthMonitor, 2> monitors_;
   std::array<double, 2> beta_{};
+  std::array<bool, 2> fused_last_{false, false};  // fused at the last fusion
   std::array<std::optional<Time>, 2> last_fix_time_;
   std::optional<Time> last_zupt_time_;
   int lidar_states_ = 0;
