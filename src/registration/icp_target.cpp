@@ -80,6 +80,33 @@ struct IcpTarget::Impl {
   std::vector<double> graph_radius2;
   double tree_seconds = 0.0;
   double normals_seconds = 0.0;
+
+  // Greedy descent on the k-NN graph from `hint`: move to the closest neighbour while it is
+  // closer to the query. `minimum`: it ended at a local minimum (no graph neighbour of its point
+  // closer), not on the step cap.
+  struct Descent {
+    std::size_t index = 0;
+    double squared_distance = 0.0;
+    bool minimum = false;
+  };
+  [[nodiscard]] Descent descend(const Eigen::Vector3d& query, std::size_t hint) const {
+    Descent d{hint, (points[hint] - query).squaredNorm(), false};
+    for (int step = 0; step < 64 && !d.minimum; ++step) {
+      const std::uint32_t* row = graph.data() + d.index * degree;
+      std::size_t next = d.index;
+      for (std::size_t j = 0; j < degree; ++j) {
+        const double d2 = (points[row[j]] - query).squaredNorm();
+        if (d2 < d.squared_distance) {
+          d.squared_distance = d2;
+          next = row[j];
+        }
+      }
+      d.minimum = next == d.index;
+      d.index = next;
+    }
+    return d;
+  }
+
   explicit Impl(std::vector<Eigen::Vector3d> pts)
       : points(std::move(pts)), index(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize)) {
     if (points.size() >= std::numeric_limits<std::uint32_t>::max()) {
@@ -166,24 +193,9 @@ std::optional<cloud::Neighbor> IcpTarget::nearest_near(const Eigen::Vector3d& qu
   const auto& pts = impl_->points;
   if (hint >= pts.size()) throw Error("IcpTarget::nearest_near: hint " + std::to_string(hint) + " out of range");
   if (impl_->degree == 0) return nearest_within(query, max_distance);
-  // Greedy descent on the k-NN graph: move to the closest neighbour while it is closer.
-  std::size_t best = hint;
-  double best_d2 = (pts[best] - query).squaredNorm();
-  for (int step = 0; step < 64; ++step) {
-    const std::uint32_t* row = impl_->graph.data() + best * impl_->degree;
-    std::size_t next = best;
-    for (std::size_t j = 0; j < impl_->degree; ++j) {
-      const double d2 = (pts[row[j]] - query).squaredNorm();
-      if (d2 < best_d2) {
-        best_d2 = d2;
-        next = row[j];
-      }
-    }
-    if (next == best) break;
-    best = next;
-  }
-  if (!(best_d2 < max_distance * max_distance)) return std::nullopt;
-  return cloud::Neighbor{best, best_d2};
+  const Impl::Descent d = impl_->descend(query, hint);
+  if (!(d.squared_distance < max_distance * max_distance)) return std::nullopt;
+  return cloud::Neighbor{d.index, d.squared_distance};
 }
 
 std::optional<cloud::Neighbor> IcpTarget::nearest_from(const Eigen::Vector3d& query, std::size_t hint,
@@ -191,30 +203,15 @@ std::optional<cloud::Neighbor> IcpTarget::nearest_from(const Eigen::Vector3d& qu
   const auto& pts = impl_->points;
   if (hint >= pts.size()) throw Error("IcpTarget::nearest_from: hint " + std::to_string(hint) + " out of range");
   if (impl_->degree == 0) return nearest_within(query, max_distance);
-  // The descent of nearest_near, noting whether it ended at a local minimum (no graph neighbour
-  // of its point closer to the query) or on the step cap.
-  std::size_t best = hint;
-  double best_d2 = (pts[best] - query).squaredNorm();
-  bool minimum = false;
-  for (int step = 0; step < 64 && !minimum; ++step) {
-    const std::uint32_t* row = impl_->graph.data() + best * impl_->degree;
-    std::size_t next = best;
-    for (std::size_t j = 0; j < impl_->degree; ++j) {
-      const double d2 = (pts[row[j]] - query).squaredNorm();
-      if (d2 < best_d2) {
-        best_d2 = d2;
-        next = row[j];
-      }
-    }
-    minimum = next == best;
-    best = next;
-  }
+  const Impl::Descent d = impl_->descend(query, hint);
+  const std::size_t best = d.index;
+  const double best_d2 = d.squared_distance;
   if (!(best_d2 < max_distance * max_distance)) return nearest_within(query, max_distance);
   const cloud::Neighbor near{best, best_d2};
   // At a local minimum q: any point p closer to the query x than r = ‖x − q‖ has ‖p − q‖ < 2r;
   // when 2r is inside q's graph radius, p would be in q's row, so q is the exact nearest point and
   // the tree need not be searched.
-  if (minimum && 4.0 * best_d2 < impl_->graph_radius2[best]) return near;
+  if (d.minimum && 4.0 * best_d2 < impl_->graph_radius2[best]) return near;
   // Otherwise the tree, bounded by q's distance (a tight bound prunes most of it).
   const double bound = std::sqrt(best_d2) * (1.0 + 1e-9) + 1e-12;
   const std::optional<cloud::Neighbor> exact = nearest_within(query, std::min(max_distance, bound));
