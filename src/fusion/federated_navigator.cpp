@@ -19,6 +19,7 @@ void validate(const NavigatorConfig& config) {
   if (!(config.max_fix_latency >= 0.0)) throw Error("navigator: max_fix_latency must be ≥ 0");
   if (!(config.lidar.tau > 0.0)) throw Error("navigator: lidar.tau must be > 0 (the paper: 100-150 s)");
   if (!(config.zupt_sigma > 0.0)) throw Error("navigator: zupt_sigma must be > 0");
+  if (config.visual.scale_test_window < 1) throw Error("navigator: visual.scale_test_window must be at least 1");
 }
 
 }  // namespace

@@ -442,6 +442,9 @@ TEST(Navigator, RejectsInconsistentConfig) {
   nc = NavigatorConfig{};
   nc.zupt_sigma = 0.0;
   EXPECT_THROW(FederatedNavigator(nc, ins::InsState{}), Error);
+  nc = NavigatorConfig{};
+  nc.visual.scale_test_window = 0;
+  EXPECT_THROW(FederatedNavigator(nc, ins::InsState{}), Error);
 }
 
 }  // namespace
