@@ -29,6 +29,77 @@ bool needs_normals(const PipelineConfig& config) {
   return config.normal_neighbors > 0;
 }
 
+// Descriptors at the centroids of a `spacing` grid over the cloud instead of at DoG extrema; rows
+// of empty regions (zero descriptors, which would all match each other) are left out.
+features::Keypoints dense_keypoints(const cloud::PointCloud& cloud, double spacing,
+                                    const features::VoxelSiftConfig& describe) {
+  const std::vector<Eigen::Vector3d> centres = cloud::voxel_downsample(cloud, spacing).points;
+  const features::Descriptors all = features::describe_voxel_sift(cloud, centres, describe);
+  features::Keypoints kp;
+  kp.descriptors.resize(all.rows(), all.cols());
+  Eigen::Index rows = 0;
+  for (Eigen::Index i = 0; i < all.rows(); ++i) {
+    if (all.row(i).squaredNorm() == 0.0f) continue;
+    kp.points.push_back(centres[static_cast<std::size_t>(i)]);
+    kp.source_index.push_back(static_cast<std::size_t>(i));
+    kp.descriptors.row(rows++) = all.row(i);
+  }
+  kp.descriptors.conservativeResize(rows, all.cols());
+  return kp;
+}
+
+// `keypoints` (cloud → Keypoints with descriptors) on both clouds, then the stages of
+// register_keypoints; the stage times add to `timings`.
+template <typename MakeKeypoints>
+RegistrationResult register_on(const MakeKeypoints& keypoints, const cloud::PointCloud& source,
+                               const cloud::PointCloud& target, const IcpTarget& prepared,
+                               const PipelineConfig& config, StageTimings& timings) {
+  const auto stage = Clock::now();
+  const features::Keypoints source_kp = keypoints(source);
+  const features::Keypoints target_kp = keypoints(target);
+  timings.features += seconds_since(stage);
+  RegistrationResult result = register_keypoints(source_kp, target_kp, source.points, prepared, config);
+  timings.matching += result.timings.matching;
+  timings.ransac += result.timings.ransac;
+  timings.keypoint_icp += result.timings.keypoint_icp;
+  timings.fine_icp += result.timings.fine_icp;
+  return result;
+}
+
+features::VoxelSiftConfig scaled(features::VoxelSiftConfig config, double scale) {
+  config.voxel_size *= scale;
+  config.descriptor_cell *= scale;  // 0 (= the voxel) stays 0
+  return config;
+}
+
+// Fig. 2 from the keypoints on, then the fallbacks of PipelineConfig (coarse keypoints, dense
+// descriptors) while the result is a failure that another set of correspondences could mend.
+RegistrationResult register_globally(const cloud::PointCloud& source, const cloud::PointCloud& target,
+                                     const IcpTarget& prepared, const PipelineConfig& config, StageTimings& timings) {
+  RegistrationResult result = register_on(
+      [&](const cloud::PointCloud& c) { return features::detect_voxel_sift(c, config.keypoints); }, source, target,
+      prepared, config, timings);
+  const auto retry = [&](const char* what, const auto& keypoints) {
+    if (result.converged || result.failure == Failure::degenerate) return;
+    RegistrationResult again = register_on(keypoints, source, target, prepared, config, timings);
+    if (again.converged) {
+      result = std::move(again);
+    } else {
+      result.failure_reason += std::string("; ") + what + ": " + again.failure_reason;
+    }
+  };
+  if (config.coarse_retry_scale > 0.0) {
+    const features::VoxelSiftConfig coarse = scaled(config.keypoints, config.coarse_retry_scale);
+    retry("on coarse keypoints", [&](const cloud::PointCloud& c) { return features::detect_voxel_sift(c, coarse); });
+  }
+  if (config.dense_retry_spacing > 0.0) {
+    const features::VoxelSiftConfig describe = scaled(config.keypoints, config.dense_retry_cell_scale);
+    retry("on dense descriptors",
+          [&](const cloud::PointCloud& c) { return dense_keypoints(c, config.dense_retry_spacing, describe); });
+  }
+  return result;
+}
+
 }  // namespace
 
 const char* to_string(Method method) {
@@ -157,6 +228,12 @@ RegistrationResult register_keypoints(const features::Keypoints& source_keypoint
 RegistrationResult register_clouds(const cloud::PointCloud& source, const cloud::PointCloud& target,
                                    const PipelineConfig& config, const SE3& initial_guess) {
   if (!(config.voxel_size >= 0.0)) throw Error("register_clouds: voxel_size must be >= 0");
+  if (!(config.coarse_retry_scale == 0.0 || config.coarse_retry_scale > 1.0)) {
+    throw Error("register_clouds: coarse_retry_scale must be 0 (off) or > 1");
+  }
+  if (!(config.dense_retry_spacing >= 0.0) || !(config.dense_retry_cell_scale > 0.0)) {
+    throw Error("register_clouds: dense_retry_spacing must be >= 0 and dense_retry_cell_scale > 0");
+  }
   const auto start = Clock::now();
   StageTimings timings;
 
@@ -185,15 +262,7 @@ RegistrationResult register_clouds(const cloud::PointCloud& source, const cloud:
   timings.normals = prepared.normals_seconds();
 
   if (config.method == Method::voxel_sift) {
-    stage = Clock::now();
-    const features::Keypoints source_kp = features::detect_voxel_sift(source_ds, config.keypoints);
-    const features::Keypoints target_kp = features::detect_voxel_sift(target_ds, config.keypoints);
-    timings.features = seconds_since(stage);
-    result = register_keypoints(source_kp, target_kp, source_ds.points, prepared, config);
-    timings.matching = result.timings.matching;
-    timings.ransac = result.timings.ransac;
-    timings.keypoint_icp = result.timings.keypoint_icp;
-    timings.fine_icp = result.timings.fine_icp;
+    result = register_globally(source_ds, target_ds, prepared, config, timings);
   } else {
     result = icp(source_ds.points, prepared, initial_guess, fine_config(config));
     timings.fine_icp = result.timings.fine_icp;

@@ -1,6 +1,10 @@
-// A plain ICP that converges into a wrong basin must come back as a failure, not as a success:
-// MulRan Riverside02 keyframes 37 → 36 (4.4 m apart along a road), point-to-plane ICP from the
-// identity, used to stop 4.3 m off and report converged. A right basin (46 → 45) stays a success.
+// Real keyframe pairs of MulRan Riverside02 (reference: SLAM poses, decimetre level).
+// - A plain ICP that converges into a wrong basin must come back as a failure, not as a success:
+//   keyframes 37 → 36 (4.4 m apart along a road), point-to-plane ICP from the identity, used to
+//   stop 4.3 m off and report converged. A right basin (46 → 45) stays a success.
+// - The global pipeline on pairs whose Voxel-SIFT keypoints do not repeat (19 → 18, 4.7 m; 37 → 36)
+//   fails on its keypoints alone and must find the motion through its fallbacks (coarse keypoints,
+//   dense descriptors).
 #include <fednav/cloud/voxel_grid.hpp>
 #include <fednav/io/cloud_io.hpp>
 #include <fednav/registration/pipeline.hpp>
@@ -61,6 +65,28 @@ TEST(WrongBasin, MulranPairStuckOnTheRoadIsAFailure) {
   const SE3 T_right = poses[45].inverse() * poses[46];
   ASSERT_TRUE(right.converged) << right.failure_reason;
   EXPECT_LT((right.T_target_source.translation() - T_right.translation()).norm(), 0.1);
+}
+
+TEST(RealPairs, KeypointMissesAreFoundByTheFallbacks) {
+  FEDNAV_REQUIRE_SHARED_DATA(kDir + "optimized_poses.txt");
+  const std::vector<SE3> poses = read_poses(fednav::test::shared_data(kDir + "optimized_poses.txt"));
+  ASSERT_GT(poses.size(), 37u);
+  for (int source : {19, 37}) {
+    const int target = source - 1;
+    const SE3 T_ref = poses[target].inverse() * poses[source];
+    PipelineConfig keypoints_only;
+    keypoints_only.coarse_retry_scale = 0.0;
+    keypoints_only.dense_retry_spacing = 0.0;
+    const RegistrationResult missed = register_clouds(keyframe(source), keyframe(target), keypoints_only);
+    ASSERT_FALSE(missed.converged) << source << ": the keypoints alone now find it; pick another pair";
+    EXPECT_NE(missed.failure, Failure::none);
+
+    const RegistrationResult found = register_clouds(keyframe(source), keyframe(target));
+    ASSERT_TRUE(found.converged) << source << ": " << found.failure_reason;
+    const SE3 error = T_ref.inverse() * found.T_target_source;
+    EXPECT_LT(error.rotation().angle() * 180.0 / M_PI, 0.5) << source;
+    EXPECT_LT(error.translation().norm(), 0.2) << source;  // the reference is decimetre-level
+  }
 }
 
 }  // namespace

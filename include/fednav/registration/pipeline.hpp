@@ -62,6 +62,22 @@ struct PipelineConfig {
   std::size_t small_consensus_min_inliers = 4;
   /// Range [0, 1]; higher → fewer small consensus sets accepted.
   double small_consensus_min_close_fitness = 0.8;
+  // --- fallbacks of the voxel_sift method, tried in this order while the result is a failure other
+  // than degenerate geometry (no consensus, or a consensus the fine ICP does not verify); each
+  // goes through matching, RANSAC and both ICPs with the same checks, so a wrong transform is
+  // still rejected. They cost time only when the first try fails.
+  /// Keypoints of a voxel grid this many times coarser (descriptor cells grow with it). Coarse
+  /// keypoints repeat better between real viewpoints of sparse scans (MulRan keyframes 2–5 m
+  /// apart: chance-corrected repeatability 0.05 at 0.25 m voxels, 0.30 at 0.75 m), fine ones
+  /// locate better. 0 → off; else > 1.
+  double coarse_retry_scale = 3.0;
+  /// m; descriptors at the centroids of a grid this wide over each cloud instead of at keypoints
+  /// (dense matching, as the FPFH pipelines of PCL and Open3D do), for viewpoints whose keypoints
+  /// do not repeat: on the MulRan pairs it turns 4/10 pairs found into 10/10. 0 → off.
+  double dense_retry_spacing = 1.5;
+  /// Descriptor cell of the dense retry, as a multiple of the keypoints' cell (2: an 8-cell region
+  /// 4 m wide at the default 0.25 m voxels). > 0.
+  double dense_retry_cell_scale = 2.0;
   /// ICP on the keypoint clouds, from the RANSAC transform: point-to-point, pairs within the
   /// RANSAC inlier threshold. Its failure is not fatal (the RANSAC transform is kept).
   IcpConfig keypoint_icp = default_keypoint_icp_config();
