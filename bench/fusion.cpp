@@ -5,6 +5,9 @@
 // and the cost of the fusion per second of data. Every method runs on the same data (same seeds).
 //
 //   build/bench/bench_fusion [seeds=5] [duration_s=120] [method-name filter, "" = all] [first_seed=1]
+//                            [heading_walk rad/sqrt(m)] [position_walk m/sqrt(m)] [lidar_velocity_sigma m/s]
+// (the walks change the odometry's, e.g. 0 to see what the heading walk costs; lidar_velocity_sigma
+// is the σ the filters give the odometry's velocity rows, e.g. 10 to leave its velocity unused)
 // (the hybrid's one tuned setting, hybrid_consistency_probability, was chosen on seeds 1-3; quote
 // figures from other seeds, e.g. first_seed = 11)
 #include "fusion/synthetic_scenario.hpp"
@@ -52,6 +55,9 @@ struct Timing {
 };
 
 int first_seed = 1;
+double heading_walk = synthetic::Config{}.odometry_heading_walk;
+double position_walk = synthetic::Config{}.odometry_position_walk;
+double lidar_velocity_sigma = 0.0;  // > 0: overrides the filters' LiDAR velocity noise
 
 Figures run(const Method& m, synthetic::Path path, const Fault& fault, int seeds, double duration, Timing* timing) {
   std::vector<double> means, p95s, window_means;
@@ -63,6 +69,8 @@ Figures run(const Method& m, synthetic::Path path, const Fault& fault, int seeds
     c.camera_blackout = fault.camera;
     c.lidar_degenerate = fault.lidar;
     c.lidar_model = synthetic::LidarModel::kOdometry;
+    c.odometry_heading_walk = heading_walk;
+    c.odometry_position_walk = position_walk;
     c.fix_time_offset = 0.0025;  // fixes stamped half-way between IMU samples
     const synthetic::Scenario sc = synthetic::make_scenario(c);
     NavigatorConfig nc = synthetic::matching_config(c, m.mode);
@@ -70,6 +78,7 @@ Figures run(const Method& m, synthetic::Path path, const Fault& fault, int seeds
     nc.use_visual = m.visual;
     nc.main.split_local_states = m.split_local;
     nc.lidar.degenerate_handling = m.degeneracy;
+    if (lidar_velocity_sigma > 0.0) nc.lidar.velocity_noise = lidar_velocity_sigma;
     nc.record_history = false;
     FederatedNavigator nav(nc, sc.initial);
     std::vector<double> err, in_window;
@@ -111,6 +120,9 @@ int main(int argc, char** argv) {
   const double duration = argc > 2 ? std::atof(argv[2]) : 120.0;
   const std::string only = argc > 3 ? argv[3] : "";
   first_seed = argc > 4 ? std::atoi(argv[4]) : 1;
+  if (argc > 5) heading_walk = std::atof(argv[5]);
+  if (argc > 6) position_walk = std::atof(argv[6]);
+  if (argc > 7) lidar_velocity_sigma = std::atof(argv[7]);
   std::vector<Method> methods = {
       {"lidar-only (INS+SF1)", MainFilterMode::kClassic, true, false},
       {"vo-only (INS+SF2)", MainFilterMode::kClassic, false, true},
@@ -137,10 +149,11 @@ int main(int argc, char** argv) {
       {"LiDAR degeneracy 10 s", {}, {0.6 * duration, 10.0}},
   };
   std::printf("fusion benchmark: %d seeds (from %d) x %.0f s, 200 Hz IMU (MPU-9250 class), LiDAR odometry 10 Hz (heading walk\n"
-              "0.0015 rad/sqrt(m), position walk 0.05 m/sqrt(m), white 2 cm / 5 cm/s / 5 mrad), VO ~28.6 Hz (scale +10 %%,\n"
+              "%g rad/sqrt(m), position walk %g m/sqrt(m), white 2 cm / 5 cm/s / 5 mrad), VO ~28.6 Hz (scale +10 %%,\n"
               "0.05 m/s), fixes stamped 2.5 ms before their IMU sample; horizontal error, medians over seeds of the\n"
-              "per-run mean / p95 [m]\n\n",
-              seeds, first_seed, duration);
+              "per-run mean / p95 [m]; paper-wls keeps the paper's time-driven LiDAR model, the others the odometry's\n"
+              "distance-driven one\n\n",
+              seeds, first_seed, duration, heading_walk, position_walk);
   for (synthetic::Path path : {synthetic::Path::kZigzag, synthetic::Path::kCircle}) {
     std::printf("%s path\n", path == synthetic::Path::kZigzag ? "zigzag" : "circle");
     std::printf("%-22s", "method");

@@ -18,6 +18,15 @@ void validate(const NavigatorConfig& config) {
   }
   if (!(config.max_fix_latency >= 0.0)) throw Error("navigator: max_fix_latency must be ≥ 0");
   if (!(config.lidar.tau > 0.0)) throw Error("navigator: lidar.tau must be > 0 (the paper: 100-150 s)");
+  if (config.lidar.drift_model == LidarDriftModel::kDistanceWalk) {
+    if (!(config.lidar.position_walk >= 0.0) || !(config.lidar.heading_walk >= 0.0)) {
+      throw Error("navigator: lidar.position_walk and lidar.heading_walk must be >= 0");
+    }
+    // δv_L = [ẑ×] v δψ_L alone would make the velocity block of P singular
+    if (!(config.lidar.velocity_drift_sigma > 0.0)) {
+      throw Error("navigator: lidar.velocity_drift_sigma must be > 0 with the distance-driven drift");
+    }
+  }
   if (!(config.zupt_sigma > 0.0)) throw Error("navigator: zupt_sigma must be > 0");
   if (config.visual.scale_test_window < 1) throw Error("navigator: visual.scale_test_window must be at least 1");
 }
@@ -87,6 +96,11 @@ ins::StepStatus FederatedNavigator::add_imu(const ImuSample& sample) {
                                            : ins::discretize_first_order(model, status.dt);
   Phi_acc_ = step.Phi * Phi_acc_;
   Q_acc_ = step.Phi * Q_acc_ * step.Phi.transpose() + step.Qd;
+  const Eigen::Vector3d v = ins_.state().v_nav;
+  if (v.allFinite()) {
+    epoch_displacement_ += v * status.dt;
+    epoch_distance_ += v.norm() * status.dt;
+  }
   if (config_.record_history) history_.push_back(state());
   return status;
 }
@@ -102,10 +116,18 @@ void FederatedNavigator::count_repair(const CovarianceCheck& check) {
 void FederatedNavigator::predict_to_ins_time() {
   const double dt = ins_.state().time - epoch_time_;
   if (dt <= 0.0) return;
+  // the LiDAR error states: sub-filter 1's local block, the first local states of the centralised EKF
+  LocalTransition lidar;
+  if (config_.lidar.drift_model != LidarDriftModel::kTimeGaussMarkov) {
+    lidar = lidar_error_transition(layout_, config_.lidar, epoch_displacement_, epoch_distance_, ins_.state().v_nav, dt);
+  }
   for (std::size_t i = 0; i < filters_.size(); ++i) {
     const double q_scale = centralized() ? 1.0 : 1.0 / share(static_cast<int>(i));  // Q_i = β_i⁻¹ Q
-    count_repair(filters_[i].predict(Phi_acc_, Q_acc_, q_scale, dt));
+    const bool has_lidar_states = static_cast<int>(i) == kLidar;  // federated [LiDAR, VO]; centralised: one
+    count_repair(filters_[i].predict(Phi_acc_, Q_acc_, q_scale, dt, has_lidar_states ? lidar : LocalTransition{}));
   }
+  epoch_displacement_.setZero();
+  epoch_distance_ = 0.0;
   P_global_ = Phi_acc_ * P_global_ * Phi_acc_.transpose() + Q_acc_;
   P_global_ = 0.5 * (P_global_ + P_global_.transpose()).eval();
   Phi_acc_.setIdentity();

@@ -5,6 +5,7 @@
 
 #include <Eigen/Cholesky>
 
+#include <algorithm>
 #include <cmath>
 
 namespace fednav::fusion {
@@ -50,6 +51,61 @@ GaussMarkovStates lidar_error_states(const InsLayout& layout, const LidarErrorCo
   states.tau.assign(states.sigma.size(), config.tau);
   for (double sigma : states.sigma) states.initial_sigma.push_back(config.initial_fraction * sigma);
   return states;
+}
+
+LocalTransition lidar_error_transition(const InsLayout& layout, const LidarErrorConfig& config,
+                                       const Eigen::Vector3d& displacement, double distance,
+                                       const Eigen::Vector3d& v_nav, double dt) {
+  const GaussMarkovStates states = lidar_error_states(layout, config);
+  const int n = states.size();
+  Eigen::VectorXd phi, qd;
+  states.discretize(dt, phi, qd);
+  LocalTransition out;
+  out.Phi = phi.asDiagonal();
+  out.Q = qd.asDiagonal();
+  if (config.drift_model == LidarDriftModel::kTimeGaussMarkov) return out;
+  const int axes = layout.axes();
+  const int p = 0, v = axes, psi = 2 * axes;  // X_L = [δp, δv, δψ, δθ, δγ]
+  const double ds = std::max(distance, 0.0);
+  // a Gauss–Markov decay in time on top of the walks: Φ = a, and the walk's variance over the step
+  // shrinks by (1 − a²)/(2Δt/τ) (exact for a constant speed)
+  double a = 1.0, g = 1.0;
+  if (config.distance_tau > 0.0 && dt > 0.0) {
+    a = std::exp(-dt / config.distance_tau);
+    g = (1.0 - a * a) / (2.0 * dt / config.distance_tau);
+  }
+  const double q_psi = config.heading_walk * config.heading_walk * ds * g;
+  const double q_p = config.position_walk * config.position_walk * ds * g;
+  // [ẑ×] x = (−x_N, x_E, 0): a heading error δψ turns a displacement x by δψ [ẑ×] x
+  auto z_cross = [&](const Eigen::Vector3d& x) {
+    Eigen::VectorXd r = Eigen::VectorXd::Zero(axes);
+    r[0] = -x.y();
+    r[1] = x.x();
+    return r;
+  };
+  const Eigen::VectorXd K = z_cross(displacement);
+  const Eigen::VectorXd J = z_cross(v_nav);
+  // stage 1: δp and δψ over the step (δp is fed by the heading error along the displacement)
+  Eigen::MatrixXd Phi1 = out.Phi;
+  Eigen::MatrixXd Q1 = out.Q;
+  Phi1.block(p, p, axes, axes) = a * Eigen::MatrixXd::Identity(axes, axes);
+  Phi1.block(p, psi, axes, 1) = K;
+  Phi1(psi, psi) = a;
+  Q1.block(p, p, axes, axes) = q_p * Eigen::MatrixXd::Identity(axes, axes) + K * K.transpose() * (q_psi / 3.0);
+  Q1.block(p, psi, axes, 1) = K * (q_psi / 2.0);
+  Q1.block(psi, p, 1, axes) = K.transpose() * (q_psi / 2.0);
+  Q1(psi, psi) = q_psi;
+  // stage 2: the odometry's velocity is the velocity seen through its heading error at the end
+  // of the step, δv = J δψ' + r (nothing of the previous δv remains)
+  Eigen::MatrixXd M = Eigen::MatrixXd::Identity(n, n);
+  M.block(v, v, axes, axes).setZero();
+  M.block(v, psi, axes, 1) = J;
+  out.Phi = M * Phi1;
+  out.Q = M * Q1 * M.transpose();
+  out.Q.block(v, v, axes, axes) += config.velocity_drift_sigma * config.velocity_drift_sigma *
+                                   Eigen::MatrixXd::Identity(axes, axes);
+  out.Q = 0.5 * (out.Q + out.Q.transpose()).eval();
+  return out;
 }
 
 GaussMarkovStates visual_scale_states(const VisualErrorConfig& config) {

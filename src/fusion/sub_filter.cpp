@@ -27,7 +27,17 @@ SubFilter::SubFilter(int n_ins, GaussMarkovStates local, const Eigen::MatrixXd& 
 
 CovarianceCheck SubFilter::predict(const Eigen::MatrixXd& Phi_ins, const Eigen::MatrixXd& Q_ins, double q_scale,
                                    double dt) {
+  return predict(Phi_ins, Q_ins, q_scale, dt, LocalTransition{});
+}
+
+CovarianceCheck SubFilter::predict(const Eigen::MatrixXd& Phi_ins, const Eigen::MatrixXd& Q_ins, double q_scale,
+                                   double dt, const LocalTransition& leading) {
   const int n = size();
+  const int k = static_cast<int>(leading.Phi.rows());
+  if (k > local_.size() || leading.Phi.cols() != k || leading.Q.rows() != k || leading.Q.cols() != k) {
+    throw Error("sub-filter: the local transition block is " + std::to_string(leading.Phi.rows()) + "x" +
+                std::to_string(leading.Phi.cols()) + " for " + std::to_string(local_.size()) + " local states");
+  }
   Eigen::VectorXd phi_l;
   Eigen::VectorXd q_l;
   local_.discretize(dt, phi_l, q_l);
@@ -35,9 +45,12 @@ CovarianceCheck SubFilter::predict(const Eigen::MatrixXd& Phi_ins, const Eigen::
   Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(n, n);
   Phi.topLeftCorner(n_ins_, n_ins_) = Phi_ins;
   Q.topLeftCorner(n_ins_, n_ins_) = q_scale * Q_ins;
-  for (int i = 0; i < local_.size(); ++i) {
+  // local states are not shared: no β split
+  Phi.block(n_ins_, n_ins_, k, k) = leading.Phi;
+  Q.block(n_ins_, n_ins_, k, k) = leading.Q;
+  for (int i = k; i < local_.size(); ++i) {
     Phi(n_ins_ + i, n_ins_ + i) = phi_l[i];
-    Q(n_ins_ + i, n_ins_ + i) = q_l[i];  // local states are not shared: no β split
+    Q(n_ins_ + i, n_ins_ + i) = q_l[i];
   }
   return filter_.predict(Phi, Q);
 }

@@ -10,7 +10,8 @@
 //   the true increments with a heading error that random-walks with the distance travelled
 //   (σ_ψ √s), plus a position random walk with distance (σ_p √s), so the error grows with the
 //   distance (≈ 1–1.5 % of it with the defaults); the velocity is the true one seen through the
-//   drifted heading; white noise on top. Sub-filter 1 models it only approximately (Gauss-Markov).
+//   drifted heading; white noise on top. matching_config() models it with the distance-driven drift
+//   (LidarDriftModel::kDistanceWalk, its walks), paper-wls with the paper's Gauss-Markov stand-in.
 // Fix times lie on the IMU grid unless `fix_time_offset` stamps them that much before the IMU
 // sample they arrive with (their values then belong to their own time).
 
@@ -261,6 +262,16 @@ inline NavigatorConfig matching_config(const Config& c, MainFilterMode mode) {
         std::hypot(c.odometry_position_walk * std::sqrt(distance), c.odometry_heading_walk * std::pow(distance, 1.5));
     n.lidar.attitude_drift_sigma = std::max(c.lidar_att_drift, c.odometry_heading_walk * std::sqrt(distance));
     n.lidar.velocity_drift_sigma = std::max(c.lidar_vel_drift, 0.4 * n.lidar.attitude_drift_sigma);
+    if (mode != MainFilterMode::kPaperWls) {
+      // the odometry's own model: its walks per √m, the position fed by the heading error and the
+      // velocity seen through it (paper-wls keeps the paper's Gauss-Markov stand-in above). The
+      // odometry's velocity error is that heading term alone; a small residual keeps P_vv definite.
+      // The stand-in's σ stay as the prior (initial_fraction of them) and for pitch and roll.
+      n.lidar.drift_model = LidarDriftModel::kDistanceWalk;
+      n.lidar.position_walk = c.odometry_position_walk;
+      n.lidar.heading_walk = c.odometry_heading_walk;
+      n.lidar.velocity_drift_sigma = 0.002;
+    }
   }
   n.visual.scale_constant_sigma = std::max(0.2, std::abs(c.scale_constant) * 2.0);
   n.visual.scale_markov_sigma = c.scale_markov;

@@ -210,6 +210,9 @@ class FederatedNavigator {
   bool visual_scale_fault_ = false;         // the last VO fix failed the scale test
   Eigen::MatrixXd Phi_acc_;
   Eigen::MatrixXd Q_acc_;
+  // INS motion since the last epoch, for the distance-driven LiDAR drift (LidarDriftModel)
+  Eigen::Vector3d epoch_displacement_ = Eigen::Vector3d::Zero();  // m, ∫ v_nav dt
+  double epoch_distance_ = 0.0;                                   // m, ∫ |v_nav| dt
   Eigen::MatrixXd P_global_;
   Time epoch_time_ = 0.0;
   bool started_ = false;

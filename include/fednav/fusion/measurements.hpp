@@ -55,12 +55,37 @@ enum class DegeneracyHandling {
   kInflate,
 };
 
+/// How the LiDAR odometry's errors X_L grow between fixes (sub-filter 1 and the centralised EKF).
+enum class LidarDriftModel {
+  /// the paper's (eqs. 9–11): every component of X_L a first-order Gauss–Markov state in time,
+  /// F_L = −I/τ (tau, *_drift_sigma)
+  kTimeGaussMarkov,
+  /// a drifting odometry (docs/fusion.md, "Distance-driven LiDAR drift"): heading and position
+  /// random walks per √m of distance travelled (heading_walk, position_walk), the position error
+  /// fed by the heading error through the kinematics, δṗ_L = [ẑ×] v δψ_L, and the velocity error
+  /// the velocity seen through the heading error, δv_L = [ẑ×] v δψ_L + a white residual
+  /// (velocity_drift_sigma). Standing still, nothing drifts. Pitch and roll stay Gauss–Markov in
+  /// time (tau, attitude_drift_sigma).
+  kDistanceWalk,
+};
+
 /// LiDAR error model and noise of sub-filter 1.
 struct LidarErrorConfig {
+  LidarDriftModel drift_model = LidarDriftModel::kTimeGaussMarkov;  ///< default: the paper's
   double tau = 120.0;                   ///< s, correlation time of X_L (the paper: 100–150 s)
-  double position_drift_sigma = 0.10;   ///< m, stationary σ of the Gauss–Markov position error
-  double velocity_drift_sigma = 0.01;   ///< m/s, stationary σ of the velocity error
-  double attitude_drift_sigma = 0.01;   ///< rad, stationary σ of the heading/pitch/roll errors
+  /// m, stationary σ of the Gauss–Markov position error (kDistanceWalk: only its prior, below)
+  double position_drift_sigma = 0.10;
+  /// m/s, stationary σ of the velocity error (kDistanceWalk: σ of the velocity error beyond the
+  /// heading term, white at every epoch; > 0)
+  double velocity_drift_sigma = 0.01;
+  /// rad, stationary σ of the heading/pitch/roll errors (kDistanceWalk: of pitch and roll; the
+  /// heading's is only its prior)
+  double attitude_drift_sigma = 0.01;
+  double position_walk = 0.05;    ///< m/√m, kDistanceWalk: position random walk per √(distance), per axis
+  double heading_walk = 0.0015;   ///< rad/√m, kDistanceWalk: heading random walk per √(distance)
+  /// s, kDistanceWalk: an optional Gauss–Markov decay of δp_L and δψ_L on top of the walks
+  /// (e^{−Δt/τ}); ≤ 0 = none, the odometry keeps its error (the default)
+  double distance_tau = 0.0;
   double position_noise = 0.02;         ///< m, white noise σ when a fix carries no covariance
   double velocity_noise = 0.05;         ///< m/s, white noise σ when a fix carries no covariance
   double attitude_noise = 0.005;        ///< rad, white noise σ when a fix carries no covariance
@@ -91,6 +116,26 @@ struct VisualErrorConfig {
 
 /// The seven (k12) or nine (k15) Gauss–Markov LiDAR error states.
 [[nodiscard]] GaussMarkovStates lidar_error_states(const InsLayout& layout, const LidarErrorConfig& config);
+
+/// Φ and Q_d of a block of local states over one step.
+struct LocalTransition {
+  Eigen::MatrixXd Phi;
+  Eigen::MatrixXd Q;
+};
+
+/// The transition of X_L = [δp, δv, δψ, δθ, δγ] over an epoch of dt s in which the INS moved by
+/// `displacement` (nav, ∫ v dt) over `distance` m (∫ |v| dt), ending at velocity `v_nav`.
+/// kTimeGaussMarkov: the diagonal of lidar_error_states (neither motion input is used).
+/// kDistanceWalk, with a = e^{−Δt/τ_d} (1 without distance_tau), K = [ẑ×] Δp, J = [ẑ×] v_nav
+/// (rows of the measured axes), q_ψ = σ_ψ² Δs, q_p = σ_p² Δs:
+///     δψ' = a δψ + w_ψ,                      Var w_ψ = q_ψ
+///     δp' = a δp + K δψ + w_p + K w_ψ / 2,   Var w_p = q_p I   (K w_ψ/2, K Kᵀ q_ψ/3: the heading
+///                                                               walk inside the step)
+///     δv' = J δψ' + r,                        Var r = velocity_drift_sigma² I
+/// pitch and roll as in kTimeGaussMarkov.
+[[nodiscard]] LocalTransition lidar_error_transition(const InsLayout& layout, const LidarErrorConfig& config,
+                                                     const Eigen::Vector3d& displacement, double distance,
+                                                     const Eigen::Vector3d& v_nav, double dt);
 /// The two scale-error states [δk_c, δk_m].
 [[nodiscard]] GaussMarkovStates visual_scale_states(const VisualErrorConfig& config);
 

@@ -22,6 +22,11 @@ class SubFilter {
   /// Propagates over dt: the INS block with Φ_ins and `q_scale` · Q_ins (the information-sharing
   /// factor 1/β of the federated filter, 1 otherwise), the local block exactly.
   CovarianceCheck predict(const Eigen::MatrixXd& Phi_ins, const Eigen::MatrixXd& Q_ins, double q_scale, double dt);
+  /// As above, but the first leading.Phi.rows() local states are propagated by the given block
+  /// (e.g. the distance-driven LiDAR errors, lidar_error_transition) instead of their Gauss–Markov
+  /// diagonal; the other local states as before.
+  CovarianceCheck predict(const Eigen::MatrixXd& Phi_ins, const Eigen::MatrixXd& Q_ins, double q_scale, double dt,
+                          const LocalTransition& leading);
 
   /// The innovation of a measurement without updating.
   [[nodiscard]] Innovation innovation(const LinearMeasurement& meas) const;
