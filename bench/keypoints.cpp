@@ -5,7 +5,9 @@
 // Pairs: every scan against itself turned 30° in yaw, moved 1 m and given 1 cm noise ("synthetic"),
 // plus real second viewpoints where the transform is known (MulRan keyframes 0/1 with their SLAM
 // poses, decimetre-level; two simulated corridor scans, exact). Match precision uses the same
-// descriptor (Voxel-SIFT's) at every detector's keypoints, so it compares the keypoints.
+// descriptor (Voxel-SIFT's) at every detector's keypoints, so it compares the keypoints. A control
+// row (voxel-grid centroids, no detector) shows how much of the corrected repeatability coverage
+// alone earns.
 // Times: wall clock, median over repeats, one thread, without file I/O.
 // Writes docs/features_table.csv and docs/features_table.md and prints the table.
 #include <fednav/cloud/kdtree.hpp>
@@ -318,6 +320,11 @@ int main(int argc, char** argv) {
         {"PCL ISSKeypoint3D", pcl_iss, std::max(1, repeats / 2)},
         {"PCL SIFTKeypoint", pcl_sift, std::max(1, repeats / 2)},
         {"PCL HarrisKeypoint3D", pcl_harris, std::max(1, repeats / 2)},
+        // Control for the chance correction: no detection at all, one point per occupied voxel
+        // (centroid). Its repeatability is pure coverage; a detector near it in "rep. corrected"
+        // is rewarded for spreading keypoints evenly, not for finding the same structures.
+        {"Control: voxel-grid centroids (no detector)",
+         [&](const cloud::PointCloud& c, double) { return cloud::voxel_downsample(c, pair.voxel).points; }, repeats},
     };
     double pcl_iss_seconds = 0.0;
     std::vector<Row> block;
