@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages fednav needs, only those that are missing.
 # Usage: scripts/install_deps.sh [--with-peers]
-#   --with-peers  also the libraries that benchmarks compare against (Open3D).
+#   --with-peers  also the libraries that benchmarks compare against (Open3D) and the plotting of
+#                 their results (python3-matplotlib, for scripts/plot_registration.py).
 set -euo pipefail
 
 packages=(
@@ -13,7 +14,7 @@ packages=(
   libpcl-dev libopencv-dev libhdf5-dev
 )
 if [[ "${1:-}" == "--with-peers" ]]; then
-  packages+=(libopen3d-dev)
+  packages+=(libopen3d-dev python3-matplotlib)
 fi
 
 missing=()

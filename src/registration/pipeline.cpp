@@ -4,6 +4,8 @@
 #include <fednav/core/error.hpp>
 
 #include <algorithm>
+#include <numeric>
+#include <random>
 #include <chrono>
 #include <string>
 
@@ -29,6 +31,24 @@ bool needs_normals(const PipelineConfig& config) {
   return config.normal_neighbors > 0;
 }
 
+// At most `max_points` points of the cloud (0 → all): a fixed pseudo-random choice, so the
+// density stays even and the same input gives the same result; the storage order is kept.
+std::vector<Eigen::Vector3d> thinned(const std::vector<Eigen::Vector3d>& points, std::size_t max_points) {
+  if (max_points == 0 || points.size() <= max_points) return points;
+  std::vector<std::size_t> index(points.size());
+  std::iota(index.begin(), index.end(), std::size_t{0});
+  std::mt19937_64 rng(7);
+  for (std::size_t i = 0; i < max_points; ++i) {
+    std::swap(index[i], index[i + static_cast<std::size_t>(rng() % (points.size() - i))]);
+  }
+  index.resize(max_points);
+  std::sort(index.begin(), index.end());
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(max_points);
+  for (std::size_t i : index) out.push_back(points[i]);
+  return out;
+}
+
 // Descriptors at the centroids of a `spacing` grid over the cloud instead of at DoG extrema; rows
 // of empty regions (zero descriptors, which would all match each other) are left out.
 features::Keypoints dense_keypoints(const cloud::PointCloud& cloud, double spacing,
@@ -52,13 +72,13 @@ features::Keypoints dense_keypoints(const cloud::PointCloud& cloud, double spaci
 // register_keypoints; the stage times add to `timings`.
 template <typename MakeKeypoints>
 RegistrationResult register_on(const MakeKeypoints& keypoints, const cloud::PointCloud& source,
-                               const cloud::PointCloud& target, const IcpTarget& prepared,
-                               const PipelineConfig& config, StageTimings& timings) {
+                               const cloud::PointCloud& target, const std::vector<Eigen::Vector3d>& fine_source,
+                               const IcpTarget& prepared, const PipelineConfig& config, StageTimings& timings) {
   const auto stage = Clock::now();
   const features::Keypoints source_kp = keypoints(source);
   const features::Keypoints target_kp = keypoints(target);
   timings.features += seconds_since(stage);
-  RegistrationResult result = register_keypoints(source_kp, target_kp, source.points, prepared, config);
+  RegistrationResult result = register_keypoints(source_kp, target_kp, fine_source, prepared, config);
   timings.matching += result.timings.matching;
   timings.ransac += result.timings.ransac;
   timings.keypoint_icp += result.timings.keypoint_icp;
@@ -75,13 +95,14 @@ features::VoxelSiftConfig scaled(features::VoxelSiftConfig config, double scale)
 // Fig. 2 from the keypoints on, then the fallbacks of PipelineConfig (coarse keypoints, dense
 // descriptors) while the result is a failure that another set of correspondences could mend.
 RegistrationResult register_globally(const cloud::PointCloud& source, const cloud::PointCloud& target,
-                                     const IcpTarget& prepared, const PipelineConfig& config, StageTimings& timings) {
+                                     const std::vector<Eigen::Vector3d>& fine_source, const IcpTarget& prepared,
+                                     const PipelineConfig& config, StageTimings& timings) {
   RegistrationResult result = register_on(
       [&](const cloud::PointCloud& c) { return features::detect_voxel_sift(c, config.keypoints); }, source, target,
-      prepared, config, timings);
+      fine_source, prepared, config, timings);
   const auto retry = [&](const char* what, const auto& keypoints) {
     if (result.converged || result.failure == Failure::degenerate) return;
-    RegistrationResult again = register_on(keypoints, source, target, prepared, config, timings);
+    RegistrationResult again = register_on(keypoints, source, target, fine_source, prepared, config, timings);
     if (again.converged) {
       result = std::move(again);
     } else {
@@ -256,15 +277,18 @@ RegistrationResult register_clouds(const cloud::PointCloud& source, const cloud:
   }
 
   stage = Clock::now();
-  const IcpTarget prepared(target_ds, needs_normals(config) ? config.normal_neighbors : 0);
+  cloud::PointCloud fine_target;
+  fine_target.points = thinned(target_ds.points, config.max_fine_points);
+  const std::vector<Eigen::Vector3d> fine_source = thinned(source_ds.points, config.max_fine_points);
+  const IcpTarget prepared(fine_target, needs_normals(config) ? config.normal_neighbors : 0);
   timings.prepare = seconds_since(stage);
   timings.kdtree = prepared.tree_seconds();
   timings.normals = prepared.normals_seconds();
 
   if (config.method == Method::voxel_sift) {
-    result = register_globally(source_ds, target_ds, prepared, config, timings);
+    result = register_globally(source_ds, target_ds, fine_source, prepared, config, timings);
   } else {
-    result = icp(source_ds.points, prepared, initial_guess, fine_config(config));
+    result = icp(fine_source, prepared, initial_guess, fine_config(config));
     timings.fine_icp = result.timings.fine_icp;
   }
   timings.correspondences = result.timings.correspondences;

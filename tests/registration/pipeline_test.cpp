@@ -248,6 +248,23 @@ TEST(RegisterClouds, IdenticalRealScansGiveIdentity) {
   }
 }
 
+// The fine stage on a thinned copy of large clouds (max_fine_points) still recovers the motion,
+// and really runs on no more than that many source points.
+TEST(RegisterClouds, ThinnedFineStageStillRecoversTheMotion) {
+  FEDNAV_REQUIRE_SHARED_DATA("lidar/sad_16line_ring/first.pcd");
+  const cloud::PointCloud scan = io::read_cloud(fednav::test::shared_data("lidar/sad_16line_ring/first.pcd"));
+  const SE3 T_true(SO3::rot_z(30.0 * M_PI / 180.0), {1.0, 1.0, 0.0});
+  const cloud::PointCloud moved = cloud::transformed(scan, T_true);
+  PipelineConfig config;
+  config.max_fine_points = 3000;
+  const RegistrationResult r = register_clouds(scan, moved, config);
+  ASSERT_TRUE(r.converged) << r.failure_reason;
+  EXPECT_LE(r.num_inliers, 3000u);
+  EXPECT_GT(r.num_inliers, 2000u);
+  EXPECT_LT(test::rotation_error_deg(r.T_target_source, T_true), 0.1);
+  EXPECT_LT(test::translation_error(r.T_target_source, T_true), 0.02);
+}
+
 TEST(RegisterClouds, NoOverlapFailsClearly) {
   FEDNAV_REQUIRE_SHARED_DATA("lidar/sad_16line_ring/first.pcd");
   const cloud::PointCloud scan = io::read_cloud(fednav::test::shared_data("lidar/sad_16line_ring/first.pcd"));

@@ -44,6 +44,12 @@ struct PipelineConfig {
   Method method = Method::voxel_sift;
   /// Voxel edge of the downsampling of both clouds (m); 0 → clouds used as given.
   double voxel_size = 0.1;
+  /// The fine ICP (and the target's normals and k-NN graph, its largest cost) use at most this many
+  /// points of each downsampled cloud, a fixed pseudo-random choice; keypoints are still found on
+  /// every point. A 64-line frame keeps ~49k points at 0.1 m; on 15k of them the KITTI sweep's
+  /// errors stay ≤ 0.01° / 2.2 mm (all 49k: 0.001° / 0.2 mm) at 0.6x the time (docs/registration.md).
+  /// 16-line scans at 0.1 m (~14k points) are not thinned. 0 → all.
+  std::size_t max_fine_points = 15000;
   /// Keypoint detector and descriptor (features/voxel_sift.hpp).
   features::VoxelSiftConfig keypoints;
   /// Fewer keypoints than this in either cloud → Failure::too_few_keypoints. ≥ 3.
