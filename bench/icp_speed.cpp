@@ -26,7 +26,8 @@
 // counters of ours: target k-d tree, target normals, source voxel filter, correspondence search,
 // normal equations + solve.
 //
-// Usage: bench_icp_speed [--runs N] [--data DIR]
+// Usage: bench_icp_speed [--runs N] [--data DIR] [--only NAME,NAME...]  (--only: those rows; the
+// first named is the "x ours" base)
 #include <fednav/cloud/voxel_grid.hpp>
 #include <fednav/io/cloud_io.hpp>
 #include <fednav/registration/pipeline.hpp>
@@ -51,6 +52,7 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -148,14 +150,17 @@ PclCloud::Ptr to_pcl(const PointCloud& c) {
 int main(int argc, char** argv) try {
   int runs = 11;
   std::string data = FEDNAV_SHARED_DATA_DIR;
+  std::string only;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--runs" && i + 1 < argc) {
       runs = std::max(1, std::stoi(argv[++i]));
     } else if (a == "--data" && i + 1 < argc) {
       data = argv[++i];
+    } else if (a == "--only" && i + 1 < argc) {
+      only = "," + std::string(argv[++i]) + ",";
     } else {
-      std::cerr << "usage: bench_icp_speed [--runs N] [--data DIR]\n";
+      std::cerr << "usage: bench_icp_speed [--runs N] [--data DIR] [--only NAME,NAME...]\n";
       return 1;
     }
   }
@@ -257,6 +262,10 @@ int main(int argc, char** argv) try {
   std::cout << "open3d: not built (libopen3d-dev not found), its row is skipped\n";
 #endif
 
+  if (!only.empty()) {
+    std::erase_if(variants, [&](const Variant& v) { return only.find("," + v.name + ",") == std::string::npos; });
+    if (variants.empty()) throw std::runtime_error("--only names no row");
+  }
   std::vector<Summary> summaries;
   for (const Variant& v : variants) summaries.push_back(measure(v, runs));
   const double ours_cpu = summaries.front().cpu;
