@@ -208,7 +208,13 @@ void FederatedNavigator::fuse_and_feed_back() {
       f.shift_common(x_g);
     } else {
       beta_[id] = fused ? beta[id] : main_->nominal_beta(id);
-      f.reset_common(x_g, P_global_, 1.0 / share(id), config_.main.split_local_states);  // fusion reset P_i = β_i⁻¹ P_g (excluded: resynchronised)
+      if (fused) {
+        f.reset_common(x_g, P_global_, 1.0 / share(id), config_.main.split_local_states);  // fusion reset P_i = β_i⁻¹ P_g
+      } else {
+        // excluded: resynchronised to a solution made without its sensor; its local states (its
+        // sensor's errors) keep what they knew (SubFilter::resynchronise_common)
+        f.resynchronise_common(x_g, P_global_, 1.0 / share(id));
+      }
       f.shift_common(x_g);
     }
     beta_[id] = fused ? beta[id] : main_->nominal_beta(id);
@@ -254,12 +260,13 @@ FixReport FederatedNavigator::process_fix(
   HealthMonitor& monitor = monitors_[sensor];
   monitor.set_sensor_flag(sensor_ok);
   predict_to_ins_time();
+  SubFilter& f = centralized() ? filters_[0] : filters_[sensor];
+  // before the flag test: a flagged sensor's own errors still evolve (a degenerate LiDAR slides)
+  if (prepare) prepare(f);
   if (!sensor_ok) {
     report.outcome = FixOutcome::kFlagged;
   } else {
-    SubFilter& f = centralized() ? filters_[0] : filters_[sensor];
     const int offset = centralized() && sensor == kVisual ? f.n_ins() + lidar_states_ : f.n_ins();
-    if (prepare) prepare(f);
     const LinearMeasurement meas = build(ins_state_at(time), offset, f.size());
     const int m = static_cast<int>(meas.z.size());
     report.dof = m;
@@ -307,7 +314,7 @@ FixReport FederatedNavigator::add_lidar(const LidarFix& fix) {
 }
 
 void FederatedNavigator::inflate_degenerate_slide(SubFilter& f, const LidarFix& fix, std::optional<Time> previous) {
-  if (!fix.degenerate || config_.lidar.degenerate_handling != DegeneracyHandling::kInflate) {
+  if (!fix.degenerate) {
     if (degenerate_since_) absorb_degenerate_slide(f);  // the spell is over: keep its slide
     degenerate_since_.reset();
     degenerate_elapsed_ = 0.0;

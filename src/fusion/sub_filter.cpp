@@ -117,4 +117,20 @@ void SubFilter::reset_common(const Eigen::VectorXd& x_c, const Eigen::MatrixXd& 
   if (x.allFinite() && P.allFinite()) filter_.set(x, P);
 }
 
+void SubFilter::resynchronise_common(const Eigen::VectorXd& x_c, const Eigen::MatrixXd& P_c, double inflation) {
+  const int nl = size() - n_ins_;
+  Eigen::VectorXd x = filter_.x();
+  Eigen::MatrixXd P = filter_.P();
+  x.head(n_ins_) = x_c;
+  P.topLeftCorner(n_ins_, n_ins_) = inflation * P_c;
+  // The local states keep their own correlation with the common errors while the new common
+  // block can carry it (the joint stays positive definite); otherwise, the common block being far
+  // more certain than this filter's own, the correlation is dropped.
+  if (nl > 0 && Eigen::LLT<Eigen::MatrixXd>(P).info() != Eigen::Success) {
+    P.bottomLeftCorner(nl, n_ins_).setZero();
+    P.topRightCorner(n_ins_, nl).setZero();
+  }
+  if (x.allFinite() && P.allFinite()) filter_.set(x, P);
+}
+
 }  // namespace fednav::fusion

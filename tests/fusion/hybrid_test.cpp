@@ -128,6 +128,44 @@ TEST(SubFilter, RestartedLocalStatesForgetTheirEstimateAndCorrelations) {
   EXPECT_THROW(f.restart_local(1, Eigen::Vector2d(1.0, 1.0)), Error);
 }
 
+TEST(SubFilter, ResynchronisedLocalStatesKeepWhatTheyKnew) {
+  // An excluded sub-filter is resynchronised to the others' solution, which says nothing about
+  // its sensor's errors: its local states keep mean, covariance and correlation, and are not
+  // inflated with a far less certain common block (reset_common's regression would: a LiDAR
+  // filter resynchronised to a VO-only position σ of 1 m came back with X_L as uncertain).
+  GaussMarkovStates local;
+  local.tau = {100.0};
+  local.sigma = {0.1};
+  SubFilter f(1, local, Eigen::MatrixXd::Identity(1, 1) * 0.01);
+  LinearMeasurement m;  // z = δp − X_L (a LiDAR position row): correlates the two
+  m.z = Eigen::VectorXd::Constant(1, 0.05);
+  m.H = Eigen::MatrixXd::Zero(1, 2);
+  m.H(0, 0) = 1.0;
+  m.H(0, 1) = -1.0;
+  m.R = Eigen::MatrixXd::Constant(1, 1, 1e-4);
+  ASSERT_TRUE(f.update(m, 0.0).applied);
+  const double x_local = f.filter().x()[1];
+  const double p_local = f.filter().P()(1, 1);
+  const double p_cross = f.filter().P()(0, 1);
+  ASSERT_GT(p_cross, 0.0);
+  SubFilter regressed = f;
+  const Eigen::VectorXd x_c = Eigen::VectorXd::Constant(1, 0.5);
+  const Eigen::MatrixXd P_c = Eigen::MatrixXd::Constant(1, 1, 1.0);  // far less certain than its own
+  f.resynchronise_common(x_c, P_c, 2.0);
+  EXPECT_EQ(f.filter().x()[0], 0.5);
+  EXPECT_EQ(f.filter().P()(0, 0), 2.0);
+  EXPECT_EQ(f.filter().x()[1], x_local);
+  EXPECT_EQ(f.filter().P()(1, 1), p_local);
+  EXPECT_EQ(f.filter().P()(0, 1), p_cross);
+  regressed.reset_common(x_c, P_c, 2.0, true);
+  EXPECT_GT(regressed.filter().P()(1, 1), 10.0 * p_local);  // what the resynchronisation avoids
+  // a common block more certain than the correlation allows: the correlation is dropped
+  f.resynchronise_common(x_c, Eigen::MatrixXd::Constant(1, 1, 1e-8), 1.0);
+  EXPECT_EQ(f.filter().P()(0, 1), 0.0);
+  EXPECT_EQ(f.filter().P()(1, 1), p_local);
+  EXPECT_EQ(f.filter().x()[1], x_local);
+}
+
 synthetic::RunErrors run(const synthetic::Config& c, const NavigatorConfig& nc, std::vector<Health>* lidar_health = nullptr) {
   const synthetic::Scenario sc = synthetic::make_scenario(c);
   FederatedNavigator nav(nc, sc.initial);
@@ -159,12 +197,15 @@ TEST(Navigator, DegenerateLidarFixesAreUsedAlongTheirConstrainedDirections) {
   EXPECT_EQ(health.back(), Health::kHealthy);
   // the permanent 2 m slide of the odometry does not reach the fused position
   EXPECT_LT(synthetic::percentile(inflate.horizontal, 1.0), 0.4);
-  // dropping the fixes instead loses the LiDAR for good: after the spell its output is 2 m off and
-  // it never passes the re-admission test
+  // dropping the fixes instead: the LiDAR is excluded for the spell, but its X_L uncertainty grows
+  // along the slide as when the fixes are used, so after the spell the sub-filter takes the 2 m
+  // offset into X_L and passes the re-admission test (without that growth its output stayed 2 m
+  // off and it was never re-admitted)
   nc.lidar.degenerate_handling = DegeneracyHandling::kDrop;
   std::vector<Health> dropped;
-  (void)run(c, nc, &dropped);
-  EXPECT_EQ(dropped.back(), Health::kProbation);
+  const auto drop = run(c, nc, &dropped);
+  EXPECT_EQ(dropped.back(), Health::kHealthy);
+  EXPECT_LT(synthetic::percentile(drop.horizontal, 1.0), 0.4);
 }
 
 // A corridor where the odometry holds its constant-velocity guess along the axis while the robot

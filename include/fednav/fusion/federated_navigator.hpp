@@ -167,9 +167,11 @@ class FederatedNavigator {
   // The INS state moved from the INS time back (or forward) to `time` with the last IMU sample's
   // rates: a fix between IMU samples is compared with the INS at its own time.
   [[nodiscard]] ins::InsState ins_state_at(Time time) const;
-  // A degenerate LiDAR fix (DegeneracyHandling::kInflate): X_L's position may have slid along the
-  // degenerate axes by up to ∫ v_slide dt since the spell began (at the previous fix's time;
-  // v_slide from degenerate_slide_rate).
+  // A degenerate LiDAR fix, used (DegeneracyHandling::kInflate) or not (kDrop): X_L's position may
+  // have slid along the degenerate axes by up to ∫ v_slide dt since the spell began (at the
+  // previous fix's time; v_slide from degenerate_slide_rate). With kDrop the grown uncertainty is
+  // what lets the sub-filter, re-admitted after the spell, take the odometry's slide into X_L
+  // instead of into the navigation solution.
   // During the spell and at the first fix after it, the estimated slide (X_L along those axes) is
   // moved into lidar_offset_, which is taken out of every later LiDAR position: an odometry keeps
   // its slide for good, while the Gauss-Markov X_L would decay it towards zero (τ).

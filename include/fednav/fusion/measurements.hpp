@@ -46,7 +46,9 @@ struct GaussMarkovStates {
 
 /// What sub-filter 1 does with a fix flagged `degenerate`.
 enum class DegeneracyHandling {
-  kDrop,     ///< the whole fix is refused and the sub-filter flagged (excluded until it recovers)
+  /// the whole fix is refused and the sub-filter flagged (excluded until it recovers); X_L's position
+  /// uncertainty still grows along the degenerate direction as with kInflate (the odometry slides)
+  kDrop,
   /// the fix is used along the constrained directions: the LiDAR position error X_L may slide along
   /// the degenerate direction (its standard deviation grows by v_slide per second of a degenerate
   /// spell) and the velocity rows along it get v_slide² more noise; heading, pitch, roll are kept.

@@ -50,6 +50,15 @@ class SubFilter {
   /// common ones, see docs/fusion.md).
   void reset_common(const Eigen::VectorXd& x_c, const Eigen::MatrixXd& P_c, double inflation = 1.0,
                     bool split_local = true);
+  /// Resynchronises an excluded sub-filter to a solution it took no part in (the fused estimate
+  /// of the other sub-filters): the common block becomes (x_c, s P_c); the local states, errors of
+  /// this filter's own sensor, are not informed by that solution, so they keep their mean, their
+  /// covariance and their correlation with the common errors (P_lc); the correlation is dropped
+  /// (P_lc ← 0) when the new common block cannot carry it (the joint would not be positive
+  /// definite). Their regression on the old common block (reset_common) would instead move them
+  /// by the other sensors' drift and inflate them with that solution's covariance: a LiDAR filter
+  /// resynchronised to a VO-only solution (position σ 1 m) came back unable to place itself.
+  void resynchronise_common(const Eigen::VectorXd& x_c, const Eigen::MatrixXd& P_c, double inflation = 1.0);
 
   /// Adds the PSD matrix dP to the covariance of the local states first_local .. first_local +
   /// dP.rows() − 1 (0 = the first local state), e.g. a LiDAR error that may slide.
