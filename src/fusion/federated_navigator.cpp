@@ -2,9 +2,13 @@
 
 #include <fednav/core/error.hpp>
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
+#include <vector>
 
 namespace fednav::fusion {
 namespace {
@@ -29,6 +33,20 @@ void validate(const NavigatorConfig& config) {
   }
   if (!(config.zupt_sigma > 0.0)) throw Error("navigator: zupt_sigma must be > 0");
   if (config.visual.scale_test_window < 1) throw Error("navigator: visual.scale_test_window must be at least 1");
+}
+
+// νᵣᵀ S_rr⁻¹ νᵣ over the rows r of an innovation: the NIS of those rows alone (χ² with |r| dof for
+// a consistent filter). S_rr of a valid innovation is PD (a principal block of a PD S).
+double rows_nis(const Innovation& in, const std::vector<int>& rows) {
+  const int k = static_cast<int>(rows.size());
+  Eigen::VectorXd nu(k);
+  Eigen::MatrixXd S(k, k);
+  for (int i = 0; i < k; ++i) {
+    nu[i] = in.residual[rows[i]];
+    for (int j = 0; j < k; ++j) S(i, j) = in.S(rows[i], rows[j]);
+  }
+  const Eigen::LLT<Eigen::MatrixXd> llt(S);
+  return llt.info() == Eigen::Success ? nu.dot(llt.solve(nu)) : std::numeric_limits<double>::infinity();
 }
 
 }  // namespace
@@ -282,19 +300,33 @@ FixReport FederatedNavigator::process_fix(
       report.outcome = result.applied ? FixOutcome::kUpdated : FixOutcome::kGated;
       if (result.gated_out) monitor.count_gated();
       if (result.applied) ++stats_.updates[sensor];
+      monitor.record(report.nis, m, redundant);
     } else {
       const Innovation in = f.innovation(meas);
       if (!in.valid) return refuse(FixOutcome::kRefusedNumerics);
       report.nis = in.nis;
       report.outcome = FixOutcome::kMonitored;
+      // re-admission is judged on what the healthy sensor cross-checks (cross_checked_rows)
+      const std::vector<int> rows = cross_checked_rows(sensor, m);
+      monitor.record(rows_nis(in, rows), static_cast<int>(rows.size()), redundant, static_cast<int>(rows.size()) < m);
     }
-    monitor.record(report.nis, m, redundant);
     // An update that made the sub-filter fail its windowed test is kept out of the fusion: the
     // filter is resynchronised to the global solution below.
   }
   fuse_and_feed_back();
   report.health = monitor.health();
   return report;
+}
+
+std::vector<int> FederatedNavigator::cross_checked_rows(int sensor, int m) const {
+  std::vector<int> rows;
+  if (centralized() && sensor == kLidar) {
+    // eq. 12: [p, v, ψθγ]; the VO measures only the velocity rows
+    for (int a = 0; a < layout_.axes(); ++a) rows.push_back(layout_.axes() + a);
+  } else {
+    for (int r = 0; r < m; ++r) rows.push_back(r);  // VO: the LiDAR measures the velocity too
+  }
+  return rows;
 }
 
 FixReport FederatedNavigator::add_lidar(const LidarFix& fix) {

@@ -31,6 +31,7 @@ HealthMonitor::HealthMonitor(FaultDetectionConfig config) : config_(config) {
 void HealthMonitor::exclude(Health to) {
   if (health_ == Health::kHealthy || health_ == Health::kNotStarted) ++stats_.exclusions;
   health_ = to;
+  reentry_ = false;
   window_.clear();
   consecutive_pass_ = 0;
 }
@@ -52,7 +53,7 @@ double HealthMonitor::quantile(double p, int dof, std::map<int, double>& cache) 
 }
 
 double HealthMonitor::gate(int m) const {
-  return config_.gate_probability > 0.0 ? quantile(config_.gate_probability, m, gate_cache_) : 0.0;
+  return config_.gate_probability > 0.0 && !reentry_ ? quantile(config_.gate_probability, m, gate_cache_) : 0.0;
 }
 
 void HealthMonitor::force_readmit() {
@@ -63,10 +64,14 @@ void HealthMonitor::force_readmit() {
   consecutive_pass_ = 0;
 }
 
-void HealthMonitor::record(double nis, int m, bool redundant) {
+void HealthMonitor::record(double nis, int m, bool redundant, bool cross_checked_only) {
   ++stats_.innovations;
   if (health_ == Health::kFlagged) return;
   if (health_ == Health::kNotStarted) health_ = Health::kHealthy;
+  if (health_ == Health::kHealthy && reentry_) {
+    reentry_ = false;  // the re-entry update: the drift while out, not a sensor error (header)
+    return;
+  }
   window_.emplace_back(nis, m);
   while (static_cast<int>(window_.size()) > config_.window) window_.pop_front();
   if (health_ == Health::kHealthy) {
@@ -86,6 +91,7 @@ void HealthMonitor::record(double nis, int m, bool redundant) {
     ++stats_.readmissions;
     window_.clear();
     consecutive_pass_ = 0;
+    reentry_ = cross_checked_only;
   }
 }
 

@@ -180,6 +180,43 @@ TEST(Navigator, UnflaggedLidarFaultIsCaughtByTheChiSquareTest) {
   EXPECT_LT(synthetic::mean(with_fdi.horizontal), 3.0 * synthetic::mean(clean.horizontal) + 0.05);
 }
 
+TEST(Navigator, ExcludedLidarIsReadmittedOnTheRowsTheVoCrossChecks) {
+  // The unflagged 0.2 m/s slide of the test above, in the centralised EKF: the windowed test fires
+  // when the slide vanishes (30 s) and the LiDAR is excluded. From then on the only position
+  // source is out and the INS aided by the VO dead-reckons its position, so the sound LiDAR's
+  // position rows fail against it (NIS in the hundreds); judged on every row the LiDAR stayed out
+  // until the end of the run (291 of the 291 fixes after 31 s excluded, mean error 35-60 s
+  // 0.377 m against 0.083 m clean). The VO cross-checks only the velocity rows, which agree again
+  // once the slide is over: re-admission is judged on them, and the re-entry update, which carries
+  // the drift of the dead-reckoned position, is neither gated nor counted in the windowed test
+  // (without that it was gated and re-excluded at once: 232 of 291 excluded, 0.350 m). With both:
+  // 3 of 291, 0.084 m.
+  Config c;
+  c.duration = 60.0;
+  c.lidar_degenerate = {20.0, 10.0};
+  c.flag_degeneracy = false;
+  const auto faulty = run_mode(c, MainFilterMode::kCentralized);
+  Config reference = c;
+  reference.lidar_degenerate = {};
+  const auto clean = run_mode(reference, MainFilterMode::kCentralized);
+  const auto sc = synthetic::make_scenario(c);
+  std::size_t excluded_after = 0, fixes_after = 0;
+  for (std::size_t i = 0; i < faulty.lidar_reports.size(); ++i) {
+    if (sc.lidar[i].time < 31.0) continue;
+    ++fixes_after;
+    excluded_after += faulty.lidar_reports[i].outcome == FixOutcome::kMonitored;
+  }
+  auto mean_after = [&](const std::vector<double>& e) {
+    std::vector<double> tail;
+    for (std::size_t k = 0; k < e.size(); ++k) {
+      if (sc.imu[k].time >= 35.0) tail.push_back(e[k]);
+    }
+    return synthetic::mean(tail);
+  };
+  EXPECT_LT(excluded_after, fixes_after / 10);
+  EXPECT_LT(mean_after(faulty.horizontal), 2.0 * mean_after(clean.horizontal) + 0.05);
+}
+
 TEST(Navigator, CollapsedVoScaleIsCaughtByTheScaleTest) {
   // From 30 s the VO reports a tenth of its speed and does not notice; from 40 s to 60 s the LiDAR
   // is degenerate along x (a corridor), so along x only the VO and the INS are left — the case of

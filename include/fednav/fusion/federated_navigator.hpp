@@ -188,6 +188,12 @@ class FederatedNavigator {
   [[nodiscard]] std::array<double, 2> shares_after_exclusion(const std::array<double, 2>& beta) const;
   void feed_back(const Eigen::VectorXd& dx);
   [[nodiscard]] bool centralized() const { return config_.mode == MainFilterMode::kCentralized; }
+  // The rows of a fix (m rows) of `sensor` on which its re-admission is judged. Centralised EKF,
+  // LiDAR: the velocity rows, the only ones the VO also measures; its position and heading rows are
+  // compared with the position dead-reckoned with the VO, whose drift the innovation test cannot
+  // tell from a LiDAR fault (docs/fusion.md, "Re-admission on the cross-checked rows"). Otherwise
+  // every row (VO: the LiDAR measures velocity too; federated modes: see the docs).
+  [[nodiscard]] std::vector<int> cross_checked_rows(int sensor, int m) const;
   void count_repair(const CovarianceCheck& check);
   // β_i of a federated mode (Q_i = Q/β_i, P_i = P/β_i), 1 for the centralised EKF.
   [[nodiscard]] double share(int id) const;

@@ -4,7 +4,8 @@
 /// test on the sum of the recent NIS values, and the sensor's own health flag (VO tracking, LiDAR
 /// degeneracy). A sub-filter that fails is excluded from fusion; while excluded it keeps computing
 /// innovations against the fused solution (it is reset to it at every fusion) without updating,
-/// and is re-admitted after `readmit_after` consecutive innovations pass.
+/// and is re-admitted after `readmit_after` consecutive innovations pass (the caller may pass the
+/// NIS of only the rows the other sensors cross-check, see record).
 ///
 /// Isolation needs redundancy: with no other healthy sub-filter, a failed innovation test cannot
 /// tell a bad sensor from a drifted INS, so the caller passes `redundant = false`, the gate and the
@@ -51,11 +52,17 @@ class HealthMonitor {
 
   /// The sensor's own flag for the current measurement; false → kFlagged.
   void set_sensor_flag(bool ok);
-  /// The χ² gate for an innovation of dimension m (0 when gating is off).
+  /// The χ² gate for an innovation of dimension m (0 when gating is off, and for the re-entry
+  /// update, see record).
   [[nodiscard]] double gate(int m) const;
   /// Records the NIS of an innovation of dimension m and moves the state machine; without
-  /// redundancy the windowed test cannot exclude.
-  void record(double nis, int m, bool redundant = true);
+  /// redundancy the windowed test cannot exclude. `cross_checked_only`: on probation, the NIS is
+  /// of the rows the other sensors also measure (m of them), not of the whole fix. A re-admission
+  /// on such rows makes the next innovation the re-entry update: ungated and not part of the
+  /// windowed test, since its other rows carry what the state drifted while the sensor was out,
+  /// which the other sensors could not correct (a LiDAR against the position dead-reckoned with
+  /// the VO), not an error of the sensor.
+  void record(double nis, int m, bool redundant = true, bool cross_checked_only = false);
   /// kProbation → kHealthy (the last source left is taken back without proof).
   void force_readmit();
   /// Counts a single innovation refused by the gate.
@@ -82,6 +89,7 @@ class HealthMonitor {
   Health health_ = Health::kNotStarted;
   std::deque<std::pair<double, int>> window_;
   int consecutive_pass_ = 0;
+  bool reentry_ = false;  // re-admitted on cross-checked rows, its first update not made yet
   HealthStats stats_;
   mutable std::map<int, double> gate_cache_;
   mutable std::map<int, double> window_cache_;
