@@ -308,7 +308,8 @@ FixReport FederatedNavigator::process_fix(
       report.outcome = FixOutcome::kMonitored;
       // re-admission is judged on what the healthy sensor cross-checks (cross_checked_rows)
       const std::vector<int> rows = cross_checked_rows(sensor, m);
-      monitor.record(rows_nis(in, rows), static_cast<int>(rows.size()), redundant, static_cast<int>(rows.size()) < m);
+      const bool subset = static_cast<int>(rows.size()) < m;
+      monitor.record(subset ? rows_nis(in, rows) : in.nis, static_cast<int>(rows.size()), redundant, subset);
     }
     // An update that made the sub-filter fail its windowed test is kept out of the fusion: the
     // filter is resynchronised to the global solution below.
