@@ -6,13 +6,19 @@
 //
 //   build/bench/bench_fusion [seeds=5] [duration_s=120] [method-name filter, "" = all] [first_seed=1]
 //                            [heading_walk rad/sqrt(m)] [position_walk m/sqrt(m)] [lidar_velocity_sigma m/s]
+//                            [--vo-noise m/s] [--vo-scale-error C,M] [--metric-velocity]
 // (the walks change the odometry's, e.g. 0 to see what the heading walk costs; lidar_velocity_sigma
-// is the σ the filters give the odometry's velocity rows, e.g. 10 to leave its velocity unused)
+// is the σ the filters give the odometry's velocity rows, e.g. 10 to leave its velocity unused;
+// --vo-noise and --vo-scale-error change the VO's white noise and its scale error, constant C and
+// Markov σ M, which the filters then model; --metric-velocity makes it a metric velocity sensor, no
+// scale error and the filters told so: what the monocular scale costs)
 // (the hybrid's one tuned setting, hybrid_consistency_probability, was chosen on seeds 1-3; quote
 // figures from other seeds, e.g. first_seed = 11)
 #include "fusion/synthetic_scenario.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -58,6 +64,10 @@ int first_seed = 1;
 double heading_walk = synthetic::Config{}.odometry_heading_walk;
 double position_walk = synthetic::Config{}.odometry_position_walk;
 double lidar_velocity_sigma = 0.0;  // > 0: overrides the filters' LiDAR velocity noise
+double vo_noise = -1.0;             // ≥ 0: overrides the scenario's VO white noise
+double vo_scale_constant = -1.0;    // ≥ 0: overrides the VO's constant scale error
+double vo_scale_markov = -1.0;      // ≥ 0: overrides the σ of its Markov part
+bool metric_velocity = false;       // the VO has no scale error, and the filters know it
 
 Figures run(const Method& m, synthetic::Path path, const Fault& fault, int seeds, double duration, Timing* timing) {
   std::vector<double> means, p95s, window_means;
@@ -72,8 +82,13 @@ Figures run(const Method& m, synthetic::Path path, const Fault& fault, int seeds
     c.odometry_heading_walk = heading_walk;
     c.odometry_position_walk = position_walk;
     c.fix_time_offset = 0.0025;  // fixes stamped half-way between IMU samples
+    if (vo_noise >= 0.0) c.visual_noise = vo_noise;
+    if (vo_scale_constant >= 0.0) c.scale_constant = vo_scale_constant;
+    if (vo_scale_markov >= 0.0) c.scale_markov = vo_scale_markov;
+    if (metric_velocity) c.scale_constant = c.scale_markov = 0.0;
     const synthetic::Scenario sc = synthetic::make_scenario(c);
     NavigatorConfig nc = synthetic::matching_config(c, m.mode);
+    if (metric_velocity) nc.visual.scale_constant_sigma = nc.visual.scale_markov_sigma = 1e-4;  // nothing left to learn
     nc.use_lidar = m.lidar;
     nc.use_visual = m.visual;
     nc.main.split_local_states = m.split_local;
@@ -116,13 +131,39 @@ Figures run(const Method& m, synthetic::Path path, const Fault& fault, int seeds
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int seeds = argc > 1 ? std::atoi(argv[1]) : 5;
-  const double duration = argc > 2 ? std::atof(argv[2]) : 120.0;
-  const std::string only = argc > 3 ? argv[3] : "";
-  first_seed = argc > 4 ? std::atoi(argv[4]) : 1;
-  if (argc > 5) heading_walk = std::atof(argv[5]);
-  if (argc > 6) position_walk = std::atof(argv[6]);
-  if (argc > 7) lidar_velocity_sigma = std::atof(argv[7]);
+  std::vector<std::string> args;  // the positional ones
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (a == "--vo-noise" && has_value) {
+      vo_noise = std::atof(argv[++i]);
+    } else if (a == "--vo-scale-error" && has_value) {
+      if (std::sscanf(argv[++i], "%lf,%lf", &vo_scale_constant, &vo_scale_markov) != 2) {
+        std::fprintf(stderr, "--vo-scale-error wants C,M (e.g. 0.1,0.02), got %s\n", argv[i]);
+        return 2;
+      }
+    } else if (a == "--metric-velocity") {
+      metric_velocity = true;
+    } else if (a.rfind("--", 0) == 0) {
+      std::fprintf(stderr, "unknown option %s (see the comment at the top of bench/fusion.cpp)\n", a.c_str());
+      return 2;
+    } else {
+      args.push_back(a);
+    }
+  }
+  const auto arg = [&](std::size_t k) { return k < args.size() ? args[k].c_str() : nullptr; };
+  const int seeds = arg(0) ? std::atoi(arg(0)) : 5;
+  const double duration = arg(1) ? std::atof(arg(1)) : 120.0;
+  const std::string only = arg(2) ? arg(2) : "";
+  first_seed = arg(3) ? std::atoi(arg(3)) : 1;
+  if (arg(4)) heading_walk = std::atof(arg(4));
+  if (arg(5)) position_walk = std::atof(arg(5));
+  if (arg(6)) lidar_velocity_sigma = std::atof(arg(6));
+  synthetic::Config vo;  // the VO as the runs make it, for the header
+  if (vo_noise >= 0.0) vo.visual_noise = vo_noise;
+  if (vo_scale_constant >= 0.0) vo.scale_constant = vo_scale_constant;
+  if (vo_scale_markov >= 0.0) vo.scale_markov = vo_scale_markov;
+  if (metric_velocity) vo.scale_constant = vo.scale_markov = 0.0;
   std::vector<Method> methods = {
       {"lidar-only (INS+SF1)", MainFilterMode::kClassic, true, false},
       {"vo-only (INS+SF2)", MainFilterMode::kClassic, false, true},
@@ -149,11 +190,12 @@ int main(int argc, char** argv) {
       {"LiDAR degeneracy 10 s", {}, {0.6 * duration, 10.0}},
   };
   std::printf("fusion benchmark: %d seeds (from %d) x %.0f s, 200 Hz IMU (MPU-9250 class), LiDAR odometry 10 Hz (heading walk\n"
-              "%g rad/sqrt(m), position walk %g m/sqrt(m), white 2 cm / 5 cm/s / 5 mrad), VO ~28.6 Hz (scale +10 %%,\n"
-              "0.05 m/s), fixes stamped 2.5 ms before their IMU sample; horizontal error, medians over seeds of the\n"
-              "per-run mean / p95 [m]; paper-wls keeps the paper's time-driven LiDAR model, the others the odometry's\n"
-              "distance-driven one\n\n",
-              seeds, first_seed, duration, heading_walk, position_walk);
+              "%g rad/sqrt(m), position walk %g m/sqrt(m), white 2 cm / 5 cm/s / 5 mrad), VO ~28.6 Hz (scale %+g %%,\n"
+              "Markov sigma %g, %g m/s%s), fixes stamped 2.5 ms before their IMU sample; horizontal error, medians over seeds\n"
+              "of the per-run mean / p95 [m]; paper-wls keeps the paper's time-driven LiDAR model, the others the\n"
+              "odometry's distance-driven one\n\n",
+              seeds, first_seed, duration, heading_walk, position_walk, 100.0 * vo.scale_constant, vo.scale_markov,
+              vo.visual_noise, metric_velocity ? ", metric: scale known to the filters" : "");
   for (synthetic::Path path : {synthetic::Path::kZigzag, synthetic::Path::kCircle}) {
     std::printf("%s path\n", path == synthetic::Path::kZigzag ? "zigzag" : "circle");
     std::printf("%-22s", "method");

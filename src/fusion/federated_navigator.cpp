@@ -81,7 +81,7 @@ FederatedNavigator::FederatedNavigator(const NavigatorConfig& config, const ins:
     filters_.emplace_back(n, both, P0);
     beta_ = {1.0, 1.0};
   } else {
-    main_ = make_main_filter(config_.mode, config_.main);
+    main_ = make_main_filter(config_.mode, config_.main, layout_.position);  // β: shares of the position
     for (int id : {kLidar, kVisual}) {
       beta_[id] = main_->nominal_beta(id);
       filters_.emplace_back(n, id == kLidar ? lidar : scale, P0 / share(id));  // P_i = β_i⁻¹ P

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <utility>
 
 namespace fednav::fusion {
 namespace {
@@ -48,12 +50,14 @@ class ClassicMainFilter final : public MainFilter {
 
 // Minimum-variance fusion with each covariance inflated by its sub-filter's innovation statistics
 // s_i = max(1, mean NIS/m): a sub-filter whose innovations are larger than its covariance predicts
-// gets less weight; β_i are the information shares tr(Y_i P_g)/n, used to split the process noise
-// of the next interval. The sub-filters keep their own covariances (no reset), so a state that
-// only one sub-filter observes keeps its information there.
+// gets less weight; β_i are the information shares over the share states (the position; see the
+// hybrid below), used to split the process noise of the next interval. The sub-filters keep their
+// own covariances (no reset), so a state that only one sub-filter observes keeps its information
+// there.
 class AdaptiveMainFilter final : public MainFilter {
  public:
-  explicit AdaptiveMainFilter(const MainFilterConfig& config) : config_(config) {}
+  AdaptiveMainFilter(const MainFilterConfig& config, std::vector<int> share_states)
+      : config_(config), share_states_(std::move(share_states)) {}
   FusedEstimate fuse(const std::vector<LocalEstimate>& inputs) override {
     if (inputs.size() == 1) {
       FusedEstimate one = pass_through(inputs[0]);
@@ -62,7 +66,7 @@ class AdaptiveMainFilter final : public MainFilter {
     }
     std::vector<double> scale;
     for (const auto& in : inputs) scale.push_back(std::max(1.0, in.innovation_ratio));
-    FusedEstimate out = information_fusion(inputs, scale);
+    FusedEstimate out = information_fusion(inputs, scale, share_states_);
     out.beta = normalise(out.beta, config_.min_beta);
     out.reset = false;
     return out;
@@ -71,22 +75,29 @@ class AdaptiveMainFilter final : public MainFilter {
 
  private:
   MainFilterConfig config_;
+  std::vector<int> share_states_;
 };
 
 // The hybrid filter, corrected (docs/fusion.md, "hybrid"): eq. 18 X = a X̂₁ + b X̂₂ with a + b = I
 // read as matrix weights, chosen by minimum variance, a_i = P_g (s_i P_i)⁻¹ with
 // P_g⁻¹ = Σ (s_i P_i)⁻¹; s_i ≥ 1 is each sub-filter's innovation-covariance scale estimated by
 // weighted least squares over its last k innovations (recent ones weigh more, the role eq. 19 gives
-// its window), so a degrading sensor loses weight. β_i = tr(a_i)/n, floored at min_beta, are the
-// dynamic information-distribution factors of the fusion reset P_i = P_g/β_i, Q_i = Q/β_i.
+// its window), so a degrading sensor loses weight. β_i, the sub-filters' shares of the position
+// information (the trace of a_i over the position states), floored at min_beta, are the dynamic
+// information-distribution factors of the fusion reset P_i = P_g/β_i, Q_i = Q/β_i. Why the
+// position and not every state (tr(a_i)/n): a VO filter holds most of the information on velocity,
+// attitude and biases, so its share of all states pushed the LiDAR's β to the floor, and a LiDAR
+// filter reset to 20x the fused covariance each epoch could no longer tell its drift states from
+// the INS errors (bench_fusion with a precise VO: hybrid 2.3–3.2x the centralised EKF; docs/fusion.md).
 class HybridMainFilter final : public MainFilter {
  public:
-  explicit HybridMainFilter(const MainFilterConfig& config) : config_(config) {}
+  HybridMainFilter(const MainFilterConfig& config, std::vector<int> share_states)
+      : config_(config), share_states_(std::move(share_states)) {}
   FusedEstimate fuse(const std::vector<LocalEstimate>& inputs) override {
     if (inputs.size() == 1) return pass_through(inputs[0]);
     std::vector<double> scale;
     for (const auto& in : inputs) scale.push_back(std::isfinite(in.innovation_scale) ? std::max(1.0, in.innovation_scale) : 1.0);
-    FusedEstimate out = information_fusion(inputs, scale);
+    FusedEstimate out = information_fusion(inputs, scale, share_states_);
     out.beta = normalise(out.beta, config_.min_beta);
     out.reset = true;
     return out;
@@ -95,6 +106,7 @@ class HybridMainFilter final : public MainFilter {
 
  private:
   MainFilterConfig config_;
+  std::vector<int> share_states_;
 };
 
 // eqs. 18–19 as printed: X = Σ a_i X̂_i with Σ a_i = 1, the a_i minimising
@@ -195,7 +207,8 @@ std::vector<MainFilterMode> all_main_filter_modes() {
           MainFilterMode::kAdaptive, MainFilterMode::kCentralized};
 }
 
-std::unique_ptr<MainFilter> make_main_filter(MainFilterMode mode, const MainFilterConfig& config) {
+std::unique_ptr<MainFilter> make_main_filter(MainFilterMode mode, const MainFilterConfig& config,
+                                             std::vector<int> share_states) {
   if (!(config.classic_beta_lidar > 0.0 && config.classic_beta_lidar < 1.0)) {
     throw Error("main filter: classic_beta_lidar must be in (0, 1)");
   }
@@ -210,15 +223,22 @@ std::unique_ptr<MainFilter> make_main_filter(MainFilterMode mode, const MainFilt
     case MainFilterMode::kPaperWls: return std::make_unique<PaperWlsMainFilter>(config);
     case MainFilterMode::kClassic: return std::make_unique<ClassicMainFilter>(config, true);
     case MainFilterMode::kClassicNoReset: return std::make_unique<ClassicMainFilter>(config, false);
-    case MainFilterMode::kAdaptive: return std::make_unique<AdaptiveMainFilter>(config);
-    case MainFilterMode::kHybrid: return std::make_unique<HybridMainFilter>(config);
+    case MainFilterMode::kAdaptive: return std::make_unique<AdaptiveMainFilter>(config, std::move(share_states));
+    case MainFilterMode::kHybrid: return std::make_unique<HybridMainFilter>(config, std::move(share_states));
     case MainFilterMode::kCentralized: break;
   }
   throw Error("main filter: the centralized mode has no main filter (the navigator runs one EKF)");
 }
 
-FusedEstimate information_fusion(const std::vector<LocalEstimate>& inputs, const std::vector<double>& scale) {
+FusedEstimate information_fusion(const std::vector<LocalEstimate>& inputs, const std::vector<double>& scale,
+                                 const std::vector<int>& share_states) {
   const int n = static_cast<int>(inputs.at(0).x.size());
+  for (int k : share_states) {
+    if (k < 0 || k >= n) {
+      throw Error("information fusion: share state " + std::to_string(k) + " outside the " + std::to_string(n) +
+                  " common states");
+    }
+  }
   Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(n, n);
   Eigen::VectorXd y = Eigen::VectorXd::Zero(n);
   std::vector<Eigen::MatrixXd> Yi;
@@ -235,7 +255,16 @@ FusedEstimate information_fusion(const std::vector<LocalEstimate>& inputs, const
   out.P = ldlt.solve(I);
   out.P = 0.5 * (out.P + out.P.transpose()).eval();
   out.x = out.P * y;
-  for (const auto& Yk : Yi) out.beta.push_back((Yk * out.P).trace() / n);
+  for (const auto& Yk : Yi) {
+    const Eigen::MatrixXd share = Yk * out.P;  // Σ_i share = I
+    if (share_states.empty()) {
+      out.beta.push_back(share.trace() / n);
+    } else {
+      double sum = 0.0;
+      for (int k : share_states) sum += share(k, k);
+      out.beta.push_back(sum / static_cast<double>(share_states.size()));
+    }
+  }
   return out;
 }
 

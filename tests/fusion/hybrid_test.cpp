@@ -57,6 +57,31 @@ TEST(HybridMainFilter, AnInconsistentSubFilterLosesWeight) {
   EXPECT_NEAR(low.x[0], 0.5, 1e-12);
 }
 
+// Two sub-filters that know different states: the first the position (state 0) only, the second
+// everything else (states 1-3) well. β from the shares of every state gives the first 1/4 of the
+// prior whatever it knows; from the shares of the position it gets what it holds of the position.
+TEST(HybridMainFilter, DynamicFactorsAreSharesOfThePositionInformation) {
+  const auto local = [](int id, const Eigen::Vector4d& sigma) {
+    LocalEstimate e;
+    e.id = id;
+    e.x = Eigen::Vector4d::Zero();
+    e.P = sigma.array().square().matrix().asDiagonal();
+    return e;
+  };
+  const std::vector<LocalEstimate> in = {local(0, {0.1, 10.0, 10.0, 10.0}), local(1, {1.0, 0.01, 0.01, 0.01})};
+  MainFilterConfig config;
+  config.min_beta = 0.0;
+  const FusedEstimate all = make_main_filter(MainFilterMode::kHybrid, config)->fuse(in);
+  const FusedEstimate position = make_main_filter(MainFilterMode::kHybrid, config, {0})->fuse(in);
+  const double share_lidar = (1.0 / 0.01) / (1.0 / 0.01 + 1.0);  // of the position information
+  EXPECT_NEAR(position.beta[0], share_lidar, 1e-9);
+  EXPECT_NEAR(position.beta[0] + position.beta[1], 1.0, 1e-12);
+  EXPECT_LT(all.beta[0], 0.26);  // (0.99 + 3 x 1e-6) / 4: starved
+  EXPECT_LT((all.x - position.x).norm(), 1e-12);  // the fused estimate itself does not change
+  EXPECT_LT((all.P - position.P).norm(), 1e-12);
+  EXPECT_THROW((void)make_main_filter(MainFilterMode::kHybrid, config, {4})->fuse(in), Error);
+}
+
 TEST(HealthMonitor, InnovationScaleIsAWeightedLeastSquaresEstimateBeyondChance) {
   HealthMonitor consistent;
   for (int k = 0; k < 10; ++k) consistent.record(7.0, 7);  // NIS = m: a consistent filter

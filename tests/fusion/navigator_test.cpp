@@ -131,6 +131,36 @@ TEST(Navigator, EveryModeRunsTheZigzagAndBeatsLidarOnly) {
   }
 }
 
+// A VO as precise as a metric velocity sensor (no scale error, 1 cm/s) holds most of the
+// information on velocity, attitude and biases. The hybrid's dynamic β used to be its share of
+// every state: the LiDAR's fell to the floor, its filter was reset to 20x the fused covariance each
+// epoch and lost track of its drift states (2.3x the centralised error, bench_fusion). With the
+// shares of the position it keeps up with the centralised EKF.
+TEST(Navigator, HybridKeepsUpWithTheCentralisedFilterWhenTheVoIsPrecise) {
+  double hybrid = 0.0, centralised = 0.0, lidar_only = 0.0;
+  for (unsigned seed : {11u, 12u, 13u}) {
+    Config c;
+    c.seed = seed;
+    c.lidar_model = synthetic::LidarModel::kOdometry;
+    c.fix_time_offset = 0.0025;
+    c.scale_constant = c.scale_markov = 0.0;
+    c.visual_noise = 0.01;
+    const synthetic::Scenario sc = synthetic::make_scenario(c);
+    const auto mean_error = [&](MainFilterMode mode, bool visual) {
+      NavigatorConfig nc = synthetic::matching_config(c, mode);
+      nc.visual.scale_constant_sigma = nc.visual.scale_markov_sigma = 1e-4;  // the scale is known
+      nc.use_visual = visual;
+      FederatedNavigator nav(nc, sc.initial);
+      return synthetic::mean(synthetic::run(nav, sc).horizontal);
+    };
+    hybrid += mean_error(MainFilterMode::kHybrid, true);
+    centralised += mean_error(MainFilterMode::kCentralized, true);
+    lidar_only += mean_error(MainFilterMode::kClassic, false);
+  }
+  EXPECT_LT(centralised, 0.6 * lidar_only);  // the VO really carries that much
+  EXPECT_LT(hybrid, 1.2 * centralised) << "hybrid " << hybrid / 3 << " m, centralised " << centralised / 3 << " m";
+}
+
 TEST(Navigator, CameraBlackoutExcludesSubFilterTwoAndReadmitsIt) {
   Config c;
   c.duration = 60.0;

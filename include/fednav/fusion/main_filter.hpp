@@ -30,7 +30,8 @@ enum class MainFilterMode {
   /// "hybrid": the paper's hybrid federated filter, corrected (docs/fusion.md): X = a X̂₁ + b X̂₂ with
   /// matrix weights a + b = I of minimum variance, each sub-filter's covariance scaled by the weighted
   /// least-squares estimate of its innovation-covariance scale over the last k epochs (weights
-  /// decay^age); β_i = tr(a_i)/n are the dynamic information-distribution factors; fusion-reset.
+  /// decay^age); β_i, the sub-filters' shares of the position information (trace of a_i over the
+  /// position states), are the dynamic information-distribution factors; fusion-reset.
   kHybrid,
 };
 
@@ -91,13 +92,18 @@ class MainFilter {
   [[nodiscard]] virtual double nominal_beta(int id) const = 0;
 };
 
-/// The main filter of a mode (not kCentralized). Throws fednav::Error on an invalid config.
-[[nodiscard]] std::unique_ptr<MainFilter> make_main_filter(MainFilterMode mode, const MainFilterConfig& config);
+/// The main filter of a mode (not kCentralized). `share_states` are the common states whose
+/// information shares are the dynamic β_i of the hybrid and adaptive modes (indices; empty = all
+/// states); the navigator gives the position states. Throws fednav::Error on an invalid config.
+[[nodiscard]] std::unique_ptr<MainFilter> make_main_filter(MainFilterMode mode, const MainFilterConfig& config,
+                                                           std::vector<int> share_states = {});
 
 /// Information fusion of independent estimates: P_g⁻¹ = Σ s_i⁻¹ P_i⁻¹, x_g = P_g Σ s_i⁻¹ P_i⁻¹ x_i
 /// (s_i = 1: Carlson's master filter; s_i > 1 inflates an estimate). Returns also the information
-/// shares tr(s_i⁻¹ P_i⁻¹ P_g)/n, which sum to 1.
+/// shares over `share_states`, Σ_k (s_i⁻¹ P_i⁻¹ P_g)_kk / |share_states| (all states when empty),
+/// which sum to 1.
 [[nodiscard]] FusedEstimate information_fusion(const std::vector<LocalEstimate>& inputs,
-                                               const std::vector<double>& scale);
+                                               const std::vector<double>& scale,
+                                               const std::vector<int>& share_states = {});
 
 }  // namespace fednav::fusion
