@@ -13,7 +13,9 @@
 /// when there is no LiDAR) over the first seconds of motion after initialisation; sub-filter 2
 /// then estimates the remaining scale error δk (eqs. 14–17). Each VisualFix is the camera's
 /// velocity over `velocity_span` frames taken to the body origin, v_b = R_bc v_c − ω_b × t_bc, in
-/// body axes, stamped at the middle of the span; spans do not overlap, so the fixes' noise is white.
+/// body axes, stamped at the middle of the span. Spans do not overlap, yet the fixes' errors are
+/// correlated in time (the VO's scale and depths drift: lag-1 autocorrelation 0.5–0.9 on the
+/// simulated office, docs/pipeline.md), which sub-filter 2 models only through its scale states.
 
 #include <fednav/core/se3.hpp>
 #include <fednav/core/trajectory.hpp>
