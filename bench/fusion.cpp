@@ -65,8 +65,9 @@ double heading_walk = synthetic::Config{}.odometry_heading_walk;
 double position_walk = synthetic::Config{}.odometry_position_walk;
 double lidar_velocity_sigma = 0.0;  // > 0: overrides the filters' LiDAR velocity noise
 double vo_noise = -1.0;             // ≥ 0: overrides the scenario's VO white noise
-double vo_scale_constant = -1.0;    // ≥ 0: overrides the VO's constant scale error
-double vo_scale_markov = -1.0;      // ≥ 0: overrides the σ of its Markov part
+bool vo_scale_given = false;        // --vo-scale-error: the two below override the scenario's
+double vo_scale_constant = 0.0;     // the VO's constant scale error
+double vo_scale_markov = 0.0;       // the σ of its Markov part
 bool metric_velocity = false;       // the VO has no scale error, and the filters know it
 
 Figures run(const Method& m, synthetic::Path path, const Fault& fault, int seeds, double duration, Timing* timing) {
@@ -83,8 +84,10 @@ Figures run(const Method& m, synthetic::Path path, const Fault& fault, int seeds
     c.odometry_position_walk = position_walk;
     c.fix_time_offset = 0.0025;  // fixes stamped half-way between IMU samples
     if (vo_noise >= 0.0) c.visual_noise = vo_noise;
-    if (vo_scale_constant >= 0.0) c.scale_constant = vo_scale_constant;
-    if (vo_scale_markov >= 0.0) c.scale_markov = vo_scale_markov;
+    if (vo_scale_given) {
+      c.scale_constant = vo_scale_constant;
+      c.scale_markov = vo_scale_markov;
+    }
     if (metric_velocity) c.scale_constant = c.scale_markov = 0.0;
     const synthetic::Scenario sc = synthetic::make_scenario(c);
     NavigatorConfig nc = synthetic::matching_config(c, m.mode);
@@ -134,12 +137,22 @@ int main(int argc, char** argv) {
   std::vector<std::string> args;  // the positional ones
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    const bool has_value = i + 1 < argc;
-    if (a == "--vo-noise" && has_value) {
-      vo_noise = std::atof(argv[++i]);
-    } else if (a == "--vo-scale-error" && has_value) {
-      if (std::sscanf(argv[++i], "%lf,%lf", &vo_scale_constant, &vo_scale_markov) != 2) {
-        std::fprintf(stderr, "--vo-scale-error wants C,M (e.g. 0.1,0.02), got %s\n", argv[i]);
+    if ((a == "--vo-noise" || a == "--vo-scale-error") && i + 1 >= argc) {
+      std::fprintf(stderr, "%s wants a value\n", a.c_str());
+      return 2;
+    }
+    if (a == "--vo-noise") {
+      char* end = nullptr;
+      vo_noise = std::strtod(argv[++i], &end);
+      if (*end != '\0' || !(vo_noise > 0.0 && std::isfinite(vo_noise))) {
+        std::fprintf(stderr, "--vo-noise wants a positive number of m/s, got %s\n", argv[i]);
+        return 2;
+      }
+    } else if (a == "--vo-scale-error") {
+      vo_scale_given = std::sscanf(argv[++i], "%lf,%lf", &vo_scale_constant, &vo_scale_markov) == 2 &&
+                       std::abs(vo_scale_constant) < 1.0 && vo_scale_markov >= 0.0 && vo_scale_markov < 1.0;
+      if (!vo_scale_given) {
+        std::fprintf(stderr, "--vo-scale-error wants C,M with |C| < 1, 0 ≤ M < 1 (e.g. 0.1,0.02), got %s\n", argv[i]);
         return 2;
       }
     } else if (a == "--metric-velocity") {
@@ -161,8 +174,10 @@ int main(int argc, char** argv) {
   if (arg(6)) lidar_velocity_sigma = std::atof(arg(6));
   synthetic::Config vo;  // the VO as the runs make it, for the header
   if (vo_noise >= 0.0) vo.visual_noise = vo_noise;
-  if (vo_scale_constant >= 0.0) vo.scale_constant = vo_scale_constant;
-  if (vo_scale_markov >= 0.0) vo.scale_markov = vo_scale_markov;
+  if (vo_scale_given) {
+    vo.scale_constant = vo_scale_constant;
+    vo.scale_markov = vo_scale_markov;
+  }
   if (metric_velocity) vo.scale_constant = vo.scale_markov = 0.0;
   std::vector<Method> methods = {
       {"lidar-only (INS+SF1)", MainFilterMode::kClassic, true, false},
