@@ -262,14 +262,15 @@ cloud::PointCloud parse_ply(const std::string& bytes, const std::string& source)
       roles.push_back(a);
       has[static_cast<int>(a)] = true;
     }
-    if (is_vertex) {
-      if (!has[1] || !has[2] || !has[3]) throw FileError(source, "PLY vertex element lacks x, y or z");
-      // A count larger than the bytes left is a lie (each value takes at least one byte).
-      if (e.count > bytes.size() - std::min(pos, bytes.size())) {
-        throw FileError(source, "PLY declares " + std::to_string(e.count) + " vertices, more than the file holds");
-      }
-      cloud.points.reserve(e.count);
+    if (is_vertex && (!has[1] || !has[2] || !has[3])) throw FileError(source, "PLY vertex element lacks x, y or z");
+    // A binary record without properties takes no bytes: nothing to read, however many there are.
+    if (!ascii && e.properties.empty()) continue;
+    // Every other record takes at least one byte (a value, a list length, or an ASCII line), so a
+    // count larger than the bytes left is a lie, refused before looping over it.
+    if (e.count > bytes.size() - std::min(pos, bytes.size())) {
+      throw FileError(source, "PLY declares " + std::to_string(e.count) + " '" + e.name + "' records, more than the file holds");
     }
+    if (is_vertex) cloud.points.reserve(e.count);
     PointSink sink{cloud, has[4], has[5], has[6], source};
     for (std::size_t i = 0; i < e.count; ++i) {
       double values[7] = {};

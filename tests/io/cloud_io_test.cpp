@@ -132,6 +132,26 @@ TEST(CloudIo, BadFilesThrowFileErrorNamingTheFile) {
   expect_file_error(dir + "/none.pcd");
 }
 
+// Element counts the bytes cannot hold are refused before the parser loops over them (a fuzzer
+// input with 10^15 property-less "face" records before the vertices ran for minutes), and binary
+// records without properties are skipped: they take no bytes.
+TEST(CloudIo, PlyElementCountsAreBoundedByTheBytesLeft) {
+  const std::string vertices =
+      "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+  const std::string huge = "element face 999999999999999\n";
+  EXPECT_THROW((void)parse_ply("ply\nformat ascii 1.0\n" + huge + vertices + "1 2 3\n", "a.ply"), FileError);
+  EXPECT_THROW((void)parse_ply("ply\nformat ascii 1.0\n" + huge + "property uchar n\n" + vertices + "1 2 3\n", "b.ply"),
+               FileError);
+  const float xyz[] = {1.f, 2.f, 3.f};
+  const std::string one(reinterpret_cast<const char*>(xyz), sizeof xyz);
+  const cloud::PointCloud c = parse_ply("ply\nformat binary_little_endian 1.0\n" + huge + vertices + one, "c.ply");
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c.points[0].z(), 3.0);
+  EXPECT_THROW((void)parse_ply("ply\nformat binary_little_endian 1.0\n" + huge + "property uchar n\n" + vertices + one,
+                               "d.ply"),
+               FileError);
+}
+
 TEST(CloudIo, RealSixteenLineScanWithUint8Ring) {
   FEDNAV_REQUIRE_SHARED_DATA("lidar/sad_16line_ring/first.pcd");
   const CloudReadResult r = read_cloud_file(test::shared_data("lidar/sad_16line_ring/first.pcd"));
