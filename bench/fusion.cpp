@@ -70,6 +70,16 @@ double vo_scale_constant = 0.0;     // the VO's constant scale error
 double vo_scale_markov = 0.0;       // the σ of its Markov part
 bool metric_velocity = false;       // the VO has no scale error, and the filters know it
 
+// The VO of the scenario as the --vo-* and --metric-velocity options change it.
+void apply_vo_options(synthetic::Config& c) {
+  if (vo_noise >= 0.0) c.visual_noise = vo_noise;
+  if (vo_scale_given) {
+    c.scale_constant = vo_scale_constant;
+    c.scale_markov = vo_scale_markov;
+  }
+  if (metric_velocity) c.scale_constant = c.scale_markov = 0.0;
+}
+
 Figures run(const Method& m, synthetic::Path path, const Fault& fault, int seeds, double duration, Timing* timing) {
   std::vector<double> means, p95s, window_means;
   for (int s = first_seed; s < first_seed + seeds; ++s) {
@@ -83,12 +93,7 @@ Figures run(const Method& m, synthetic::Path path, const Fault& fault, int seeds
     c.odometry_heading_walk = heading_walk;
     c.odometry_position_walk = position_walk;
     c.fix_time_offset = 0.0025;  // fixes stamped half-way between IMU samples
-    if (vo_noise >= 0.0) c.visual_noise = vo_noise;
-    if (vo_scale_given) {
-      c.scale_constant = vo_scale_constant;
-      c.scale_markov = vo_scale_markov;
-    }
-    if (metric_velocity) c.scale_constant = c.scale_markov = 0.0;
+    apply_vo_options(c);
     const synthetic::Scenario sc = synthetic::make_scenario(c);
     NavigatorConfig nc = synthetic::matching_config(c, m.mode);
     if (metric_velocity) nc.visual.scale_constant_sigma = nc.visual.scale_markov_sigma = 1e-4;  // nothing left to learn
@@ -173,12 +178,7 @@ int main(int argc, char** argv) {
   if (arg(5)) position_walk = std::atof(arg(5));
   if (arg(6)) lidar_velocity_sigma = std::atof(arg(6));
   synthetic::Config vo;  // the VO as the runs make it, for the header
-  if (vo_noise >= 0.0) vo.visual_noise = vo_noise;
-  if (vo_scale_given) {
-    vo.scale_constant = vo_scale_constant;
-    vo.scale_markov = vo_scale_markov;
-  }
-  if (metric_velocity) vo.scale_constant = vo.scale_markov = 0.0;
+  apply_vo_options(vo);
   std::vector<Method> methods = {
       {"lidar-only (INS+SF1)", MainFilterMode::kClassic, true, false},
       {"vo-only (INS+SF2)", MainFilterMode::kClassic, false, true},

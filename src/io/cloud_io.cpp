@@ -268,7 +268,8 @@ cloud::PointCloud parse_ply(const std::string& bytes, const std::string& source)
     // Every other record takes at least one byte (a value, a list length, or an ASCII line), so a
     // count larger than the bytes left is a lie, refused before looping over it.
     if (e.count > bytes.size() - std::min(pos, bytes.size())) {
-      throw FileError(source, "PLY declares " + std::to_string(e.count) + " '" + e.name + "' records, more than the file holds");
+      throw FileError(source, "PLY declares " + std::to_string(e.count) + " '" + e.name +
+                                  "' records, more than the file holds");
     }
     if (is_vertex) cloud.points.reserve(e.count);
     PointSink sink{cloud, has[4], has[5], has[6], source};
