@@ -2,9 +2,9 @@
 // ISSKeypoint3D, SIFTKeypoint and HarrisKeypoint3D on real scans and a simulated 16-line office
 // corridor, with chance-corrected repeatability and descriptor match precision (features/quality.hpp).
 //
-// Pairs: every scan against itself turned 30° in yaw, moved 1 m and given 1 cm noise ("synthetic"),
-// plus real second viewpoints where the transform is known (MulRan keyframes 0/1 with their SLAM
-// poses, decimetre-level; two simulated corridor scans, exact). Match precision uses the same
+// Pairs: every scan against itself turned 30° in yaw (--turn), moved 1 m and given 1 cm noise
+// ("synthetic"), plus real second viewpoints where the transform is known (MulRan keyframes 0/1
+// with their SLAM poses, decimetre-level; two simulated corridor scans, exact). Match precision uses the same
 // descriptor (Voxel-SIFT's) at every detector's keypoints, so it compares the keypoints. A control
 // row (voxel-grid centroids, no detector) shows how much of the corrected repeatability coverage
 // alone earns.
@@ -33,6 +33,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -149,10 +150,12 @@ cloud::PointCloud from_scan(const LidarScan& s) {
   return c;
 }
 
-std::vector<Pair> load_pairs() {
+/// The pairs; the synthetic ones turn each scan by `turn_deg` in yaw (the table's 30° by default).
+std::vector<Pair> load_pairs(double turn_deg) {
   std::vector<Pair> pairs;
   const std::string data = FEDNAV_SHARED_DATA_DIR;
-  const SE3 T(SO3::rot_z(30.0 * std::numbers::pi / 180.0), Eigen::Vector3d(1.0, 0.0, 0.0));
+  const SE3 T(SO3::rot_z(turn_deg * std::numbers::pi / 180.0), Eigen::Vector3d(1.0, 0.0, 0.0));
+  const std::string synthetic_kind = fmt::format("synthetic {:g}°/1 m/1 cm", turn_deg);
   const auto synthetic = [&](const std::string& label, const std::string& rel, double voxel, double thin = 0.0) {
     const std::string path = data + "/" + rel;
     if (!std::filesystem::exists(path)) {
@@ -161,7 +164,7 @@ std::vector<Pair> load_pairs() {
     }
     Pair p;
     p.scan = label;
-    p.kind = "synthetic 30°/1 m/1 cm";
+    p.kind = synthetic_kind;
     p.a = io::read_cloud(path);
     if (thin > 0.0) p.a = cloud::voxel_downsample(p.a, thin);
     p.b = noisy_moved(p.a, T, 11);
@@ -218,7 +221,7 @@ std::vector<Pair> load_pairs() {
     p.voxel = 0.25;
     Pair s;
     s.scan = p.scan;
-    s.kind = "synthetic 30°/1 m/1 cm";
+    s.kind = synthetic_kind;
     s.a = p.a;
     s.b = noisy_moved(p.a, T, 12);
     s.T_b_a = T;
@@ -245,11 +248,13 @@ struct Row {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // bench_keypoints [REPEATS] [--only WORD[,WORD...]] [--set FIELD=VALUE]...: --only runs the
-  // detectors whose name holds one of the words (e.g. "Voxel,PCL ISS") and prints the rows without
-  // writing docs/; --set changes a Voxel-SIFT field for every scan (a tuning loop without
-  // rebuilding; voxel_scale multiplies each scan's voxel) and also leaves docs/ alone.
+  // bench_keypoints [REPEATS] [--only WORD[,WORD...]] [--set FIELD=VALUE]... [--turn DEG]: --only
+  // runs the detectors whose name holds one of the words (e.g. "Voxel,PCL ISS") and prints the rows
+  // without writing docs/; --set changes a Voxel-SIFT field for every scan (a tuning loop without
+  // rebuilding; voxel_scale multiplies each scan's voxel) and also leaves docs/ alone; --turn sets
+  // the synthetic pairs' yaw (30° in the table), also leaving docs/ alone.
   int repeats = 5;
+  double turn_deg = 30.0;
   std::vector<std::string> only;
   std::vector<std::pair<std::string, double>> overrides;
   for (int i = 1; i < argc; ++i) {
@@ -257,6 +262,13 @@ int main(int argc, char** argv) {
     if (arg == "--only" && i + 1 < argc) {
       std::stringstream list(argv[++i]);
       for (std::string word; std::getline(list, word, ',');) only.push_back(word);
+    } else if (arg == "--turn" && i + 1 < argc) {
+      char* end = nullptr;
+      turn_deg = std::strtod(argv[++i], &end);
+      if (end == argv[i] || *end != '\0' || !std::isfinite(turn_deg)) {
+        std::cerr << "--turn wants a yaw in degrees, got " << argv[i] << "\n";
+        return 2;
+      }
     } else if (arg == "--set" && i + 1 < argc) {
       const std::string kv = argv[++i];
       const auto eq = kv.find('=');
@@ -279,7 +291,7 @@ int main(int argc, char** argv) {
     return in >> one ? one : std::string("unknown");
   };
   const std::string load_before = load_average();
-  std::vector<Pair> pairs = load_pairs();
+  std::vector<Pair> pairs = load_pairs(turn_deg);
   std::vector<Row> rows;
   for (Pair& pair : pairs) {
     const double res = cloud::cloud_resolution(cloud::KdTree(pair.a.points), 4);
@@ -297,6 +309,7 @@ int main(int argc, char** argv) {
       else if (field == "edge_ratio") vs.edge_ratio = value;
       else if (field == "max_offset") vs.max_offset = value;
       else if (field == "descriptor_bins") vs.descriptor_bins = static_cast<int>(value);
+      else if (field == "align_grid") vs.align_grid = value != 0.0;
       else {
         std::cerr << "--set: unknown Voxel-SIFT field " << field << "\n";
         return 2;
@@ -366,7 +379,7 @@ int main(int argc, char** argv) {
     rows.insert(rows.end(), block.begin(), block.end());
   }
 
-  if (!only.empty() || !overrides.empty()) {
+  if (!only.empty() || !overrides.empty() || turn_deg != 30.0) {
     for (const Row& r : rows) {
       std::cout << fmt::format("{} | {} | {} | {} kp | {:.1f} ms (CPU {:.1f} ms) | rep {:.3f} (raw {:.3f}, chance {:.3f}) | match {:.3f}\n",
                                r.scan, r.kind, r.method, r.keypoints, r.seconds * 1e3, r.cpu_seconds * 1e3, r.rep.corrected,

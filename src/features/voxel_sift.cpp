@@ -2,6 +2,7 @@
 #include <fednav/features/voxel_sift.hpp>
 
 #include "features/sparse_voxels.hpp"
+#include "features/surface_heading.hpp"
 #include "features/voxel_descriptor.hpp"
 
 #include <Eigen/Dense>
@@ -278,20 +279,8 @@ QuadraticFit fit_quadratic(const std::vector<Eigen::Vector3d>& x, const std::vec
   return f;
 }
 
-}  // namespace
-
-int voxel_sift_descriptor_size(const VoxelSiftConfig& config) { return 8 * 3 * config.descriptor_bins; }
-
-Descriptors describe_voxel_sift(const cloud::PointCloud& cloud, const std::vector<Eigen::Vector3d>& positions,
-                                const VoxelSiftConfig& config) {
-  check(config);
-  const double cell = config.descriptor_cell > 0.0 ? config.descriptor_cell : config.voxel_size;
-  const SparseVoxels g = detail::build_sparse_voxels(cloud, cell, config.max_voxels);
-  return detail::describe_keypoints(cloud, g, positions, config);
-}
-
-Keypoints detect_voxel_sift(const cloud::PointCloud& cloud, const VoxelSiftConfig& config) {
-  check(config);
+/// Keypoints of a cloud already in the grid's frame.
+Keypoints detect_in_grid_frame(const cloud::PointCloud& cloud, const VoxelSiftConfig& config) {
   Keypoints out;
   if (config.describe) out.descriptors.resize(0, voxel_sift_descriptor_size(config));
   const SparseVoxels g = detail::build_sparse_voxels(cloud, config.voxel_size, config.max_voxels);
@@ -402,6 +391,54 @@ Keypoints detect_voxel_sift(const cloud::PointCloud& cloud, const VoxelSiftConfi
     out.response.push_back(static_cast<float>(e.response));
   }
   if (config.describe) out.descriptors = detail::describe_keypoints(cloud, g, out.points, config, &neighbours);
+  return out;
+}
+
+/// The frame the grid is laid in (VoxelSiftConfig::align_grid): the cloud turned by minus its
+/// dominant surface heading, so that the scene's walls run along the grid's axes whatever the
+/// sensor's heading. Without it the keypoints depend on the heading: on the simulated corridor
+/// the chance-corrected repeatability was 0.87 with the cloud moved but not turned, 0.60 turned
+/// 30° and 0.32 turned 45° (bench_keypoints --turn).
+struct GridFrame {
+  Eigen::Matrix3d R_grid_cloud = Eigen::Matrix3d::Identity();
+  cloud::PointCloud points;  ///< positions only, in the grid's frame
+  VoxelSiftConfig config;    ///< with the viewpoint in the grid's frame
+};
+
+GridFrame grid_frame(const cloud::PointCloud& cloud, const VoxelSiftConfig& config) {
+  GridFrame f;
+  f.config = config;
+  if (config.align_grid) {
+    const double heading = detail::dominant_surface_heading(cloud, 2.0 * config.voxel_size);
+    f.R_grid_cloud = Eigen::AngleAxisd(-heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  }
+  f.points.points.reserve(cloud.size());
+  for (const auto& p : cloud.points) f.points.points.push_back(f.R_grid_cloud * p);
+  f.config.viewpoint = f.R_grid_cloud * config.viewpoint;
+  return f;
+}
+
+}  // namespace
+
+int voxel_sift_descriptor_size(const VoxelSiftConfig& config) { return 8 * 3 * config.descriptor_bins; }
+
+Descriptors describe_voxel_sift(const cloud::PointCloud& cloud, const std::vector<Eigen::Vector3d>& positions,
+                                const VoxelSiftConfig& config) {
+  check(config);
+  const GridFrame f = grid_frame(cloud, config);
+  std::vector<Eigen::Vector3d> turned;
+  turned.reserve(positions.size());
+  for (const auto& p : positions) turned.push_back(f.R_grid_cloud * p);
+  const double cell = config.descriptor_cell > 0.0 ? config.descriptor_cell : config.voxel_size;
+  const SparseVoxels g = detail::build_sparse_voxels(f.points, cell, config.max_voxels);
+  return detail::describe_keypoints(f.points, g, turned, f.config);
+}
+
+Keypoints detect_voxel_sift(const cloud::PointCloud& cloud, const VoxelSiftConfig& config) {
+  check(config);
+  const GridFrame f = grid_frame(cloud, config);
+  Keypoints out = detect_in_grid_frame(f.points, f.config);
+  for (std::size_t i = 0; i < out.size(); ++i) out.points[i] = cloud.points[out.source_index[i]];
   return out;
 }
 

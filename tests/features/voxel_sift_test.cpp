@@ -2,6 +2,9 @@
 #include <fednav/features/quality.hpp>
 #include <fednav/features/voxel_sift.hpp>
 #include <fednav/io/cloud_io.hpp>
+#include <fednav/sim/lidar_model.hpp>
+#include <fednav/sim/ray_caster.hpp>
+#include <fednav/sim/world_yaml.hpp>
 
 #include "support/test_data.hpp"
 
@@ -75,10 +78,15 @@ TEST(VoxelSift, DescriptorIsInvariantToARigidMotion) {
   for (Eigen::Index i = 0; i < ka.descriptors.rows(); ++i) agreement.push_back(ka.descriptors.row(i).dot(kb.descriptors.row(i)));
   std::sort(agreement.begin(), agreement.end());
   EXPECT_GT(agreement[agreement.size() / 2], 0.65f);
-  // And far better than unrelated keypoints.
-  float unrelated = 0.f;
-  for (Eigen::Index i = 1; i < ka.descriptors.rows(); ++i) unrelated += ka.descriptors.row(i).dot(kb.descriptors.row(i - 1));
-  EXPECT_LT(unrelated / static_cast<float>(ka.descriptors.rows() - 1), agreement[agreement.size() / 2] - 0.1f);
+  // And a keypoint's own partner is its best match far more often than chance (1 in N): the
+  // keypoints here are blobs of one random ground, so unrelated descriptors are alike too.
+  int own_best = 0;
+  for (Eigen::Index i = 0; i < ka.descriptors.rows(); ++i) {
+    Eigen::Index best = 0;
+    (kb.descriptors * ka.descriptors.row(i).transpose()).maxCoeff(&best);
+    own_best += best == i;
+  }
+  EXPECT_GT(3 * own_best, static_cast<int>(ka.descriptors.rows())) << own_best << " of " << ka.descriptors.rows();
 }
 
 TEST(VoxelSift, RepeatsOnARealScanTurnedAndMovedWithNoise) {
@@ -139,6 +147,42 @@ TEST(VoxelSift, KeypointsStayWhenTheGridCutsTheScanDifferently) {
   const SE3 T(SO3{}, Eigen::Vector3d(0.11, 0.07, 0.05));
   const Repeatability r = real_scan_repeatability(T, VoxelSiftConfig{});
   EXPECT_GT(r.corrected, 0.7) << "raw " << r.raw << " chance " << r.chance;
+}
+
+/// A 16-line scan in the built-in office world's corridor (bench_keypoints' corridor scan).
+cloud::PointCloud corridor_scan() {
+  const sim::World world = sim::load_world("office");
+  const auto caster = sim::make_ray_caster(world);
+  sim::LidarModelConfig model;
+  model.motion_distortion = false;
+  sim::LidarSimulator lidar(world, *caster, io::LidarInfo{}, model, 21);
+  const SE3 pose(SO3{}, Eigen::Vector3d(5.0, 11.25, 0.45));
+  cloud::PointCloud c;
+  for (const auto& p : lidar.scan(0.0, [&](Time) { return pose; }).points) c.points.emplace_back(p.x, p.y, p.z);
+  return c;
+}
+
+TEST(VoxelSift, KeypointsDoNotDependOnTheSensorsHeading) {
+  // The grid is laid along the scene's dominant walls, so turning the sensor does not change how
+  // the grid cuts them. With the cloud's own axes, a corridor turned 45° is cut obliquely along
+  // its whole length and its few corners' keypoints change.
+  const cloud::PointCloud a = corridor_scan();
+  const SE3 T(SO3::rot_z(45.0 * std::numbers::pi / 180.0), Eigen::Vector3d(1.0, 0.0, 0.0));
+  cloud::PointCloud b = cloud::transformed(a, T);
+  std::mt19937 rng(12);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  for (auto& p : b.points) p += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+  const auto corrected = [&](bool align) {
+    VoxelSiftConfig ca;
+    ca.align_grid = align;
+    ca.describe = false;
+    VoxelSiftConfig cb = ca;
+    cb.viewpoint = T * Eigen::Vector3d::Zero();
+    return repeatability(detect_voxel_sift(a, ca), detect_voxel_sift(b, cb), T, a, b).corrected;
+  };
+  const double aligned = corrected(true), own_axes = corrected(false);
+  EXPECT_GT(aligned, 0.8);
+  EXPECT_GT(aligned, own_axes + 0.3) << "own axes: " << own_axes;
 }
 
 TEST(VoxelSift, DegenerateCloudsGiveNoKeypoints) {

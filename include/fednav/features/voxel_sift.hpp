@@ -67,6 +67,11 @@ struct VoxelSiftConfig {
   double edge_ratio = 12.0;
   /// Sub-voxel offsets beyond this (voxels, any axis) reject the extremum as unstable. > 0.
   double max_offset = 1.0;
+  /// Lay the grid along the scene's dominant vertical surfaces (their heading modulo a quarter
+  /// turn, from the normals of planar patches) rather than along the cloud's axes: a wall cut
+  /// obliquely by the grid gives staircase responses that change with the sensor's heading. For
+  /// a gravity-aligned sensor (z up); false keeps the cloud's own axes.
+  bool align_grid = true;
   /// Refuse clouds with more occupied voxels than this (bounded memory).
   std::size_t max_voxels = 4'000'000;
   // --- descriptor
