@@ -1,9 +1,12 @@
 // fednav: indoor positioning by federated filtering of IMU, LiDAR and monocular camera.
 #include "command.hpp"
 
+#include <fednav/core/heap.hpp>
+
 #include <CLI/CLI.hpp>
 
 int main(int argc, char** argv) {
+  fednav::keep_freed_heap_mapped();
   CLI::App app{
       "fednav: indoor robot positioning that fuses a strapdown INS, LiDAR odometry and monocular\n"
       "visual odometry with a federated Kalman filter. Every subcommand has --help; with --json it\n"
