@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 namespace fednav::features::detail {
@@ -21,13 +22,19 @@ struct Moments {
   std::array<double, 6> outer{};  ///< Σ xx, xy, xz, yy, yz, zz
 };
 
-/// 21 bits per axis around the reference point; a cloud wider than 2^21 cells wraps, which
-/// merges far cells into mixed, non-planar patches (no votes), never out-of-bounds access.
-std::uint64_t cell_key(const Eigen::Vector3d& d, double inv_cell) {
-  const auto axis = [&](double v) {
-    return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v * inv_cell)) + (1 << 20)) & ((1u << 21) - 1);
-  };
-  return axis(d.x()) | axis(d.y()) << 21 | axis(d.z()) << 42;
+/// Cell coordinates within ±2^20 of the reference point's cell pack into 21 bits per axis.
+constexpr double max_cell_offset = double(1 << 20);
+
+/// The packed key of the cell holding offset d from the reference, or nothing beyond
+/// max_cell_offset cells on an axis (more than 500 km at 0.5 m cells: no patch of the scene).
+std::optional<std::uint64_t> cell_key(const Eigen::Vector3d& d, double inv_cell) {
+  std::uint64_t key = 0;
+  for (int a = 0; a < 3; ++a) {
+    const double c = std::floor(d[a] * inv_cell);
+    if (!(std::fabs(c) < max_cell_offset)) return std::nullopt;
+    key |= static_cast<std::uint64_t>(static_cast<std::int64_t>(c) + (1 << 20)) << (21 * a);
+  }
+  return key;
 }
 
 std::vector<Moments> cell_moments(const cloud::PointCloud& cloud, const Eigen::Vector3d& reference, double cell) {
@@ -41,7 +48,9 @@ std::vector<Moments> cell_moments(const cloud::PointCloud& cloud, const Eigen::V
   for (const auto& p : cloud.points) {
     if (!p.allFinite()) continue;
     const Eigen::Vector3d d = p - reference;
-    const std::uint64_t key = cell_key(d, inv_cell);
+    const std::optional<std::uint64_t> cell = cell_key(d, inv_cell);
+    if (!cell) continue;
+    const std::uint64_t key = *cell;
     if (key != last_key) {
       id = index.find_or_insert(key, static_cast<std::uint32_t>(cells.size()));
       if (id == cells.size()) cells.emplace_back();

@@ -62,6 +62,13 @@ TEST(SurfaceHeading, FollowsARealScanAsItTurns) {
   }
 }
 
+TEST(SurfaceHeading, PointsThousandsOfKilometresAwayAreLeftOut) {
+  cloud::PointCloud c = room(25.0 * degree, 4);
+  c.points.emplace_back(1e30, -1e30, 0.0);  // a corrupt range: no cell index for it
+  c.points.emplace_back(-3e6, 2e6, 1.0);
+  EXPECT_NEAR(quarter_turn_difference(dominant_surface_heading(c, 0.5), 25.0 * degree), 0.0, 0.5);
+}
+
 TEST(SurfaceHeading, IsZeroWithoutVerticalSurfaces) {
   cloud::PointCloud floor;
   std::mt19937 rng(3);
