@@ -2,15 +2,17 @@
 /// @file
 /// Voxel-SIFT, the paper's keypoint detector and descriptor (NOTES.md §2, eqs. 5–7).
 ///
-/// Detector: the cloud becomes a sparse voxel grid M (by default each occupied voxel holds its
-/// point count, normalised, at the centroid of its points; see VoxelMass); the scale space is
-/// M_k = M ⊗ G(kδ), k = 1..K, with the 3D Gaussian of eq. 6 (a product of three 1D Gaussians);
-/// DoG_k = M_{k+1} − M_k (eq. 7), scale-normalised. The scale space is sampled where keypoints can
-/// be, at the occupied voxels, found through an 8x8x8 block index (memory grows with the number of
-/// points, never with the cloud's extent). Keypoints are DoG extrema over the 3x3x3 voxels of their
-/// own and both adjacent scales with enough contrast; a quadratic fit over the neighbourhood gives
-/// the sub-voxel position and the Hessian for SIFT's edge test (the two strongest curvatures of one
-/// sign and ratio below edge_ratio); each keypoint is the input point nearest its refined position.
+/// Detector: the cloud becomes a sparse voxel grid M, laid along the scene's dominant vertical
+/// surfaces so that it cuts them alike whatever the sensor's heading (align_grid). By default each
+/// occupied voxel holds its point count, normalised, at the centroid of its points (VoxelMass); the
+/// scale space is M_k = M ⊗ G(kδ), k = 1..K, with the 3D Gaussian of eq. 6 (a product of three 1D
+/// Gaussians); DoG_k = M_{k+1} − M_k (eq. 7), scale-normalised. The scale space is sampled where
+/// keypoints can be, at the occupied voxels, found through an 8x8x8 block index (memory grows with
+/// the number of points, never with the cloud's extent). Keypoints are DoG extrema over the 3x3x3
+/// voxels of their own and both adjacent scales with enough contrast; a quadratic fit over the
+/// neighbourhood gives the sub-voxel position and the Hessian for SIFT's edge test (the two
+/// strongest curvatures of one sign and ratio below edge_ratio); each keypoint is the input point
+/// nearest its refined position.
 ///
 /// Descriptor: the region of 8x8x8 cells centred on the keypoint (as its inscribed sphere), with a
 /// z axis from PCA of the region turned towards the viewpoint, split into 8 sub-regions (the
