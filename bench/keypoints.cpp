@@ -4,10 +4,10 @@
 //
 // Pairs: every scan against itself turned 30° in yaw (--turn), moved 1 m and given 1 cm noise
 // ("synthetic"), plus real second viewpoints where the transform is known (MulRan keyframes 0/1
-// with their SLAM poses, decimetre-level; two simulated corridor scans, exact). Match precision uses the same
-// descriptor (Voxel-SIFT's) at every detector's keypoints, so it compares the keypoints. A control
-// row (voxel-grid centroids, no detector) shows how much of the corrected repeatability coverage
-// alone earns.
+// with their SLAM poses, decimetre-level; two simulated corridor scans, exact). Match precision
+// uses the same descriptor (Voxel-SIFT's) at every detector's keypoints, so it compares the
+// keypoints. A control row (voxel-grid centroids, no detector) shows how much of the corrected
+// repeatability coverage alone earns.
 // Times: wall clock, median over repeats, one thread, without file I/O, with freed heap kept
 // mapped for every method alike (core/heap.hpp, as the fednav CLI does).
 // Writes docs/features_table.csv and docs/features_table.md and prints the table.

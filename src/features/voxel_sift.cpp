@@ -408,14 +408,20 @@ struct GridFrame {
 GridFrame grid_frame(const cloud::PointCloud& cloud, const VoxelSiftConfig& config) {
   GridFrame f;
   f.config = config;
-  if (config.align_grid) {
-    const double heading = detail::dominant_surface_heading(cloud, 2.0 * config.voxel_size);
-    f.R_grid_cloud = Eigen::AngleAxisd(-heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  }
+  const double heading = detail::dominant_surface_heading(cloud, 2.0 * config.voxel_size);
+  f.R_grid_cloud = Eigen::AngleAxisd(-heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   f.points.points.reserve(cloud.size());
   for (const auto& p : cloud.points) f.points.points.push_back(f.R_grid_cloud * p);
   f.config.viewpoint = f.R_grid_cloud * config.viewpoint;
   return f;
+}
+
+/// Descriptors at `positions` of a cloud already in the grid's frame.
+Descriptors describe_in_grid_frame(const cloud::PointCloud& cloud, const std::vector<Eigen::Vector3d>& positions,
+                                   const VoxelSiftConfig& config) {
+  const double cell = config.descriptor_cell > 0.0 ? config.descriptor_cell : config.voxel_size;
+  const SparseVoxels g = detail::build_sparse_voxels(cloud, cell, config.max_voxels);
+  return detail::describe_keypoints(cloud, g, positions, config);
 }
 
 }  // namespace
@@ -425,17 +431,17 @@ int voxel_sift_descriptor_size(const VoxelSiftConfig& config) { return 8 * 3 * c
 Descriptors describe_voxel_sift(const cloud::PointCloud& cloud, const std::vector<Eigen::Vector3d>& positions,
                                 const VoxelSiftConfig& config) {
   check(config);
+  if (!config.align_grid) return describe_in_grid_frame(cloud, positions, config);
   const GridFrame f = grid_frame(cloud, config);
   std::vector<Eigen::Vector3d> turned;
   turned.reserve(positions.size());
   for (const auto& p : positions) turned.push_back(f.R_grid_cloud * p);
-  const double cell = config.descriptor_cell > 0.0 ? config.descriptor_cell : config.voxel_size;
-  const SparseVoxels g = detail::build_sparse_voxels(f.points, cell, config.max_voxels);
-  return detail::describe_keypoints(f.points, g, turned, f.config);
+  return describe_in_grid_frame(f.points, turned, f.config);
 }
 
 Keypoints detect_voxel_sift(const cloud::PointCloud& cloud, const VoxelSiftConfig& config) {
   check(config);
+  if (!config.align_grid) return detect_in_grid_frame(cloud, config);
   const GridFrame f = grid_frame(cloud, config);
   Keypoints out = detect_in_grid_frame(f.points, f.config);
   for (std::size_t i = 0; i < out.size(); ++i) out.points[i] = cloud.points[out.source_index[i]];
