@@ -6,12 +6,14 @@
 //
 //   build/bench/bench_fusion [seeds=5] [duration_s=120] [method-name filter, "" = all] [first_seed=1]
 //                            [heading_walk rad/sqrt(m)] [position_walk m/sqrt(m)] [lidar_velocity_sigma m/s]
-//                            [--vo-noise m/s] [--vo-scale-error C,M] [--metric-velocity]
+//                            [--vo-noise m/s] [--vo-scale-error C,M] [--metric-velocity] [--trade-off]
 // (the walks change the odometry's, e.g. 0 to see what the heading walk costs; lidar_velocity_sigma
 // is the σ the filters give the odometry's velocity rows, e.g. 10 to leave its velocity unused;
 // --vo-noise and --vo-scale-error change the VO's white noise and its scale error, constant C and
 // Markov σ M, which the filters then model; --metric-velocity makes it a metric velocity sensor, no
-// scale error and the filters told so: what the monocular scale costs)
+// scale error and the filters told so: what the monocular scale costs; --trade-off prints, instead
+// of the mode table, the "half the LiDAR-only error" target against the camera-blackout target for
+// a ladder of VOs, LiDAR-only, hybrid and centralised only)
 // (the hybrid's one tuned setting, hybrid_consistency_probability, was chosen on seeds 1-3; quote
 // figures from other seeds, e.g. first_seed = 11)
 #include "fusion/synthetic_scenario.hpp"
@@ -60,29 +62,33 @@ struct Timing {
   std::size_t imu = 0, fixes = 0;
 };
 
-int first_seed = 1;
-double heading_walk = synthetic::Config{}.odometry_heading_walk;
-double position_walk = synthetic::Config{}.odometry_position_walk;
-double lidar_velocity_sigma = 0.0;  // > 0: overrides the filters' LiDAR velocity noise
-double vo_noise = -1.0;             // ≥ 0: overrides the scenario's VO white noise
-bool vo_scale_given = false;        // --vo-scale-error: the two below override the scenario's
-double vo_scale_constant = 0.0;     // the VO's constant scale error
-double vo_scale_markov = 0.0;       // the σ of its Markov part
-bool metric_velocity = false;       // the VO has no scale error, and the filters know it
+// What the runs change in the scenario and the filters (the positional walks and the --vo-* options).
+struct Options {
+  int first_seed = 1;
+  double heading_walk = synthetic::Config{}.odometry_heading_walk;
+  double position_walk = synthetic::Config{}.odometry_position_walk;
+  double lidar_velocity_sigma = 0.0;  ///< > 0: overrides the filters' LiDAR velocity noise
+  double vo_noise = -1.0;             ///< ≥ 0: overrides the scenario's VO white noise
+  bool vo_scale_given = false;        ///< --vo-scale-error: the two below override the scenario's
+  double vo_scale_constant = 0.0;     ///< the VO's constant scale error
+  double vo_scale_markov = 0.0;       ///< the σ of its Markov part
+  bool metric_velocity = false;       ///< the VO has no scale error, and the filters know it
+};
 
 // The VO of the scenario as the --vo-* and --metric-velocity options change it.
-void apply_vo_options(synthetic::Config& c) {
-  if (vo_noise >= 0.0) c.visual_noise = vo_noise;
-  if (vo_scale_given) {
-    c.scale_constant = vo_scale_constant;
-    c.scale_markov = vo_scale_markov;
+void apply_vo_options(const Options& o, synthetic::Config& c) {
+  if (o.vo_noise >= 0.0) c.visual_noise = o.vo_noise;
+  if (o.vo_scale_given) {
+    c.scale_constant = o.vo_scale_constant;
+    c.scale_markov = o.vo_scale_markov;
   }
-  if (metric_velocity) c.scale_constant = c.scale_markov = 0.0;
+  if (o.metric_velocity) c.scale_constant = c.scale_markov = 0.0;
 }
 
-Figures run(const Method& m, synthetic::Path path, const Fault& fault, int seeds, double duration, Timing* timing) {
+Figures run(const Method& m, synthetic::Path path, const Fault& fault, int seeds, double duration, const Options& o,
+            Timing* timing) {
   std::vector<double> means, p95s, window_means;
-  for (int s = first_seed; s < first_seed + seeds; ++s) {
+  for (int s = o.first_seed; s < o.first_seed + seeds; ++s) {
     synthetic::Config c;
     c.path = path;
     c.duration = duration;
@@ -90,18 +96,18 @@ Figures run(const Method& m, synthetic::Path path, const Fault& fault, int seeds
     c.camera_blackout = fault.camera;
     c.lidar_degenerate = fault.lidar;
     c.lidar_model = synthetic::LidarModel::kOdometry;
-    c.odometry_heading_walk = heading_walk;
-    c.odometry_position_walk = position_walk;
+    c.odometry_heading_walk = o.heading_walk;
+    c.odometry_position_walk = o.position_walk;
     c.fix_time_offset = 0.0025;  // fixes stamped half-way between IMU samples
-    apply_vo_options(c);
+    apply_vo_options(o, c);
     const synthetic::Scenario sc = synthetic::make_scenario(c);
     NavigatorConfig nc = synthetic::matching_config(c, m.mode);
-    if (metric_velocity) nc.visual.scale_constant_sigma = nc.visual.scale_markov_sigma = 1e-4;  // nothing left to learn
+    if (o.metric_velocity) nc.visual.scale_constant_sigma = nc.visual.scale_markov_sigma = 1e-4;  // nothing left to learn
     nc.use_lidar = m.lidar;
     nc.use_visual = m.visual;
     nc.main.split_local_states = m.split_local;
     nc.lidar.degenerate_handling = m.degeneracy;
-    if (lidar_velocity_sigma > 0.0) nc.lidar.velocity_noise = lidar_velocity_sigma;
+    if (o.lidar_velocity_sigma > 0.0) nc.lidar.velocity_noise = o.lidar_velocity_sigma;
     nc.record_history = false;
     FederatedNavigator nav(nc, sc.initial);
     std::vector<double> err, in_window;
@@ -136,49 +142,54 @@ Figures run(const Method& m, synthetic::Path path, const Fault& fault, int seeds
   return {median(means), median(p95s), median(window_means)};
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  std::vector<std::string> args;  // the positional ones
+// The positional arguments and the options; false (and a message) when one is bad.
+bool parse(int argc, char** argv, std::vector<std::string>& args, Options& o, bool& trade_off) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if ((a == "--vo-noise" || a == "--vo-scale-error") && i + 1 >= argc) {
       std::fprintf(stderr, "%s wants a value\n", a.c_str());
-      return 2;
+      return false;
     }
     if (a == "--vo-noise") {
       char* end = nullptr;
-      vo_noise = std::strtod(argv[++i], &end);
-      if (*end != '\0' || !(vo_noise > 0.0 && std::isfinite(vo_noise))) {
+      o.vo_noise = std::strtod(argv[++i], &end);
+      if (*end != '\0' || !(o.vo_noise > 0.0 && std::isfinite(o.vo_noise))) {
         std::fprintf(stderr, "--vo-noise wants a positive number of m/s, got %s\n", argv[i]);
-        return 2;
+        return false;
       }
     } else if (a == "--vo-scale-error") {
-      vo_scale_given = std::sscanf(argv[++i], "%lf,%lf", &vo_scale_constant, &vo_scale_markov) == 2 &&
-                       std::abs(vo_scale_constant) < 1.0 && vo_scale_markov >= 0.0 && vo_scale_markov < 1.0;
-      if (!vo_scale_given) {
+      o.vo_scale_given = std::sscanf(argv[++i], "%lf,%lf", &o.vo_scale_constant, &o.vo_scale_markov) == 2 &&
+                         std::abs(o.vo_scale_constant) < 1.0 && o.vo_scale_markov >= 0.0 && o.vo_scale_markov < 1.0;
+      if (!o.vo_scale_given) {
         std::fprintf(stderr, "--vo-scale-error wants C,M with |C| < 1, 0 ≤ M < 1 (e.g. 0.1,0.02), got %s\n", argv[i]);
-        return 2;
+        return false;
       }
     } else if (a == "--metric-velocity") {
-      metric_velocity = true;
+      o.metric_velocity = true;
+    } else if (a == "--trade-off") {
+      trade_off = true;
     } else if (a.rfind("--", 0) == 0) {
       std::fprintf(stderr, "unknown option %s (see the comment at the top of bench/fusion.cpp)\n", a.c_str());
-      return 2;
+      return false;
     } else {
       args.push_back(a);
     }
   }
-  const auto arg = [&](std::size_t k) { return k < args.size() ? args[k].c_str() : nullptr; };
-  const int seeds = arg(0) ? std::atoi(arg(0)) : 5;
-  const double duration = arg(1) ? std::atof(arg(1)) : 120.0;
-  const std::string only = arg(2) ? arg(2) : "";
-  first_seed = arg(3) ? std::atoi(arg(3)) : 1;
-  if (arg(4)) heading_walk = std::atof(arg(4));
-  if (arg(5)) position_walk = std::atof(arg(5));
-  if (arg(6)) lidar_velocity_sigma = std::atof(arg(6));
+  return true;
+}
+
+std::vector<Fault> faults(double duration) {
+  return {
+      {"no fault", {}, {}},
+      {"camera blackout 20 s", {0.35 * duration, 20.0}, {}},
+      {"LiDAR degeneracy 10 s", {}, {0.6 * duration, 10.0}},
+  };
+}
+
+// Every main-filter mode with and without faults, the targets' ratios, and the fusion's cost.
+void mode_table(int seeds, double duration, const std::string& only, const Options& o) {
   synthetic::Config vo;  // the VO as the runs make it, for the header
-  apply_vo_options(vo);
+  apply_vo_options(o, vo);
   std::vector<Method> methods = {
       {"lidar-only (INS+SF1)", MainFilterMode::kClassic, true, false},
       {"vo-only (INS+SF2)", MainFilterMode::kClassic, false, true},
@@ -199,29 +210,24 @@ int main(int argc, char** argv) {
     }
     methods = kept;
   }
-  const std::vector<Fault> faults = {
-      {"no fault", {}, {}},
-      {"camera blackout 20 s", {0.35 * duration, 20.0}, {}},
-      {"LiDAR degeneracy 10 s", {}, {0.6 * duration, 10.0}},
-  };
   std::printf("fusion benchmark: %d seeds (from %d) x %.0f s, 200 Hz IMU (MPU-9250 class), LiDAR odometry 10 Hz (heading walk\n"
               "%g rad/sqrt(m), position walk %g m/sqrt(m), white 2 cm / 5 cm/s / 5 mrad), VO ~28.6 Hz (scale %+g %%,\n"
               "Markov sigma %g, %g m/s%s), fixes stamped 2.5 ms before their IMU sample; horizontal error, medians over seeds\n"
               "of the per-run mean / p95 [m]; paper-wls keeps the paper's time-driven LiDAR model, the others the\n"
               "odometry's distance-driven one\n\n",
-              seeds, first_seed, duration, heading_walk, position_walk, 100.0 * vo.scale_constant, vo.scale_markov,
-              vo.visual_noise, metric_velocity ? ", metric: scale known to the filters" : "");
+              seeds, o.first_seed, duration, o.heading_walk, o.position_walk, 100.0 * vo.scale_constant, vo.scale_markov,
+              vo.visual_noise, o.metric_velocity ? ", metric: scale known to the filters" : "");
   for (synthetic::Path path : {synthetic::Path::kZigzag, synthetic::Path::kCircle}) {
     std::printf("%s path\n", path == synthetic::Path::kZigzag ? "zigzag" : "circle");
     std::printf("%-22s", "method");
-    for (const Fault& f : faults) std::printf(" | %-22s", f.name.c_str());
+    for (const Fault& f : faults(duration)) std::printf(" | %-22s", f.name.c_str());
     std::printf("\n");
     std::vector<std::vector<Figures>> table;
     for (const Method& m : methods) {
       std::vector<Figures> row;
       std::printf("%-22s", m.name.c_str());
-      for (const Fault& f : faults) {
-        row.push_back(run(m, path, f, seeds, duration, nullptr));
+      for (const Fault& f : faults(duration)) {
+        row.push_back(run(m, path, f, seeds, duration, o, nullptr));
         std::printf(" | %8.3f / %-11.3f", row.back().mean, row.back().p95);
       }
       std::printf("\n");
@@ -239,16 +245,112 @@ int main(int argc, char** argv) {
     }
     std::printf("\n");
   }
-  if (!only.empty()) return 0;
+  if (!only.empty()) return;
   std::printf("cost (zigzag, no fault, %d seeds):\n", seeds);
   for (const Method& m : {methods[2], methods[6], methods.back()}) {
     Timing t;
-    (void)run(m, synthetic::Path::kZigzag, faults[0], seeds, duration, &t);
+    (void)run(m, synthetic::Path::kZigzag, faults(duration)[0], seeds, duration, o, &t);
     std::printf("  %-20s %.2f us per IMU sample, %.1f us per fix (update + fusion + feedback), "
                 "%.2f ms per second of data = %.2f %% of real time\n",
                 m.name.c_str(), 1e6 * t.imu_seconds / t.imu, 1e6 * t.fix_seconds / t.fixes,
                 1e3 * (t.imu_seconds + t.fix_seconds) / t.data_seconds,
                 100.0 * (t.imu_seconds + t.fix_seconds) / t.data_seconds);
+  }
+}
+
+// What a 20 s camera blackout must cost when the VO gives the fused error a ratio ρ to the
+// LiDAR-only one and both errors are random walks (relative sensors: odometry and VO): variances
+// r t and r t / ρ²; inside the blackout the fused variance grows at the LiDAR-only rate, and what
+// it gains there stays, since no sensor left after it sees that stretch again. Returns the relative
+// increase of the run's mean error (mean of √variance over [0, T]).
+double random_walk_blackout_cost(double rho, double duration, const synthetic::Window& blackout) {
+  const int n = 20000;
+  const double rate_ratio = 1.0 / (rho * rho);
+  double with = 0.0, without = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double t = (i + 0.5) * duration / n;
+    const double in_blackout = std::clamp(t - blackout.start, 0.0, blackout.duration);
+    with += std::sqrt(t + (rate_ratio - 1.0) * in_blackout);
+    without += std::sqrt(t);
+  }
+  return with / without - 1.0;
+}
+
+// The two targets "hybrid ≤ 0.5 × LiDAR-only" and "a 20 s camera blackout costs < 10 %" against
+// each other, the VO made better step by step, with the odometry's velocity rows used (the
+// scenario) and unused (σ 10 m/s: a pose-differencing odometry, whose velocity says nothing its
+// positions do not). For each: LiDAR-only, hybrid and centralised means, the ratio and blackout
+// cost of the hybrid and of the centralised EKF, and the random-walk model's cost at the
+// centralised ratio.
+void trade_off(int seeds, double duration, const Options& base) {
+  struct Variant {
+    const char* name;
+    double vo_noise;  // < 0: the scenario's
+    bool metric;
+  };
+  const std::vector<Variant> variants = {{"scenario VO (5 cm/s, scale +10 %)", -1.0, false},
+                                         {"metric VO 5 cm/s", -1.0, true},
+                                         {"metric VO 2 cm/s", 0.02, true},
+                                         {"metric VO 1 cm/s", 0.01, true},
+                                         {"metric VO 0.5 cm/s", 0.005, true}};
+  const std::vector<Method> methods = {{"lidar-only", MainFilterMode::kClassic, true, false},
+                                       {"hybrid", MainFilterMode::kHybrid},
+                                       {"centralized", MainFilterMode::kCentralized}};
+  const std::vector<Fault> f = faults(duration);
+  std::printf("trade-off: %d seeds (from %d) x %.0f s; mean horizontal error [m], medians over seeds; ratio = vs "
+              "lidar-only (target <= 0.5), blackout = the 20 s camera blackout's increase (target < 10 %%);\n"
+              "model = the blackout's cost at the centralised ratio if both errors were random walks\n\n",
+              seeds, base.first_seed, duration);
+  for (synthetic::Path path : {synthetic::Path::kZigzag, synthetic::Path::kCircle}) {
+    std::printf("%s path\n%-34s %-7s | %-6s %-6s %-6s | %-21s | %-21s | %s\n",
+                path == synthetic::Path::kZigzag ? "zigzag" : "circle", "VO", "LiDAR v", "lidar", "hybrid",
+                "centr.", "hybrid ratio/blackout", "centr. ratio/blackout", "model");
+    for (const Variant& v : variants) {
+      for (bool velocity_unused : {false, true}) {
+        Options o = base;
+        o.vo_noise = v.vo_noise;
+        o.metric_velocity = v.metric;
+        if (velocity_unused) o.lidar_velocity_sigma = 10.0;
+        double clean[3], blackout[3];
+        for (int k = 0; k < 3; ++k) {
+          clean[k] = run(methods[k], path, f[0], seeds, duration, o, nullptr).mean;
+          blackout[k] = run(methods[k], path, f[1], seeds, duration, o, nullptr).mean;
+        }
+        const auto both = [&](int k) {
+          const double ratio = clean[k] / clean[0], cost = blackout[k] / clean[k] - 1.0;
+          return std::pair{ratio, cost};
+        };
+        const auto [hr, hc] = both(1);
+        const auto [cr, cc] = both(2);
+        std::printf("%-34s %-7s | %6.3f %6.3f %6.3f | %5.2f / %+6.1f %% %-4s | %5.2f / %+6.1f %% %-4s | %+.1f %%\n",
+                    v.name, velocity_unused ? "unused" : "used", clean[0], clean[1], clean[2], hr, 100.0 * hc,
+                    hr <= 0.5 && hc < 0.1 ? "both" : "", cr, 100.0 * cc, cr <= 0.5 && cc < 0.1 ? "both" : "",
+                    100.0 * random_walk_blackout_cost(cr, duration, f[1].camera));
+      }
+    }
+    std::printf("\n");
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args;  // the positional ones
+  Options o;
+  bool trade = false;
+  if (!parse(argc, argv, args, o, trade)) return 2;
+  const auto arg = [&](std::size_t k) { return k < args.size() ? args[k].c_str() : nullptr; };
+  const int seeds = arg(0) ? std::atoi(arg(0)) : 5;
+  const double duration = arg(1) ? std::atof(arg(1)) : 120.0;
+  const std::string only = arg(2) ? arg(2) : "";
+  o.first_seed = arg(3) ? std::atoi(arg(3)) : 1;
+  if (arg(4)) o.heading_walk = std::atof(arg(4));
+  if (arg(5)) o.position_walk = std::atof(arg(5));
+  if (arg(6)) o.lidar_velocity_sigma = std::atof(arg(6));
+  if (trade) {
+    trade_off(seeds, duration, o);
+  } else {
+    mode_table(seeds, duration, only, o);
   }
   return 0;
 }
