@@ -6,14 +6,16 @@
 //
 //   build/bench/bench_fusion [seeds=5] [duration_s=120] [method-name filter, "" = all] [first_seed=1]
 //                            [heading_walk rad/sqrt(m)] [position_walk m/sqrt(m)] [lidar_velocity_sigma m/s]
-//                            [--vo-noise m/s] [--vo-scale-error C,M] [--metric-velocity] [--trade-off]
+//                            [--vo-noise m/s] [--vo-scale-error C,M] [--metric-velocity]
+//                            [--map-lidar TAU,SIGMA] [--trade-off]
 // (the walks change the odometry's, e.g. 0 to see what the heading walk costs; lidar_velocity_sigma
 // is the σ the filters give the odometry's velocity rows, e.g. 10 to leave its velocity unused;
 // --vo-noise and --vo-scale-error change the VO's white noise and its scale error, constant C and
 // Markov σ M, which the filters then model; --metric-velocity makes it a metric velocity sensor, no
-// scale error and the filters told so: what the monocular scale costs; --trade-off prints, instead
-// of the mode table, the "half the LiDAR-only error" target against the camera-blackout target for
-// a ladder of VOs, LiDAR-only, hybrid and centralised only)
+// scale error and the filters told so: what the monocular scale costs; --map-lidar replaces the
+// odometry by a LiDAR of bounded error (Gauss-Markov, τ s, σ m); --trade-off prints, instead of the
+// mode table, the "half the LiDAR-only error" target against the camera-blackout target for a
+// ladder of VOs and three LiDARs, LiDAR-only, hybrid and centralised only)
 // (the hybrid's one tuned setting, hybrid_consistency_probability, was chosen on seeds 1-3; quote
 // figures from other seeds, e.g. first_seed = 11)
 #include "fusion/synthetic_scenario.hpp"
@@ -73,6 +75,12 @@ struct Options {
   double vo_scale_constant = 0.0;     ///< the VO's constant scale error
   double vo_scale_markov = 0.0;       ///< the σ of its Markov part
   bool metric_velocity = false;       ///< the VO has no scale error, and the filters know it
+  /// --map-lidar: the LiDAR is a map-based localisation, not an odometry: its error is bounded, a
+  /// Gauss-Markov process of correlation time map_tau and stationary σ map_sigma (and the filters
+  /// are told so) instead of a walk with the distance
+  bool map_lidar = false;
+  double map_tau = 5.0;     ///< s
+  double map_sigma = 0.1;   ///< m
 };
 
 // The VO of the scenario as the --vo-* and --metric-velocity options change it.
@@ -95,7 +103,11 @@ Figures run(const Method& m, synthetic::Path path, const Fault& fault, int seeds
     c.seed = static_cast<unsigned>(s);
     c.camera_blackout = fault.camera;
     c.lidar_degenerate = fault.lidar;
-    c.lidar_model = synthetic::LidarModel::kOdometry;
+    c.lidar_model = o.map_lidar ? synthetic::LidarModel::kGaussMarkov : synthetic::LidarModel::kOdometry;
+    if (o.map_lidar) {
+      c.lidar_tau = o.map_tau;
+      c.lidar_pos_drift = o.map_sigma;
+    }
     c.odometry_heading_walk = o.heading_walk;
     c.odometry_position_walk = o.position_walk;
     c.fix_time_offset = 0.0025;  // fixes stamped half-way between IMU samples
@@ -146,7 +158,7 @@ Figures run(const Method& m, synthetic::Path path, const Fault& fault, int seeds
 bool parse(int argc, char** argv, std::vector<std::string>& args, Options& o, bool& trade_off) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if ((a == "--vo-noise" || a == "--vo-scale-error") && i + 1 >= argc) {
+    if ((a == "--vo-noise" || a == "--vo-scale-error" || a == "--map-lidar") && i + 1 >= argc) {
       std::fprintf(stderr, "%s wants a value\n", a.c_str());
       return false;
     }
@@ -162,6 +174,13 @@ bool parse(int argc, char** argv, std::vector<std::string>& args, Options& o, bo
                          std::abs(o.vo_scale_constant) < 1.0 && o.vo_scale_markov >= 0.0 && o.vo_scale_markov < 1.0;
       if (!o.vo_scale_given) {
         std::fprintf(stderr, "--vo-scale-error wants C,M with |C| < 1, 0 ≤ M < 1 (e.g. 0.1,0.02), got %s\n", argv[i]);
+        return false;
+      }
+    } else if (a == "--map-lidar") {
+      o.map_lidar = std::sscanf(argv[++i], "%lf,%lf", &o.map_tau, &o.map_sigma) == 2 && o.map_tau > 0.0 &&
+                    o.map_sigma > 0.0 && std::isfinite(o.map_tau) && std::isfinite(o.map_sigma);
+      if (!o.map_lidar) {
+        std::fprintf(stderr, "--map-lidar wants TAU,SIGMA (s, m; both > 0, e.g. 5,0.1), got %s\n", argv[i]);
         return false;
       }
     } else if (a == "--metric-velocity") {
@@ -217,6 +236,10 @@ void mode_table(int seeds, double duration, const std::string& only, const Optio
               "odometry's distance-driven one\n\n",
               seeds, o.first_seed, duration, o.heading_walk, o.position_walk, 100.0 * vo.scale_constant, vo.scale_markov,
               vo.visual_noise, o.metric_velocity ? ", metric: scale known to the filters" : "");
+  if (o.map_lidar) {
+    std::printf("--map-lidar: the LiDAR is not the odometry above but a map-based localisation, Gauss-Markov error of\n"
+                "tau %g s and sigma %g m, white noise on top, every mode told so\n\n", o.map_tau, o.map_sigma);
+  }
   for (synthetic::Path path : {synthetic::Path::kZigzag, synthetic::Path::kCircle}) {
     std::printf("%s path\n", path == synthetic::Path::kZigzag ? "zigzag" : "circle");
     std::printf("%-22s", "method");
@@ -276,12 +299,23 @@ double random_walk_blackout_cost(double rho, double duration, const synthetic::W
   return with / without - 1.0;
 }
 
+// The blackout's cost if the fused error relaxed to the LiDAR-only error and back with one time
+// constant: the extra error integrated over time is then the gap times the blackout's length
+// whatever the time constant, a fraction (D / T)(1/ρ − 1) of the run's mean (when the run outlasts
+// the recovery). A floor for bounded errors: the VO has no absolute position, so only the LiDAR
+// removes an error gained while the camera is blind, and the fused filter, which has the better
+// prediction, trusts the LiDAR's position less than the LiDAR-only filter does.
+double first_order_blackout_cost(double rho, double duration, const synthetic::Window& blackout) {
+  return blackout.duration / duration * (1.0 / rho - 1.0);
+}
+
 // The two targets "hybrid ≤ 0.5 × LiDAR-only" and "a 20 s camera blackout costs < 10 %" against
-// each other, the VO made better step by step, with the odometry's velocity rows used (the
-// scenario) and unused (σ 10 m/s: a pose-differencing odometry, whose velocity says nothing its
-// positions do not). For each: LiDAR-only, hybrid and centralised means, the ratio and blackout
-// cost of the hybrid and of the centralised EKF, and the random-walk model's cost at the
-// centralised ratio.
+// each other, the VO made better step by step, with three LiDARs: the scenario's odometry with its
+// velocity rows used; the same with them unused (σ 10 m/s: a pose-differencing odometry such as
+// ours, whose velocity says nothing its positions do not); and a map-based localisation of bounded
+// error (--map-lidar's model, τ 5 s, σ 0.1 m unless given). For each: LiDAR-only, hybrid and
+// centralised means, the ratio and blackout cost of the hybrid and of the centralised EKF, and the
+// two models' costs at the centralised ratio.
 void trade_off(int seeds, double duration, const Options& base) {
   struct Variant {
     const char* name;
@@ -293,39 +327,43 @@ void trade_off(int seeds, double duration, const Options& base) {
                                          {"metric VO 2 cm/s", 0.02, true},
                                          {"metric VO 1 cm/s", 0.01, true},
                                          {"metric VO 0.5 cm/s", 0.005, true}};
+  enum class Lidar { kOdometry, kOdometryPositionsOnly, kMap };
+  const std::vector<std::pair<Lidar, const char*>> lidars = {
+      {Lidar::kOdometry, "odom."}, {Lidar::kOdometryPositionsOnly, "odom. p"}, {Lidar::kMap, "map"}};
   const std::vector<Method> methods = {{"lidar-only", MainFilterMode::kClassic, true, false},
                                        {"hybrid", MainFilterMode::kHybrid},
                                        {"centralized", MainFilterMode::kCentralized}};
   const std::vector<Fault> f = faults(duration);
   std::printf("trade-off: %d seeds (from %d) x %.0f s; mean horizontal error [m], medians over seeds; ratio = vs "
-              "lidar-only (target <= 0.5), blackout = the 20 s camera blackout's increase (target < 10 %%);\n"
-              "model = the blackout's cost at the centralised ratio if both errors were random walks\n\n",
-              seeds, base.first_seed, duration);
+              "lidar-only (target <= 0.5),\nblackout = the 20 s camera blackout's increase (target < 10 %%). LiDAR: "
+              "odom. = the scenario's odometry, odom. p = its velocity\nrows unused, map = bounded error (tau %g s, "
+              "sigma %g m). Models at the centralised ratio: walk = both errors random walks,\n1st = first-order "
+              "relaxation (D/T)(1/ratio - 1)\n\n",
+              seeds, base.first_seed, duration, base.map_tau, base.map_sigma);
   for (synthetic::Path path : {synthetic::Path::kZigzag, synthetic::Path::kCircle}) {
-    std::printf("%s path\n%-34s %-7s | %-6s %-6s %-6s | %-21s | %-21s | %s\n",
-                path == synthetic::Path::kZigzag ? "zigzag" : "circle", "VO", "LiDAR v", "lidar", "hybrid",
-                "centr.", "hybrid ratio/blackout", "centr. ratio/blackout", "model");
-    for (const Variant& v : variants) {
-      for (bool velocity_unused : {false, true}) {
+    std::printf("%s path\n%-34s %-7s | %-6s %-6s %-6s | %-21s | %-21s | %-8s %s\n",
+                path == synthetic::Path::kZigzag ? "zigzag" : "circle", "VO", "LiDAR", "lidar", "hybrid", "centr.",
+                "hybrid ratio/blackout", "centr. ratio/blackout", "walk", "1st");
+    for (const auto& [lidar, lidar_name] : lidars) {
+      for (const Variant& v : variants) {
         Options o = base;
         o.vo_noise = v.vo_noise;
         o.metric_velocity = v.metric;
-        if (velocity_unused) o.lidar_velocity_sigma = 10.0;
+        if (lidar == Lidar::kOdometryPositionsOnly) o.lidar_velocity_sigma = 10.0;
+        o.map_lidar = lidar == Lidar::kMap;
         double clean[3], blackout[3];
         for (int k = 0; k < 3; ++k) {
           clean[k] = run(methods[k], path, f[0], seeds, duration, o, nullptr).mean;
           blackout[k] = run(methods[k], path, f[1], seeds, duration, o, nullptr).mean;
         }
-        const auto both = [&](int k) {
-          const double ratio = clean[k] / clean[0], cost = blackout[k] / clean[k] - 1.0;
-          return std::pair{ratio, cost};
-        };
+        const auto both = [&](int k) { return std::pair{clean[k] / clean[0], blackout[k] / clean[k] - 1.0}; };
         const auto [hr, hc] = both(1);
         const auto [cr, cc] = both(2);
-        std::printf("%-34s %-7s | %6.3f %6.3f %6.3f | %5.2f / %+6.1f %% %-4s | %5.2f / %+6.1f %% %-4s | %+.1f %%\n",
-                    v.name, velocity_unused ? "unused" : "used", clean[0], clean[1], clean[2], hr, 100.0 * hc,
+        std::printf("%-34s %-7s | %6.3f %6.3f %6.3f | %5.2f / %+6.1f %% %-4s | %5.2f / %+6.1f %% %-4s | %+6.1f %% %+6.1f %%\n",
+                    v.name, lidar_name, clean[0], clean[1], clean[2], hr, 100.0 * hc,
                     hr <= 0.5 && hc < 0.1 ? "both" : "", cr, 100.0 * cc, cr <= 0.5 && cc < 0.1 ? "both" : "",
-                    100.0 * random_walk_blackout_cost(cr, duration, f[1].camera));
+                    100.0 * random_walk_blackout_cost(cr, duration, f[1].camera),
+                    100.0 * first_order_blackout_cost(cr, duration, f[1].camera));
       }
     }
     std::printf("\n");
