@@ -281,8 +281,8 @@ void mode_table(int seeds, double duration, const std::string& only, const Optio
   }
 }
 
-// What a 20 s camera blackout must cost when the VO gives the fused error a ratio ρ to the
-// LiDAR-only one and both errors are random walks (relative sensors: odometry and VO): variances
+// What a camera blackout costs when the VO gives the fused error a ratio ρ to the LiDAR-only one
+// and both errors are random walks (relative sensors: odometry and VO): variances
 // r t and r t / ρ²; inside the blackout the fused variance grows at the LiDAR-only rate, and what
 // it gains there stays, since no sensor left after it sees that stretch again. Returns the relative
 // increase of the run's mean error (mean of √variance over [0, T]).
@@ -302,20 +302,41 @@ double random_walk_blackout_cost(double rho, double duration, const synthetic::W
 // The blackout's cost if the fused error relaxed to the LiDAR-only error and back with one time
 // constant: the extra error integrated over time is then the gap times the blackout's length
 // whatever the time constant, a fraction (D / T)(1/ρ − 1) of the run's mean (when the run outlasts
-// the recovery). A floor for bounded errors: the VO has no absolute position, so only the LiDAR
-// removes an error gained while the camera is blind, and the fused filter, which has the better
-// prediction, trusts the LiDAR's position less than the LiDAR-only filter does.
+// the recovery). Expected to be a floor whenever the VO helps: the VO has no absolute position, so
+// only the LiDAR removes an error gained while the camera is blind, and the fused filter, which has
+// the better prediction, trusts the LiDAR's position less than the LiDAR-only filter does, so it
+// removes that error no faster than it was gained.
 double first_order_blackout_cost(double rho, double duration, const synthetic::Window& blackout) {
   return blackout.duration / duration * (1.0 / rho - 1.0);
+}
+
+// One row of the trade-off: LiDAR-only, hybrid and centralised means without a fault, the
+// ratio and blackout cost of the hybrid and of the centralised EKF ("both" when a filter meets the
+// two targets), and the two models' costs at the centralised ratio.
+void trade_off_row(synthetic::Path path, int seeds, double duration, const Options& o) {
+  const std::vector<Method> methods = {{"lidar-only", MainFilterMode::kClassic, true, false},
+                                       {"hybrid", MainFilterMode::kHybrid},
+                                       {"centralized", MainFilterMode::kCentralized}};
+  const std::vector<Fault> f = faults(duration);
+  double clean[3], blackout[3];
+  for (int k = 0; k < 3; ++k) {
+    clean[k] = run(methods[k], path, f[0], seeds, duration, o, nullptr).mean;
+    blackout[k] = run(methods[k], path, f[1], seeds, duration, o, nullptr).mean;
+  }
+  const auto both = [&](int k) { return std::pair{clean[k] / clean[0], blackout[k] / clean[k] - 1.0}; };
+  const auto [hr, hc] = both(1);
+  const auto [cr, cc] = both(2);
+  std::printf("%6.3f %6.3f %6.3f | %5.2f / %+6.1f %% %-4s | %5.2f / %+6.1f %% %-4s | %+6.1f %% %+6.1f %%\n", clean[0],
+              clean[1], clean[2], hr, 100.0 * hc, hr <= 0.5 && hc < 0.1 ? "both" : "", cr, 100.0 * cc,
+              cr <= 0.5 && cc < 0.1 ? "both" : "", 100.0 * random_walk_blackout_cost(cr, duration, f[1].camera),
+              100.0 * first_order_blackout_cost(cr, duration, f[1].camera));
 }
 
 // The two targets "hybrid ≤ 0.5 × LiDAR-only" and "a 20 s camera blackout costs < 10 %" against
 // each other, the VO made better step by step, with three LiDARs: the scenario's odometry with its
 // velocity rows used; the same with them unused (σ 10 m/s: a pose-differencing odometry such as
 // ours, whose velocity says nothing its positions do not); and a map-based localisation of bounded
-// error (--map-lidar's model, τ 5 s, σ 0.1 m unless given). For each: LiDAR-only, hybrid and
-// centralised means, the ratio and blackout cost of the hybrid and of the centralised EKF, and the
-// two models' costs at the centralised ratio.
+// error (--map-lidar's model, τ 5 s, σ 0.1 m unless given); a row each (trade_off_row).
 void trade_off(int seeds, double duration, const Options& base) {
   struct Variant {
     const char* name;
@@ -330,10 +351,6 @@ void trade_off(int seeds, double duration, const Options& base) {
   enum class Lidar { kOdometry, kOdometryPositionsOnly, kMap };
   const std::vector<std::pair<Lidar, const char*>> lidars = {
       {Lidar::kOdometry, "odom."}, {Lidar::kOdometryPositionsOnly, "odom. p"}, {Lidar::kMap, "map"}};
-  const std::vector<Method> methods = {{"lidar-only", MainFilterMode::kClassic, true, false},
-                                       {"hybrid", MainFilterMode::kHybrid},
-                                       {"centralized", MainFilterMode::kCentralized}};
-  const std::vector<Fault> f = faults(duration);
   std::printf("trade-off: %d seeds (from %d) x %.0f s; mean horizontal error [m], medians over seeds; ratio = vs "
               "lidar-only (target <= 0.5),\nblackout = the 20 s camera blackout's increase (target < 10 %%). LiDAR: "
               "odom. = the scenario's odometry, odom. p = its velocity\nrows unused, map = bounded error (tau %g s, "
@@ -351,19 +368,8 @@ void trade_off(int seeds, double duration, const Options& base) {
         o.metric_velocity = v.metric;
         if (lidar == Lidar::kOdometryPositionsOnly) o.lidar_velocity_sigma = 10.0;
         o.map_lidar = lidar == Lidar::kMap;
-        double clean[3], blackout[3];
-        for (int k = 0; k < 3; ++k) {
-          clean[k] = run(methods[k], path, f[0], seeds, duration, o, nullptr).mean;
-          blackout[k] = run(methods[k], path, f[1], seeds, duration, o, nullptr).mean;
-        }
-        const auto both = [&](int k) { return std::pair{clean[k] / clean[0], blackout[k] / clean[k] - 1.0}; };
-        const auto [hr, hc] = both(1);
-        const auto [cr, cc] = both(2);
-        std::printf("%-34s %-7s | %6.3f %6.3f %6.3f | %5.2f / %+6.1f %% %-4s | %5.2f / %+6.1f %% %-4s | %+6.1f %% %+6.1f %%\n",
-                    v.name, lidar_name, clean[0], clean[1], clean[2], hr, 100.0 * hc,
-                    hr <= 0.5 && hc < 0.1 ? "both" : "", cr, 100.0 * cc, cr <= 0.5 && cc < 0.1 ? "both" : "",
-                    100.0 * random_walk_blackout_cost(cr, duration, f[1].camera),
-                    100.0 * first_order_blackout_cost(cr, duration, f[1].camera));
+        std::printf("%-34s %-7s | ", v.name, lidar_name);
+        trade_off_row(path, seeds, duration, o);
       }
     }
     std::printf("\n");
