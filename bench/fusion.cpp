@@ -302,10 +302,8 @@ double random_walk_blackout_cost(double rho, double duration, const synthetic::W
 // The blackout's cost if the fused error relaxed to the LiDAR-only error and back with one time
 // constant: the extra error integrated over time is then the gap times the blackout's length
 // whatever the time constant, a fraction (D / T)(1/ρ − 1) of the run's mean (when the run outlasts
-// the recovery). Expected to be a floor whenever the VO helps: the VO has no absolute position, so
-// only the LiDAR removes an error gained while the camera is blind, and the fused filter, which has
-// the better prediction, trusts the LiDAR's position less than the LiDAR-only filter does, so it
-// removes that error no faster than it was gained.
+// the recovery). An estimate, not a bound: the exact linear-Gaussian check (bench_fusion_targets)
+// finds configurations on either side of it.
 double first_order_blackout_cost(double rho, double duration, const synthetic::Window& blackout) {
   return blackout.duration / duration * (1.0 / rho - 1.0);
 }
