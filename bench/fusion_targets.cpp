@@ -18,6 +18,7 @@
 //   build/bench/bench_fusion_targets
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
