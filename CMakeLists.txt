@@ -30,7 +30,7 @@ fednav_module(io       PUBLIC fednav_core fednav_cloud PRIVATE yaml-cpp fmt::fmt
 fednav_module(sim      PUBLIC fednav_io PRIVATE embree)
 fednav_module(features PUBLIC fednav_cloud)
 fednav_module(registration PUBLIC fednav_features fednav_cloud)
-fednav_module(lidar    PUBLIC fednav_registration)
+fednav_module(lidar    PUBLIC fednav_registration PRIVATE fmt::fmt)
 fednav_module(vision   PUBLIC fednav_core PRIVATE ${OpenCV_LIBS})
 fednav_module(ins      PUBLIC fednav_core)
 fednav_module(fusion   PUBLIC fednav_ins)

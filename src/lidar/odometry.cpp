@@ -1,5 +1,7 @@
 #include <fednav/lidar/odometry.hpp>
 
+#include "lidar/relocalise.hpp"
+
 #include <fednav/core/cpu_time.hpp>
 #include <fednav/core/error.hpp>
 #include <fednav/lidar/deskew.hpp>
@@ -29,6 +31,12 @@ void check(const OdometryConfig& c) {
       !(c.threshold.min_motion >= 0.0)) {
     fail("threshold settings out of range");
   }
+  const RelocalisationConfig& r = c.relocalisation;
+  if (!(r.max_gap > 0.0) || !(r.sigma_factor > 0.0) || !(r.typical_range > 0.0) || !(r.max_global_offset > 0.0))
+    fail("relocalisation: max_gap, sigma_factor, typical_range and max_global_offset must be positive");
+  if (!(r.min_search_distance > 0.0) || !(r.max_search_distance >= r.min_search_distance))
+    fail("relocalisation: need 0 < min_search_distance <= max_search_distance");
+  if (!(r.min_fitness >= 0.0 && r.min_fitness <= 1.0)) fail("relocalisation: min_fitness must be in [0, 1]");
 }
 
 std::vector<Eigen::Vector3d> transformed(const std::vector<Eigen::Vector3d>& points, const SE3& T) {
@@ -37,53 +45,6 @@ std::vector<Eigen::Vector3d> transformed(const std::vector<Eigen::Vector3d>& poi
   for (std::size_t i = 0; i < points.size(); ++i) out[i] = R * points[i] + T.translation();
   return out;
 }
-
-}  // namespace
-
-struct Odometry::Impl {
-  OdometryConfig config;
-  SE3 T_body_lidar;
-  SE3 T_world_body0;
-  VoxelMap map;
-  AdaptiveThreshold threshold;
-  bool started = false;       // a scan has been processed
-  Time last_time = 0.0;
-  SE3 last_pose;              // T_world_body at last_time
-  Vector6d twist = Vector6d::Zero();  // body twist per second, for the constant-velocity model
-  double span = 0.0;          // time span of the last sweep with points (s)
-  SE3 last_map_pose;          // T_world_body of the last scan added to the map
-
-  Impl(const OdometryConfig& c, const SE3& T_bl, const SE3& T0)
-      : config(c), T_body_lidar(T_bl), T_world_body0(T0), map(c.map), threshold(c.threshold, c.max_range) {}
-
-  // Σ = scale · σ² H⁻¹ with the eigenvalues of H floored (an unconstrained direction gets a large,
-  // finite variance), plus the configured floors.
-  [[nodiscard]] Matrix6d covariance(const ScanToMapResult& r) const {
-    Eigen::SelfAdjointEigenSolver<Matrix6d> eig(r.information);
-    const double floor = std::max(eig.eigenvalues().maxCoeff(), 1.0) * 1e-12;
-    const Vector6d inv = eig.eigenvalues().cwiseMax(floor).cwiseInverse();
-    Matrix6d P = config.covariance_scale * r.residual_variance * eig.eigenvectors() * inv.asDiagonal() *
-                 eig.eigenvectors().transpose();
-    P = 0.5 * (P + P.transpose());
-    P.diagonal().head<3>().array() += config.min_position_sigma * config.min_position_sigma;
-    P.diagonal().tail<3>().array() += config.min_rotation_sigma * config.min_rotation_sigma;
-    for (const Eigen::Vector3d& v : r.held_directions) {
-      P.topLeftCorner<3, 3>() += config.degenerate_sigma * config.degenerate_sigma * v * v.transpose();
-    }
-    return P;
-  }
-};
-
-Odometry::Odometry(const OdometryConfig& config, const SE3& T_body_lidar, const SE3& T_world_body0) {
-  check(config);
-  impl_ = std::make_unique<Impl>(config, T_body_lidar, T_world_body0);
-}
-
-Odometry::~Odometry() = default;
-Odometry::Odometry(Odometry&&) noexcept = default;
-Odometry& Odometry::operator=(Odometry&&) noexcept = default;
-
-namespace {
 
 // The largest finite point time offset of a sweep; nothing when it has no points.
 std::optional<double> sweep_span(const LidarScan& scan) {
@@ -94,7 +55,264 @@ std::optional<double> sweep_span(const LidarScan& scan) {
   return span;
 }
 
+// The scan prepared for registration: the guess and the de-skewed, subsampled points.
+struct PreparedScan {
+  double dt = 0.0;                      // s since the previous scan (0 at the first)
+  SE3 T_predicted;                      // the guess
+  Vector6d sweep_twist = Vector6d::Zero();
+  double search_distance = 0.0;         // m, the prediction's 3σ displacement at typical range
+  std::vector<Eigen::Vector3d> frame;   // what enters the map (body frame)
+  std::vector<Eigen::Vector3d> source;  // what is registered (body frame)
+};
+
 }  // namespace
+
+struct Odometry::Impl {
+  OdometryConfig config;
+  SE3 T_body_lidar;
+  SE3 T_world_body0;
+  VoxelMap map;
+  AdaptiveThreshold threshold;
+  bool started = false;       // a scan has been processed
+  bool lost = false;          // the last scan with points failed to register
+  Time last_time = 0.0;
+  SE3 last_pose;              // T_world_body at last_time
+  Time last_registered_time = 0.0;
+  Vector6d twist = Vector6d::Zero();  // body twist per second, for the constant-velocity model
+  double span = 0.0;          // time span of the last sweep with points (s)
+  SE3 last_map_pose;          // T_world_body of the last scan added to the map
+
+  Impl(const OdometryConfig& c, const SE3& T_bl, const SE3& T0)
+      : config(c), T_body_lidar(T_bl), T_world_body0(T0), map(c.map), threshold(c.threshold, c.max_range) {}
+
+  OdometryResult process(const LidarScan& scan, const MotionPrediction* prediction);
+
+ private:
+  [[nodiscard]] SE3 guess(double dt, const MotionPrediction* prediction) const;
+  [[nodiscard]] PreparedScan prepare(const TimedPoints& points, double dt, const MotionPrediction* prediction,
+                                     double reference_offset) const;
+  [[nodiscard]] bool needs_relocalisation(const PreparedScan& scan) const;
+  [[nodiscard]] bool accepted(const ScanToMapResult& reg) const;
+  void initialise_map(OdometryResult& result) const;
+  bool register_to_map(const PreparedScan& scan, OdometryResult& result, std::string& why);
+  OdometryResult& reject(OdometryResult& result, const PreparedScan& scan, OdometryOutcome outcome,
+                         const std::string& why, double cpu0);
+  void accept(OdometryResult& result, const PreparedScan& scan, const SE3& T_estimated, double cpu0);
+  [[nodiscard]] Matrix6d covariance(const ScanToMapResult& r) const;
+};
+
+// Σ = scale · σ² H⁻¹ with the eigenvalues of H floored (an unconstrained direction gets a large,
+// finite variance), plus the configured floors.
+Matrix6d Odometry::Impl::covariance(const ScanToMapResult& r) const {
+  Eigen::SelfAdjointEigenSolver<Matrix6d> eig(r.information);
+  const double floor = std::max(eig.eigenvalues().maxCoeff(), 1.0) * 1e-12;
+  const Vector6d inv = eig.eigenvalues().cwiseMax(floor).cwiseInverse();
+  Matrix6d P = config.covariance_scale * r.residual_variance * eig.eigenvectors() * inv.asDiagonal() *
+               eig.eigenvectors().transpose();
+  P = 0.5 * (P + P.transpose());
+  P.diagonal().head<3>().array() += config.min_position_sigma * config.min_position_sigma;
+  P.diagonal().tail<3>().array() += config.min_rotation_sigma * config.min_rotation_sigma;
+  for (const Eigen::Vector3d& v : r.held_directions) {
+    P.topLeftCorner<3, 3>() += config.degenerate_sigma * config.degenerate_sigma * v * v.transpose();
+  }
+  return P;
+}
+
+// The prediction given, else constant velocity; the initial pose at the first scan.
+SE3 Odometry::Impl::guess(double dt, const MotionPrediction* prediction) const {
+  if (prediction) return prediction->T_world_body;
+  if (started) return last_pose * SE3::exp(dt * twist);
+  return T_world_body0;
+}
+
+PreparedScan Odometry::Impl::prepare(const TimedPoints& points, double dt, const MotionPrediction* prediction,
+                                     double reference_offset) const {
+  const OdometryConfig& c = config;
+  PreparedScan s;
+  s.dt = dt;
+  s.T_predicted = guess(dt, prediction);
+  // The motion over this sweep: the caller's twist, else that from the last pose to the guess.
+  if (prediction && prediction->twist_body) {
+    s.sweep_twist = *prediction->twist_body;
+  } else if (started) {
+    s.sweep_twist = body_twist(last_pose, s.T_predicted, dt);
+  }
+  if (prediction) {
+    const RelocalisationConfig& r = c.relocalisation;
+    s.search_distance = r.sigma_factor * (prediction->position_sigma + prediction->rotation_sigma * r.typical_range);
+  }
+  const std::vector<Eigen::Vector3d> body =
+      deskew(points.points, points.times, T_body_lidar, c.deskew ? s.sweep_twist : Vector6d::Zero(), reference_offset);
+  s.frame = voxel_subsample(body, c.frame_voxel_size);
+  s.source = voxel_subsample(s.frame, c.registration_voxel_size);
+  return s;
+}
+
+// After a gap, a failure, or a prediction too uncertain for the tracking threshold.
+bool Odometry::Impl::needs_relocalisation(const PreparedScan& scan) const {
+  if (lost) return true;
+  if (started && scan.dt > 0.0 && scan.T_predicted.translation().allFinite()) {
+    const Time since = (last_time + scan.dt) - last_registered_time;
+    if (since > config.relocalisation.max_gap) return true;
+  }
+  return scan.search_distance > threshold.threshold();
+}
+
+bool Odometry::Impl::accepted(const ScanToMapResult& reg) const {
+  return reg.ok && reg.fitness >= config.relocalisation.min_fitness;
+}
+
+void Odometry::Impl::initialise_map(OdometryResult& result) const {
+  result.outcome = OdometryOutcome::kMapInitialised;
+  result.status = "ok: map initialised";
+  result.covariance.setZero();
+  result.covariance.diagonal().head<3>().setConstant(config.min_position_sigma * config.min_position_sigma);
+  result.covariance.diagonal().tail<3>().setConstant(config.min_rotation_sigma * config.min_rotation_sigma);
+  result.degeneracy = 1.0;
+}
+
+// Tracking from the guess, and re-localisation when tracking is not possible or fails its checks.
+// Fills the registration's part of `result`; false (with `why`) when nothing was accepted.
+bool Odometry::Impl::register_to_map(const PreparedScan& scan, OdometryResult& result, std::string& why) {
+  const ScanToMapConfig& icp = config.icp;
+  const double tracking_distance = threshold.threshold();
+  result.correspondence_distance = tracking_distance;
+  std::optional<ScanToMapResult> reg;
+  OdometryOutcome outcome = OdometryOutcome::kTracked;
+  if (!needs_relocalisation(scan)) {
+    ScanToMapResult tracked = register_scan(scan.source, map, scan.T_predicted, tracking_distance, icp);
+    if (accepted(tracked)) {
+      reg = std::move(tracked);
+    } else {
+      why = tracked.ok ? "tracking: " + std::to_string(tracked.fitness) + " of the points paired" : tracked.failure;
+    }
+  }
+  if (!reg) {
+    const double wide = std::clamp(std::max(scan.search_distance, 2.0 * tracking_distance),
+                                   config.relocalisation.min_search_distance, config.relocalisation.max_search_distance);
+    Relocalisation found = relocalise(scan.source, map, scan.T_predicted, wide, tracking_distance, config);
+    if (!found.result || !accepted(*found.result)) {
+      why += (why.empty() ? "" : "; ") + found.failure;
+      return false;
+    }
+    reg = std::move(*found.result);
+    outcome = found.global ? OdometryOutcome::kRelocalisedGlobal : OdometryOutcome::kRelocalised;
+  }
+  result.outcome = outcome;
+  result.T_world_body = reg->T_world_body;
+  result.iterations = reg->iterations;
+  result.correspondences = reg->correspondences;
+  result.planar_correspondences = reg->planar;
+  result.covariance = covariance(*reg);
+  result.degeneracy_detail = reg->degeneracy;
+  const Eigen::Vector3d& l = reg->degeneracy.translation_eigenvalues;
+  result.degeneracy = l(2) > 0.0 ? l(0) / l(2) : 0.0;
+  result.degenerate = !reg->degeneracy_reason.empty();
+  result.status = outcome == OdometryOutcome::kTracked ? "ok" : std::string("ok: ") + to_string(outcome);
+  if (result.degenerate) result.status += ", " + reg->degeneracy_reason;
+  if (!reg->converged) result.status += " (iteration cap reached)";
+  // Only a tracking correction measures how good the motion model is.
+  if (outcome == OdometryOutcome::kTracked) {
+    const double motion = started ? (last_pose.inverse() * reg->T_world_body).translation().norm() : 0.0;
+    threshold.update(scan.T_predicted.inverse() * reg->T_world_body, motion);
+  }
+  return true;
+}
+
+// Keep predicting: the state moves on to the guess, the map is left alone.
+OdometryResult& Odometry::Impl::reject(OdometryResult& result, const PreparedScan& scan, OdometryOutcome outcome,
+                                       const std::string& why, double cpu0) {
+  result.T_world_body = scan.T_predicted;
+  result.velocity_world = scan.T_predicted.rotation() * scan.sweep_twist.head<3>();
+  result.outcome = outcome;
+  result.status = why;
+  result.covariance = Matrix6d::Identity();
+  if (started) twist = scan.sweep_twist;
+  last_pose = scan.T_predicted;
+  last_time = result.time;
+  started = true;
+  result.map_points = map.num_points();
+  result.seconds = thread_cpu_seconds() - cpu0;
+  return result;
+}
+
+// The map takes the scan after enough motion since the last one it took (see
+// map_update_distance); the first scan always (the map is empty then).
+void Odometry::Impl::accept(OdometryResult& result, const PreparedScan& scan, const SE3& T_estimated, double cpu0) {
+  const OdometryConfig& c = config;
+  const SE3 since_map = last_map_pose.inverse() * T_estimated;
+  if (map.empty() || since_map.translation().norm() >= c.map_update_distance ||
+      since_map.rotation().angle() >= c.map_update_angle) {
+    map.add(transformed(scan.frame, T_estimated));
+    last_map_pose = T_estimated;
+  }
+  map.crop(T_estimated.translation());
+  if (started && scan.dt > 0.0) {
+    twist = body_twist(last_pose, T_estimated, scan.dt);
+    result.velocity_world = (T_estimated.translation() - last_pose.translation()) / scan.dt;
+    result.velocity_valid = !lost && result.time - last_registered_time <= c.relocalisation.max_gap;
+  }
+  last_pose = T_estimated;
+  last_time = result.time;
+  last_registered_time = result.time;
+  started = true;
+  lost = false;
+  result.T_world_body = T_estimated;
+  result.valid = true;
+  result.map_points = map.num_points();
+  result.seconds = thread_cpu_seconds() - cpu0;
+}
+
+OdometryResult Odometry::Impl::process(const LidarScan& scan, const MotionPrediction* prediction) {
+  const double cpu0 = thread_cpu_seconds();
+  const OdometryConfig& c = config;
+  OdometryResult result;
+  if (const std::optional<double> s = sweep_span(scan)) span = *s;
+  const double reference_offset = c.reference_fraction * span;
+  result.time = scan.time + reference_offset;
+  if (started && !(result.time > last_time)) {
+    result.T_world_body = last_pose;
+    result.outcome = OdometryOutcome::kNotAfterPrevious;
+    result.status = "scan time " + std::to_string(result.time) + " s is not after the previous scan's " +
+                    std::to_string(last_time) + " s";
+    result.seconds = thread_cpu_seconds() - cpu0;
+    return result;
+  }
+  const double dt = started ? result.time - last_time : 0.0;
+  const TimedPoints points = scan_points(scan, c.min_range, c.max_range);
+  result.input_points = points.points.size();
+  const PreparedScan prepared = prepare(points, dt, prediction, reference_offset);
+  if (points.points.size() < c.min_points) {
+    return reject(result, prepared, OdometryOutcome::kTooFewPoints,
+                  "too few points: " + std::to_string(points.points.size()) + " returns within " +
+                      std::to_string(c.min_range) + "-" + std::to_string(c.max_range) + " m (" +
+                      std::to_string(scan.points.size()) + " in the scan), need " + std::to_string(c.min_points),
+                  cpu0);
+  }
+  result.registered_points = prepared.source.size();
+  SE3 T_estimated = prepared.T_predicted;
+  if (map.empty()) {
+    initialise_map(result);
+  } else {
+    std::string why;
+    if (!register_to_map(prepared, result, why)) {
+      lost = true;
+      return reject(result, prepared, OdometryOutcome::kFailed, "registration failed: " + why, cpu0);
+    }
+    T_estimated = result.T_world_body;
+  }
+  accept(result, prepared, T_estimated, cpu0);
+  return result;
+}
+
+Odometry::Odometry(const OdometryConfig& config, const SE3& T_body_lidar, const SE3& T_world_body0) {
+  check(config);
+  impl_ = std::make_unique<Impl>(config, T_body_lidar, T_world_body0);
+}
+
+Odometry::~Odometry() = default;
+Odometry::Odometry(Odometry&&) noexcept = default;
+Odometry& Odometry::operator=(Odometry&&) noexcept = default;
 
 Time Odometry::reference_time(const LidarScan& scan) const {
   return scan.time + impl_->config.reference_fraction * sweep_span(scan).value_or(impl_->span);
@@ -104,110 +322,27 @@ std::vector<Eigen::Vector3d> Odometry::map_points() const { return impl_->map.po
 const OdometryConfig& Odometry::config() const { return impl_->config; }
 
 OdometryResult Odometry::process(const LidarScan& scan, const std::optional<SE3>& predicted_T_world_body) {
-  const double cpu0 = thread_cpu_seconds();
-  Impl& m = *impl_;
-  const OdometryConfig& c = m.config;
-  OdometryResult result;
-  const std::optional<double> span = sweep_span(scan);
-  if (span) m.span = *span;
-  const double reference_offset = c.reference_fraction * m.span;
-  result.time = scan.time + reference_offset;
+  if (!predicted_T_world_body) return impl_->process(scan, nullptr);
+  MotionPrediction prediction;
+  prediction.T_world_body = *predicted_T_world_body;
+  return impl_->process(scan, &prediction);
+}
 
-  if (m.started && !(result.time > m.last_time)) {
-    result.T_world_body = m.last_pose;
-    result.status = "scan time " + std::to_string(result.time) + " s is not after the previous scan's " +
-                    std::to_string(m.last_time) + " s";
-    result.seconds = thread_cpu_seconds() - cpu0;
-    return result;
-  }
-  const double dt = m.started ? result.time - m.last_time : 0.0;
+OdometryResult Odometry::process(const LidarScan& scan, const MotionPrediction& prediction) {
+  return impl_->process(scan, &prediction);
+}
 
-  // The guess: the prediction given, else constant velocity; the initial pose at the first scan.
-  SE3 T_predicted = m.T_world_body0;
-  if (predicted_T_world_body) {
-    T_predicted = *predicted_T_world_body;
-  } else if (m.started) {
-    T_predicted = m.last_pose * SE3::exp(dt * m.twist);
+const char* to_string(OdometryOutcome outcome) {
+  switch (outcome) {
+    case OdometryOutcome::kTracked: return "tracked";
+    case OdometryOutcome::kMapInitialised: return "map initialised";
+    case OdometryOutcome::kRelocalised: return "relocalised";
+    case OdometryOutcome::kRelocalisedGlobal: return "relocalised globally";
+    case OdometryOutcome::kTooFewPoints: return "too few points";
+    case OdometryOutcome::kNotAfterPrevious: return "not after the previous scan";
+    case OdometryOutcome::kFailed: return "failed";
   }
-  // The motion over this sweep: that from the last pose to the guess (constant velocity).
-  const Vector6d sweep_twist = m.started ? body_twist(m.last_pose, T_predicted, dt) : Vector6d::Zero();
-
-  // Keep predicting: the state moves on to the guess, the map is left alone.
-  auto reject = [&](const std::string& why) {
-    result.T_world_body = T_predicted;
-    result.velocity_world = T_predicted.rotation() * sweep_twist.head<3>();
-    result.status = why;
-    result.covariance = Matrix6d::Identity();
-    if (m.started) m.twist = sweep_twist;
-    m.last_pose = T_predicted;
-    m.last_time = result.time;
-    m.started = true;
-    result.map_points = m.map.num_points();
-    result.seconds = thread_cpu_seconds() - cpu0;
-    return result;
-  };
-
-  const TimedPoints points = scan_points(scan, c.min_range, c.max_range);
-  result.input_points = points.points.size();
-  if (points.points.size() < c.min_points) {
-    return reject("too few points: " + std::to_string(points.points.size()) + " returns within " +
-                  std::to_string(c.min_range) + "-" + std::to_string(c.max_range) + " m (" +
-                  std::to_string(scan.points.size()) + " in the scan), need " + std::to_string(c.min_points));
-  }
-  const std::vector<Eigen::Vector3d> body =
-      deskew(points.points, points.times, m.T_body_lidar, c.deskew ? sweep_twist : Vector6d::Zero(), reference_offset);
-  const std::vector<Eigen::Vector3d> frame = voxel_subsample(body, c.frame_voxel_size);
-  const std::vector<Eigen::Vector3d> source = voxel_subsample(frame, c.registration_voxel_size);
-  result.registered_points = source.size();
-
-  SE3 T_estimated = T_predicted;
-  if (m.map.empty()) {
-    // The first usable scan defines the map at the guess.
-    result.status = "ok: map initialised";
-    result.covariance.setZero();
-    result.covariance.diagonal().head<3>().setConstant(c.min_position_sigma * c.min_position_sigma);
-    result.covariance.diagonal().tail<3>().setConstant(c.min_rotation_sigma * c.min_rotation_sigma);
-    result.degeneracy = 1.0;
-  } else {
-    result.correspondence_distance = m.threshold.threshold();
-    const ScanToMapResult reg = register_scan(source, m.map, T_predicted, result.correspondence_distance, c.icp);
-    result.iterations = reg.iterations;
-    result.correspondences = reg.correspondences;
-    result.planar_correspondences = reg.planar;
-    if (!reg.ok) return reject("registration failed: " + reg.failure);
-    T_estimated = reg.T_world_body;
-    const double motion = m.started ? (m.last_pose.inverse() * T_estimated).translation().norm() : 0.0;
-    m.threshold.update(T_predicted.inverse() * T_estimated, motion);
-    result.covariance = m.covariance(reg);
-    result.degeneracy_detail = reg.degeneracy;
-    const Eigen::Vector3d& l = reg.degeneracy.translation_eigenvalues;
-    result.degeneracy = l(2) > 0.0 ? l(0) / l(2) : 0.0;
-    result.degenerate = !reg.degeneracy_reason.empty();
-    result.status = result.degenerate ? "ok, " + reg.degeneracy_reason : "ok";
-    if (!reg.converged) result.status += " (iteration cap reached)";
-  }
-
-  // The map takes the scan after enough motion since the last one it took (see
-  // map_update_distance); the first scan always (the map is empty then).
-  const SE3 since_map = m.last_map_pose.inverse() * T_estimated;
-  if (m.map.empty() || since_map.translation().norm() >= c.map_update_distance ||
-      since_map.rotation().angle() >= c.map_update_angle) {
-    m.map.add(transformed(frame, T_estimated));
-    m.last_map_pose = T_estimated;
-  }
-  m.map.crop(T_estimated.translation());
-  if (m.started) {
-    m.twist = body_twist(m.last_pose, T_estimated, dt);
-    result.velocity_world = (T_estimated.translation() - m.last_pose.translation()) / dt;
-  }
-  m.last_pose = T_estimated;
-  m.last_time = result.time;
-  m.started = true;
-  result.T_world_body = T_estimated;
-  result.valid = true;
-  result.map_points = m.map.num_points();
-  result.seconds = thread_cpu_seconds() - cpu0;
-  return result;
+  return "?";
 }
 
 }  // namespace fednav::lidar

@@ -21,8 +21,33 @@ std::optional<NavState> groundtruth_at(const io::Dataset& dataset, Time t) {
   return s;
 }
 
+namespace {
+
+// Without an IMU: the pose of the ground truth (else the origin) just before the first scan or
+// image, which the odometries then start from.
+InitialState start_without_imu(const io::Dataset& dataset) {
+  std::optional<Time> first;
+  for (const auto* index : {&dataset.lidar_index(), &dataset.camera_index()})
+    if (!index->empty()) first = std::min(first.value_or(index->front().time), index->front().time);
+  if (!first) throw Error(dataset.root() + ": the dataset has no IMU samples, LiDAR scans or camera images");
+  InitialState out;
+  out.state.time = *first - 1e-6;
+  out.heading_source = "none (yaw 0)";
+  out.position_source = "origin";
+  if (!dataset.groundtruth().empty()) {
+    const auto gt = groundtruth_at(dataset, *first);
+    const NavState start = gt ? *gt : dataset.groundtruth().front();
+    out.state.R_nav_body = start.T_world_body.rotation();
+    out.state.p_nav = start.T_world_body.translation();
+    out.heading_source = out.position_source = "groundtruth";
+  }
+  return out;
+}
+
+}  // namespace
+
 InitialState initial_state(const io::Dataset& dataset, const ins::StillDetectorConfig& still) {
-  if (dataset.imu().empty()) throw Error(dataset.root() + ": the dataset has no IMU samples (imu0/data.csv)");
+  if (dataset.imu().empty()) return start_without_imu(dataset);
   ins::AlignmentConfig config;
   config.still = still;
   if (dataset.sensors().imu) config.still.gravity = dataset.sensors().imu->gravity;

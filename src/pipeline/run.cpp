@@ -1,11 +1,8 @@
 #include <fednav/core/error.hpp>
 #include <fednav/fusion/main_filter.hpp>
 #include <fednav/io/trajectory_io.hpp>
-#include <fednav/pipeline/filter_runs.hpp>
 #include <fednav/pipeline/initial_state.hpp>
 #include <fednav/pipeline/run.hpp>
-#include <fednav/vision/direct_odometry.hpp>
-#include <fednav/vision/orb_odometry.hpp>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -17,10 +14,6 @@
 namespace fednav::pipeline {
 namespace {
 
-bool wants(const RunConfig& config, const std::function<bool(Method)>& predicate) {
-  return std::any_of(config.methods.begin(), config.methods.end(), predicate);
-}
-
 fusion::MainFilterMode filter_mode(Method method, const RunConfig& config) {
   switch (method) {
     case Method::kFederated: return fusion::parse_main_filter_mode(config.federated_mode);
@@ -30,47 +23,84 @@ fusion::MainFilterMode filter_mode(Method method, const RunConfig& config) {
   }
 }
 
-// The front ends' outputs, computed once.
-struct FrontEnds {
-  std::optional<LidarRun> lidar;
-  std::optional<VisualRun> direct, orb;
-  std::optional<FilterRun> free_ins;
+// The sensors of a dataset as the navigator takes them.
+SensorRig sensor_rig(const io::Dataset& dataset) {
+  SensorRig rig;
+  const io::SensorsInfo& s = dataset.sensors();
+  if (s.lidar) rig.T_body_lidar = s.lidar->T_body_sensor;
+  if (s.camera) {
+    rig.T_body_camera = s.camera->T_body_sensor;
+    vision::PinholeCamera camera;
+    camera.width = s.camera->width;
+    camera.height = s.camera->height;
+    camera.fx = s.camera->fx;
+    camera.fy = s.camera->fy;
+    camera.cx = s.camera->cx;
+    camera.cy = s.camera->cy;
+    camera.distortion = s.camera->distortion;
+    rig.camera = camera;
+  }
+  return rig;
+}
+
+// The IMU's rate, gravity and noise figures from the dataset's sensors.yaml (the defaults' MPU-9250
+// figures where it gives none).
+void apply_imu_info(const io::Dataset& dataset, fusion::NavigatorConfig& config) {
+  const auto& imu = dataset.sensors().imu;
+  if (!imu) return;
+  config.strapdown.nominal_period = 1.0 / imu->rate_hz;
+  config.strapdown.frame.gravity_constant = imu->gravity;
+  if (imu->gyroscope_noise_density > 0.0) config.imu_noise.gyro_noise_density = imu->gyroscope_noise_density;
+  if (imu->accelerometer_noise_density > 0.0) config.imu_noise.accel_noise_density = imu->accelerometer_noise_density;
+  if (imu->gyroscope_random_walk > 0.0) config.imu_noise.gyro_bias_random_walk = imu->gyroscope_random_walk;
+  if (imu->accelerometer_random_walk > 0.0) config.imu_noise.accel_bias_random_walk = imu->accelerometer_random_walk;
+}
+
+// Seconds of recording: the IMU's span, else the longest span of the scans or images.
+double dataset_duration(const io::Dataset& dataset) {
+  if (dataset.imu().size() >= 2) return dataset.imu().back().time - dataset.imu().front().time;
+  double span = 0.0;
+  for (const auto* index : {&dataset.lidar_index(), &dataset.camera_index()})
+    if (index->size() >= 2) span = std::max(span, index->back().time - index->front().time);
+  return span;
+}
+
+// One method in the making: its navigator and what it records.
+struct MethodState {
+  MethodRun run;
+  std::unique_ptr<Navigator> navigator;
+  double output_rate = 20.0;
 };
 
-Progress stage(const StageProgress& progress, const std::string& name) {
-  if (!progress) return nullptr;
-  return [progress, name](double f) { progress(name, f); };
+void record(Trajectory& trajectory, const NavigatorOutput& out, double rate) {
+  if (!trajectory.empty() && out.time - trajectory.times().back() < 1.0 / rate - 1e-9) return;
+  if (!trajectory.empty() && !(out.time > trajectory.times().back())) return;
+  if (!out.state.T_world_body.translation().allFinite()) return;
+  trajectory.push_back(out.time, out.state.T_world_body);
 }
 
-FrontEnds run_front_ends(const io::Dataset& dataset, const RunConfig& config, const InitialState& init,
-                         const StageProgress& progress, std::vector<std::string>& notes) {
-  FrontEnds fe;
-  const SE3 T_nav_body0(init.state.R_nav_body, init.state.p_nav);
-  const bool have_lidar = dataset.sensors().lidar && !dataset.lidar_index().empty();
-  const bool have_camera = dataset.sensors().camera && !dataset.camera_index().empty();
-  if (!have_lidar) notes.push_back("no LiDAR scans: LiDAR methods skipped, filters run without sub-filter 1");
-  if (!have_camera) notes.push_back("no camera frames: visual methods skipped, filters run without sub-filter 2");
-
-  fe.free_ins = run_free_ins(dataset, init.state, config.output_rate);
-  if (have_lidar && wants(config, [](Method m) { return needs_lidar(m) || is_filter(m); }))
-    fe.lidar = run_lidar(dataset, config.lidar, T_nav_body0, stage(progress, "lidar odometry"));
-  // The VO's metric reference: the LiDAR odometry, or the free INS over its first seconds.
-  const Trajectory& reference = fe.lidar ? fe.lidar->trajectory : fe.free_ins->trajectory;
-  if (have_camera && wants(config, [](Method m) { return m == Method::kVisual || is_filter(m); })) {
-    auto vo = vision::make_direct_odometry(camera_model(dataset));
-    fe.direct = run_visual(dataset, *vo, T_nav_body0, reference, config.visual, stage(progress, "direct VO"));
+std::string method_note(const MethodState& m) {
+  const NavigatorStats& st = m.navigator->stats();
+  const NavigatorConfig& c = m.navigator->config();
+  std::string note;
+  auto add = [&note](const std::string& part) { note += (note.empty() ? "" : "; ") + part; };
+  if (const fusion::FederatedNavigator* f = m.navigator->filter(); f && !c.use_lidar && !c.use_camera) {
+    add("free inertial from the static alignment, no aiding");
+  } else if (f) {
+    add(fmt::format("mode {}; fixes used LiDAR {}/{}, VO {}/{}; excluded by fault detection LiDAR {}, VO {}",
+                    fusion::to_string(f->config().mode), f->stats().updates[0], f->stats().fixes[0],
+                    f->stats().updates[1], f->stats().fixes[1], st.excluded_fixes[0], st.excluded_fixes[1]));
+    if (c.use_camera) add(fmt::format("scale error {:.3f}", f->scale_error()));
   }
-  if (have_camera && wants(config, [](Method m) { return m == Method::kVisualOrb; })) {
-    auto vo = vision::make_orb_odometry(camera_model(dataset));
-    fe.orb = run_visual(dataset, *vo, T_nav_body0, reference, config.visual, stage(progress, "ORB VO"));
+  if (c.use_lidar)
+    add(fmt::format("LiDAR: {} scans re-localised, {} not registered", st.lidar_relocalisations, st.lidar_failures));
+  if (c.use_camera) {
+    const auto scale = m.navigator->visual_scale();
+    add(fmt::format("{} VO: {} of {} frames tracked, {} segments, scale {}",
+                    c.visual_odometry == VisualOdometryKind::kOrb ? "orb" : "direct", st.visual_tracked,
+                    st.visual_frames, st.visual_segments, scale ? fmt::format("{:.4g} m per unit", *scale) : "unknown"));
   }
-  return fe;
-}
-
-std::string visual_note(const VisualRun& v) {
-  return fmt::format("{} VO: {} of {} frames tracked, scale {} ({:.4g} m per unit), {} velocity fixes", v.method,
-                     v.tracked, v.frames.size(), v.scale_known ? "from the reference" : "unknown", v.scale,
-                     v.fixes.size());
+  return note;
 }
 
 MethodRun skipped(Method method, const std::string& why) {
@@ -80,56 +110,156 @@ MethodRun skipped(Method method, const std::string& why) {
   return r;
 }
 
-MethodRun run_method(Method method, const io::Dataset& dataset, const RunConfig& config, const InitialState& init,
-                     const FrontEnds& fe) {
-  MethodRun r;
-  r.method = method;
-  if (method == Method::kIns) {
-    r.trajectory = fe.free_ins->trajectory;
-    r.seconds = fe.free_ins->seconds;
-    r.note = "free inertial from the static alignment, no aiding";
-  } else if (method == Method::kLidar) {
-    if (!fe.lidar) return skipped(method, "no LiDAR scans");
-    r.trajectory = fe.lidar->trajectory;
-    r.seconds = fe.lidar->seconds;
-    r.note = fmt::format("{} of {} scans registered, {} flagged degenerate", fe.lidar->fixes.size(),
-                         fe.lidar->results.size(), fe.lidar->degenerate);
-  } else if (method == Method::kVisual || method == Method::kVisualOrb) {
-    const auto& v = method == Method::kVisual ? fe.direct : fe.orb;
-    if (!v) return skipped(method, "no camera frames");
-    r.trajectory = v->trajectory;
-    r.seconds = v->seconds;
-    r.note = visual_note(*v);
-  } else {
-    const bool lidar = fe.lidar.has_value();
-    const bool visual = fe.direct.has_value() && method != Method::kLidarIns;
-    if (method == Method::kLidarIns && !lidar) return skipped(method, "no LiDAR scans");
-    if (!lidar && !visual) return skipped(method, "no aiding sensor (LiDAR or camera)");
-    fusion::NavigatorConfig nc = navigator_config(dataset, filter_mode(method, config));
-    nc.use_lidar = lidar;
-    nc.use_visual = visual;
-    static const std::vector<fusion::LidarFix> no_lidar;
-    static const std::vector<fusion::VisualFix> no_visual;
-    const FilterRun f = run_navigator(dataset, nc, init.state, lidar ? fe.lidar->fixes : no_lidar,
-                                      visual ? fe.direct->fixes : no_visual, config.output_rate);
-    r.trajectory = f.trajectory;
-    r.seconds = f.seconds + (lidar ? fe.lidar->seconds : 0.0) + (visual ? fe.direct->seconds : 0.0);
-    r.note = fmt::format("mode {}; fixes used LiDAR {}/{}, VO {}/{}; excluded by fault detection LiDAR {}, VO {}",
-                         fusion::to_string(nc.mode), f.stats.updates[0], f.stats.fixes[0], f.stats.updates[1],
-                         f.stats.fixes[1], f.excluded_fixes[0], f.excluded_fixes[1]);
-    if (visual) r.note += fmt::format("; scale error {:.3f}", f.scale_error);
+// Hands one measurement to every navigator that takes its sensor.
+template <typename M>
+void feed(std::vector<MethodState>& methods, const M& measurement, Sensor sensor) {
+  for (MethodState& m : methods) {
+    const NavigatorConfig& c = m.navigator->config();
+    const bool wanted = sensor == Sensor::kImu ? c.use_imu : sensor == Sensor::kLidar ? c.use_lidar : c.use_camera;
+    if (wanted) (void)m.navigator->add(M(measurement));
   }
-  r.ran = true;
-  if (!dataset.groundtruth().empty() && r.trajectory.size() >= 3) {
-    const bool sim3 = method == Method::kVisual || method == Method::kVisualOrb;
-    try {
-      r.metrics = compute_metrics(dataset.groundtruth(), r.trajectory, sim3, config.metrics_rate);
-    } catch (const Error& e) {
-      r.note += std::string("; no error figures: ") + e.what();
+}
+
+void stream_dataset(const io::Dataset& dataset, Time start, double duration, std::vector<MethodState>& methods,
+                    const StageProgress& progress) {
+  io::DatasetStream stream = dataset.stream();
+  double last_report = -1.0;
+  while (auto m = stream.next()) {
+    if (const auto* imu = std::get_if<ImuSample>(&*m)) {
+      if (imu->time > start) feed(methods, *imu, Sensor::kImu);
+    } else if (const auto* scan = std::get_if<LidarScan>(&*m)) {
+      if (scan->time > start) feed(methods, *scan, Sensor::kLidar);
+    } else if (const auto* frame = std::get_if<CameraFrame>(&*m)) {
+      if (frame->time > start) feed(methods, *frame, Sensor::kCamera);
+    }
+    const Time t = std::visit([](const auto& x) { return x.time; }, *m);
+    if (progress && duration > 0.0 && t - last_report > 1.0) {
+      progress("navigating", std::clamp((t - start) / duration, 0.0, 1.0));
+      last_report = t;
     }
   }
-  return r;
+  for (MethodState& m : methods) m.navigator->flush();
+  if (progress) progress("navigating", 1.0);
 }
+
+void evaluate(const io::Dataset& dataset, const RunConfig& config, MethodRun& r) {
+  if (dataset.groundtruth().empty() || r.trajectory.size() < 3) return;
+  const bool sim3 = r.method == Method::kVisual || r.method == Method::kVisualOrb;
+  try {
+    r.metrics = compute_metrics(dataset.groundtruth(), r.trajectory, sim3, config.metrics_rate);
+  } catch (const Error& e) {
+    r.note += std::string("; no error figures: ") + e.what();
+  }
+}
+
+}  // namespace
+
+std::optional<NavigatorConfig> method_config(Method method, const RunConfig& config, bool have_imu, bool have_lidar,
+                                             bool have_camera, std::string& why) {
+  NavigatorConfig c = config.navigator;
+  c.use_imu = have_imu;
+  c.use_lidar = have_lidar;
+  c.use_camera = have_camera;
+  auto need = [&why](bool have, const char* what) {
+    if (!have) why = std::string("no ") + what;
+    return have;
+  };
+  switch (method) {
+    case Method::kIns:
+      if (!need(have_imu, "IMU")) return std::nullopt;
+      c.use_lidar = c.use_camera = false;
+      c.output = PoseSource::kFused;
+      break;
+    case Method::kLidar:
+      if (!need(have_lidar, "LiDAR scans")) return std::nullopt;
+      c.use_imu = c.use_camera = false;
+      c.output = PoseSource::kLidarOdometry;
+      break;
+    case Method::kVisual:
+    case Method::kVisualOrb:
+      if (!need(have_camera, "camera images")) return std::nullopt;
+      c.output = PoseSource::kVisualOdometry;  // the IMU's rotation and the LiDAR's scale, no fusion
+      c.visual_odometry = method == Method::kVisualOrb ? VisualOdometryKind::kOrb : VisualOdometryKind::kDirect;
+      break;
+    case Method::kLidarIns:
+      if (!need(have_imu, "IMU") || !need(have_lidar, "LiDAR scans")) return std::nullopt;
+      c.use_camera = false;
+      c.output = PoseSource::kFused;
+      break;
+    default:
+      if (!need(have_imu, "IMU") || !need(have_lidar || have_camera, "aiding sensor (LiDAR or camera)"))
+        return std::nullopt;
+      c.output = PoseSource::kFused;
+      break;
+  }
+  c.filter.mode = filter_mode(method, config);
+  return c;
+}
+
+RunResult run(const io::Dataset& dataset, const RunConfig& config, const StageProgress& progress) {
+  if (config.methods.empty()) throw Error("run: no method requested");
+  RunResult result;
+  result.dataset = dataset.root();
+  result.notes = dataset.notes();
+  const InitialState init = initial_state(dataset);
+  const bool have_imu = !dataset.imu().empty();
+  const bool have_lidar = dataset.sensors().lidar && !dataset.lidar_index().empty();
+  const bool have_camera = dataset.sensors().camera && !dataset.camera_index().empty();
+  result.duration = dataset_duration(dataset);
+  result.notes.push_back(fmt::format("start at t = {:.3f} s after a still window of {:.1f} s; heading from {}, "
+                                     "position from {}",
+                                     init.state.time, init.still_window.duration(), init.heading_source,
+                                     init.position_source));
+  if (!have_imu) result.notes.push_back("no IMU samples: inertial methods skipped, the odometries run alone");
+  if (!have_lidar) result.notes.push_back("no LiDAR scans: LiDAR methods skipped, filters run without sub-filter 1");
+  if (!have_camera) result.notes.push_back("no camera frames: visual methods skipped, filters run without sub-filter 2");
+  if (dataset.groundtruth().empty()) result.notes.push_back("no ground truth: trajectories only, no error figures");
+
+  fusion::NavigatorConfig filter_base = config.navigator.filter;
+  apply_imu_info(dataset, filter_base);
+  std::vector<MethodState> running;
+  std::vector<std::size_t> slot(config.methods.size());  // index into running, or npos
+  for (std::size_t i = 0; i < config.methods.size(); ++i) {
+    std::string why;
+    RunConfig rc = config;
+    rc.navigator.filter = filter_base;
+    std::optional<NavigatorConfig> nc = method_config(config.methods[i], rc, have_imu, have_lidar, have_camera, why);
+    slot[i] = std::string::npos;
+    if (!nc) continue;
+    MethodState m;
+    m.run.method = config.methods[i];
+    m.output_rate = config.output_rate;
+    m.navigator = std::make_unique<Navigator>(*nc, sensor_rig(dataset), NavigatorStart{init.state});
+    slot[i] = running.size();
+    running.push_back(std::move(m));
+  }
+  for (MethodState& m : running) {
+    Trajectory* trajectory = &m.run.trajectory;
+    const double rate = m.output_rate;
+    m.navigator->set_output([trajectory, rate](const NavigatorOutput& out) { record(*trajectory, out, rate); });
+  }
+  stream_dataset(dataset, init.state.time, result.duration, running, progress);
+
+  for (std::size_t i = 0; i < config.methods.size(); ++i) {
+    if (slot[i] == std::string::npos) {
+      std::string why;
+      (void)method_config(config.methods[i], config, have_imu, have_lidar, have_camera, why);
+      result.methods.push_back(skipped(config.methods[i], why));
+      continue;
+    }
+    MethodState& m = running[slot[i]];
+    m.run.ran = true;
+    m.run.note = method_note(m);
+    m.run.stats = m.navigator->stats();
+    m.run.seconds = m.run.stats.seconds;
+    m.run.realtime_factor = m.run.seconds > 0.0 ? result.duration / m.run.seconds : 0.0;
+    evaluate(dataset, config, m.run);
+    result.methods.push_back(std::move(m.run));
+  }
+  return result;
+}
+
+namespace {
 
 nlohmann::json statistics_json(const eval::ErrorStatistics& s) {
   return {{"mean", s.mean}, {"p95", s.p95}, {"rmse", s.rmse}, {"median", s.median}, {"std", s.std},
@@ -138,34 +268,6 @@ nlohmann::json statistics_json(const eval::ErrorStatistics& s) {
 
 }  // namespace
 
-RunResult run(const io::Dataset& dataset, const RunConfig& config, const StageProgress& progress) {
-  if (config.methods.empty()) throw Error("run: no method requested");
-  RunResult result;
-  result.dataset = dataset.root();
-  result.notes = dataset.notes();
-  if (!dataset.imu().empty()) result.duration = dataset.imu().back().time - dataset.imu().front().time;
-  const InitialState init = initial_state(dataset);
-  result.notes.push_back(fmt::format("start at t = {:.3f} s after a still window of {:.1f} s; heading from {}, "
-                                     "position from {}",
-                                     init.state.time, init.still_window.duration(), init.heading_source,
-                                     init.position_source));
-  if (dataset.groundtruth().empty()) result.notes.push_back("no ground truth: trajectories only, no error figures");
-  const FrontEnds fe = run_front_ends(dataset, config, init, progress, result.notes);
-  for (std::size_t i = 0; i < config.methods.size(); ++i) {
-    if (progress) progress("filters", static_cast<double>(i) / static_cast<double>(config.methods.size()));
-    try {
-      result.methods.push_back(run_method(config.methods[i], dataset, config, init, fe));
-    } catch (const Error& e) {
-      MethodRun failed;
-      failed.method = config.methods[i];
-      failed.note = std::string("failed: ") + e.what();
-      result.methods.push_back(std::move(failed));
-    }
-  }
-  if (progress) progress("filters", 1.0);
-  return result;
-}
-
 std::string metrics_json(const RunResult& result) {
   nlohmann::json methods = nlohmann::json::object();
   for (const MethodRun& m : result.methods) {
@@ -173,6 +275,7 @@ std::string metrics_json(const RunResult& result) {
     j["ran"] = m.ran;
     j["note"] = m.note;
     j["seconds"] = m.seconds;
+    j["realtime_factor"] = m.realtime_factor;
     j["poses"] = m.trajectory.size();
     if (m.metrics) {
       const MethodMetrics& x = *m.metrics;

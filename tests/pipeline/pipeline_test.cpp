@@ -4,7 +4,8 @@
 
 #include <fednav/core/error.hpp>
 #include <fednav/io/dataset.hpp>
-#include <fednav/pipeline/front_ends.hpp>
+#include "pipeline/visual_front_end.hpp"
+
 #include <fednav/pipeline/initial_state.hpp>
 #include <fednav/pipeline/run.hpp>
 #include <fednav/sim/simulator.hpp>
@@ -49,15 +50,15 @@ TEST(InitialState, StartsAtTheGroundTruthPoseLevelledByTheImu) {
   EXPECT_GE(init.still_window.duration(), 1.0);
 }
 
-TEST(InitialState, RefusesADatasetWithoutImuNamingTheFolder) {
-  const io::Dataset data = simulate("no_imu", 2.0, false, false, false);
-  try {
-    (void)initial_state(data);
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(data.root()), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("IMU"), std::string::npos) << e.what();
-  }
+TEST(InitialState, WithoutAnImuStartsAtTheGroundTruthBeforeTheFirstScan) {
+  const io::Dataset data = simulate("no_imu", 2.0, false, true, false);
+  const InitialState init = initial_state(data);
+  ASSERT_FALSE(data.lidar_index().empty());
+  EXPECT_LT(init.state.time, data.lidar_index().front().time);
+  EXPECT_EQ(init.position_source, "groundtruth");
+  const auto gt = groundtruth_at(data, data.lidar_index().front().time);
+  ASSERT_TRUE(gt.has_value());
+  EXPECT_LT((init.state.p_nav - gt->T_world_body.translation()).norm(), 1e-6);
 }
 
 // A VO that reports the true camera poses shrunk by a factor: what run_visual must undo.
@@ -85,30 +86,37 @@ class ShrunkTruthOdometry final : public vision::VisualOdometry {
 
 TEST(VisualFrontEnd, RecoversTheScaleAndTheBodyVelocity) {
   const io::Dataset data = simulate("visual", 12.0, true, false);
-  const InitialState init = initial_state(data);
-  Trajectory reference;  // a metric reference: the truth itself
-  for (const NavState& s : data.groundtruth()) reference.push_back(s.time, s.T_world_body);
-  ShrunkTruthOdometry vo(data, 0.25);
+  const SE3 T_body_cam = data.sensors().camera->T_body_sensor;
   const SE3 T0 = groundtruth_at(data, data.camera_index().front().time)->T_world_body;
-  const VisualRun run = run_visual(data, vo, T0, reference);
-  ASSERT_TRUE(run.scale_known);
-  EXPECT_NEAR(run.scale, 4.0, 1e-6);
-  ASSERT_GT(run.fixes.size(), 10u);
-  double worst = 0.0;
-  for (const fusion::VisualFix& fix : run.fixes) {
-    ASSERT_TRUE(fix.tracking_ok);
-    const NavState gt = *groundtruth_at(data, fix.time);
-    const Eigen::Vector3d v_body = gt.T_world_body.rotation().inverse() * gt.v_world;
-    worst = std::max(worst, (fix.velocity - v_body).norm());
+  VisualFrontEnd front(std::make_unique<ShrunkTruthOdometry>(data, 0.25), T_body_cam, VisualFrontEndConfig{}, T0);
+  std::size_t fixes = 0;
+  double worst_velocity = 0.0, worst_position = 0.0;
+  for (std::size_t i = 0; i < data.camera_index().size(); ++i) {
+    const CameraFrame frame = data.load_camera_frame(i);
+    const NavState gt = *groundtruth_at(data, frame.time);  // the metric reference: the truth itself
+    const VisualStep step = front.process(frame, std::nullopt, gt.T_world_body, Eigen::Vector3d::Zero());
+    ASSERT_TRUE(step.T_nav_body.has_value());
+    // No fix before the reference has covered min_scale_path, none with a wrong scale after.
+    if (step.fix) {
+      ASSERT_TRUE(front.scale().has_value()) << "a fix before the scale is known, frame " << i;
+      ASSERT_TRUE(step.fix->tracking_ok);
+      const NavState at = *groundtruth_at(data, step.fix->time);
+      const Eigen::Vector3d v_body = at.T_world_body.rotation().inverse() * at.v_world;
+      worst_velocity = std::max(worst_velocity, (step.fix->velocity - v_body).norm());
+      ++fixes;
+    }
+    if (front.scale())
+      worst_position = std::max(worst_position, (step.T_nav_body->translation() - gt.T_world_body.translation()).norm());
   }
-  // A 0.1 s finite difference of a smooth path at ≤ 0.5 m/s: mm/s-level differences.
-  EXPECT_LT(worst, 0.02);
-  // The VO-alone trajectory, put at the known start with the fitted scale, follows the truth.
-  for (std::size_t i = 0; i < run.trajectory.size(); i += 20) {
-    const NavState gt = *groundtruth_at(data, run.trajectory.time(i));
-    EXPECT_LT((run.trajectory.pose(i).translation() - gt.T_world_body.translation()).norm(), 1e-6);
-  }
-  (void)init;
+  ASSERT_TRUE(front.scale().has_value());
+  EXPECT_NEAR(*front.scale(), 4.0, 1e-6);
+  EXPECT_GT(fixes, 10u);
+  // A 0.1 s finite difference of a smooth path at ≤ 0.5 m/s: mm/s-level differences (the
+  // angular rate passed is zero, so the lever-arm term is left out: a few mm/s more).
+  EXPECT_LT(worst_velocity, 0.03);
+  // Once the scale is fixed the VO-alone trajectory follows the truth: the provisional scale before
+  // it is the running ratio of the two paths, which is exact for a VO without noise.
+  EXPECT_LT(worst_position, 1e-6);
 }
 
 // The whole run on 25 s of the zigzag with IMU and LiDAR (no camera): the LiDAR odometry follows

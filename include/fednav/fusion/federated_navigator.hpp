@@ -140,6 +140,10 @@ class FederatedNavigator {
   /// The fused navigation state (the corrected INS).
   [[nodiscard]] NavState state() const;
   [[nodiscard]] const ins::InsState& ins_state() const;
+  /// The fused INS state moved from the INS time back (or forward) to `time` with the last IMU
+  /// sample's rates: a fix between IMU samples is compared with the INS at its own time, and a
+  /// front end predicts with it.
+  [[nodiscard]] ins::InsState ins_state_at(Time time) const;
   /// Covariance of the INS errors after the last epoch (n_ins square), propagated to the INS
   /// time: the filter's claim about state() − truth.
   [[nodiscard]] Eigen::MatrixXd covariance() const;
@@ -164,9 +168,6 @@ class FederatedNavigator {
   FixReport process_fix(int sensor, Time time, bool finite, bool sensor_ok,
                         const std::function<LinearMeasurement(const ins::InsState&, int offset, int n_total)>& build,
                         const std::function<void(SubFilter&)>& prepare = {});
-  // The INS state moved from the INS time back (or forward) to `time` with the last IMU sample's
-  // rates: a fix between IMU samples is compared with the INS at its own time.
-  [[nodiscard]] ins::InsState ins_state_at(Time time) const;
   // A degenerate LiDAR fix, used (DegeneracyHandling::kInflate) or not (kDrop): X_L's position may
   // have slid along the degenerate axes by up to ∫ v_slide dt since the spell began (at the
   // previous fix's time; v_slide from degenerate_slide_rate). With kDrop the grown uncertainty is

@@ -26,6 +26,66 @@
 
 namespace fednav::lidar {
 
+/// How the odometry finds itself again in its local map when the motion since the last registered
+/// scan is not known well enough for tracking: after a gap in the scans (dropout, skipped scans),
+/// after a scan that failed its checks, or when the caller's prediction says its position is
+/// uncertain. Stages, each tried when the one before fails:
+///  1. a wide search from the prediction: point-to-plane ICP with k-d tree correspondences against
+///     the local map's points, starting with pairs up to `sigma_factor` × the prediction's
+///     uncertainty apart and shrinking with the residual (coarse to fine), then the scan-to-map
+///     registration at the tracking threshold;
+///  2. global registration against the local map by the paper's Fig. 2 pipeline (Voxel-SIFT
+///     keypoints, descriptor matching, RANSAC, keypoint and fine ICP), which ignores the
+///     prediction; its result is kept only when it lies within `max_global_offset` of it.
+/// A result is accepted when at least `min_fitness` of the registered points found a map
+/// partner; otherwise the scan is rejected (valid = false) and the next one tries again.
+struct RelocalisationConfig {
+  /// A scan more than this long after the last registered one is re-localised (s). > 0; about
+  /// five scan periods.
+  double max_gap = 0.5;
+  /// Half-width of the wide search as a multiple of the prediction's 1σ displacement of a point
+  /// at `typical_range` (position σ + rotation σ × range). > 0.
+  double sigma_factor = 3.0;
+  /// Range at which a rotation error is turned into a displacement (m). > 0.
+  double typical_range = 10.0;
+  /// Bounds of the wide search's starting correspondence distance (m). 0 < min ≤ max.
+  double min_search_distance = 0.5;
+  double max_search_distance = 3.0;
+  /// Share of the registered points that must have a map partner within the tracking threshold
+  /// for a registration to be accepted. Range [0, 1]; higher → stricter.
+  double min_fitness = 0.3;
+  /// Try the global registration when the wide search fails.
+  bool global_registration = true;
+  /// A global result farther than this from the prediction is refused (m): in a building's
+  /// repeated structure (a row of identical doors) a global match can be a neighbour's. > 0.
+  double max_global_offset = 5.0;
+};
+
+/// The caller's knowledge of the body's motion for one scan (e.g. the fused INS): the pose at the
+/// result's time, the twist over the sweep for de-skewing, and how uncertain the pose is.
+struct MotionPrediction {
+  SE3 T_world_body;  ///< predicted body pose at Odometry::reference_time(scan)
+  /// Body twist [v; ω] (body axes, per second) over the sweep, for de-skewing; empty → the motion
+  /// from the last pose to the prediction.
+  std::optional<Vector6d> twist_body;
+  double position_sigma = 0.0;  ///< m, 1σ of the predicted position (0: as good as tracking)
+  double rotation_sigma = 0.0;  ///< rad, 1σ of the predicted attitude
+};
+
+/// How a scan was used.
+enum class OdometryOutcome {
+  kTracked,           ///< registered against the map from the prediction
+  kMapInitialised,    ///< the first usable scan: it defines the map at the initial pose
+  kRelocalised,       ///< registered by the wide search after a gap or a failure
+  kRelocalisedGlobal, ///< registered by the global (Fig. 2) registration
+  kTooFewPoints,      ///< rejected: fewer than min_points returns within the range limits
+  kNotAfterPrevious,  ///< rejected: its time is not after the previous scan's
+  kFailed,            ///< rejected: no registration passed its checks
+};
+
+/// A short name of an outcome ("tracked", "relocalised", ...).
+[[nodiscard]] const char* to_string(OdometryOutcome outcome);
+
 /// Settings; defaults for a 16-line LiDAR indoors at ground-robot speeds. Each scan: range filter →
 /// de-skew (constant velocity, or the given prediction) → subsample at `frame_voxel_size` (what
 /// enters the map) and at `registration_voxel_size` (what is registered) → ICP against the local
@@ -73,6 +133,8 @@ struct OdometryConfig {
   /// Standard deviation given to the position along a direction where the registration was
   /// degenerate and the prediction was held (m): the odometry knows nothing there. > 0.
   double degenerate_sigma = 1.0;
+  /// Re-localisation after a gap or a failed registration.
+  RelocalisationConfig relocalisation;
 };
 
 /// The odometry's estimate after one scan.
@@ -83,11 +145,15 @@ struct OdometryResult {
   /// Covariance of the pose error, [position (m, world axes); rotation (rad, world axes)].
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity();
   bool valid = false;       ///< false: registration failed, the pose is a prediction only
+  OdometryOutcome outcome = OdometryOutcome::kFailed;  ///< how the scan was used
+  /// velocity_world is the pose difference over at most RelocalisationConfig::max_gap; false
+  /// after a gap (a mean over the gap is no velocity) and at the first scan.
+  bool velocity_valid = false;
   bool degenerate = false;  ///< the registration was poorly constrained in some direction
   /// Smallest / largest eigenvalue of the translation block of the ICP normal equations (the
   /// dimensionless part: rotation eigenvalues are in m²); 0 → unconstrained, 1 → isotropic.
   double degeneracy = 0.0;
-  std::string status;       ///< "ok", or why not
+  std::string status;       ///< "ok", or why not (details beside `outcome`)
   double seconds = 0.0;     ///< CPU time of this scan
 
   // Diagnostics.
@@ -121,6 +187,9 @@ class Odometry {
   /// reference_time(scan): points are de-skewed to it and the prediction is wanted there.
   /// A scan not later than the previous one is rejected the same way.
   OdometryResult process(const LidarScan& scan, const std::optional<SE3>& predicted_T_world_body = std::nullopt);
+  /// The same with the caller's full prediction: its twist de-skews the sweep and its
+  /// uncertainty sets the width of a re-localisation's search.
+  OdometryResult process(const LidarScan& scan, const MotionPrediction& prediction);
 
   /// The instant a result for `scan` refers to: scan.time + reference_fraction × the sweep's span
   /// (the span of the previous scans when this one has no points).

@@ -4,7 +4,7 @@
 /// measured with no alignment because the start is known). Static alignment levels the INS and
 /// estimates the gyro bias on the first still interval; the heading and position come from the
 /// ground truth's first pose when the dataset has one (the known start), otherwise from the
-/// magnetometer (heading) and the origin.
+/// magnetometer (heading) and the origin. A dataset without an IMU starts at its first scan or image.
 
 #include <fednav/core/nav_state.hpp>
 #include <fednav/core/time.hpp>
@@ -25,8 +25,9 @@ struct InitialState {
   std::string position_source;      ///< "groundtruth" or "origin"
 };
 
-/// Aligns on the dataset's IMU. Throws fednav::Error (naming the dataset folder) when it has no IMU
-/// or no still interval to level on.
+/// Aligns on the dataset's IMU. Without an IMU, the start is the ground truth's pose (else the
+/// origin, yaw 0) just before the first scan or image. Throws fednav::Error (naming the dataset
+/// folder) when it has an IMU but no still interval to level on, or no sensor data at all.
 [[nodiscard]] InitialState initial_state(const io::Dataset& dataset, const ins::StillDetectorConfig& still = {});
 
 /// Interpolated ground-truth pose at `t` (nothing outside its span or without ground truth).

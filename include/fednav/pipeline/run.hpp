@@ -1,15 +1,17 @@
 #pragma once
 /// @file
 /// `fednav run`: every requested method on one dataset (DESIGN.md, "Command-line contract").
-/// The sensor front ends run once; the inertial methods share the static alignment and the fixes.
-/// Methods whose sensors the dataset lacks are skipped with a note. Without ground truth every
-/// trajectory is still produced, with no error figures.
+/// Each method is a configuration of the streaming navigator (navigator.hpp) with its own front
+/// ends, so what it reports is what a robot would have computed live; the dataset is read once
+/// and every measurement is handed to each navigator in time order. The methods share the start
+/// (static alignment). Methods whose sensors the dataset lacks are skipped with a note. Without
+/// ground truth every trajectory is still produced, with no error figures.
 
 #include <fednav/core/trajectory.hpp>
 #include <fednav/io/dataset.hpp>
 #include <fednav/lidar/odometry.hpp>
-#include <fednav/pipeline/front_ends.hpp>
 #include <fednav/pipeline/methods.hpp>
+#include <fednav/pipeline/navigator.hpp>
 #include <fednav/pipeline/metrics.hpp>
 
 #include <map>
@@ -22,15 +24,22 @@ namespace fednav::pipeline {
 /// Settings of a run.
 struct RunConfig {
   std::vector<Method> methods = all_methods();
-  lidar::OdometryConfig lidar;          ///< the LiDAR odometry
-  VisualFrontEndConfig visual;          ///< scale fixing and velocity fixes of the VO
+  /// The settings every method starts from; each method then chooses its sensors, pose source,
+  /// VO and main-filter mode (method_config).
+  NavigatorConfig navigator;
   /// Main-filter mode of the "federated" method: the paper's hybrid filter with its weights read as
   /// minimum-variance matrix weights ("hybrid", fusion/main_filter.hpp); "paper-wls" is eqs. 18–19
   /// as printed, which diverges on the office paths (docs/fusion.md).
   std::string federated_mode = "hybrid";
-  double output_rate = 20.0;            ///< Hz of the inertial methods' trajectories
+  double output_rate = 20.0;            ///< Hz of the recorded trajectories (at most)
   double metrics_rate = 10.0;           ///< Hz of the error evaluation
 };
+
+/// The navigator configuration of one method on a dataset with the given sensors: which sensors
+/// it takes, which pose it reports, which VO and main-filter mode. Nothing when the dataset lacks
+/// what the method needs; `why` then says what.
+[[nodiscard]] std::optional<NavigatorConfig> method_config(Method method, const RunConfig& config, bool have_imu,
+                                                           bool have_lidar, bool have_camera, std::string& why);
 
 /// What one method produced.
 struct MethodRun {
@@ -39,7 +48,9 @@ struct MethodRun {
   std::string note;                       ///< why skipped, or remarks (scale, exclusions, ...)
   Trajectory trajectory;                  ///< body poses in the navigation frame
   std::optional<MethodMetrics> metrics;   ///< with ground truth
-  double seconds = 0.0;                   ///< CPU time of the method (front end included)
+  double seconds = 0.0;                   ///< CPU time of the method (front ends included, file reading not)
+  double realtime_factor = 0.0;           ///< recording length / seconds
+  NavigatorStats stats;                   ///< the navigator's counters
 };
 
 /// The result of a run.

@@ -1,0 +1,220 @@
+#pragma once
+/// @file
+/// The streaming navigator: what a robot runs. IMU samples, LiDAR scans and camera images go in as
+/// they arrive, in any order within `max_latency`; after every IMU sample (or, without an IMU,
+/// after every scan or frame) it gives the pose, velocity and covariance and each sensor's health,
+/// computed from the data up to that instant only.
+///
+/// Inside, with the loop closed when the pose is fused:
+///   IMU ─► strapdown INS ─► the fused state (fusion::FederatedNavigator)
+///   scan ─► lidar::Odometry, de-skewed with the INS twist over the sweep and registered from the
+///           fused prediction; after a gap or a failed check it re-localises in its local map with
+///           a search as wide as the prediction's uncertainty ─► LiDAR fix ─► sub-filter 1
+///   image ─► VO tracked from the INS rotation since the previous image; each VO segment (between
+///           initialisations) takes its metric scale from the fused path ─► velocity fix ─►
+///           sub-filter 2
+/// The sub-filters' χ² tests still refuse a fix that disagrees with the INS beyond their
+/// covariance: a LiDAR pose that jumps is a fault, not a measurement.
+///
+/// Minimal use (examples/navigate.cpp is a complete program):
+///
+///     pipeline::Navigator nav(config, rig, start);
+///     nav.set_output([](const pipeline::NavigatorOutput& out) { publish(out.state); });
+///     for (auto& m : messages) nav.add(m);   // ImuSample, LidarScan or CameraFrame
+///     nav.flush();                           // end of the recording
+
+#include <fednav/core/nav_state.hpp>
+#include <fednav/core/se3.hpp>
+#include <fednav/core/sensor_data.hpp>
+#include <fednav/fusion/federated_navigator.hpp>
+#include <fednav/ins/ins_state.hpp>
+#include <fednav/lidar/odometry.hpp>
+#include <fednav/vision/direct_odometry.hpp>
+#include <fednav/vision/visual_odometry.hpp>
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <variant>
+
+namespace fednav::pipeline {
+
+/// The sensors a navigator takes.
+enum class Sensor { kImu = 0, kLidar = 1, kCamera = 2 };
+inline constexpr std::array<Sensor, 3> kAllSensors{Sensor::kImu, Sensor::kLidar, Sensor::kCamera};
+/// "imu", "lidar", "camera".
+[[nodiscard]] const char* to_string(Sensor sensor);
+
+/// Which pose the navigator reports.
+enum class PoseSource {
+  kFused,           ///< the corrected INS of the federated (or centralised) filter; needs the IMU
+  kLidarOdometry,   ///< the LiDAR odometry alone
+  kVisualOdometry,  ///< the VO alone, each segment scaled by the metric reference
+};
+
+/// Which visual odometry runs.
+enum class VisualOdometryKind { kDirect, kOrb };
+
+/// Settings of the visual front end around the VO.
+struct VisualFrontEndConfig {
+  /// m of metric path over which a VO segment's scale is fixed (> 0). Until then its poses use the
+  /// running ratio of the paths so far and it gives no velocity fix.
+  double min_scale_path = 0.5;
+  /// Frames per velocity fix (≥ 1; 30 Hz camera, 3 → 10 Hz fixes).
+  int velocity_span = 3;
+  /// Give the VO the camera's rotation since the previous image from the IMU (the fused attitude
+  /// when fusing, else the integrated gyro): the direct VO holds its rotation to it, which keeps
+  /// its scale (vision/direct_odometry.hpp, rotation_prior_sigma).
+  bool imu_rotation_prior = true;
+};
+
+/// Everything the navigator needs to know; the defaults are what `fednav run` runs for the
+/// "federated" method.
+struct NavigatorConfig {
+  bool use_imu = true;     ///< take IMU samples (others are refused as unused)
+  bool use_lidar = true;   ///< take LiDAR scans
+  bool use_camera = true;  ///< take camera images
+  PoseSource output = PoseSource::kFused;
+  VisualOdometryKind visual_odometry = VisualOdometryKind::kDirect;
+  /// The filters: main-filter mode, error models, fault detection. The pipeline's defaults: the
+  /// hybrid main filter; sub-filter 2 modelled on the direct VO as measured on the simulated office
+  /// (velocity errors of 0.07–0.15 m/s, median of 3-frame differences, so σ 0.15 m/s; a scale that
+  /// wanders by tens of per cent over a minute, so Markov σ 0.3, τ 30 s); fixes accepted up to
+  /// 60 ms from the INS time (a 3-frame velocity fix is stamped at its span's middle, 33 ms before
+  /// it exists).
+  fusion::NavigatorConfig filter = default_filter_config();
+  lidar::OdometryConfig lidar;       ///< the LiDAR odometry
+  vision::DirectConfig direct;       ///< the direct VO
+  VisualFrontEndConfig visual;       ///< scale and velocity fixes of the VO
+  /// Feed the front ends with the fused prediction (scan guess and de-skew, re-localisation
+  /// width). false: the LiDAR odometry runs on its constant-velocity model, as when alone.
+  bool closed_loop = true;
+  /// s a measurement may arrive after a later one and still be used; everything is processed
+  /// this long after the newest time seen (≥ 0). Older data is refused with a reason.
+  double max_latency = 0.1;
+  /// s without data after which a started sensor is reported silent (> 0).
+  double silence_timeout = 0.5;
+  /// Compute the state covariance for every output (NavigatorOutput::covariance).
+  bool output_covariance = false;
+
+  /// The filter settings described above.
+  [[nodiscard]] static fusion::NavigatorConfig default_filter_config();
+};
+
+/// Where the sensors sit on the body and what the camera is.
+struct SensorRig {
+  std::optional<SE3> T_body_lidar;            ///< the LiDAR's mounting (none: no LiDAR)
+  std::optional<SE3> T_body_camera;           ///< the camera's mounting (none: no camera)
+  std::optional<vision::PinholeCamera> camera;  ///< its intrinsics
+};
+
+/// Where and when the navigator starts.
+struct NavigatorStart {
+  /// The INS after static alignment (attitude, gyro bias, position, time); its pose is also the
+  /// start of the odometries. Without an IMU only pose and time are used.
+  ins::InsState state;
+};
+
+/// The condition of one sensor's stream and front end.
+enum class SensorState {
+  kUnused,     ///< not in the configuration
+  kWaiting,    ///< configured, nothing received yet
+  kHealthy,    ///< data arriving and used
+  kSilent,     ///< no data for longer than silence_timeout
+  kLost,       ///< the front end could not use the latest data (registration failed, VO lost)
+  kExcluded,   ///< fault detection keeps its sub-filter out of the fusion
+};
+/// "unused", "waiting", ...
+[[nodiscard]] const char* to_string(SensorState state);
+
+/// The health of one sensor.
+struct SensorHealth {
+  SensorState state = SensorState::kUnused;
+  std::optional<Time> last_time;  ///< of the latest measurement taken
+  std::size_t received = 0;       ///< measurements offered
+  std::size_t refused = 0;        ///< refused (too late, unused sensor, bad data)
+  std::string message;            ///< the latest front-end or filter remark
+};
+
+/// The navigator's answer after one step.
+struct NavigatorOutput {
+  Time time = 0.0;
+  NavState state;  ///< pose and velocity of the body in the navigation frame
+  /// Covariance of the INS errors (fusion::InsLayout order) when output_covariance and fused;
+  /// else empty.
+  Eigen::MatrixXd covariance;
+  std::array<SensorHealth, 3> health;  ///< indexed by Sensor
+};
+
+/// Why add() refused a measurement.
+enum class AddOutcome {
+  kAccepted,      ///< buffered
+  kUnusedSensor,  ///< the configuration does not use this sensor
+  kTooLate,       ///< older than the data already processed (beyond max_latency)
+  kBadData,       ///< non-finite time, or an image that does not fit the camera
+};
+
+/// The answer of add().
+struct AddResult {
+  AddOutcome outcome = AddOutcome::kAccepted;
+  std::string message;  ///< why not accepted
+  [[nodiscard]] bool accepted() const { return outcome == AddOutcome::kAccepted; }
+};
+
+/// Counters and CPU time of a navigator.
+struct NavigatorStats {
+  std::size_t outputs = 0;
+  std::size_t lidar_relocalisations = 0;  ///< scans registered by re-localisation
+  std::size_t lidar_failures = 0;         ///< scans that could not be registered
+  std::size_t visual_segments = 0;        ///< VO (re-)initialisations
+  std::size_t visual_fixes = 0;           ///< velocity fixes given to the filter
+  std::size_t visual_tracked = 0;         ///< frames the VO tracked
+  std::size_t visual_frames = 0;          ///< frames the VO saw
+  std::array<std::size_t, 2> excluded_fixes{};  ///< fixes kept out by fault detection [LiDAR, VO]
+  double seconds = 0.0;                   ///< thread CPU time spent inside add() and flush()
+  double max_scan_seconds = 0.0;          ///< slowest scan (CPU s)
+  double max_frame_seconds = 0.0;         ///< slowest frame (CPU s)
+};
+
+/// The streaming navigator. Not thread-safe: one caller at a time.
+class Navigator {
+ public:
+  /// Throws fednav::Error when the configuration is inconsistent (a fused pose without the IMU,
+  /// a sensor without its rig entry, a setting out of range).
+  Navigator(const NavigatorConfig& config, const SensorRig& rig, const NavigatorStart& start);
+  ~Navigator();
+  Navigator(const Navigator&) = delete;
+  Navigator& operator=(const Navigator&) = delete;
+
+  /// Takes one measurement; what is due is processed at once (older than the newest time seen
+  /// minus max_latency).
+  AddResult add(const ImuSample& sample);
+  AddResult add(LidarScan scan);
+  AddResult add(CameraFrame frame);
+  /// Processes everything still buffered (end of a recording).
+  void flush();
+
+  /// Called after every output step.
+  void set_output(std::function<void(const NavigatorOutput&)> callback);
+
+  /// The latest output.
+  [[nodiscard]] const NavigatorOutput& latest() const;
+  [[nodiscard]] const SensorHealth& health(Sensor sensor) const;
+  [[nodiscard]] const NavigatorStats& stats() const;
+  [[nodiscard]] const NavigatorConfig& config() const;
+  /// The filter, when the pose is fused (for its counters and estimates); else null.
+  [[nodiscard]] const fusion::FederatedNavigator* filter() const;
+  /// The VO's metric scale of its current segment (metres per VO unit), when known.
+  [[nodiscard]] std::optional<double> visual_scale() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fednav::pipeline

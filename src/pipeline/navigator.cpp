@@ -1,0 +1,380 @@
+#include <fednav/pipeline/navigator.hpp>
+
+#include "pipeline/lidar_front_end.hpp"
+#include "pipeline/measurement_buffer.hpp"
+#include "pipeline/visual_front_end.hpp"
+
+#include <fednav/core/cpu_time.hpp>
+#include <fednav/core/error.hpp>
+#include <fednav/vision/orb_odometry.hpp>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace fednav::pipeline {
+
+const char* to_string(Sensor sensor) {
+  switch (sensor) {
+    case Sensor::kImu: return "imu";
+    case Sensor::kLidar: return "lidar";
+    case Sensor::kCamera: return "camera";
+  }
+  return "?";
+}
+
+const char* to_string(SensorState state) {
+  switch (state) {
+    case SensorState::kUnused: return "unused";
+    case SensorState::kWaiting: return "waiting";
+    case SensorState::kHealthy: return "healthy";
+    case SensorState::kSilent: return "silent";
+    case SensorState::kLost: return "lost";
+    case SensorState::kExcluded: return "excluded";
+  }
+  return "?";
+}
+
+fusion::NavigatorConfig NavigatorConfig::default_filter_config() {
+  fusion::NavigatorConfig c;
+  c.mode = fusion::MainFilterMode::kHybrid;
+  c.record_history = false;
+  c.visual.velocity_noise = 0.15;
+  c.visual.scale_markov_sigma = 0.3;
+  c.visual.scale_tau = 30.0;
+  c.max_fix_latency = 0.06;
+  return c;
+}
+
+namespace {
+
+void check(const NavigatorConfig& c, const SensorRig& rig) {
+  auto fail = [](const std::string& what) { throw Error("navigator: " + what); };
+  if (c.output == PoseSource::kFused && !c.use_imu) fail("a fused pose needs the IMU (use_imu)");
+  if (c.output == PoseSource::kLidarOdometry && !c.use_lidar) fail("a LiDAR-odometry pose needs use_lidar");
+  if (c.output == PoseSource::kVisualOdometry && !c.use_camera) fail("a VO pose needs use_camera");
+  if (c.use_lidar && !rig.T_body_lidar) fail("use_lidar without the LiDAR's mounting (SensorRig::T_body_lidar)");
+  if (c.use_camera && (!rig.T_body_camera || !rig.camera))
+    fail("use_camera without the camera's mounting and intrinsics (SensorRig)");
+  if (!(c.max_latency >= 0.0) || !std::isfinite(c.max_latency)) fail("max_latency must be >= 0");
+  if (!(c.silence_timeout > 0.0)) fail("silence_timeout must be positive");
+}
+
+std::unique_ptr<vision::VisualOdometry> make_vo(const NavigatorConfig& c, const vision::PinholeCamera& camera) {
+  if (c.visual_odometry == VisualOdometryKind::kOrb) return vision::make_orb_odometry(camera);
+  return vision::make_direct_odometry(camera, c.direct);
+}
+
+// 1σ of a covariance block: the square root of its largest eigenvalue.
+double largest_sigma(const Eigen::MatrixXd& block) {
+  if (block.size() == 0) return 0.0;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(block);
+  return std::sqrt(std::max(eig.eigenvalues().maxCoeff(), 0.0));
+}
+
+}  // namespace
+
+struct Navigator::Impl {
+  NavigatorConfig config;
+  SensorRig rig;
+  MeasurementBuffer buffer;
+  std::unique_ptr<fusion::FederatedNavigator> filter;
+  std::optional<LidarFrontEnd> lidar;
+  std::optional<VisualFrontEnd> visual;
+  std::function<void(const NavigatorOutput&)> on_output;
+  NavigatorOutput latest;
+  NavigatorStats stats;
+  std::array<bool, 3> lost{};              // the front end could not use its latest data
+  Time now = 0.0;                          // latest processed time
+  Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();  // of the alignment, for the open-loop prior
+  std::optional<ImuSample> last_imu;
+  SO3 R_gyro;                              // body rotation integrated since the previous image
+  std::optional<SO3> R_nav_cam_previous;   // fused camera attitude at the previous image
+  std::optional<lidar::OdometryResult> last_lidar, previous_lidar;  // metric reference without fusion
+
+  Impl(const NavigatorConfig& c, const SensorRig& r, const NavigatorStart& start);
+
+  AddResult offer(Sensor sensor, Time key, std::variant<ImuSample, LidarScan, CameraFrame> m);
+  void drain(bool flush);
+  void process(const Buffered& b);
+  void process_imu(const ImuSample& sample);
+  void process_scan(const LidarScan& scan);
+  void process_frame(const CameraFrame& frame);
+  [[nodiscard]] std::optional<lidar::MotionPrediction> predict_scan(Time t) const;
+  [[nodiscard]] std::optional<SO3> camera_rotation(Time t);
+  [[nodiscard]] std::optional<SE3> metric_reference(Time t) const;
+  [[nodiscard]] Eigen::Vector3d body_rate() const;
+  void note_fix(Sensor sensor, const fusion::FixReport& report);
+  void update_health();
+  void emit(Time t, const NavState& state);
+};
+
+Navigator::Impl::Impl(const NavigatorConfig& c, const SensorRig& r, const NavigatorStart& start)
+    : config(c), rig(r), buffer(c.max_latency), now(start.state.time), gyro_bias(start.state.gyro_bias) {
+  check(c, r);
+  const SE3 T_nav_body0(start.state.R_nav_body, start.state.p_nav);
+  if (c.output == PoseSource::kFused) {
+    fusion::NavigatorConfig fc = c.filter;
+    fc.use_lidar = c.use_lidar;
+    fc.use_visual = c.use_camera;
+    filter = std::make_unique<fusion::FederatedNavigator>(fc, start.state);
+  }
+  if (c.use_lidar) lidar.emplace(c.lidar, *r.T_body_lidar, T_nav_body0);
+  if (c.use_camera) visual.emplace(make_vo(c, *r.camera), *r.T_body_camera, c.visual, T_nav_body0);
+  latest.time = start.state.time;
+  latest.state = ins::to_nav_state(start.state);
+  for (Sensor s : kAllSensors) latest.health[static_cast<int>(s)].state = SensorState::kUnused;
+  if (c.use_imu) latest.health[0].state = SensorState::kWaiting;
+  if (c.use_lidar) latest.health[1].state = SensorState::kWaiting;
+  if (c.use_camera) latest.health[2].state = SensorState::kWaiting;
+}
+
+AddResult Navigator::Impl::offer(Sensor sensor, Time key, std::variant<ImuSample, LidarScan, CameraFrame> m) {
+  SensorHealth& h = latest.health[static_cast<int>(sensor)];
+  ++h.received;
+  auto refuse = [&](AddOutcome outcome, std::string why) {
+    ++h.refused;
+    return AddResult{outcome, std::string(to_string(sensor)) + ": " + why};
+  };
+  if (h.state == SensorState::kUnused) return refuse(AddOutcome::kUnusedSensor, "not used by this configuration");
+  if (!std::isfinite(key)) return refuse(AddOutcome::kBadData, "time is not finite");
+  if (!buffer.accepts(key))
+    return refuse(AddOutcome::kTooLate, "time " + std::to_string(key) + " s is older than the data already used (" +
+                                            std::to_string(*buffer.released()) + " s, max_latency " +
+                                            std::to_string(config.max_latency) + " s)");
+  buffer.push(key, std::move(m));
+  drain(false);
+  return {};
+}
+
+void Navigator::Impl::drain(bool flush) {
+  while (auto next = buffer.pop(flush)) process(*next);
+}
+
+void Navigator::Impl::process(const Buffered& b) {
+  now = std::max(now, b.key);
+  if (const auto* imu = std::get_if<ImuSample>(&b.measurement)) {
+    process_imu(*imu);
+  } else if (const auto* scan = std::get_if<LidarScan>(&b.measurement)) {
+    process_scan(*scan);
+  } else {
+    process_frame(std::get<CameraFrame>(b.measurement));
+  }
+}
+
+Eigen::Vector3d Navigator::Impl::body_rate() const {
+  if (!last_imu) return Eigen::Vector3d::Zero();
+  const Eigen::Vector3d bias = filter ? filter->ins_state().gyro_bias : gyro_bias;
+  return last_imu->angular_velocity - bias;
+}
+
+void Navigator::Impl::process_imu(const ImuSample& sample) {
+  SensorHealth& h = latest.health[0];
+  if (last_imu && sample.time > last_imu->time)
+    R_gyro = R_gyro * SO3::exp((sample.angular_velocity - gyro_bias) * (sample.time - last_imu->time));
+  if (!last_imu || sample.time > last_imu->time) last_imu = sample;
+  h.last_time = sample.time;
+  if (!filter) return;
+  if (!filter->add_imu(sample).ok()) ++h.refused;
+  emit(filter->ins_state().time, filter->state());
+}
+
+// The fused INS moved to the scan's reference time: the guess, the twist over the sweep (body
+// velocity and bias-corrected rate) and the position and attitude σ of the fused covariance.
+std::optional<lidar::MotionPrediction> Navigator::Impl::predict_scan(Time t) const {
+  if (!filter || !config.closed_loop || !last_imu) return std::nullopt;
+  const ins::InsState s = filter->ins_state_at(t);
+  lidar::MotionPrediction p;
+  p.T_world_body = SE3(s.R_nav_body, s.p_nav);
+  Vector6d twist;
+  twist << s.R_nav_body.inverse() * s.v_nav, body_rate();
+  p.twist_body = twist;
+  const Eigen::MatrixXd P = filter->covariance();
+  const fusion::InsLayout& layout = filter->layout();
+  Eigen::MatrixXd Pp(layout.axes(), layout.axes());
+  for (int i = 0; i < layout.axes(); ++i)
+    for (int j = 0; j < layout.axes(); ++j) Pp(i, j) = P(layout.position[i], layout.position[j]);
+  p.position_sigma = largest_sigma(Pp);
+  p.rotation_sigma = largest_sigma(P.block(layout.attitude, layout.attitude, 3, 3));
+  return p;
+}
+
+void Navigator::Impl::process_scan(const LidarScan& scan) {
+  SensorHealth& h = latest.health[1];
+  const double cpu0 = thread_cpu_seconds();
+  const LidarStep step = lidar->process(scan, predict_scan(lidar->reference_time(scan)));
+  stats.max_scan_seconds = std::max(stats.max_scan_seconds, thread_cpu_seconds() - cpu0);
+  const lidar::OdometryResult& r = step.result;
+  h.last_time = scan.time;
+  h.message = r.status;
+  lost[1] = !r.valid;
+  if (!r.valid) ++stats.lidar_failures;
+  if (r.outcome == lidar::OdometryOutcome::kRelocalised || r.outcome == lidar::OdometryOutcome::kRelocalisedGlobal)
+    ++stats.lidar_relocalisations;
+  if (r.valid) {
+    previous_lidar = last_lidar;
+    last_lidar = r;
+  }
+  if (filter && step.fix) note_fix(Sensor::kLidar, filter->add_lidar(*step.fix));
+  if (config.output == PoseSource::kLidarOdometry && r.valid) {
+    NavState s;
+    s.time = r.time;
+    s.T_world_body = r.T_world_body;
+    s.v_world = r.velocity_world;
+    emit(r.time, s);
+  }
+}
+
+// The camera's rotation since the previous image: from the fused attitude when fusing, else from
+// the gyro integrated with the alignment's bias.
+std::optional<SO3> Navigator::Impl::camera_rotation(Time t) {
+  if (!config.use_imu || !last_imu) return std::nullopt;
+  const SO3 R_bc = rig.T_body_camera->rotation();
+  std::optional<SO3> out;
+  if (filter) {
+    const SO3 R_nav_cam = filter->ins_state_at(t).R_nav_body * R_bc;
+    if (R_nav_cam_previous) out = R_nav_cam_previous->inverse() * R_nav_cam;
+    R_nav_cam_previous = R_nav_cam;
+  } else {
+    out = R_bc.inverse() * R_gyro * R_bc;
+  }
+  R_gyro = SO3();
+  return out;
+}
+
+// The metric body pose at t: the fused state, else the LiDAR odometry extrapolated from its last
+// two results, else nothing.
+std::optional<SE3> Navigator::Impl::metric_reference(Time t) const {
+  if (filter) {
+    const ins::InsState s = filter->ins_state_at(t);
+    return SE3(s.R_nav_body, s.p_nav);
+  }
+  if (!last_lidar) return std::nullopt;
+  if (!previous_lidar || !(last_lidar->time > previous_lidar->time)) return last_lidar->T_world_body;
+  const double u = (t - previous_lidar->time) / (last_lidar->time - previous_lidar->time);
+  return SE3::interpolate(previous_lidar->T_world_body, last_lidar->T_world_body, std::min(u, 2.0));
+}
+
+void Navigator::Impl::process_frame(const CameraFrame& frame) {
+  SensorHealth& h = latest.health[2];
+  h.last_time = frame.time;
+  const double cpu0 = thread_cpu_seconds();
+  const std::optional<SO3> rotation = camera_rotation(frame.time);
+  const VisualStep step = visual->process(frame, rotation, metric_reference(frame.time), body_rate());
+  stats.max_frame_seconds = std::max(stats.max_frame_seconds, thread_cpu_seconds() - cpu0);
+  const vision::FrameResult& f = step.frame;
+  h.message = f.status;
+  lost[2] = !f.tracking_ok;
+  ++stats.visual_frames;
+  if (f.tracking_ok) ++stats.visual_tracked;
+  if (step.new_segment) ++stats.visual_segments;
+  if (filter && step.fix) {
+    if (step.fix->tracking_ok) ++stats.visual_fixes;
+    note_fix(Sensor::kCamera, filter->add_visual(*step.fix));
+  }
+  if (config.output == PoseSource::kVisualOdometry && step.T_nav_body) {
+    NavState s;
+    s.time = frame.time;
+    s.T_world_body = *step.T_nav_body;
+    emit(frame.time, s);
+  }
+}
+
+void Navigator::Impl::note_fix(Sensor sensor, const fusion::FixReport& report) {
+  const int i = sensor == Sensor::kLidar ? 0 : 1;
+  if (report.outcome == fusion::FixOutcome::kMonitored) ++stats.excluded_fixes[i];
+}
+
+void Navigator::Impl::update_health() {
+  for (Sensor sensor : kAllSensors) {
+    const int i = static_cast<int>(sensor);
+    SensorHealth& h = latest.health[i];
+    if (h.state == SensorState::kUnused) continue;
+    if (!h.last_time) {
+      h.state = SensorState::kWaiting;
+    } else if (now - *h.last_time > config.silence_timeout) {
+      h.state = SensorState::kSilent;
+    } else if (lost[i]) {
+      h.state = SensorState::kLost;
+    } else if (filter && sensor != Sensor::kImu &&
+               filter->health(sensor == Sensor::kLidar ? 0 : 1) != fusion::Health::kHealthy) {
+      h.state = SensorState::kExcluded;
+    } else {
+      h.state = SensorState::kHealthy;
+    }
+  }
+}
+
+void Navigator::Impl::emit(Time t, const NavState& state) {
+  latest.time = t;
+  latest.state = state;
+  latest.state.time = t;
+  latest.state.angular_velocity_body = body_rate();
+  if (config.output_covariance && filter) latest.covariance = filter->covariance();
+  update_health();
+  ++stats.outputs;
+  if (on_output) on_output(latest);
+}
+
+Navigator::Navigator(const NavigatorConfig& config, const SensorRig& rig, const NavigatorStart& start)
+    : impl_(std::make_unique<Impl>(config, rig, start)) {}
+
+Navigator::~Navigator() = default;
+
+AddResult Navigator::add(const ImuSample& sample) {
+  const double cpu0 = thread_cpu_seconds();
+  AddResult r = impl_->offer(Sensor::kImu, sample.time, sample);
+  impl_->stats.seconds += thread_cpu_seconds() - cpu0;
+  return r;
+}
+
+AddResult Navigator::add(LidarScan scan) {
+  const double cpu0 = thread_cpu_seconds();
+  const Time key = impl_->lidar ? impl_->lidar->reference_time(scan) : scan.time;
+  AddResult r = impl_->offer(Sensor::kLidar, key, std::move(scan));
+  impl_->stats.seconds += thread_cpu_seconds() - cpu0;
+  return r;
+}
+
+AddResult Navigator::add(CameraFrame frame) {
+  const double cpu0 = thread_cpu_seconds();
+  AddResult r;
+  const auto& camera = impl_->rig.camera;
+  if (impl_->visual && camera &&
+      (frame.width != camera->width || frame.height != camera->height ||
+       frame.pixels.size() != static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height))) {
+    ++impl_->latest.health[2].received;
+    ++impl_->latest.health[2].refused;
+    r = AddResult{AddOutcome::kBadData, "camera: image of " + std::to_string(frame.width) + "x" +
+                                            std::to_string(frame.height) + " does not fit the camera's " +
+                                            std::to_string(camera->width) + "x" + std::to_string(camera->height)};
+  } else {
+    const Time key = frame.time;
+    r = impl_->offer(Sensor::kCamera, key, std::move(frame));
+  }
+  impl_->stats.seconds += thread_cpu_seconds() - cpu0;
+  return r;
+}
+
+void Navigator::flush() {
+  const double cpu0 = thread_cpu_seconds();
+  impl_->drain(true);
+  impl_->stats.seconds += thread_cpu_seconds() - cpu0;
+}
+
+void Navigator::set_output(std::function<void(const NavigatorOutput&)> callback) {
+  impl_->on_output = std::move(callback);
+}
+
+const NavigatorOutput& Navigator::latest() const { return impl_->latest; }
+const SensorHealth& Navigator::health(Sensor sensor) const { return impl_->latest.health[static_cast<int>(sensor)]; }
+const NavigatorStats& Navigator::stats() const { return impl_->stats; }
+const NavigatorConfig& Navigator::config() const { return impl_->config; }
+const fusion::FederatedNavigator* Navigator::filter() const { return impl_->filter.get(); }
+std::optional<double> Navigator::visual_scale() const {
+  return impl_->visual ? impl_->visual->scale() : std::nullopt;
+}
+
+}  // namespace fednav::pipeline

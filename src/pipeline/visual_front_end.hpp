@@ -1,0 +1,77 @@
+#pragma once
+/// @file
+/// The visual front end of the navigator: the monocular VO, the metric scale of each of its
+/// segments (the runs between (re-)initialisations, each in its own world frame and scale) from a
+/// metric reference (the fused path, or the LiDAR odometry), the VO's poses placed in the
+/// navigation frame, and sub-filter 2's velocity fixes (eqs. 14–17). Internal to the pipeline.
+///
+/// Scale: over the start of a segment the reference's camera path and the VO's path are sampled
+/// every 0.2 s; once the reference has covered min_scale_path the ratio is the segment's scale,
+/// and velocity fixes follow. Before that the poses use the running ratio (the previous
+/// segment's scale until the first sample pair) and no fix is given: everything is causal.
+///
+/// Fix: the camera's velocity over `velocity_span` frames taken to the body origin,
+/// v_b = R_bc v_c − ω_b × t_bc, in body axes, stamped at the middle of the span.
+
+#include <fednav/core/se3.hpp>
+#include <fednav/core/sensor_data.hpp>
+#include <fednav/fusion/fixes.hpp>
+#include <fednav/pipeline/navigator.hpp>
+#include <fednav/vision/visual_odometry.hpp>
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <optional>
+
+namespace fednav::pipeline {
+
+/// What one frame gave.
+struct VisualStep {
+  vision::FrameResult frame;
+  std::optional<fusion::VisualFix> fix;  ///< a velocity fix, or a "tracking lost" marker
+  std::optional<SE3> T_nav_body;         ///< the VO's body pose in nav (tracked frames)
+  bool new_segment = false;              ///< the VO (re-)initialised at this frame
+};
+
+class VisualFrontEnd {
+ public:
+  VisualFrontEnd(std::unique_ptr<vision::VisualOdometry> odometry, const SE3& T_body_camera,
+                 const VisualFrontEndConfig& config, const SE3& T_nav_body0);
+
+  /// Tracks one frame. `R_prevcam_cam`: the camera's rotation since the previous frame (IMU);
+  /// `T_nav_body_reference`: the metric reference's body pose at the frame's time; `omega_body`:
+  /// the body's angular rate (lever arm of the velocity).
+  VisualStep process(const CameraFrame& frame, const std::optional<SO3>& R_prevcam_cam,
+                     const std::optional<SE3>& T_nav_body_reference, const Eigen::Vector3d& omega_body);
+
+  /// Metres per VO unit of the current segment, once fixed.
+  [[nodiscard]] std::optional<double> scale() const;
+
+ private:
+  struct Segment {
+    SE3 T_world_cam_first;              // VO pose at the segment's first frame
+    SE3 T_nav_cam_start;                // where that frame is placed in nav
+    double reference_length = 0.0;      // m
+    double vo_length = 0.0;             // VO units
+    std::optional<Eigen::Vector3d> last_reference, last_vo;
+    Time last_sample = -1e300;
+    std::optional<double> scale;        // fixed scale
+  };
+  void start_segment(const vision::FrameResult& frame);
+  void sample_scale(const vision::FrameResult& frame, const std::optional<SE3>& T_nav_body_reference);
+  [[nodiscard]] double current_scale() const;
+  [[nodiscard]] std::optional<fusion::VisualFix> velocity_fix(const vision::FrameResult& frame,
+                                                             const Eigen::Vector3d& omega_body);
+
+  std::unique_ptr<vision::VisualOdometry> odometry_;
+  SE3 T_body_camera_;
+  VisualFrontEndConfig config_;
+  std::optional<Segment> segment_;
+  double last_scale_ = 1.0;           // scale of the latest segment that had one
+  SE3 T_nav_cam_last_;                // the latest placed camera pose
+  std::optional<vision::FrameResult> span_start_;
+  int span_frames_ = 0;
+};
+
+}  // namespace fednav::pipeline

@@ -1,0 +1,154 @@
+// The streaming navigator: its reorder buffer, what it refuses, that it needs no look-ahead, and
+// that it carries the INS through a LiDAR dropout and re-localises the odometry afterwards.
+#include "support/test_data.hpp"
+
+#include "pipeline/measurement_buffer.hpp"
+
+#include <fednav/core/error.hpp>
+#include <fednav/io/dataset.hpp>
+#include <fednav/pipeline/initial_state.hpp>
+#include <fednav/pipeline/navigator.hpp>
+#include <fednav/pipeline/run.hpp>
+#include <fednav/sim/simulator.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+
+namespace fednav::pipeline {
+namespace {
+
+ImuSample still_sample(Time t) {
+  ImuSample s;
+  s.time = t;
+  s.specific_force = Eigen::Vector3d(0.0, 0.0, 9.80665);
+  return s;
+}
+
+TEST(MeasurementBuffer, ReleasesInTimeOrderAfterTheLatencyAndRefusesTheOld) {
+  MeasurementBuffer buffer(0.1);
+  for (Time t : {0.00, 0.03, 0.01, 0.02}) buffer.push(t, still_sample(t));
+  EXPECT_FALSE(buffer.pop().has_value()) << "nothing is 0.1 s older than the newest (0.03 s) yet";
+  buffer.push(0.125, still_sample(0.125));
+  std::vector<Time> out;
+  while (auto b = buffer.pop()) out.push_back(b->key);
+  EXPECT_EQ(out, (std::vector<Time>{0.00, 0.01, 0.02}));
+  EXPECT_FALSE(buffer.accepts(0.015)) << "older than what was released";
+  EXPECT_TRUE(buffer.accepts(0.02));
+  while (auto b = buffer.pop(true)) out.push_back(b->key);
+  EXPECT_EQ(out.back(), 0.125);
+}
+
+// An IMU-only navigator standing still: outputs at every sample, in order, each only from the data
+// up to its time; late, unused and malformed data refused with the sensor named.
+TEST(Navigator, StreamsAnImuOnlyStateAndRefusesWhatItCannotUse) {
+  NavigatorConfig config;
+  config.use_lidar = config.use_camera = false;
+  config.max_latency = 0.02;
+  NavigatorStart start;
+  start.state.time = 0.0;
+  Navigator nav(config, SensorRig{}, start);
+  std::vector<Time> output_times;
+  Time newest_added = 0.0;
+  nav.set_output([&](const NavigatorOutput& out) {
+    output_times.push_back(out.time);
+    EXPECT_LE(out.time, newest_added) << "an output before its data arrived";
+    EXPECT_EQ(out.health[static_cast<int>(Sensor::kImu)].state, SensorState::kHealthy);
+    EXPECT_EQ(out.health[static_cast<int>(Sensor::kLidar)].state, SensorState::kUnused);
+  });
+  // 200 Hz, each pair of samples swapped: within the latency, so every sample is used in order.
+  for (int i = 1; i <= 400; i += 2) {
+    for (int k : {i + 1, i}) {
+      newest_added = std::max(newest_added, k * 0.005);
+      EXPECT_TRUE(nav.add(still_sample(k * 0.005)).accepted());
+    }
+  }
+  nav.flush();
+  ASSERT_EQ(output_times.size(), 400u);
+  for (std::size_t i = 1; i < output_times.size(); ++i) ASSERT_GT(output_times[i], output_times[i - 1]);
+  // Standing still on a perfect IMU: the INS stays put.
+  EXPECT_LT(nav.latest().state.T_world_body.translation().norm(), 1e-9);
+
+  const AddResult late = nav.add(still_sample(1.0));
+  EXPECT_EQ(late.outcome, AddOutcome::kTooLate);
+  EXPECT_NE(late.message.find("imu"), std::string::npos) << late.message;
+  LidarScan scan;
+  scan.time = 2.1;
+  const AddResult unused = nav.add(scan);
+  EXPECT_EQ(unused.outcome, AddOutcome::kUnusedSensor);
+  EXPECT_NE(unused.message.find("lidar"), std::string::npos) << unused.message;
+  EXPECT_EQ(nav.add(still_sample(std::numeric_limits<double>::quiet_NaN())).outcome, AddOutcome::kBadData);
+  EXPECT_EQ(nav.health(Sensor::kImu).refused, 2u);
+}
+
+TEST(Navigator, RefusesAnInconsistentConfiguration) {
+  NavigatorConfig config;
+  config.use_imu = false;  // a fused pose needs the IMU
+  EXPECT_THROW(Navigator(config, SensorRig{}, NavigatorStart{}), fednav::Error);
+  config = NavigatorConfig{};
+  config.use_camera = false;  // a LiDAR without its mounting
+  EXPECT_THROW(Navigator(config, SensorRig{}, NavigatorStart{}), fednav::Error);
+}
+
+// The office zigzag's first 40 s with IMU and LiDAR, the LiDAR silent for 5 s in the middle of
+// the motion: INS/LiDAR bridges the gap on the INS, the odometry re-localises from the fused
+// prediction when the scans come back, and the error returns to the clean run's level.
+struct DropoutRun {
+  double clean_mean = 0.0;
+  double worst_in_gap = 0.0;
+  double worst_after_recovery = 0.0;  // from 3 s after the gap to the end
+  double clean_worst_after = 0.0;     // the clean run over the same span
+  std::size_t relocalised = 0;
+  bool silent_seen = false;
+};
+
+io::Dataset simulate_zigzag(const std::string& name, double seconds, const std::string& faults) {
+  sim::SimulationConfig config;
+  config.duration = seconds;
+  config.pictures = false;
+  config.sensors.use_camera = false;
+  config.faults = sim::parse_faults(faults);
+  const std::string dir = test::scratch_dir("navigator_" + name);
+  (void)sim::simulate(config, dir);
+  return io::Dataset::open(dir);
+}
+
+// Horizontal error of a trajectory against the truth, per trajectory time.
+std::map<Time, double> errors(const io::Dataset& data, const Trajectory& t) {
+  std::map<Time, double> out;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const auto gt = groundtruth_at(data, t.time(i));
+    if (gt) out[t.time(i)] = (t.pose(i).translation() - gt->T_world_body.translation()).head<2>().norm();
+  }
+  return out;
+}
+
+TEST(Navigator, BridgesALidarDropoutAndRelocalisesAfterIt) {
+  constexpr double kGapStart = 20.0, kGap = 5.0;
+  const io::Dataset clean = simulate_zigzag("clean", 40.0, "");
+  const io::Dataset faulty = simulate_zigzag("dropout", 40.0, "lidar-dropout:20:5");
+  RunConfig config;
+  config.methods = {Method::kLidarIns};
+  const RunResult a = run(clean, config);
+  const RunResult b = run(faulty, config);
+  ASSERT_TRUE(a.methods[0].ran && b.methods[0].ran) << b.methods[0].note;
+  const auto e_clean = errors(clean, a.methods[0].trajectory);
+  const auto e_fault = errors(faulty, b.methods[0].trajectory);
+  DropoutRun r;
+  for (const auto& [t, e] : e_fault) {
+    if (t >= kGapStart && t < kGapStart + kGap) r.worst_in_gap = std::max(r.worst_in_gap, e);
+    if (t >= kGapStart + kGap + 3.0) r.worst_after_recovery = std::max(r.worst_after_recovery, e);
+  }
+  for (const auto& [t, e] : e_clean)
+    if (t >= kGapStart + kGap + 3.0) r.clean_worst_after = std::max(r.clean_worst_after, e);
+  r.relocalised = b.methods[0].stats.lidar_relocalisations;
+  EXPECT_GE(r.relocalised, 1u) << b.methods[0].note;
+  EXPECT_LT(r.worst_in_gap, 0.5) << "the INS alone for 5 s";
+  EXPECT_LT(r.worst_after_recovery, 3.0 * r.clean_worst_after + 0.05)
+      << "clean " << r.clean_worst_after << " m; " << b.methods[0].note;
+}
+
+}  // namespace
+}  // namespace fednav::pipeline
