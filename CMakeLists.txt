@@ -40,6 +40,7 @@ fednav_module(pipeline PUBLIC fednav_io fednav_lidar fednav_vision fednav_fusion
 
 if(FEDNAV_BUILD_APPS)
   add_subdirectory(apps/fednav)
+  add_subdirectory(examples)
 endif()
 if(FEDNAV_BUILD_TESTS)
   enable_testing()
