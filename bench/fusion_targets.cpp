@@ -1,5 +1,5 @@
-// Can any filter meet issue 6's two targets together, "fused ≤ 0.5 × LiDAR-only" and "a 20 s camera
-// blackout raises the mean error by under 10 %"? An exact answer for the linear-Gaussian case, where
+// Can any filter meet the fusion's two targets together, "fused ≤ 0.5 × LiDAR-only" and "a 20 s
+// camera blackout raises the mean error by under 10 %" (docs/fusion.md)? An exact answer for the linear-Gaussian case, where
 // the Kalman filter is the optimal estimator and its covariance is the error's, so no Monte Carlo is
 // needed: a 1-D along-track model over a grid of sensor qualities, each run as its Riccati recursion.
 //

@@ -1,5 +1,5 @@
-// Full-cloud ICP speed (issue 5: "full-cloud ICP of two 24k-point 16-line scans from a close guess:
-// under 20 ms"), with PCL's IterativeClosestPoint and Open3D's point-to-plane registration_icp run
+// Full-cloud ICP speed (target: full-cloud ICP of two 24k-point 16-line scans from a close guess
+// in under 20 ms), with PCL's IterativeClosestPoint and Open3D's point-to-plane registration_icp run
 // in the same process on the same clouds from the same guess.
 //
 // Clouds: sad_16line_ring/second.pcd (source) → first.pcd (target), all points (no downsampling

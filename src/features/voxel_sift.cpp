@@ -206,7 +206,7 @@ std::vector<float> scale_space(const SparseVoxels& g, const std::vector<Eigen::V
       const std::size_t reachable = shell_end[static_cast<std::size_t>(last_shell)];
       // Distances and the branch-free compaction of the sources within the radius, fused; four at
       // a time where SSE2 is there (the scalar compaction's one store and carried add per source
-      // was a third of the scale space's time). The scalar loop's arithmetic, in its order: same results.
+      // costs a third of the scale space's time). The scalar loop's arithmetic, in its order: same results.
       std::size_t inside = 0;
       std::size_t i = 0;
 #if defined(__SSE2__)
@@ -397,8 +397,8 @@ Keypoints detect_in_grid_frame(const cloud::PointCloud& cloud, const VoxelSiftCo
 /// The frame the grid is laid in (VoxelSiftConfig::align_grid): the cloud turned by minus its
 /// dominant surface heading, so that the scene's walls run along the grid's axes whatever the
 /// sensor's heading. Without it the keypoints depend on the heading: on the simulated corridor
-/// the chance-corrected repeatability was 0.87 with the cloud moved but not turned, 0.60 turned
-/// 30° and 0.32 turned 45° (bench_keypoints --turn).
+/// the chance-corrected repeatability is 0.87 with the cloud moved but not turned, 0.60 turned
+/// 30° and 0.32 turned 45° (bench_keypoints --turn with align_grid off).
 struct GridFrame {
   Eigen::Matrix3d R_grid_cloud = Eigen::Matrix3d::Identity();
   cloud::PointCloud points;  ///< positions only, in the grid's frame

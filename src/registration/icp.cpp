@@ -332,8 +332,8 @@ RegistrationResult icp(const std::vector<Eigen::Vector3d>& source, const IcpTarg
                                      delta.tail<3>().norm() < config.rotation_epsilon))) {
       if (coarse) {
         // The subset has converged: continue on every point, exact neighbours for all (the others
-        // have no partner yet; a neighbour's partner as the start of a local search was tried and
-        // pairs badly: consecutive points of a scan need not be neighbours); the full cloud's own
+        // have no partner yet; a neighbour's partner would be a poor start for a local search:
+        // consecutive points of a scan need not be neighbours); the full cloud's own
         // tests decide convergence.
         coarse = false;
         local = false;

@@ -132,10 +132,10 @@ TEST(Navigator, EveryModeRunsTheZigzagAndBeatsLidarOnly) {
 }
 
 // A VO as precise as a metric velocity sensor (no scale error, 1 cm/s) holds most of the
-// information on velocity, attitude and biases. The hybrid's dynamic β used to be its share of
-// every state: the LiDAR's fell to the floor, its filter was reset to 20x the fused covariance each
-// epoch and lost track of its drift states (2.3x the centralised error, bench_fusion). With the
-// shares of the position it keeps up with the centralised EKF.
+// information on velocity, attitude and biases. Were the hybrid's dynamic β its share of every
+// state, the LiDAR's would fall to the floor, its filter would be reset to 20x the fused covariance
+// each epoch and lose track of its drift states (2.3x the centralised error, bench_fusion). With
+// the shares of the position it keeps up with the centralised EKF.
 TEST(Navigator, HybridKeepsUpWithTheCentralisedFilterWhenTheVoIsPrecise) {
   double hybrid = 0.0, centralised = 0.0, lidar_only = 0.0;
   for (unsigned seed : {11u, 12u, 13u}) {
@@ -205,8 +205,7 @@ TEST(Navigator, UnflaggedLidarFaultIsCaughtByTheChiSquareTest) {
   // isolation has a price: the slow slide passes the test and is taken into X_L; the test fires at
   // the jump back when the spell ends, and the excluded filter (no updates) keeps that X_L, which
   // decays only with τ: it stays on probation until ~56 s (VO + INS meanwhile) and then pulls the
-  // fused position by what is left of it (measured: 2.75x the clean mean + 0.05; 2x held while the
-  // X_L process noise was wrongly scaled by 1/β, which let its variance grow twice as fast)
+  // fused position by what is left of it (measured: 2.75x the clean mean + 0.05)
   EXPECT_LT(synthetic::mean(with_fdi.horizontal), 3.0 * synthetic::mean(clean.horizontal) + 0.05);
 }
 
@@ -214,12 +213,12 @@ TEST(Navigator, ExcludedLidarIsReadmittedOnTheRowsTheVoCrossChecks) {
   // The unflagged 0.2 m/s slide of the test above, in the centralised EKF: the windowed test fires
   // when the slide vanishes (30 s) and the LiDAR is excluded. From then on the only position
   // source is out and the INS aided by the VO dead-reckons its position, so the sound LiDAR's
-  // position rows fail against it (NIS in the hundreds); judged on every row the LiDAR stayed out
-  // until the end of the run (291 of the 291 fixes after 31 s excluded, mean error 35-60 s
+  // position rows fail against it (NIS in the hundreds); judged on every row the LiDAR would stay
+  // out until the end of the run (291 of the 291 fixes after 31 s excluded, mean error 35-60 s
   // 0.377 m against 0.083 m clean). The VO cross-checks only the velocity rows, which agree again
   // once the slide is over: re-admission is judged on them, and the re-entry update, which carries
   // the drift of the dead-reckoned position, is neither gated nor counted in the windowed test
-  // (without that it was gated and re-excluded at once: 232 of 291 excluded, 0.350 m). With both:
+  // (otherwise it is gated and re-excluded at once: 232 of 291 excluded, 0.350 m). With both:
   // 3 of 291, 0.084 m.
   Config c;
   c.duration = 60.0;
@@ -303,11 +302,11 @@ TEST(Navigator, ScaleTestLeavesAnOffsetButSteadyVoAlone) {
 }
 
 TEST(Navigator, AFlaggedSensorHandsItsShareOfThePriorBack) {
-  // A camera blackout from 42 s. In the reset modes the LiDAR filter held only its share β_L of the
-  // prior; fused alone, its covariance became the global one and the VO filter's share (≈ 0.65
-  // here) was lost: the horizontal σ jumped 1.7x at the first dark frame and the position stayed
-  // that uncertain after the blackout (mean error +53 % on this path against +9 % for the
-  // centralised EKF). The flagged filter's prior now enters that fusion once.
+  // A camera blackout from 42 s. In the reset modes the LiDAR filter holds only its share β_L of the
+  // prior; fused alone, its covariance would become the global one and the VO filter's share
+  // (≈ 0.65 here) would be lost: the horizontal σ would jump 1.7x at the first dark frame and the
+  // position stay that uncertain after the blackout (mean error +53 % on this path against +9 %
+  // for the centralised EKF). So the flagged filter's prior enters that fusion once.
   Config c;
   c.path = Path::kCircle;
   c.duration = 70.0;

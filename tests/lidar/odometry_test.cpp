@@ -204,12 +204,12 @@ TEST(Odometry, TheMapStaysBoundedOnALongPath) {
     last = r.T_world_body.translation();
   }
   const Eigen::Vector3d here = seq.at(odometry.reference_time(seq.scans.back())).translation();
-  // 0.25 % of the path. The map was once fed every scan: starting from rest, each floor ring lay in
-  // it several times a few cm apart, the planes fitted across those copies took their slope from
-  // the pose errors, the next scans extrapolated it, and the pitch ran 0.03 rad off in the first
-  // metre: 0.59 m of height error here (1.6 m before the degeneracy fix). With map updates every
-  // 0.2 m (OdometryConfig::map_update_distance) it is 0.05 m (0.003–0.05 m at 1–2 m/s, with or
-  // without the pillars).
+  // 0.25 % of the path. Fed every scan, the map would hold each floor ring several times a few cm
+  // apart from the start at rest; the planes fitted across those copies take their slope from the
+  // pose errors, the next scans extrapolate it, and the pitch runs 0.03 rad off in the first metre:
+  // 0.59 m of height error here. With map updates every 0.2 m
+  // (OdometryConfig::map_update_distance) it is 0.05 m (0.003–0.05 m at 1–2 m/s, with or without
+  // the pillars).
   EXPECT_LT((last - here).norm(), 0.0025 * 45.0);
   for (const auto& p : odometry.map_points()) EXPECT_LT((p - last).norm(), 15.0 + 2.0);
   // The crop keeps the voxels whose first point is within max_distance of the robot: 2 x 15 m of
@@ -217,7 +217,7 @@ TEST(Odometry, TheMapStaysBoundedOnALongPath) {
   // on voxel boundaries, so each fills two layers of the 6 voxels across the 2.4 m, and each wall
   // the 4 voxels between them: 2·2·6 + 2·4 = 32 voxels; a pillar's front face (one slice in 8) adds
   // 6 more. At most max_points_per_voxel points each. (The perimeter of 10.8 m alone needs 22
-  // voxels: 12 per slice was too few.)
+  // voxels: 12 per slice would be too few.)
   const double v = config.map.voxel_size;
   const auto slices = static_cast<std::size_t>(std::ceil(2.0 * config.map.max_distance / v)) + 1;
   const std::size_t pillar_slices = static_cast<std::size_t>(std::ceil(2.0 * config.map.max_distance / 4.0));

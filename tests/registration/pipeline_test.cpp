@@ -203,11 +203,11 @@ TEST_P(RealScanSweep, VoxelSiftPipelineRecoversTheMotion) {
 
 INSTANTIATE_TEST_SUITE_P(Yaw, RealScanSweep, ::testing::Values(0.0, 45.0, 120.0, 180.0));
 
-// The room scan at 170° gave ~23 keypoints and 7 mutual matches, 4 of them right: below the
-// consensus minimum, with or without the looser fallback matching; the small-consensus check
-// (default) lets the fine ICP verify such a case. With the Voxel-SIFT defaults of session 4 the
-// consensus is larger and the motion is recovered either way. It must be recovered with the
-// defaults; without the small consensus, the result must be right or a failure that says so,
+// The room scan at 170° is a hard case: with sparse keypoints (~23, 7 mutual matches, 4 of them
+// right) the consensus falls below the minimum, with or without the looser fallback matching, and
+// only the small-consensus check (default) lets the fine ICP verify it. With the current Voxel-SIFT
+// defaults the consensus is larger and the motion is recovered either way. It must be recovered
+// with the defaults; without the small consensus, the result must be right or a failure that says so,
 // never a wrong transform reported as converged.
 TEST(RegisterClouds, RoomScanAt170DegreesIsRightOrReportedAsNoConsensus) {
   FEDNAV_REQUIRE_SHARED_DATA("lidar/pcl_room_scan_pair/room_scan1.pcd");

@@ -1,7 +1,7 @@
 // Real keyframe pairs of MulRan Riverside02 (reference: SLAM poses, decimetre level).
 // - A plain ICP that converges into a wrong basin must come back as a failure, not as a success:
-//   keyframes 37 → 36 (4.4 m apart along a road), point-to-plane ICP from the identity, used to
-//   stop 4.3 m off and report converged. A right basin (46 → 45) stays a success.
+//   keyframes 37 → 36 (4.4 m apart along a road), point-to-plane ICP from the identity, stops
+//   4.3 m off and would otherwise report converged. A right basin (46 → 45) stays a success.
 // - The global pipeline on pairs whose Voxel-SIFT keypoints do not repeat (19 → 18, 4.7 m; 37 → 36)
 //   fails on its keypoints alone and must find the motion through its fallbacks (coarse keypoints,
 //   dense descriptors).

@@ -2,11 +2,9 @@
 /// @file
 /// LiDAR odometry: each scan is de-skewed and registered against a local map of the previous
 /// scans (scan-to-map), giving the pose, velocity and attitude of the body that sub-filter 1 of
-/// the federated filter takes (NOTES.md §5, eqs. 9–13), with a covariance and the registration's
-/// degeneracy flag (a featureless corridor constrains nothing along it).
-///
-/// CONTRACT (the pipeline codes against these names; the lidar helper owns the inside and may add
-/// fields, not rename or remove them).
+/// the federated filter takes (docs/paper.md, eqs. 9–13), with a covariance and the registration's
+/// degeneracy flag (a featureless corridor constrains nothing along it). Design and settings:
+/// docs/lidar.md.
 
 #include <fednav/core/se3.hpp>
 #include <fednav/core/sensor_data.hpp>
@@ -106,12 +104,13 @@ struct OdometryConfig {
   /// Subsampling of the scan that is registered (m). > 0; larger → faster, less precise.
   double registration_voxel_size = 0.5;
   /// A scan enters the map only when the body has moved at least this far (m) ...
-  /// ≥ 0; 0 → every scan. Scans from almost the same place lay each LiDAR ring twice a few cm
-  /// apart; a plane fitted across the two copies takes its slope from their height difference
-  /// (pose error × range) over their spacing (the motion), and the next scan, registered to that
-  /// slope, extrapolates the error: in a corridor started from rest the pitch ran 0.03 rad off in
-  /// the first metre and the height 0.6 m off after 45 m (0.05 m with 0.2; 0.1 was not enough).
-  /// The sparser young map relies on VoxelMap::nearest seeking plane support beyond the gate.
+  /// ≥ 0; 0 → every scan. Why a gate: scans from almost the same place lay each LiDAR ring twice a
+  /// few cm apart; a plane fitted across the two copies takes its slope from their height
+  /// difference (pose error × range) over their spacing (the motion), and the next scan, registered
+  /// to that slope, extrapolates the error (with every scan entering the map, a corridor started
+  /// from rest gets its pitch 0.03 rad off in the first metre and its height 0.6 m off after 45 m;
+  /// with 0.2 m, 0.05 m; 0.1 m is not enough). The sparser young map relies on VoxelMap::nearest
+  /// seeking plane support beyond the gate.
   double map_update_distance = 0.2;
   /// ... or turned at least this far (rad) since the last scan that did. ≥ 0.
   double map_update_angle = 0.1;

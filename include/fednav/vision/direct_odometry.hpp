@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Direct sparse monocular odometry in the manner of DSO (Engel, Koltun, Cremers, "Direct Sparse
-/// Odometry", IEEE TPAMI 2018), the paper's visual front end (NOTES.md §4):
+/// Odometry", IEEE TPAMI 2018), the paper's visual front end (docs/paper.md, §4):
 ///
 /// - undistortion by a remap table, image pyramids with gradients;
 /// - region-adaptive selection of high-gradient points (point_selection.hpp);
@@ -49,12 +49,13 @@ struct DirectTrackingConfig {
   double min_contrast = 3.0;        ///< grey levels, standard deviation of the frame; below → blank, lost
   /// rad, σ of a rotation prior (track()'s rotation_prior, e.g. the gyro between two frames): the
   /// rotation is then held to it with weight (photometric_sigma / σ)², not only started from it.
-  /// A narrow forward-looking camera hardly tells a small yaw from a sideways step; left to the
-  /// photometric error alone, the tracker trades one for the other, the translations come out short
-  /// and the map's scale collapses (30x within 6 s on the simulated circle; bench_vo --gyro). The
-  /// photometric energy counts the 8 pattern residuals of ~1000 points as independent and so
-  /// overstates its own rotation information; σ is set in those units, below the gyro's true
-  /// ~3e-5 rad per frame: 5e-5 still let the scale fall 5x in 20 s, 1e-5 held it. ≤ 0 → start only.
+  /// Why held: a narrow forward-looking camera hardly tells a small yaw from a sideways step; left
+  /// to the photometric error alone, the tracker trades one for the other, the translations come
+  /// out short and the map's scale collapses (30x within 6 s on the simulated circle; bench_vo
+  /// --gyro). The photometric energy counts the 8 pattern residuals of ~1000 points as independent
+  /// and so overstates its own rotation information; σ is therefore set in those units, below the
+  /// gyro's true ~3e-5 rad per frame: with 5e-5 the scale falls 5x in 20 s, with 1e-5 it holds.
+  /// ≤ 0 → start only.
   double rotation_prior_sigma = 1e-5;
   double photometric_sigma = 6.0;   ///< grey levels, typical residual: the unit of the prior's weight
 };

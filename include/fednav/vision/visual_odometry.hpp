@@ -2,10 +2,7 @@
 /// @file
 /// Monocular visual odometry: a direct sparse method in the manner of DSO (the paper's VO) and an
 /// ORB feature-based baseline, behind one interface. Poses are up to an unknown scale; sub-filter 2
-/// of the federated filter estimates that scale's error (NOTES.md §5, eqs. 14–17).
-///
-/// CONTRACT (the pipeline codes against these names; the vision helper owns the inside and may add
-/// fields, not rename or remove them).
+/// of the federated filter estimates that scale's error (docs/paper.md, eqs. 14–17).
 
 #include <fednav/core/se3.hpp>
 #include <fednav/core/so3.hpp>
