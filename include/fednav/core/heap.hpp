@@ -13,9 +13,9 @@ namespace fednav {
 
 /// Keeps freed heap memory mapped instead of handing it back to the system. Keypoint detection
 /// and registration allocate and free a few megabytes per scan; with glibc's defaults those pages
-/// were unmapped after each scan and faulted in (and zeroed) again on the next: Voxel-SIFT on a
-/// 24k-point scan took 14–21 ms per call in a loop instead of 7.5 ms, and a registration 51 ms
-/// instead of 41 ms. Allocations below `mmap_threshold` come from the heap, which keeps `top_pad`
+/// are unmapped after each scan and faulted in (and zeroed) again on the next: Voxel-SIFT on a
+/// 24k-point scan then takes 14–21 ms per call in a loop instead of 7.5 ms, and a registration
+/// 51 ms instead of 41 ms. Allocations below `mmap_threshold` come from the heap, which keeps `top_pad`
 /// bytes beyond what is in use. No effect outside glibc.
 inline void keep_freed_heap_mapped(std::size_t mmap_threshold = std::size_t{32} << 20,
                                    std::size_t top_pad = std::size_t{64} << 20) {

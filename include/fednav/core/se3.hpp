@@ -4,7 +4,7 @@
 /// p_a = T_a_b p_b, and T_a_c = T_a_b * T_b_c.
 ///
 /// The tangent vector is ordered ξ = [ρ; φ] (translation part first, then rotation), and
-/// exp(ξ) = [exp(φ), J_l(φ) ρ; 0, 1] as in Sophus. `from_rotation_translation` is the usual way to
+/// exp(ξ) = [exp(φ), J_l(φ) ρ; 0, 1] as in Sophus. The constructor `SE3(R, t)` is the usual way to
 /// build a pose; `exp` is for perturbations and interpolation.
 
 #include <fednav/core/so3.hpp>
