@@ -23,7 +23,7 @@ list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(FednavDependencies)
 include(FednavModule)
 
-# Modules, in dependency order (../shared/docs/DESIGN.md): each may use only modules listed above it.
+# Modules, in dependency order (docs/design.md): each may use only modules listed above it.
 fednav_module(core     PUBLIC Eigen3::Eigen)
 fednav_module(cloud    PUBLIC fednav_core nanoflann::nanoflann)
 fednav_module(io       PUBLIC fednav_core fednav_cloud PRIVATE yaml-cpp fmt::fmt ${PCL_IO_LIBRARIES} PNG::PNG hdf5::hdf5)

@@ -1,4 +1,4 @@
-# fednav set-up contract (see README.md and ../shared/docs/DESIGN.md).
+# fednav set-up contract (see README.md and docs/design.md).
 #   make demo   install what is missing, configure, build, run `fednav demo`
 #   make test   install what is missing, configure, build, run every test
 #   make deps   install the missing Debian packages, nothing else

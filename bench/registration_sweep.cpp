@@ -1,4 +1,4 @@
-// The paper's registration experiment (NOTES.md §3, Figs. 7-9), with the tools a user would pick
+// The paper's registration experiment (docs/paper.md §3, Figs. 7-9), with the tools a user would pick
 // instead run in the same process. For each real scan: the target is the scan moved 1 m in x and
 // 1 m in y and turned in yaw from 0° to 180° in 5° steps, with 1 cm Gaussian noise added to the
 // copy; every method registers the scan to it. Then real keyframe pairs with an approximate

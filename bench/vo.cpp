@@ -1,4 +1,4 @@
-// Monocular visual odometry: the direct sparse odometry (the paper's VO, NOTES.md §4) against the
+// Monocular visual odometry: the direct sparse odometry (the paper's VO, docs/paper.md §4) against the
 // ORB feature-based baseline, run side by side on the same frames in one process.
 // Figures per sequence and method: ATE RMSE after Sim(3) alignment (the scale is unobservable),
 // share of frames tracked, CPU ms per frame (median and 95th percentile), keyframes, losses.

@@ -1,5 +1,5 @@
 // fednav eval: absolute and relative trajectory error of an estimate against ground truth, computed
-// as evo_ape / evo_rpe compute them with the same settings (../shared/docs/DESIGN.md).
+// as evo_ape / evo_rpe compute them with the same settings (docs/design.md).
 #include "command.hpp"
 
 #include <fednav/core/error.hpp>

@@ -1,5 +1,5 @@
 // fednav features: keypoints of one cloud by Voxel-SIFT (the paper's detector and descriptor) or ISS
-// (../shared/docs/DESIGN.md).
+// (docs/design.md).
 #include "command.hpp"
 
 #include <fednav/cloud/point_cloud.hpp>

@@ -1,4 +1,4 @@
-// fednav register: the transform T_target_source between two clouds (../shared/docs/DESIGN.md), by
+// fednav register: the transform T_target_source between two clouds (docs/design.md), by
 // the paper's Voxel-SIFT + RANSAC + ICP pipeline or by plain ICP from an initial guess.
 #include "command.hpp"
 

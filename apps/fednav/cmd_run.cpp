@@ -1,5 +1,5 @@
 // fednav run: every method on one dataset (fednav layout, EuRoC MAV), trajectories + metrics
-// (../shared/docs/DESIGN.md, "Command-line contract").
+// (docs/design.md, "Command line").
 #include "command.hpp"
 #include "progress.hpp"
 

@@ -1,4 +1,4 @@
-// fednav simulate: writes a dataset (fednav layout, ../shared/docs/DESIGN.md) from the built-in or a
+// fednav simulate: writes a dataset (fednav layout, docs/design.md) from the built-in or a
 // YAML world, a path, the simulated sensors and a seed; deterministic per seed.
 #include "command.hpp"
 

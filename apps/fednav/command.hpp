@@ -1,6 +1,6 @@
 #pragma once
 // The pieces every subcommand shares: registration with the top-level app, JSON output and the
-// one-line error contract of ../shared/docs/DESIGN.md.
+// one-line error contract of docs/design.md.
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>

@@ -1,6 +1,6 @@
 #pragma once
 // A progress bar for the named stages of a long command, on stderr and only when stderr is a
-// terminal (../shared/docs/DESIGN.md, "Command-line contract").
+// terminal (docs/design.md, "Command line").
 
 #include <fednav/pipeline/run.hpp>
 

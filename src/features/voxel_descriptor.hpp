@@ -1,5 +1,5 @@
 #pragma once
-// Internal to the features module: the Voxel-SIFT descriptor (NOTES.md §2 step 5).
+// Internal to the features module: the Voxel-SIFT descriptor (docs/paper.md §2 step 5).
 
 #include <fednav/cloud/point_cloud.hpp>
 #include <fednav/features/keypoints.hpp>

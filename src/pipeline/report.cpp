@@ -10,7 +10,7 @@
 namespace fednav::pipeline {
 namespace {
 
-// Tables 2 and 3 of the paper as printed (NOTES.md §6): mean and 95th percentile, m.
+// Tables 2 and 3 of the paper as printed (docs/paper.md §6): mean and 95th percentile, m.
 struct Printed {
   double zigzag_mean, zigzag_p95, circle_mean, circle_p95;
 };

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// LiDAR returns in polar form (range, elevation, azimuth) and back (paper eq. 1, corrected as in
-/// NOTES.md §1: the printed equation repeats sin α for y and uses α in z).
+/// docs/paper.md §1: the printed equation repeats sin α for y and uses α in z).
 
 #include <Eigen/Core>
 

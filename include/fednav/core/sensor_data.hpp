@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The measurements that flow through fednav: one time-ordered stream of IMU samples, LiDAR scans
-/// and camera frames (../shared/docs/DESIGN.md, "Data flow"). Plain data; no behaviour.
+/// and camera frames (docs/design.md, "Data flow"). Plain data; no behaviour.
 
 #include <fednav/core/time.hpp>
 

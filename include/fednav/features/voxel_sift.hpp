@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Voxel-SIFT, the paper's keypoint detector and descriptor (NOTES.md §2, eqs. 5–7).
+/// Voxel-SIFT, the paper's keypoint detector and descriptor (docs/paper.md §2, eqs. 5–7).
 ///
 /// Detector: the cloud becomes a sparse voxel grid M, laid along the scene's dominant vertical
 /// surfaces so that it cuts them alike whatever the sensor's heading (align_grid). By default each
@@ -30,7 +30,7 @@
 
 namespace fednav::features {
 
-/// What one voxel of M holds (NOTES.md §2 step 1: "occupancy or point count per voxel").
+/// What one voxel of M holds (docs/paper.md §2, Voxel-SIFT step 1: the paper leaves it open).
 enum class VoxelMass {
   /// One unit per occupied voxel: depends on how the grid cuts the surfaces (a wall turned 30° to
   /// the grid occupies 1.37x as many voxels per metre), so keypoints move when the cloud turns.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The main filter of the federation (eqs. 18–19 and the baselines of NOTES.md §5), one small
+/// The main filter of the federation (eqs. 18–19 and the baselines of docs/paper.md §5), one small
 /// interface with one implementation per mode; a mode is chosen by name in the configuration.
 ///
 /// Every mode fuses the common (INS error) states of the sub-filters that take part in this

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// INS error-state models (NOTES.md §5, the paper's eq. 8): continuous-time
+/// INS error-state models (docs/paper.md §5, the paper's eq. 8): continuous-time
 ///     δẋ = F δx + G w,   E[w(t) w(s)ᵀ] = Q_c δ(t − s),
 /// linearised about the INS solution, and their discretisation Φ = exp(F Δt) with Q_d by Van Loan.
 ///

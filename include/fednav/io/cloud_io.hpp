@@ -2,7 +2,7 @@
 /// @file
 /// Point cloud files: PCD (ASCII, binary, binary_compressed; read by our own code, written through
 /// PCL's io inside one .cpp), PLY (ASCII and binary), KITTI Velodyne `.bin` (float32 x y z reflectance) and
-/// the fednav `.bin` of DESIGN.md (float32 x y z intensity ring t per point, little-endian).
+/// the fednav `.bin` of docs/design.md (float32 x y z intensity ring t per point, little-endian).
 ///
 /// Fields mapped: x y z, intensity (PLY also `scalar_intensity`), ring (any integer or integral
 /// float type), t / time (seconds after the sweep's start). Others are ignored.

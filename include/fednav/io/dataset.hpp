@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Reading a dataset folder (../shared/docs/DESIGN.md, "Dataset layout"): the fednav layout
+/// Reading a dataset folder (docs/design.md, "File formats"): the fednav layout
 /// (`sensors.yaml`, `imu0/`, `mag0/`, `cam0/`, `lidar0/`, `groundtruth/`) or a EuRoC MAV recording
 /// (`mav0/` — or the folder itself — with `imu0/`, `cam0/`, `state_groundtruth_estimate0/`, each
 /// with its `sensor.yaml`), read unchanged. Sensors a folder lacks are simply absent.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Writing a dataset folder in the fednav layout (../shared/docs/DESIGN.md): images and scans are
+/// Writing a dataset folder in the fednav layout (docs/design.md): images and scans are
 /// written as they arrive (`cam0/data/<ns>.png`, `lidar0/data/<ns>.bin`), the CSV files and
 /// `sensors.yaml` by `finish()`. Only sensors present in the SensorsInfo get a folder.
 

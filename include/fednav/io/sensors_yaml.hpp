@@ -57,7 +57,7 @@ struct CameraInfo {
   double line_delay = 0.0;  ///< s between consecutive rows (rolling shutter; 0 = global shutter)
 };
 
-/// Spinning multi-beam LiDAR; points follow eq. 1 (NOTES.md §1): azimuth from the +y axis.
+/// Spinning multi-beam LiDAR; points follow eq. 1 (docs/paper.md §1): azimuth from the +y axis.
 struct LidarInfo {
   double rate_hz = 10.0;
   SE3 T_body_sensor;

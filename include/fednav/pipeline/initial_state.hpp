@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Where every method starts: the robot stands still at a known pose (DESIGN.md: errors are
+/// Where every method starts: the robot stands still at a known pose (docs/design.md: errors are
 /// measured with no alignment because the start is known). Static alignment levels the INS and
 /// estimates the gyro bias on the first still interval; the heading and position come from the
 /// ground truth's first pose when the dataset has one (the known start), otherwise from the

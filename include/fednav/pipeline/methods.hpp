@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// The methods `fednav run` compares on one dataset (../shared/docs/DESIGN.md, "Command-line
-/// contract"), each giving one trajectory of the body in the navigation frame.
+/// The methods `fednav run` compares on one dataset (docs/design.md, "Command
+/// line"), each giving one trajectory of the body in the navigation frame.
 
 #include <string>
 #include <vector>

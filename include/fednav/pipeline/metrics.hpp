@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The error figures of `fednav run` (DESIGN.md): horizontal position error against the ground
+/// The error figures of `fednav run` (docs/design.md): horizontal position error against the ground
 /// truth with no alignment (the robot starts at a known pose), the paper's Tables 2–3 measure, and
 /// the ATE after SE(3) alignment (Sim(3) for monocular VO alone), as evo computes it.
 

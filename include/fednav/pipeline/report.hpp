@@ -2,7 +2,7 @@
 /// @file
 /// The paper's results, reproduced: Tables 2 (zigzag) and 3 (circle) — mean and 95th-percentile
 /// horizontal position error of visual odometry alone, LiDAR odometry alone and the federated
-/// filter (NOTES.md §6) — beside ours, and Figs. 11–12, the trajectories over the ground truth.
+/// filter (docs/paper.md §6) — beside ours, and Figs. 11–12, the trajectories over the ground truth.
 
 #include <fednav/io/image_png.hpp>
 #include <fednav/pipeline/run.hpp>

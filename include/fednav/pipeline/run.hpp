@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// `fednav run`: every requested method on one dataset (DESIGN.md, "Command-line contract").
+/// `fednav run`: every requested method on one dataset (docs/design.md, "Command line").
 /// Each method is a configuration of the streaming navigator (navigator.hpp) with its own front
 /// ends, so what it reports is what a robot would have computed live; the dataset is read once
 /// and every measurement is handed to each navigator in time order. The methods share the start
@@ -69,7 +69,7 @@ using StageProgress = std::function<void(const std::string& stage, double fracti
 [[nodiscard]] RunResult run(const io::Dataset& dataset, const RunConfig& config = {},
                             const StageProgress& progress = nullptr);
 
-/// The metrics object of DESIGN.md: {"dataset", "methods": {name: {"mean", "p95", ...} or
+/// The metrics object of docs/design.md: {"dataset", "methods": {name: {"mean", "p95", ...} or
 /// {"skipped": note}}, "notes": [...]}. Serialised JSON text.
 [[nodiscard]] std::string metrics_json(const RunResult& result);
 

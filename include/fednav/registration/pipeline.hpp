@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The paper's registration (NOTES.md §3, Fig. 2): downsample → Voxel-SIFT keypoints and
+/// The paper's registration (docs/paper.md §3, Fig. 2): downsample → Voxel-SIFT keypoints and
 /// descriptors → descriptor matching → RANSAC (initial transform) → ICP on the keypoint clouds →
 /// transform the source → ICP on the full (downsampled) clouds. Plus plain ICP from the initial
 /// guess, the paper's baseline, as another method of the same call.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Sensor faults injected on request (`--faults`, ../shared/docs/DESIGN.md): a comma-separated list
+/// Sensor faults injected on request (`--faults`, docs/design.md): a comma-separated list
 /// of `kind:start:duration` (seconds), e.g. `camera-blackout:60:20,lidar-dropout:100:10,imu-gap:30:0.5`.
 /// Kinds: `camera-blackout` (black frames), `camera-freeze` (the last good frame repeated),
 /// `lidar-dropout` (no scans), `imu-gap` (no IMU or magnetometer samples). Ground truth goes on.

@@ -4,7 +4,7 @@
 /// turns once in 1/rate seconds; the column at azimuth index k fires at t0 + k/(columns · rate),
 /// from the sensor pose at that instant (motion distortion; switchable). Each beam i has elevation
 /// ω_i evenly spaced over [elevation_min, elevation_max], ring 0 the lowest. The ray direction in
-/// the sensor frame follows eq. 1 (NOTES.md §1, azimuth α from +y towards +x):
+/// the sensor frame follows eq. 1 (docs/paper.md §1, azimuth α from +y towards +x):
 ///
 ///     d = (cos ω sin α, cos ω cos α, sin ω)
 ///

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// One simulation run: world + path + sensors + seed → a dataset folder in the fednav layout
-/// (../shared/docs/DESIGN.md) plus preview pictures in `OUT/preview/` (map.png with the path,
+/// (docs/design.md) plus preview pictures in `OUT/preview/` (map.png with the path,
 /// camera.png, lidar_bev.png). The same configuration and seed give the same bytes.
 
 #include <fednav/sim/faults.hpp>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The feature-based baseline (NOTES.md §4: the paper compared ORB-SLAM with DSO indoors): ORB
+/// The feature-based baseline (docs/paper.md §4: the paper compared ORB-SLAM with DSO indoors): ORB
 /// features (OpenCV), brute-force Hamming matching with the ratio test; initialisation by the
 /// essential matrix (RANSAC) and recoverPose between the first keyframe and a frame with enough
 /// parallax, triangulating the inlier matches; afterwards PnP RANSAC (refined on its inliers) of
