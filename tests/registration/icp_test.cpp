@@ -228,8 +228,8 @@ TEST(Icp, NoOverlapAndTooFewPointsFail) {
 
 // Full-cloud point-to-plane ICP of two different real 16-line scans (sad_16line_ring second →
 // first, 24k points each) from a guess 5 cm / 0.5° off: the distance settles and the noise-floor
-// stop ends it within a few iterations (it took 19 when the distance followed the rmse one step
-// per iteration and only the 1e-4 epsilons stopped it), at the full cloud's fixed point within
+// stop ends it within a few iterations (19 if the distance followed the rmse one step per
+// iteration and only the 1e-4 epsilons stopped it), at the full cloud's fixed point within
 // 0.05° / 1 cm (the reference: coarse phase and noise-floor stop off, epsilons 1e-8).
 TEST(Icp, RealScanPairFromACloseGuessConvergesInFewIterations) {
   FEDNAV_REQUIRE_SHARED_DATA("lidar/sad_16line_ring/second.pcd");
