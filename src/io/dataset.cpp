@@ -1,9 +1,10 @@
 #include <fednav/core/error.hpp>
+#include <fednav/io/cloud_io.hpp>
 #include <fednav/io/dataset.hpp>
-#include <fednav/io/groundtruth_csv.hpp>
 #include <fednav/io/image_png.hpp>
-#include <fednav/io/imu_csv.hpp>
 #include <fednav/io/lidar_bin.hpp>
+
+#include "io/dataset_readers.hpp"
 
 #include <filesystem>
 #include <limits>
@@ -11,89 +12,100 @@
 namespace fs = std::filesystem;
 
 namespace fednav::io {
+namespace {
+
+bool is_file(const fs::path& p) { return fs::is_regular_file(p); }
+bool is_dir(const fs::path& p) { return fs::is_directory(p); }
+
+bool looks_like_euroc(const fs::path& root) {
+  return is_file(root / "imu0" / "sensor.yaml") || is_file(root / "cam0" / "sensor.yaml");
+}
+
+bool looks_like_kitti_odometry(const fs::path& root) {
+  return (is_dir(root / "velodyne") || is_dir(root / "image_0")) &&
+         (is_file(root / "times.txt") || is_file(root / "calib.txt"));
+}
+
+bool looks_like_kitti_raw(const fs::path& root) {
+  return is_dir(root / "oxts" / "data") || is_dir(root / "velodyne_points" / "data") ||
+         is_dir(root / "image_00" / "data");
+}
+
+bool looks_like_tum_mono(const fs::path& root) {
+  return is_file(root / "camera.txt") && is_file(root / "times.txt");
+}
+
+bool looks_like_pcd_folder(const fs::path& root) {
+  if (!is_file(root / "times.txt")) return false;
+  for (const fs::path& dir : {root / "scans", root}) {
+    if (!is_dir(dir)) continue;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      if (e.path().extension() == ".pcd") return true;
+    }
+  }
+  return false;
+}
+
+// The layouts are told apart by their marker files; the order matters only where markers could
+// overlap (a TUM RGB-D folder may carry a sensors.yaml for its camera).
+detail::DatasetContents read_layout(const fs::path& root, const std::string& dir) {
+  if (is_file(root / "rgb.txt")) return detail::read_tum_rgbd(root.string());
+  if (is_file(root / "sensors.yaml")) return detail::read_fednav_folder(root.string());
+  if (is_dir(root / "mav0")) return detail::read_euroc_folder((root / "mav0").string());
+  if (looks_like_euroc(root)) return detail::read_euroc_folder(root.string());
+  if (looks_like_kitti_odometry(root)) return detail::read_kitti_odometry(root.string());
+  if (looks_like_kitti_raw(root)) return detail::read_kitti_raw(root.string());
+  if (looks_like_tum_mono(root)) return detail::read_tum_mono(root.string());
+  if (looks_like_pcd_folder(root)) return detail::read_pcd_folder(root.string());
+  throw FileError(dir,
+                  "not a dataset: none of sensors.yaml (fednav), mav0/ or */sensor.yaml (EuRoC), velodyne/ or "
+                  "image_0/ with times.txt (KITTI odometry), oxts/ velodyne_points/ image_00/ (KITTI raw), rgb.txt "
+                  "(TUM RGB-D), camera.txt with times.txt (TUM mono), *.pcd with times.txt (PCD folder)");
+}
+
+std::vector<LidarPoint> lidar_points(const cloud::PointCloud& cloud) {
+  std::vector<LidarPoint> points(cloud.size());
+  for (std::size_t k = 0; k < cloud.size(); ++k) {
+    LidarPoint& p = points[k];
+    p.x = static_cast<float>(cloud.points[k].x());
+    p.y = static_cast<float>(cloud.points[k].y());
+    p.z = static_cast<float>(cloud.points[k].z());
+    if (cloud.has_intensity()) p.intensity = cloud.intensities[k];
+    if (cloud.has_ring()) p.ring = cloud.rings[k];
+    if (cloud.has_time()) p.time_offset = cloud.times[k];
+  }
+  return points;
+}
+
+}  // namespace
+
+const char* to_string(DatasetLayout layout) {
+  switch (layout) {
+    case DatasetLayout::fednav: return "fednav";
+    case DatasetLayout::euroc: return "euroc";
+    case DatasetLayout::kitti_odometry: return "kitti-odometry";
+    case DatasetLayout::kitti_raw: return "kitti-raw";
+    case DatasetLayout::tum_rgbd: return "tum-rgbd";
+    case DatasetLayout::tum_mono: return "tum-mono";
+    case DatasetLayout::pcd_folder: return "pcd-folder";
+  }
+  return "unknown";
+}
 
 Dataset Dataset::open(const std::string& dir) {
   if (!fs::is_directory(dir)) throw FileError(dir, "not a folder");
   Dataset d;
   d.root_ = fs::absolute(dir).lexically_normal().string();
-  const fs::path root(d.root_);
-  if (fs::exists(root / "sensors.yaml")) {
-    d.open_fednav();
-  } else if (fs::is_directory(root / "mav0")) {
-    d.open_euroc((root / "mav0").string());
-  } else if (fs::exists(root / "imu0" / "sensor.yaml") || fs::exists(root / "cam0" / "sensor.yaml")) {
-    d.open_euroc(d.root_);
-  } else {
-    throw FileError(dir, "not a dataset: no sensors.yaml (fednav layout) and no mav0/ or */sensor.yaml (EuRoC layout)");
-  }
+  if (d.root_.size() > 1 && d.root_.back() == '/') d.root_.pop_back();
+  d.c_ = read_layout(fs::path(d.root_), dir);
   return d;
 }
 
-void Dataset::index_files(const std::string& folder, std::vector<FileEntry>& out) {
-  const fs::path list = fs::path(folder) / "data.csv";
-  std::size_t missing = 0;
-  std::string first_missing;
-  for (FileEntry& e : read_file_list_csv(list.string())) {
-    const fs::path file = fs::path(folder) / "data" / e.filename;
-    if (!fs::exists(file)) {
-      if (missing++ == 0) first_missing = file.string();
-      continue;
-    }
-    out.push_back({e.time, file.string()});
-  }
-  if (missing > 0) {
-    notes_.push_back(list.string() + ": " + std::to_string(missing) + " listed files are missing (first: " +
-                     first_missing + "); they are skipped");
-  }
-}
-
-void Dataset::open_fednav() {
-  layout_ = DatasetLayout::fednav;
-  const fs::path root(root_);
-  sensors_ = read_sensors_yaml((root / "sensors.yaml").string());
-  if (fs::exists(root / "imu0" / "data.csv")) {
-    imu_ = read_imu_csv((root / "imu0" / "data.csv").string());
-  } else {
-    notes_.push_back(root_ + ": no imu0/data.csv");
-  }
-  if (fs::exists(root / "mag0" / "data.csv")) mag_ = read_mag_csv((root / "mag0" / "data.csv").string());
-  if (fs::exists(root / "cam0" / "data.csv")) index_files((root / "cam0").string(), camera_);
-  if (fs::exists(root / "lidar0" / "data.csv")) index_files((root / "lidar0").string(), lidar_);
-  if (fs::exists(root / "groundtruth" / "data.csv")) {
-    groundtruth_ = read_groundtruth_csv((root / "groundtruth" / "data.csv").string());
-  } else {
-    notes_.push_back(root_ + ": no groundtruth/data.csv");
-  }
-}
-
-void Dataset::open_euroc(const std::string& mav0) {
-  layout_ = DatasetLayout::euroc;
-  const fs::path m(mav0);
-  if (fs::exists(m / "imu0" / "data.csv")) {
-    if (fs::exists(m / "imu0" / "sensor.yaml")) sensors_.imu = read_euroc_imu_yaml((m / "imu0" / "sensor.yaml").string());
-    else sensors_.imu = ImuInfo{};
-    imu_ = read_imu_csv((m / "imu0" / "data.csv").string());
-  } else {
-    notes_.push_back(mav0 + ": no imu0/data.csv");
-  }
-  if (fs::exists(m / "cam0" / "data.csv")) {
-    if (!fs::exists(m / "cam0" / "sensor.yaml")) throw FileError((m / "cam0").string(), "camera without sensor.yaml");
-    sensors_.camera = read_euroc_camera_yaml((m / "cam0" / "sensor.yaml").string());
-    index_files((m / "cam0").string(), camera_);
-  }
-  const fs::path gt = m / "state_groundtruth_estimate0" / "data.csv";
-  if (fs::exists(gt)) {
-    groundtruth_ = read_groundtruth_csv(gt.string());
-  } else {
-    notes_.push_back(mav0 + ": no state_groundtruth_estimate0/data.csv");
-  }
-}
-
 CameraFrame Dataset::load_camera_frame(std::size_t i) const {
-  if (i >= camera_.size()) throw Error(root_ + ": camera frame " + std::to_string(i) + " out of range");
-  Image8 image = read_png_grey(camera_[i].filename);
+  if (i >= c_.camera.size()) throw Error(root_ + ": camera frame " + std::to_string(i) + " out of range");
+  Image8 image = read_png_grey(c_.camera[i].filename);
   CameraFrame frame;
-  frame.time = camera_[i].time;
+  frame.time = c_.camera[i].time;
   frame.width = image.width;
   frame.height = image.height;
   frame.pixels = std::move(image.pixels);
@@ -101,8 +113,14 @@ CameraFrame Dataset::load_camera_frame(std::size_t i) const {
 }
 
 LidarScan Dataset::load_lidar_scan(std::size_t i) const {
-  if (i >= lidar_.size()) throw Error(root_ + ": LiDAR scan " + std::to_string(i) + " out of range");
-  return LidarScan{lidar_[i].time, read_lidar_bin(lidar_[i].filename)};
+  if (i >= c_.lidar.size()) throw Error(root_ + ": LiDAR scan " + std::to_string(i) + " out of range");
+  const FileEntry& e = c_.lidar[i];
+  switch (c_.lidar_format) {
+    case ScanFormat::fednav_bin: return LidarScan{e.time, read_lidar_bin(e.filename)};
+    case ScanFormat::kitti_bin: return LidarScan{e.time, lidar_points(read_cloud(e.filename, CloudFormat::kitti_bin))};
+    case ScanFormat::pcd: return LidarScan{e.time, lidar_points(read_cloud(e.filename, CloudFormat::pcd))};
+  }
+  throw Error(root_ + ": unknown scan format");
 }
 
 DatasetStream Dataset::stream() const { return DatasetStream(*this); }

@@ -1,9 +1,17 @@
 #pragma once
 /// @file
-/// Reading a dataset folder (../shared/docs/DESIGN.md, "Dataset layout"): the fednav layout
-/// (`sensors.yaml`, `imu0/`, `mag0/`, `cam0/`, `lidar0/`, `groundtruth/`) or a EuRoC MAV recording
-/// (`mav0/` — or the folder itself — with `imu0/`, `cam0/`, `state_groundtruth_estimate0/`, each
-/// with its `sensor.yaml`), read unchanged. Sensors a folder lacks are simply absent.
+/// Reading a recording folder as one dataset (../shared/docs/DESIGN.md, "Dataset layout"; every
+/// layout, its fields, time base and body frame are described in docs/io.md):
+/// - fednav (`sensors.yaml`, `imu0/`, `mag0/`, `cam0/`, `lidar0/`, `groundtruth/`);
+/// - EuRoC MAV (`mav0/` — or the folder itself — with `imu0/`, `cam0/`,
+///   `state_groundtruth_estimate0/`, each with its `sensor.yaml`), with or without the IMU;
+/// - KITTI odometry sequence (`velodyne/`, `image_0/`, `times.txt`, `calib.txt`, `poses.txt`);
+/// - KITTI raw drive (`oxts/`, `velodyne_points/`, `image_00/`, `calib_*.txt` here or one up);
+/// - TUM RGB-D (`rgb.txt`, `rgb/`, `groundtruth.txt`) and TUM monoVO (`times.txt`, `camera.txt`,
+///   `images/`);
+/// - a folder of PCD scans with a times file (`scans/*.pcd`, `times.txt`, `optimized_poses.txt`).
+/// Any subset of a layout's sensors loads; sensors a folder lacks are simply absent (SensorsInfo's
+/// optionals) and named in `notes()`.
 ///
 /// IMU, magnetometer and ground truth are small and loaded at once; images and scans are only
 /// listed and loaded on demand (`load_camera_frame`, `load_lidar_scan`, or through `DatasetStream`).
@@ -23,55 +31,75 @@
 namespace fednav::io {
 
 /// Which layout a folder was read as.
-enum class DatasetLayout { fednav, euroc };
+enum class DatasetLayout { fednav, euroc, kitti_odometry, kitti_raw, tum_rgbd, tum_mono, pcd_folder };
+
+/// Name of a layout ("fednav", "euroc", "kitti-odometry", "kitti-raw", "tum-rgbd", "tum-mono",
+/// "pcd-folder").
+[[nodiscard]] const char* to_string(DatasetLayout layout);
+
+/// The file format of the scans in a dataset's LiDAR index.
+enum class ScanFormat {
+  fednav_bin,  ///< float32 x y z intensity ring t (lidar_bin.hpp)
+  kitti_bin,   ///< float32 x y z reflectance; ring and per-point time absent (stored as 0)
+  pcd,         ///< PCD, any DATA kind; intensity, ring and t/time fields used when present
+};
 
 /// One item of the time-ordered measurement stream.
 using Measurement = std::variant<ImuSample, LidarScan, CameraFrame>;
 
 class DatasetStream;
 
+namespace detail {
+/// What a layout reader (src/io/*_dataset.cpp, kitti_*.cpp, tum_*.cpp, pcd_folder.cpp) fills in.
+struct DatasetContents {
+  DatasetLayout layout = DatasetLayout::fednav;
+  SensorsInfo sensors;
+  std::vector<ImuSample> imu;
+  std::vector<MagnetometerSample> mag;
+  std::vector<NavState> groundtruth;
+  std::vector<FileEntry> camera;
+  std::vector<FileEntry> lidar;
+  ScanFormat lidar_format = ScanFormat::fednav_bin;
+  std::vector<std::string> notes;
+};
+}  // namespace detail
+
 /// An opened dataset folder.
 class Dataset {
  public:
-  /// Opens `dir`; throws FileError when it is neither layout or a file in it is malformed.
+  /// Opens `dir`, recognising its layout by the files in it; throws FileError (ParseError for a
+  /// bad line) naming the file when it is no known layout or a file in it is malformed or
+  /// inconsistent (counts that do not match, times that do not increase, missing calibration).
   [[nodiscard]] static Dataset open(const std::string& dir);
 
   [[nodiscard]] const std::string& root() const { return root_; }
-  [[nodiscard]] DatasetLayout layout() const { return layout_; }
-  [[nodiscard]] const SensorsInfo& sensors() const { return sensors_; }
-  [[nodiscard]] const std::vector<ImuSample>& imu() const { return imu_; }
-  [[nodiscard]] const std::vector<MagnetometerSample>& magnetometer() const { return mag_; }
-  /// Ground truth of the body (IMU) frame in the world frame; empty when the folder has none.
-  [[nodiscard]] const std::vector<NavState>& groundtruth() const { return groundtruth_; }
+  [[nodiscard]] DatasetLayout layout() const { return c_.layout; }
+  /// The sensors present, each with T_body_sensor into the layout's body frame (docs/io.md).
+  [[nodiscard]] const SensorsInfo& sensors() const { return c_.sensors; }
+  [[nodiscard]] const std::vector<ImuSample>& imu() const { return c_.imu; }
+  [[nodiscard]] const std::vector<MagnetometerSample>& magnetometer() const { return c_.mag; }
+  /// Ground truth of the body frame in the world frame; empty when the folder has none.
+  [[nodiscard]] const std::vector<NavState>& groundtruth() const { return c_.groundtruth; }
   /// Images present on disk, in time order (absolute paths in `filename`).
-  [[nodiscard]] const std::vector<FileEntry>& camera_index() const { return camera_; }
+  [[nodiscard]] const std::vector<FileEntry>& camera_index() const { return c_.camera; }
   /// Scans present on disk, in time order (absolute paths in `filename`).
-  [[nodiscard]] const std::vector<FileEntry>& lidar_index() const { return lidar_; }
-  /// Remarks about the folder (missing files, absent sensors), one line each.
-  [[nodiscard]] const std::vector<std::string>& notes() const { return notes_; }
+  [[nodiscard]] const std::vector<FileEntry>& lidar_index() const { return c_.lidar; }
+  /// The format of every file in lidar_index().
+  [[nodiscard]] ScanFormat lidar_format() const { return c_.lidar_format; }
+  /// Remarks about the folder (missing files, absent sensors, fields not carried), one line each.
+  [[nodiscard]] const std::vector<std::string>& notes() const { return c_.notes; }
 
   /// Loads image i of camera_index() as 8-bit grey.
   [[nodiscard]] CameraFrame load_camera_frame(std::size_t i) const;
-  /// Loads scan i of lidar_index().
+  /// Loads scan i of lidar_index() (non-finite points dropped).
   [[nodiscard]] LidarScan load_lidar_scan(std::size_t i) const;
 
   /// All measurements in time order (IMU before LiDAR before camera at equal times).
   [[nodiscard]] DatasetStream stream() const;
 
  private:
-  void open_fednav();
-  void open_euroc(const std::string& mav0);
-  void index_files(const std::string& folder, std::vector<FileEntry>& out);
-
   std::string root_;
-  DatasetLayout layout_ = DatasetLayout::fednav;
-  SensorsInfo sensors_;
-  std::vector<ImuSample> imu_;
-  std::vector<MagnetometerSample> mag_;
-  std::vector<NavState> groundtruth_;
-  std::vector<FileEntry> camera_;
-  std::vector<FileEntry> lidar_;
-  std::vector<std::string> notes_;
+  detail::DatasetContents c_;
 };
 
 /// A forward pass over a dataset's measurements, merged by time; images and scans are read when
