@@ -145,3 +145,28 @@ TEST(Dataset, ReadsARealEurocRecording) {
 
 }  // namespace
 }  // namespace fednav::io
+
+namespace fednav::io {
+namespace {
+
+// The real EuRoC micro folder has only cam0 (no IMU, no mav0/): it opens as a camera-only dataset.
+TEST(Dataset, ReadsARealEurocFolderWithOnlyACamera) {
+  FEDNAV_REQUIRE_SHARED_DATA("vision/euroc_V1_01_easy_micro/cam0/sensor.yaml");
+  const Dataset d = Dataset::open(test::shared_data("vision/euroc_V1_01_easy_micro"));
+  EXPECT_EQ(d.layout(), DatasetLayout::euroc);
+  EXPECT_FALSE(d.sensors().imu.has_value());
+  EXPECT_TRUE(d.imu().empty());
+  ASSERT_TRUE(d.sensors().camera.has_value());
+  EXPECT_EQ(d.camera_index().size(), 10U);
+  EXPECT_EQ(d.camera_index().front().time, from_nanoseconds(1403715273262142976));
+  EXPECT_THAT(d.notes(), ::testing::Contains(HasSubstr("no imu0/data.csv: no IMU")));
+  EXPECT_EQ(d.load_camera_frame(9).height, 480);
+}
+
+TEST(Dataset, LayoutNames) {
+  EXPECT_STREQ(to_string(DatasetLayout::kitti_odometry), "kitti-odometry");
+  EXPECT_STREQ(to_string(DatasetLayout::pcd_folder), "pcd-folder");
+}
+
+}  // namespace
+}  // namespace fednav::io
