@@ -38,9 +38,9 @@ bool looks_like_tum_mono(const fs::path& root) {
 bool looks_like_pcd_folder(const fs::path& root) {
   if (!is_file(root / "times.txt")) return false;
   for (const fs::path& dir : {root / "scans", root}) {
-    if (!is_dir(dir)) continue;
-    for (const auto& e : fs::directory_iterator(dir)) {
-      if (e.path().extension() == ".pcd") return true;
+    std::error_code ec;
+    for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
+      if (it->path().extension() == ".pcd") return true;
     }
   }
   return false;
