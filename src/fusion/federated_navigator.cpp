@@ -32,6 +32,7 @@ void validate(const NavigatorConfig& config) {
     }
   }
   if (!(config.zupt_sigma > 0.0)) throw Error("navigator: zupt_sigma must be > 0");
+  if (!(config.nonholonomic_sigma > 0.0)) throw Error("navigator: nonholonomic_sigma must be > 0");
   if (config.visual.scale_test_window < 1) throw Error("navigator: visual.scale_test_window must be at least 1");
 }
 
@@ -423,6 +424,72 @@ bool FederatedNavigator::visual_scale_plausible(const VisualFix& fix) {
 }
 
 FixReport FederatedNavigator::add_zero_velocity(Time time) {
+  const double sigma = config_.zupt_sigma;
+  return update_common_states(time, last_zupt_time_, [this, sigma](const ins::InsState& ins, int n_total) {
+    const int axes = layout_.axes();
+    LinearMeasurement meas;
+    meas.z = ins.v_nav.head(axes);
+    meas.H = Eigen::MatrixXd::Zero(axes, n_total);
+    for (int a = 0; a < axes; ++a) meas.H(a, layout_.velocity[a]) = 1.0;
+    meas.R = Eigen::MatrixXd::Identity(axes, axes) * sigma * sigma;
+    return meas;
+  });
+}
+
+// The body's lateral velocity as a fix of zero: z = lᵀ v_ins with l = R_ins y_b (and z_b with a
+// vertical channel). With R_ins = (I − [φ×]) R_true and v_ins = v_true + δv, lᵀv_ins ≈ lᵀδv −
+// (l × v)ᵀφ, so H = [lᵀ on δv, −(l × v)ᵀ on φ].
+FixReport FederatedNavigator::add_nonholonomic(Time time) {
+  const double sigma = config_.nonholonomic_sigma;
+  return update_common_states(time, last_nonholonomic_time_, [this, sigma](const ins::InsState& ins, int n_total) {
+    const int axes = layout_.axes();
+    const Eigen::Matrix3d R = ins.R_nav_body.matrix();
+    const int rows = axes == 3 ? 2 : 1;
+    LinearMeasurement meas;
+    meas.z.resize(rows);
+    meas.H = Eigen::MatrixXd::Zero(rows, n_total);
+    for (int r = 0; r < rows; ++r) {
+      const Eigen::Vector3d l = R.col(1 + r);  // body y (and z) in nav
+      meas.z[r] = l.dot(ins.v_nav);
+      for (int a = 0; a < axes; ++a) meas.H(r, layout_.velocity[a]) = l[a];
+      const Eigen::Vector3d l_cross_v = l.cross(ins.v_nav);  // ∂/∂φ of lᵀv is −(l × v)ᵀ
+      for (int k = 0; k < 3; ++k) meas.H(r, layout_.attitude + k) = -l_cross_v[k];
+    }
+    meas.R = Eigen::MatrixXd::Identity(rows, rows) * sigma * sigma;
+    return meas;
+  });
+}
+
+// With no sub-filter in the fusion (no sensor yet, or all excluded) the fusion would discard what
+// the sub-filters learnt from a common-state measurement: it updates the fused solution itself,
+// which is fed back, and the sub-filters are resynchronised to it keeping their local states.
+FixReport FederatedNavigator::update_fused_solution(const LinearMeasurement& meas) {
+  FixReport report;
+  KalmanFilter global(Eigen::VectorXd::Zero(layout_.size), P_global_);
+  const UpdateResult result = global.update(meas.z, meas.H, meas.R);
+  count_repair(result.covariance);
+  if (!result.innovation.valid || result.covariance.rejected || !global.x().allFinite()) {
+    report.outcome = FixOutcome::kRefusedNumerics;
+    return report;
+  }
+  report.nis = result.innovation.nis;
+  report.dof = static_cast<int>(meas.z.size());
+  P_global_ = global.P();
+  const Eigen::VectorXd dx = global.x();
+  feed_back(dx);
+  for (int id : {kLidar, kVisual}) {
+    filters_[id].resynchronise_common(dx, P_global_, 1.0 / share(id));
+    filters_[id].shift_common(dx);
+  }
+  return report;
+}
+
+// A measurement of the common INS states only (no sensor, no health monitor, no gate): each
+// federated sub-filter takes it with R/β_i (their information sums to R⁻¹, as the process noise is
+// shared), the centralised EKF with R; then the fusion and feedback follow as after a fix.
+FixReport FederatedNavigator::update_common_states(
+    Time time, std::optional<Time>& last_time,
+    const std::function<LinearMeasurement(const ins::InsState&, int n_total)>& build) {
   FixReport report;
   if (!std::isfinite(time)) {
     report.outcome = FixOutcome::kRefusedNonFinite;
@@ -432,23 +499,19 @@ FixReport FederatedNavigator::add_zero_velocity(Time time) {
     report.outcome = FixOutcome::kRefusedNoImu;
     return report;
   }
-  if ((last_zupt_time_ && time <= *last_zupt_time_) || std::abs(time - ins_.state().time) > config_.max_fix_latency) {
+  if ((last_time && time <= *last_time) || std::abs(time - ins_.state().time) > config_.max_fix_latency) {
     report.outcome = FixOutcome::kRefusedTime;
     return report;
   }
-  last_zupt_time_ = time;
+  last_time = time;
   predict_to_ins_time();
   const ins::InsState ins = ins_state_at(time);
-  const int axes = layout_.axes();
+  const bool any_fused = centralized() || monitors_[kLidar].healthy() || monitors_[kVisual].healthy();
+  if (!any_fused) return update_fused_solution(build(ins, layout_.size));
   for (std::size_t i = 0; i < filters_.size(); ++i) {
     SubFilter& f = filters_[i];
-    LinearMeasurement meas;
-    meas.z = ins.v_nav.head(axes);
-    meas.H = Eigen::MatrixXd::Zero(axes, f.size());
-    for (int a = 0; a < axes; ++a) meas.H(a, layout_.velocity[a]) = 1.0;
-    // R/β_i: the sub-filters share the measurement's information as they share the process noise
-    const double variance = config_.zupt_sigma * config_.zupt_sigma / (centralized() ? 1.0 : share(static_cast<int>(i)));
-    meas.R = Eigen::MatrixXd::Identity(axes, axes) * variance;
+    LinearMeasurement meas = build(ins, f.size());
+    if (!centralized()) meas.R /= share(static_cast<int>(i));
     const UpdateResult result = f.update(meas, 0.0);
     count_repair(result.covariance);
     if (!result.innovation.valid || result.covariance.rejected) {
@@ -457,7 +520,7 @@ FixReport FederatedNavigator::add_zero_velocity(Time time) {
     }
     if (i == 0) {
       report.nis = result.innovation.nis;
-      report.dof = axes;
+      report.dof = static_cast<int>(meas.z.size());
     }
   }
   fuse_and_feed_back();

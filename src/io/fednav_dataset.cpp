@@ -1,4 +1,4 @@
-// The fednav layout (../shared/docs/DESIGN.md, "Dataset layout"): sensors.yaml and EuRoC-style
+// The fednav layout (docs/design.md, "File formats"): sensors.yaml and EuRoC-style
 // CSV lists; the body frame is the one sensors.yaml's T_body_sensor entries name.
 #include <fednav/io/groundtruth_csv.hpp>
 #include <fednav/io/imu_csv.hpp>

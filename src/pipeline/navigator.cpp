@@ -40,6 +40,8 @@ const char* to_string(SensorState state) {
 fusion::NavigatorConfig NavigatorConfig::default_filter_config() {
   fusion::NavigatorConfig c;
   c.mode = fusion::MainFilterMode::kHybrid;
+  c.error_model = ins::ErrorModelKind::k15;
+  c.strapdown.hold_vertical = false;
   c.record_history = false;
   c.visual.velocity_noise = 0.15;
   c.visual.scale_markov_sigma = 0.3;
@@ -60,6 +62,7 @@ void check(const NavigatorConfig& c, const SensorRig& rig) {
     fail("use_camera without the camera's mounting and intrinsics (SensorRig)");
   if (!(c.max_latency >= 0.0) || !std::isfinite(c.max_latency)) fail("max_latency must be >= 0");
   if (!(c.silence_timeout > 0.0)) fail("silence_timeout must be positive");
+  if (!(c.nonholonomic_rate >= 0.0)) fail("nonholonomic_rate must be >= 0");
 }
 
 std::unique_ptr<vision::VisualOdometry> make_vo(const NavigatorConfig& c, const vision::PinholeCamera& camera) {
@@ -90,9 +93,17 @@ struct Navigator::Impl {
   Time now = 0.0;                          // latest processed time
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();  // of the alignment, for the open-loop prior
   std::optional<ImuSample> last_imu;
+  std::optional<Time> last_nonholonomic;   // INS time of the last non-holonomic update
   SO3 R_gyro;                              // body rotation integrated since the previous image
   std::optional<SO3> R_nav_cam_previous;   // fused camera attitude at the previous image
   std::optional<lidar::OdometryResult> last_lidar, previous_lidar;  // metric reference without fusion
+  struct ScanAnchor {
+    SE3 T_odometry;            // the odometry's pose at the last scan
+    SE3 T_ins;                 // the fused INS there, after the scan's update
+    double position_variance;  // m², of the fused state then
+    double rotation_variance;  // rad²
+  };
+  std::optional<ScanAnchor> scan_anchor;
 
   Impl(const NavigatorConfig& c, const SensorRig& r, const NavigatorStart& start);
 
@@ -103,6 +114,8 @@ struct Navigator::Impl {
   void process_scan(const LidarScan& scan);
   void process_frame(const CameraFrame& frame);
   [[nodiscard]] std::optional<lidar::MotionPrediction> predict_scan(Time t) const;
+  [[nodiscard]] std::pair<double, double> fused_sigmas() const;
+  void anchor_scan(const lidar::OdometryResult& r);
   [[nodiscard]] std::optional<SO3> camera_rotation(Time t);
   [[nodiscard]] std::optional<SE3> metric_reference(Time t) const;
   [[nodiscard]] Eigen::Vector3d body_rate() const;
@@ -178,27 +191,50 @@ void Navigator::Impl::process_imu(const ImuSample& sample) {
   h.last_time = sample.time;
   if (!filter) return;
   if (!filter->add_imu(sample).ok()) ++h.refused;
+  const Time t = filter->ins_state().time;
+  if (config.nonholonomic_rate > 0.0 && (!last_nonholonomic || t - *last_nonholonomic >= 1.0 / config.nonholonomic_rate)) {
+    (void)filter->add_nonholonomic(t);
+    last_nonholonomic = t;
+  }
   emit(filter->ins_state().time, filter->state());
 }
 
-// The fused INS moved to the scan's reference time: the guess, the twist over the sweep (body
-// velocity and bias-corrected rate) and the position and attitude σ of the fused covariance.
-std::optional<lidar::MotionPrediction> Navigator::Impl::predict_scan(Time t) const {
-  if (!filter || !config.closed_loop || !last_imu) return std::nullopt;
-  const ins::InsState s = filter->ins_state_at(t);
-  lidar::MotionPrediction p;
-  p.T_world_body = SE3(s.R_nav_body, s.p_nav);
-  Vector6d twist;
-  twist << s.R_nav_body.inverse() * s.v_nav, body_rate();
-  p.twist_body = twist;
+// The fused state's position and attitude σ (largest axis) at its latest epoch.
+std::pair<double, double> Navigator::Impl::fused_sigmas() const {
   const Eigen::MatrixXd P = filter->covariance();
   const fusion::InsLayout& layout = filter->layout();
   Eigen::MatrixXd Pp(layout.axes(), layout.axes());
   for (int i = 0; i < layout.axes(); ++i)
     for (int j = 0; j < layout.axes(); ++j) Pp(i, j) = P(layout.position[i], layout.position[j]);
-  p.position_sigma = largest_sigma(Pp);
-  p.rotation_sigma = largest_sigma(P.block(layout.attitude, layout.attitude, 3, 3));
+  return {largest_sigma(Pp), largest_sigma(P.block(layout.attitude, layout.attitude, 3, 3))};
+}
+
+// The odometry's guess for a scan at t: its own last pose moved by the fused INS's motion since
+// then (the INS after the last scan's update to its prediction now), so the odometry stays in its
+// own map's frame, whose small offset from the fused frame the INS does not know; the twist over
+// the sweep (body velocity and bias-corrected rate); and the σ the INS gained since the last scan,
+// which sets the width of a re-localisation (seconds of dead reckoning after a gap).
+std::optional<lidar::MotionPrediction> Navigator::Impl::predict_scan(Time t) const {
+  if (!filter || !config.closed_loop || !last_imu || !scan_anchor) return std::nullopt;
+  const ins::InsState s = filter->ins_state_at(t);
+  const SE3 T_nav_body(s.R_nav_body, s.p_nav);
+  lidar::MotionPrediction p;
+  p.T_world_body = scan_anchor->T_odometry * scan_anchor->T_ins.inverse() * T_nav_body;
+  Vector6d twist;
+  twist << s.R_nav_body.inverse() * s.v_nav, body_rate();
+  p.twist_body = twist;
+  const auto [sigma_p, sigma_r] = fused_sigmas();
+  p.position_sigma = std::sqrt(std::max(sigma_p * sigma_p - scan_anchor->position_variance, 0.0));
+  p.rotation_sigma = std::sqrt(std::max(sigma_r * sigma_r - scan_anchor->rotation_variance, 0.0));
   return p;
+}
+
+// After a scan: the odometry's pose and the fused INS (after the scan's update) at its time.
+void Navigator::Impl::anchor_scan(const lidar::OdometryResult& r) {
+  if (!filter || !last_imu) return;
+  const ins::InsState s = filter->ins_state_at(r.time);
+  const auto [sigma_p, sigma_r] = fused_sigmas();
+  scan_anchor = ScanAnchor{r.T_world_body, SE3(s.R_nav_body, s.p_nav), sigma_p * sigma_p, sigma_r * sigma_r};
 }
 
 void Navigator::Impl::process_scan(const LidarScan& scan) {
@@ -218,6 +254,7 @@ void Navigator::Impl::process_scan(const LidarScan& scan) {
     last_lidar = r;
   }
   if (filter && step.fix) note_fix(Sensor::kLidar, filter->add_lidar(*step.fix));
+  anchor_scan(r);
   if (config.output == PoseSource::kLidarOdometry && r.valid) {
     NavState s;
     s.time = r.time;

@@ -110,6 +110,9 @@ MethodRun skipped(Method method, const std::string& why) {
   return r;
 }
 
+// The IMU samples after the static alignment's window go to the navigators (the INS starts at its
+// end); scans and images from the recording's start, so the front ends start with the robot
+// standing at the known start pose (the LiDAR map from the still scans, the VO initialising).
 // Hands one measurement to every navigator that takes its sensor.
 template <typename M>
 void feed(std::vector<MethodState>& methods, const M& measurement, Sensor sensor) {
@@ -128,9 +131,9 @@ void stream_dataset(const io::Dataset& dataset, Time start, double duration, std
     if (const auto* imu = std::get_if<ImuSample>(&*m)) {
       if (imu->time > start) feed(methods, *imu, Sensor::kImu);
     } else if (const auto* scan = std::get_if<LidarScan>(&*m)) {
-      if (scan->time > start) feed(methods, *scan, Sensor::kLidar);
+      feed(methods, *scan, Sensor::kLidar);
     } else if (const auto* frame = std::get_if<CameraFrame>(&*m)) {
-      if (frame->time > start) feed(methods, *frame, Sensor::kCamera);
+      feed(methods, *frame, Sensor::kCamera);
     }
     const Time t = std::visit([](const auto& x) { return x.time; }, *m);
     if (progress && duration > 0.0 && t - last_report > 1.0) {

@@ -497,6 +497,39 @@ TEST(Navigator, ZeroVelocityUpdatesHoldAStandingRobot) {
   EXPECT_EQ(nav.add_zero_velocity(0.0).outcome, FixOutcome::kRefusedNoImu);
 }
 
+// A robot driving straight east at 0.4 m/s on a perfect IMU, the INS started with a 0.15 m/s
+// sideways (north) velocity error and no sensor: the non-holonomic constraint removes the sideways
+// error and leaves the forward speed alone; without it the error stays and the position runs off.
+double sideways_error_after(double seconds, bool constrained) {
+  NavigatorConfig nc;
+  nc.mode = MainFilterMode::kHybrid;
+  nc.record_history = false;
+  nc.use_lidar = nc.use_visual = false;
+  nc.initial.velocity = 0.2;  // the filter is told how wrong its start is
+  ins::InsState initial;
+  initial.v_nav = Eigen::Vector3d(0.4, 0.15, 0.0);
+  FederatedNavigator nav(nc, initial);
+  const double g = nc.strapdown.frame.gravity_constant;
+  for (int k = 1; k <= static_cast<int>(200 * seconds); ++k) {
+    ImuSample s;
+    s.time = k / 200.0;
+    s.specific_force = Eigen::Vector3d(0.0, 0.0, g);
+    (void)nav.add_imu(s);
+    if (constrained && k % 20 == 0) {
+      EXPECT_EQ(nav.add_nonholonomic(s.time).outcome, FixOutcome::kUpdated);
+    }
+  }
+  EXPECT_NEAR(nav.state().v_world.x(), 0.4, 0.01);
+  return std::abs(nav.state().v_world.y());
+}
+
+TEST(Navigator, NonholonomicConstraintRemovesSidewaysVelocity) {
+  EXPECT_LT(sideways_error_after(10.0, true), 0.01);
+  EXPECT_NEAR(sideways_error_after(10.0, false), 0.15, 1e-6);
+  FederatedNavigator nav(NavigatorConfig{}, ins::InsState{});
+  EXPECT_EQ(nav.add_nonholonomic(0.0).outcome, FixOutcome::kRefusedNoImu);
+}
+
 TEST(Navigator, RejectsInconsistentConfig) {
   NavigatorConfig nc;
   nc.strapdown.hold_vertical = false;  // the 12-state model has no vertical channel
@@ -507,6 +540,9 @@ TEST(Navigator, RejectsInconsistentConfig) {
   EXPECT_THROW(FederatedNavigator(nc, ins::InsState{}), Error);
   nc = NavigatorConfig{};
   nc.zupt_sigma = 0.0;
+  EXPECT_THROW(FederatedNavigator(nc, ins::InsState{}), Error);
+  nc = NavigatorConfig{};
+  nc.nonholonomic_sigma = -1.0;
   EXPECT_THROW(FederatedNavigator(nc, ins::InsState{}), Error);
   nc = NavigatorConfig{};
   nc.visual.scale_test_window = 0;

@@ -77,6 +77,9 @@ struct NavigatorConfig {
   /// m/s, σ per axis of a zero-velocity update (add_zero_velocity): the residual motion of a robot
   /// the IMU detector calls still (> 0)
   double zupt_sigma = 0.01;
+  /// m/s, σ of the non-holonomic constraint (add_nonholonomic): the sideways speed a ground robot's
+  /// body may have (> 0)
+  double nonholonomic_sigma = 0.1;
   bool van_loan_every_step = false;  ///< discretise every IMU step by Van Loan (default: first order)
   bool record_history = true;        ///< keep the state after every IMU sample (history(), trajectory())
 };
@@ -136,6 +139,11 @@ class FederatedNavigator {
   /// shared), the centralised EKF with R; then the fusion and feedback follow as after a fix. No
   /// health monitor sees it and it is not gated. Refused (kRefusedTime, ...) as a fix would be.
   FixReport add_zero_velocity(Time time);
+  /// Non-holonomic constraint of a wheeled ground robot: its body does not slide sideways (nor, with
+  /// the 15-state model, move along its z axis), so the body-axis velocity's y (and z) component is
+  /// zero, with σ = nonholonomic_sigma (wheel slip, the IMU's lever arm to the axle). A measurement
+  /// of the common INS states like add_zero_velocity; refused the same way.
+  FixReport add_nonholonomic(Time time);
 
   /// The fused navigation state (the corrected INS).
   [[nodiscard]] NavState state() const;
@@ -182,6 +190,9 @@ class FederatedNavigator {
   // [1/max_scale_ratio, max_scale_ratio] (VisualErrorConfig); the first failure restarts the scale
   // states.
   [[nodiscard]] bool visual_scale_plausible(const VisualFix& fix);
+  FixReport update_common_states(Time time, std::optional<Time>& last_time,
+                                 const std::function<LinearMeasurement(const ins::InsState&, int n_total)>& build);
+  FixReport update_fused_solution(const LinearMeasurement& meas);
   void predict_to_ins_time();
   void fuse_and_feed_back();
   // β after a fusion that took in the prior share of a just-excluded filter: the fused filters
@@ -209,6 +220,7 @@ class FederatedNavigator {
   std::array<bool, 2> fused_last_{false, false};  // fused at the last fusion
   std::array<std::optional<Time>, 2> last_fix_time_;
   std::optional<Time> last_zupt_time_;
+  std::optional<Time> last_nonholonomic_time_;
   int lidar_states_ = 0;
   std::optional<Time> degenerate_since_;  // start of the current degenerate LiDAR spell
   double degenerate_elapsed_ = 0.0;       // s, of that spell at the last degenerate fix

@@ -82,7 +82,11 @@ struct NavigatorConfig {
   PoseSource output = PoseSource::kFused;
   VisualOdometryKind visual_odometry = VisualOdometryKind::kDirect;
   /// The filters: main-filter mode, error models, fault detection. The pipeline's defaults: the
-  /// hybrid main filter; sub-filter 2 modelled on the direct VO as measured on the simulated office
+  /// hybrid main filter; the 15-state INS error model, whose accelerometer and gyro biases are in
+  /// body axes (the paper's 12 states, eq. 8, hold them in navigation axes, where a body-fixed bias
+  /// turns with the robot: after the zigzag's 90° corners the estimate is wrong by up to √2 times
+  /// the bias, and a 10 s LiDAR gap right after a corner ended 0.9 m off instead of 0.4 m);
+  /// sub-filter 2 modelled on the direct VO as measured on the simulated office
   /// (velocity errors of 0.07–0.15 m/s, median of 3-frame differences, so σ 0.15 m/s; a scale that
   /// wanders by tens of per cent over a minute, so Markov σ 0.3, τ 30 s); fixes accepted up to
   /// 60 ms from the INS time (a 3-frame velocity fix is stamped at its span's middle, 33 ms before
@@ -91,6 +95,10 @@ struct NavigatorConfig {
   lidar::OdometryConfig lidar;       ///< the LiDAR odometry
   vision::DirectConfig direct;       ///< the direct VO
   VisualFrontEndConfig visual;       ///< scale and velocity fixes of the VO
+  /// Hz of the non-holonomic constraint (fusion::FederatedNavigator::add_nonholonomic): a wheeled
+  /// ground robot does not slide sideways, which bounds the INS's drift while no sensor aids it
+  /// (a LiDAR gap, a blind camera). 0 → off (hand-held sensors, drones). ≥ 0.
+  double nonholonomic_rate = 10.0;
   /// Feed the front ends with the fused prediction (scan guess and de-skew, re-localisation
   /// width). false: the LiDAR odometry runs on its constant-velocity model, as when alone.
   bool closed_loop = true;
