@@ -6,6 +6,7 @@
 #include <fednav/core/error.hpp>
 #include <fednav/io/dataset.hpp>
 #include <fednav/io/image_png.hpp>
+#include <fednav/pipeline/config_yaml.hpp>
 #include <fednav/pipeline/report.hpp>
 #include <fednav/pipeline/run.hpp>
 #include <fednav/sim/simulator.hpp>
@@ -27,7 +28,8 @@ struct DemoOptions {
   std::uint64_t seed = 1;
   double duration = 0.0;
   std::string paths = "zigzag,circle";
-  std::string methods = "all";
+  std::string methods;  // empty: the file's, else all
+  std::string config;
 };
 
 std::vector<std::string> split(const std::string& list) {
@@ -63,6 +65,8 @@ std::string report(const DemoOptions& o, const std::vector<pipeline::NamedRun>& 
 }
 
 int run(const DemoOptions& o) {
+  pipeline::RunConfig base = o.config.empty() ? pipeline::RunConfig{} : pipeline::read_run_config(o.config);
+  if (!o.methods.empty()) base.methods = pipeline::parse_methods(o.methods);
   std::filesystem::create_directories(o.out);
   std::vector<pipeline::RunResult> results;
   results.reserve(8);
@@ -81,8 +85,7 @@ int run(const DemoOptions& o) {
         config, data_dir, bar ? std::function<void(double)>([bar](double f) { bar("simulate", f); }) : nullptr);
     std::cerr << fmt::format("  {:.0f} s simulated in {:.1f} s\n", simulated.duration, simulated.seconds_total);
     const io::Dataset dataset = io::Dataset::open(data_dir);
-    pipeline::RunConfig run_config;
-    run_config.methods = pipeline::parse_methods(o.methods);
+    pipeline::RunConfig run_config = base;
     std::cerr << fmt::format("fednav demo: running {} methods on {}\n", run_config.methods.size(), path);
     results.push_back(pipeline::run(dataset, run_config, bar));
     const std::string out_dir = o.out + "/" + path;
@@ -114,7 +117,10 @@ void add_demo_command(CLI::App& app) {
         sub.add_option("--seed", options->seed, "simulation seed")->capture_default_str();
         sub.add_option("--duration", options->duration, "simulated seconds per path (default: the whole path)");
         sub.add_option("--paths", options->paths, "comma-separated built-in paths")->capture_default_str();
-        sub.add_option("--methods", options->methods, "methods to run (see fednav run --help)")->capture_default_str();
+        sub.add_option("--methods", options->methods, "methods to run (see fednav run --help; default all)");
+        sub.add_option("--config", options->config,
+                       "settings file (sections run and navigator; fednav config prints the defaults);\n"
+                       "--methods overrides it");
       },
       [options]() { return run(*options); });
 }

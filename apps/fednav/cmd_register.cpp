@@ -4,6 +4,7 @@
 
 #include <fednav/core/error.hpp>
 #include <fednav/io/cloud_io.hpp>
+#include <fednav/pipeline/config_yaml.hpp>
 #include <fednav/registration/pipeline.hpp>
 
 #include <fmt/format.h>
@@ -21,9 +22,11 @@ namespace {
 struct RegisterOptions {
   std::string source;
   std::string target;
-  std::string method = "voxel-sift";
+  std::string config;
+  std::string method;  // empty: the file's, else voxel-sift
   std::string init;
   double voxel = 0.1;
+  CLI::Option* voxel_option = nullptr;  // given on the command line: overrides the file
   bool json = false;
 };
 
@@ -63,9 +66,11 @@ SE3 parse_initial_guess(const std::string& text) {
 }
 
 int run_register(const RegisterOptions& o) {
-  registration::PipelineConfig config;
-  config.method = registration::parse_method(o.method);
-  config.voxel_size = o.voxel;
+  registration::PipelineConfig config =
+      o.config.empty() ? registration::PipelineConfig{} : pipeline::read_registration_config(o.config);
+  if (!o.method.empty()) config.method = registration::parse_method(o.method);
+  if (o.voxel_option->count() > 0) config.voxel_size = o.voxel;
+  const std::string method = registration::to_string(config.method);
   const SE3 guess = o.init.empty() ? SE3() : parse_initial_guess(o.init);
   if (config.method == registration::Method::voxel_sift && !o.init.empty()) {
     std::cerr << "fednav register: note: voxel-sift is a global method, --init is not used\n";
@@ -83,7 +88,7 @@ int run_register(const RegisterOptions& o) {
       "fednav register: {} -> {} ({} / {} points, method {}, voxel {} m)\n"
       "  {}: fitness {:.4f}, rmse {:.4f} m, {} inliers, {} iterations\n"
       "  T_target_source =\n",
-      o.source, o.target, source.size(), target.size(), o.method, o.voxel,
+      o.source, o.target, source.size(), target.size(), method, config.voxel_size,
       r.converged ? "converged" : "FAILED (" + r.failure_reason + ")", r.fitness, r.rmse, r.num_inliers,
       r.iterations);
   for (int i = 0; i < 4; ++i) {
@@ -104,7 +109,7 @@ int run_register(const RegisterOptions& o) {
   std::cerr << text;
   nlohmann::json out = {{"transform", transform},     {"seconds", t.total},         {"fitness", r.fitness},
                         {"rmse", r.rmse},             {"converged", r.converged},   {"iterations", r.iterations},
-                        {"inliers", r.num_inliers},   {"method", o.method},
+                        {"inliers", r.num_inliers},   {"method", method},
                         {"failure", registration::to_string(r.failure)},
                         {"failure_reason", r.failure_reason},
                         {"stages",
@@ -147,10 +152,13 @@ void add_register_command(CLI::App& app) {
         sub.add_option("--method", options->method, "voxel-sift, icp or icp-plane")
             ->check(CLI::IsMember({"voxel-sift", "icp", "icp-plane"}))
             ->default_str("voxel-sift");
+        sub.add_option("--config", options->config,
+                       "settings file (section registration; fednav config prints the defaults);\n"
+                       "--method and --voxel override it");
         sub.add_option("--init", options->init,
                        "initial guess of T_target_source for icp / icp-plane: \"16 numbers\" (row-major 4x4) or\n"
                        "x,y,z,yaw (metres, degrees); default identity");
-        sub.add_option("--voxel", options->voxel, "voxel size of the downsampling of both clouds, m (0: none)")
+        options->voxel_option = sub.add_option("--voxel", options->voxel, "voxel size of the downsampling of both clouds, m (0: none)")
             ->check(CLI::NonNegativeNumber)
             ->default_str("0.1");
         sub.add_flag("--json", options->json,

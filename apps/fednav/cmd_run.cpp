@@ -4,6 +4,7 @@
 #include "progress.hpp"
 
 #include <fednav/io/dataset.hpp>
+#include <fednav/pipeline/config_yaml.hpp>
 #include <fednav/pipeline/run.hpp>
 
 #include <fmt/format.h>
@@ -18,8 +19,9 @@ namespace {
 struct RunOptions {
   std::string dataset;
   std::string out;
-  std::string methods = "all";
-  std::string federated_mode;
+  std::string config;
+  std::string methods;         // empty: the file's, else all
+  std::string federated_mode;  // empty: the file's, else hybrid
   bool json = false;
 };
 
@@ -48,13 +50,13 @@ void print_summary(const pipeline::RunResult& result) {
 
 int run(const RunOptions& o) {
   const io::Dataset dataset = io::Dataset::open(o.dataset);
-  pipeline::RunConfig config;
-  config.methods = pipeline::parse_methods(o.methods);
+  pipeline::RunConfig config = o.config.empty() ? pipeline::RunConfig{} : pipeline::read_run_config(o.config);
+  if (!o.methods.empty()) config.methods = pipeline::parse_methods(o.methods);
   if (!o.federated_mode.empty()) config.federated_mode = o.federated_mode;
   const pipeline::RunResult result = pipeline::run(dataset, config, stage_progress());
   pipeline::write_run(result, o.out);
   print_summary(result);
-  std::cerr << "  wrote " << o.out << "/<method>.tum and " << o.out << "/metrics.json\n";
+  std::cerr << "  wrote " << o.out << "/<method>.tum, " << o.out << "/metrics.json and " << o.out << "/config.yaml\n";
   if (o.json) std::cout << pipeline::metrics_json(result) << "\n";
   return 0;
 }
@@ -67,14 +69,17 @@ void add_run_command(CLI::App& app) {
       app, "run",
       "Run every positioning method on one dataset (fednav layout or EuRoC MAV): free INS, LiDAR odometry,\n"
       "direct and ORB visual odometry, INS/LiDAR, the federated filters and the centralised EKF. Writes\n"
-      "OUT/<method>.tum and OUT/metrics.json (horizontal error without alignment, ATE after SE(3)/Sim(3)).",
+      "OUT/<method>.tum, OUT/metrics.json (horizontal error without alignment, ATE after SE(3)/Sim(3)) and\n"
+      "OUT/config.yaml (the settings used, also in metrics.json under \"config\").",
       [options](CLI::App& sub) {
         sub.add_option("--dataset", options->dataset, "dataset folder")->required();
         sub.add_option("--out", options->out, "output folder (created)")->required();
+        sub.add_option("--config", options->config,
+                       "settings file (sections run and navigator; fednav config prints the defaults);\n"
+                       "--methods and --federated-mode override it");
         sub.add_option("--methods", options->methods,
-                       "comma-separated: all, ins, lidar, visual, visual-orb, lidar-ins, federated, "
-                       "federated-classic, federated-adaptive, centralized")
-            ->capture_default_str();
+                       "comma-separated: all (default), ins, lidar, visual, visual-orb, lidar-ins, federated, "
+                       "federated-classic, federated-adaptive, centralized");
         sub.add_option("--federated-mode", options->federated_mode,
                        "main-filter mode of the 'federated' method: hybrid (default: the paper's hybrid filter,\n"
                        "corrected), paper-wls (eqs. 18-19 as printed), classic, classic-no-reset, adaptive");

@@ -22,12 +22,12 @@ void print_json(const nlohmann::json& object);
 [[nodiscard]] bool stderr_is_terminal();
 
 // One function per subcommand, each in its own cmd_<name>.cpp.
-// (none yet)
 void add_eval_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_register_command(CLI::App& app);
 void add_features_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
+void add_config_command(CLI::App& app);
 
 }  // namespace fednav::cli

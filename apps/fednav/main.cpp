@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   fednav::cli::add_features_command(app);
   fednav::cli::add_run_command(app);
   fednav::cli::add_demo_command(app);
+  fednav::cli::add_config_command(app);
   CLI11_PARSE(app, argc, argv);
   return 0;
 }

@@ -2,7 +2,10 @@
 #include <fednav/fusion/main_filter.hpp>
 #include <fednav/io/trajectory_io.hpp>
 #include <fednav/pipeline/initial_state.hpp>
+#include <fednav/pipeline/config_yaml.hpp>
 #include <fednav/pipeline/run.hpp>
+
+#include "config_json.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -200,6 +203,7 @@ RunResult run(const io::Dataset& dataset, const RunConfig& config, const StagePr
   if (config.methods.empty()) throw Error("run: no method requested");
   RunResult result;
   result.dataset = dataset.root();
+  result.config = config;
   result.notes = dataset.notes();
   const InitialState init = initial_state(dataset);
   const bool have_imu = !dataset.imu().empty();
@@ -261,6 +265,12 @@ RunResult run(const io::Dataset& dataset, const RunConfig& config, const StagePr
 
 namespace {
 
+void write_config(const RunConfig& config, const std::string& path) {
+  std::ofstream file(path);
+  file << to_yaml(config);
+  if (!file) throw FileError(path, "cannot write");
+}
+
 nlohmann::json statistics_json(const eval::ErrorStatistics& s) {
   return {{"mean", s.mean}, {"p95", s.p95}, {"rmse", s.rmse}, {"median", s.median}, {"std", s.std},
           {"min", s.min},   {"max", s.max}, {"count", s.count}};
@@ -293,7 +303,8 @@ std::string metrics_json(const RunResult& result) {
     methods[to_string(m.method)] = j;
   }
   const nlohmann::json out = {{"dataset", result.dataset}, {"duration", result.duration}, {"methods", methods},
-                              {"notes", result.notes}, {"unit", "m, horizontal position error, no alignment"}};
+                              {"notes", result.notes}, {"unit", "m, horizontal position error, no alignment"},
+                              {"config", config_json(result.config)}};
   return out.dump(2);
 }
 
@@ -307,6 +318,7 @@ void write_run(const RunResult& result, const std::string& out_dir) {
   std::ofstream file(path);
   file << metrics_json(result) << "\n";
   if (!file) throw FileError(path, "cannot write");
+  write_config(result.config, out_dir + "/config.yaml");
 }
 
 }  // namespace fednav::pipeline

@@ -59,6 +59,9 @@ struct RunResult {
   std::vector<MethodRun> methods;  ///< in the requested order
   std::vector<std::string> notes;  ///< about the dataset (missing files, absent sensors, alignment)
   double duration = 0.0;           ///< s of IMU data
+  /// The settings the run was given (before the dataset's IMU figures): OUT/config.yaml and the
+  /// "config" entry of metrics.json.
+  RunConfig config;
 };
 
 /// Stage names and fractions for a progress display.
@@ -70,10 +73,11 @@ using StageProgress = std::function<void(const std::string& stage, double fracti
                             const StageProgress& progress = nullptr);
 
 /// The metrics object of docs/design.md: {"dataset", "methods": {name: {"mean", "p95", ...} or
-/// {"skipped": note}}, "notes": [...]}. Serialised JSON text.
+/// {"skipped": note}}, "notes": [...], "config": the settings}. Serialised JSON text.
 [[nodiscard]] std::string metrics_json(const RunResult& result);
 
-/// Writes OUT/<method>.tum for every method that ran and OUT/metrics.json. Throws FileError.
+/// Writes OUT/<method>.tum for every method that ran, OUT/metrics.json and OUT/config.yaml (the
+/// settings, readable by read_run_config). Throws FileError.
 void write_run(const RunResult& result, const std::string& out_dir);
 
 }  // namespace fednav::pipeline
