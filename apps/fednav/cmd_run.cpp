@@ -49,10 +49,10 @@ void print_summary(const pipeline::RunResult& result) {
 }
 
 int run(const RunOptions& o) {
-  const io::Dataset dataset = io::Dataset::open(o.dataset);
   pipeline::RunConfig config = o.config.empty() ? pipeline::RunConfig{} : pipeline::read_run_config(o.config);
   if (!o.methods.empty()) config.methods = pipeline::parse_methods(o.methods);
   if (!o.federated_mode.empty()) config.federated_mode = o.federated_mode;
+  const io::Dataset dataset = io::Dataset::open(o.dataset);
   const pipeline::RunResult result = pipeline::run(dataset, config, stage_progress());
   pipeline::write_run(result, o.out);
   print_summary(result);
