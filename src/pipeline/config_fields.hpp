@@ -325,10 +325,11 @@ void describe(V& v, fusion::MainFilterConfig& c) {
   v("split_local_states", c.split_local_states);
 }
 
+// The filter's settings as the navigator takes them: its mode is each method's (run.federated_mode
+// for "federated"), its sensors and history the navigator's own.
 template <class V>
 void describe(V& v, fusion::NavigatorConfig& c) {
   v("error_model", c.error_model);
-  v("mode", c.mode);
   v("strapdown", c.strapdown);
   v("imu_noise", c.imu_noise);
   v("initial", c.initial);
@@ -336,12 +337,10 @@ void describe(V& v, fusion::NavigatorConfig& c) {
   v("visual", c.visual);
   v("faults", c.faults);
   v("main", c.main);
-  v("use_lidar", c.use_lidar);
-  v("use_visual", c.use_visual);
   v("max_fix_latency", c.max_fix_latency, at_least(0));
   v("zupt_sigma", c.zupt_sigma, above(0));
+  v("nonholonomic_sigma", c.nonholonomic_sigma, above(0));
   v("van_loan_every_step", c.van_loan_every_step);
-  v("record_history", c.record_history);
 }
 
 // --- the streaming navigator and the run (pipeline/navigator.hpp, pipeline/run.hpp)
@@ -364,6 +363,7 @@ void describe(V& v, NavigatorConfig& c) {
   v("lidar", c.lidar);
   v("direct", c.direct);
   v("visual", c.visual);
+  v("nonholonomic_rate", c.nonholonomic_rate, at_least(0));
   v("closed_loop", c.closed_loop);
   v("max_latency", c.max_latency, at_least(0));
   v("silence_timeout", c.silence_timeout, above(0));

@@ -38,7 +38,8 @@ TEST(ConfigYaml, DefaultsWrittenThenReadAreTheDefaults) {
   EXPECT_EQ(back.run.navigator.lidar.icp.kernel_factor, defaults.run.navigator.lidar.icp.kernel_factor);
   EXPECT_EQ(back.run.navigator.lidar.icp.degeneracy.min_translation_eigenvalue,
             defaults.run.navigator.lidar.icp.degeneracy.min_translation_eigenvalue);
-  EXPECT_EQ(back.run.navigator.filter.mode, defaults.run.navigator.filter.mode);
+  EXPECT_EQ(back.run.navigator.filter.error_model, defaults.run.navigator.filter.error_model);
+  EXPECT_EQ(back.run.navigator.nonholonomic_rate, defaults.run.navigator.nonholonomic_rate);
   EXPECT_EQ(back.run.navigator.filter.lidar.drift_model, defaults.run.navigator.filter.lidar.drift_model);
   EXPECT_EQ(back.run.navigator.filter.imu_noise.gyro_noise_density,
             defaults.run.navigator.filter.imu_noise.gyro_noise_density);
@@ -57,7 +58,8 @@ TEST(ConfigYaml, DefaultsWrittenThenReadAreTheDefaults) {
 
 TEST(ConfigYaml, ChangedSettingsRoundTrip) {
   ConfigFile c;
-  c.run.navigator.filter.mode = fusion::MainFilterMode::kAdaptive;
+  c.run.navigator.filter.error_model = ins::ErrorModelKind::k12;  // the paper's, with its held vertical
+  c.run.navigator.filter.strapdown.hold_vertical = true;
   c.run.navigator.filter.lidar.drift_model = fusion::LidarDriftModel::kDistanceWalk;
   c.run.navigator.lidar.map.voxel_size = 0.37;
   c.run.navigator.direct.depth.intensity_sigma = 3.3f;
@@ -66,7 +68,7 @@ TEST(ConfigYaml, ChangedSettingsRoundTrip) {
   c.registration.fine_icp.kernel = registration::RobustKernel::geman_mcclure;
   c.features.voxel_sift.viewpoint = Eigen::Vector3d(0.1, -2.0, 1e-7);
   const ConfigFile back = parse_config(to_yaml(c), "changed.yaml");
-  EXPECT_EQ(back.run.navigator.filter.mode, fusion::MainFilterMode::kAdaptive);
+  EXPECT_EQ(back.run.navigator.filter.error_model, ins::ErrorModelKind::k12);
   EXPECT_EQ(back.run.navigator.filter.lidar.drift_model, fusion::LidarDriftModel::kDistanceWalk);
   EXPECT_EQ(back.run.navigator.lidar.map.voxel_size, 0.37);
   EXPECT_EQ(back.run.navigator.direct.depth.intensity_sigma, 3.3f);
@@ -89,14 +91,13 @@ TEST(ConfigYaml, AFileChangingOneNestedValueChangesExactlyThat) {
 TEST(ConfigYaml, EnumsAndListsByName) {
   const ConfigFile c = parse_config(
       "run:\n  methods: [lidar, federated-classic]\n  federated_mode: classic\n"
-      "navigator:\n  filter:\n    mode: centralized\n    error_model: 15-state\n"
+      "navigator:\n  filter:\n    error_model: 15-state\n"
       "    strapdown: {hold_vertical: false}\n"
       "registration:\n  method: icp-plane\n  fallback_matching: null\n"
       "features:\n  method: iss\n  iss: {weighting: inverse-distance}\n",
       "enums.yaml");
   EXPECT_EQ(c.run.methods, (std::vector<Method>{Method::kLidar, Method::kFederatedClassic}));
   EXPECT_EQ(c.run.federated_mode, "classic");
-  EXPECT_EQ(c.run.navigator.filter.mode, fusion::MainFilterMode::kCentralized);
   EXPECT_EQ(c.run.navigator.filter.error_model, ins::ErrorModelKind::k15);
   EXPECT_EQ(c.registration.method, registration::Method::icp_plane);
   EXPECT_FALSE(c.registration.fallback_matching.has_value());
@@ -106,10 +107,10 @@ TEST(ConfigYaml, EnumsAndListsByName) {
 }
 
 TEST(ConfigYaml, EnumNamesAreTheModulesNames) {
-  ConfigFile c;
   for (fusion::MainFilterMode mode : fusion::all_main_filter_modes()) {
-    c.run.navigator.filter.mode = mode;
-    EXPECT_TRUE(contains(to_yaml(c), "mode: " + fusion::to_string(mode) + "  #")) << fusion::to_string(mode);
+    const std::string name = fusion::to_string(mode);
+    const ConfigFile c = parse_config("run: {federated_mode: " + name + "}", "m.yaml");
+    EXPECT_EQ(fusion::parse_main_filter_mode(c.run.federated_mode), mode) << name;
   }
   for (const char* name : {"voxel-sift", "icp", "icp-plane"}) {
     EXPECT_EQ(parse_config(std::string("registration: {method: ") + name + "}", "m.yaml").registration.method,
@@ -137,8 +138,8 @@ TEST(ConfigYaml, WrongTypesAreRefusedWithPathAndValue) {
   EXPECT_TRUE(contains(e, "12.5")) << e;
   e = parse_error("navigator:\n  closed_loop: maybe\n");
   EXPECT_TRUE(contains(e, "navigator.closed_loop")) << e;
-  e = parse_error("navigator:\n  filter:\n    mode: kalman\n");
-  EXPECT_TRUE(contains(e, "navigator.filter.mode")) << e;
+  e = parse_error("run:\n  federated_mode: kalman\n");
+  EXPECT_TRUE(contains(e, "run.federated_mode")) << e;
   EXPECT_TRUE(contains(e, "hybrid")) << e;  // names the valid ones
   e = parse_error("navigator:\n  lidar:\n    map: 3\n");
   EXPECT_TRUE(contains(e, "navigator.lidar.map")) << e;
