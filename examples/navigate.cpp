@@ -7,31 +7,12 @@
 #include <fednav/io/dataset.hpp>
 #include <fednav/pipeline/initial_state.hpp>
 #include <fednav/pipeline/navigator.hpp>
+#include <fednav/pipeline/run.hpp>
 
 #include <cstdio>
 #include <variant>
 
 namespace {
-
-// The sensors' mountings and the camera's intrinsics, as the dataset's sensors.yaml gives them.
-fednav::pipeline::SensorRig rig_of(const fednav::io::Dataset& dataset) {
-  fednav::pipeline::SensorRig rig;
-  const fednav::io::SensorsInfo& s = dataset.sensors();
-  if (s.lidar) rig.T_body_lidar = s.lidar->T_body_sensor;
-  if (s.camera) {
-    rig.T_body_camera = s.camera->T_body_sensor;
-    fednav::vision::PinholeCamera camera;
-    camera.width = s.camera->width;
-    camera.height = s.camera->height;
-    camera.fx = s.camera->fx;
-    camera.fy = s.camera->fy;
-    camera.cx = s.camera->cx;
-    camera.cy = s.camera->cy;
-    camera.distortion = s.camera->distortion;
-    rig.camera = camera;
-  }
-  return rig;
-}
 
 void print(const fednav::pipeline::NavigatorOutput& out) {
   const Eigen::Vector3d p = out.state.T_world_body.translation();
@@ -58,7 +39,7 @@ int main(int argc, char** argv) {
     fednav::pipeline::NavigatorConfig config;  // the defaults: the hybrid federated filter
     config.use_lidar = dataset.sensors().lidar.has_value();
     config.use_camera = dataset.sensors().camera.has_value();
-    fednav::pipeline::Navigator navigator(config, rig_of(dataset), {init.state});
+    fednav::pipeline::Navigator navigator(config, fednav::pipeline::sensor_rig(dataset), {init.state});
 
     double next_print = init.state.time;
     navigator.set_output([&](const fednav::pipeline::NavigatorOutput& out) {

@@ -26,26 +26,6 @@ fusion::MainFilterMode filter_mode(Method method, const RunConfig& config) {
   }
 }
 
-// The sensors of a dataset as the navigator takes them.
-SensorRig sensor_rig(const io::Dataset& dataset) {
-  SensorRig rig;
-  const io::SensorsInfo& s = dataset.sensors();
-  if (s.lidar) rig.T_body_lidar = s.lidar->T_body_sensor;
-  if (s.camera) {
-    rig.T_body_camera = s.camera->T_body_sensor;
-    vision::PinholeCamera camera;
-    camera.width = s.camera->width;
-    camera.height = s.camera->height;
-    camera.fx = s.camera->fx;
-    camera.fy = s.camera->fy;
-    camera.cx = s.camera->cx;
-    camera.cy = s.camera->cy;
-    camera.distortion = s.camera->distortion;
-    rig.camera = camera;
-  }
-  return rig;
-}
-
 // The IMU's rate, gravity and noise figures from the dataset's sensors.yaml (the defaults' MPU-9250
 // figures where it gives none).
 void apply_imu_info(const io::Dataset& dataset, fusion::NavigatorConfig& config) {
@@ -159,6 +139,25 @@ void evaluate(const io::Dataset& dataset, const RunConfig& config, MethodRun& r)
 }
 
 }  // namespace
+
+SensorRig sensor_rig(const io::Dataset& dataset) {
+  SensorRig rig;
+  const io::SensorsInfo& s = dataset.sensors();
+  if (s.lidar) rig.T_body_lidar = s.lidar->T_body_sensor;
+  if (s.camera) {
+    rig.T_body_camera = s.camera->T_body_sensor;
+    vision::PinholeCamera camera;
+    camera.width = s.camera->width;
+    camera.height = s.camera->height;
+    camera.fx = s.camera->fx;
+    camera.fy = s.camera->fy;
+    camera.cx = s.camera->cx;
+    camera.cy = s.camera->cy;
+    camera.distortion = s.camera->distortion;
+    rig.camera = camera;
+  }
+  return rig;
+}
 
 std::optional<NavigatorConfig> method_config(Method method, const RunConfig& config, bool have_imu, bool have_lidar,
                                              bool have_camera, std::string& why) {

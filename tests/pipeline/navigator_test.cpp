@@ -16,6 +16,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <variant>
 
 namespace fednav::pipeline {
 namespace {
@@ -123,6 +124,63 @@ std::map<Time, double> errors(const io::Dataset& data, const Trajectory& t) {
     if (gt) out[t.time(i)] = (t.pose(i).translation() - gt->T_world_body.translation()).head<2>().norm();
   }
   return out;
+}
+
+// A navigator of the "lidar-ins" method replayed over a dataset by hand, its health recorded.
+struct Replay {
+  Trajectory trajectory;
+  std::vector<std::pair<Time, SensorState>> lidar_health;
+  bool finite = true;
+};
+
+Replay replay(const io::Dataset& data) {
+  RunConfig run_config;
+  std::string why;
+  const NavigatorConfig config = *method_config(Method::kLidarIns, run_config, true, true, false, why);
+  const InitialState init = initial_state(data);
+  Navigator nav(config, sensor_rig(data), {init.state});
+  Replay r;
+  nav.set_output([&r](const NavigatorOutput& out) {
+    r.finite = r.finite && out.state.T_world_body.translation().allFinite();
+    if (r.trajectory.empty() || out.time >= r.trajectory.times().back() + 0.05) {
+      r.trajectory.push_back(out.time, out.state.T_world_body);
+      r.lidar_health.emplace_back(out.time, out.health[static_cast<int>(Sensor::kLidar)].state);
+    }
+  });
+  io::DatasetStream stream = data.stream();
+  while (auto m = stream.next()) {
+    if (const auto* imu = std::get_if<ImuSample>(&*m)) {
+      if (imu->time > init.state.time) (void)nav.add(*imu);
+    } else if (auto* scan = std::get_if<LidarScan>(&*m)) {
+      (void)nav.add(std::move(*scan));
+    }
+  }
+  nav.flush();
+  return r;
+}
+
+TEST(Navigator, ReportsASilentLidarAndBridgesAnImuGap) {
+  const io::Dataset data = simulate_zigzag("faults", 32.0, "lidar-dropout:15:3,imu-gap:24:0.5");
+  const io::Dataset clean = simulate_zigzag("clean_short", 32.0, "");
+  const Replay r = replay(data);
+  const Replay c = replay(clean);
+  EXPECT_TRUE(r.finite);
+  std::size_t silent = 0, healthy_after = 0;
+  for (const auto& [t, state] : r.lidar_health) {
+    if (t > 16.0 && t < 18.0) silent += state == SensorState::kSilent;
+    if (t > 19.0 && t < 23.0) healthy_after += state == SensorState::kHealthy;
+  }
+  EXPECT_GT(silent, 30u) << "the LiDAR is silent from 15 s to 18 s";
+  EXPECT_GT(healthy_after, 70u) << "and healthy again once its scans are back";
+  // Within 5 s of the IMU gap's end the error is back to the clean run's level.
+  const auto e_fault = errors(data, r.trajectory);
+  const auto e_clean = errors(clean, c.trajectory);
+  double worst = 0.0, clean_worst = 0.0;
+  for (const auto& [t, e] : e_fault)
+    if (t > 29.5) worst = std::max(worst, e);
+  for (const auto& [t, e] : e_clean)
+    if (t > 29.5) clean_worst = std::max(clean_worst, e);
+  EXPECT_LT(worst, 2.0 * clean_worst + 0.02) << "clean " << clean_worst;
 }
 
 TEST(Navigator, BridgesALidarDropoutAndRelocalisesAfterIt) {

@@ -50,8 +50,10 @@ struct RelocalisationConfig {
   double min_search_distance = 0.5;
   double max_search_distance = 3.0;
   /// Share of the registered points that must have a map partner within the tracking threshold
-  /// for a registration to be accepted. Range [0, 1]; higher → stricter.
-  double min_fitness = 0.3;
+  /// for a registration to be accepted. Range [0, 1]; higher → stricter. Outdoors most returns
+  /// lie beyond a keyframe map's reach: on the MulRan keyframes (1–6 s apart) 0.2 refused 68 of
+  /// 100 scans, 0.1 refuses 43 (ATE 1.4 m).
+  double min_fitness = 0.1;
   /// Try the global registration when the wide search fails.
   bool global_registration = true;
   /// A global result farther than this from the prediction is refused (m): in a building's

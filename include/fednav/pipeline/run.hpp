@@ -35,6 +35,9 @@ struct RunConfig {
   double metrics_rate = 10.0;           ///< Hz of the error evaluation
 };
 
+/// The sensors' mountings and the camera's intrinsics of a dataset, as the navigator takes them.
+[[nodiscard]] SensorRig sensor_rig(const io::Dataset& dataset);
+
 /// The navigator configuration of one method on a dataset with the given sensors: which sensors
 /// it takes, which pose it reports, which VO and main-filter mode. Nothing when the dataset lacks
 /// what the method needs; `why` then says what.
