@@ -25,6 +25,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
@@ -58,14 +59,18 @@ io::Dataset dataset(const Options& o, int seed, const std::string& faults) {
   std::replace(tag.begin(), tag.end(), ':', '_');
   const std::string dir = o.cache + "/" + o.path + "_" + std::to_string(static_cast<int>(o.duration)) + "_s" +
                           std::to_string(seed) + "_" + tag;
-  if (!std::filesystem::exists(dir + "/groundtruth/data.csv")) {
+  // A simulation that was stopped half-way leaves a folder without the marker: simulated again.
+  const std::string done = dir + "/.complete";
+  if (!std::filesystem::exists(done)) {
     sim::SimulationConfig config;
     config.path = o.path;
     config.seed = static_cast<std::uint64_t>(seed);
     config.duration = o.duration;
     config.pictures = false;
     config.faults = sim::parse_faults(faults);
+    std::filesystem::remove_all(dir);
     (void)sim::simulate(config, dir);
+    std::ofstream(done) << "simulated\n";
   }
   return io::Dataset::open(dir);
 }

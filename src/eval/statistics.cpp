@@ -35,6 +35,13 @@ double median(std::vector<double>& values) {
 
 }  // namespace
 
+double percentile(std::span<const double> values, double q) {
+  if (values.empty()) throw Error("percentile: empty series");
+  if (!(q >= 0.0 && q <= 1.0)) throw Error("percentile: q must be in [0, 1]");
+  std::vector<double> scratch(values.begin(), values.end());
+  return percentile(scratch, q);
+}
+
 ErrorStatistics compute_statistics(std::span<const double> errors) {
   if (errors.empty()) throw Error("error statistics: no errors to summarise (empty series)");
   if (!std::all_of(errors.begin(), errors.end(), [](double e) { return std::isfinite(e); })) {

@@ -241,7 +241,6 @@ void Navigator::Impl::process_scan(const LidarScan& scan) {
   SensorHealth& h = latest.health[1];
   const double cpu0 = thread_cpu_seconds();
   const LidarStep step = lidar->process(scan, predict_scan(lidar->reference_time(scan)));
-  stats.max_scan_seconds = std::max(stats.max_scan_seconds, thread_cpu_seconds() - cpu0);
   const lidar::OdometryResult& r = step.result;
   h.last_time = scan.time;
   h.message = r.status;
@@ -255,6 +254,7 @@ void Navigator::Impl::process_scan(const LidarScan& scan) {
   }
   if (filter && step.fix) note_fix(Sensor::kLidar, filter->add_lidar(*step.fix));
   anchor_scan(r);
+  stats.scan_seconds.push_back(thread_cpu_seconds() - cpu0);
   if (config.output == PoseSource::kLidarOdometry && r.valid) {
     NavState s;
     s.time = r.time;
@@ -300,7 +300,6 @@ void Navigator::Impl::process_frame(const CameraFrame& frame) {
   const double cpu0 = thread_cpu_seconds();
   const std::optional<SO3> rotation = camera_rotation(frame.time);
   const VisualStep step = visual->process(frame, rotation, metric_reference(frame.time), body_rate());
-  stats.max_frame_seconds = std::max(stats.max_frame_seconds, thread_cpu_seconds() - cpu0);
   const vision::FrameResult& f = step.frame;
   h.message = f.status;
   lost[2] = !f.tracking_ok;
@@ -311,6 +310,7 @@ void Navigator::Impl::process_frame(const CameraFrame& frame) {
     if (step.fix->tracking_ok) ++stats.visual_fixes;
     note_fix(Sensor::kCamera, filter->add_visual(*step.fix));
   }
+  stats.frame_seconds.push_back(thread_cpu_seconds() - cpu0);
   if (config.output == PoseSource::kVisualOdometry && step.T_nav_body) {
     NavState s;
     s.time = frame.time;

@@ -1,4 +1,5 @@
 #include <fednav/core/error.hpp>
+#include <fednav/eval/statistics.hpp>
 #include <fednav/fusion/main_filter.hpp>
 #include <fednav/io/trajectory_io.hpp>
 #include <fednav/pipeline/initial_state.hpp>
@@ -288,6 +289,11 @@ std::string metrics_json(const RunResult& result) {
     j["note"] = m.note;
     j["seconds"] = m.seconds;
     j["realtime_factor"] = m.realtime_factor;
+    // The slowest steps, against the sensors' periods (0.1 s LiDAR, 33 ms camera)
+    for (const auto& [name, steps] : {std::pair{"scan_seconds_p99", &m.stats.scan_seconds},
+                                      std::pair{"frame_seconds_p99", &m.stats.frame_seconds}}) {
+      if (!steps->empty()) j[name] = eval::percentile(*steps, 0.99);
+    }
     j["poses"] = m.trajectory.size();
     if (m.metrics) {
       const MethodMetrics& x = *m.metrics;

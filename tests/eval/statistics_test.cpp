@@ -49,3 +49,21 @@ TEST(Statistics, RejectsEmptyAndNonFinite) {
 
 }  // namespace
 }  // namespace fednav::eval
+
+namespace fednav::eval {
+namespace {
+
+// numpy.percentile([4, 1, 3, 2, 10], 99): sorted 1 2 3 4 10, rank 0.99 * 4 = 3.96,
+// so 4 + 0.96 * (10 - 4) = 9.76; the median is the 0.5 quantile.
+TEST(Statistics, PercentileEqualsNumpysLinearRule) {
+  const std::vector<double> v{4.0, 1.0, 3.0, 2.0, 10.0};
+  EXPECT_DOUBLE_EQ(percentile(v, 0.99), 9.76);
+  EXPECT_DOUBLE_EQ(percentile(v, 0.5), 3.0);
+  EXPECT_DOUBLE_EQ(percentile(v, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(percentile(v, 1.0), 10.0);
+  EXPECT_THROW((void)percentile(std::vector<double>{}, 0.5), Error);
+  EXPECT_THROW((void)percentile(v, 1.5), Error);
+}
+
+}  // namespace
+}  // namespace fednav::eval

@@ -24,4 +24,8 @@ struct ErrorStatistics {
 /// value. O(n) (selection on a copy, no sort).
 [[nodiscard]] ErrorStatistics compute_statistics(std::span<const double> errors);
 
+/// The q-quantile (q in [0, 1]) as numpy.percentile computes it by default (linear interpolation
+/// between order statistics); throws fednav::Error for an empty series or q outside [0, 1].
+[[nodiscard]] double percentile(std::span<const double> values, double q);
+
 }  // namespace fednav::eval

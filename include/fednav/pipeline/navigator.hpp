@@ -41,6 +41,7 @@
 #include <optional>
 #include <string>
 #include <variant>
+#include <vector>
 
 namespace fednav::pipeline {
 
@@ -185,8 +186,8 @@ struct NavigatorStats {
   std::size_t visual_frames = 0;          ///< frames the VO saw
   std::array<std::size_t, 2> excluded_fixes{};  ///< fixes kept out by fault detection [LiDAR, VO]
   double seconds = 0.0;                   ///< thread CPU time spent inside add() and flush()
-  double max_scan_seconds = 0.0;          ///< slowest scan (CPU s)
-  double max_frame_seconds = 0.0;         ///< slowest frame (CPU s)
+  std::vector<double> scan_seconds;       ///< CPU s of each scan (front end and filter update)
+  std::vector<double> frame_seconds;      ///< CPU s of each image (front end and filter update)
 };
 
 /// The streaming navigator. Not thread-safe: one caller at a time.
