@@ -26,7 +26,8 @@ include(FednavModule)
 # Modules, in dependency order (docs/design.md): each may use only modules listed above it.
 fednav_module(core     PUBLIC Eigen3::Eigen)
 fednav_module(cloud    PUBLIC fednav_core nanoflann::nanoflann)
-fednav_module(io       PUBLIC fednav_core fednav_cloud PRIVATE yaml-cpp fmt::fmt ${PCL_IO_LIBRARIES} PNG::PNG hdf5::hdf5)
+fednav_module(io       PUBLIC fednav_core fednav_cloud PRIVATE yaml-cpp fmt::fmt ${PCL_IO_LIBRARIES} PNG::PNG hdf5::hdf5
+                fednav_rosbag)
 fednav_module(sim      PUBLIC fednav_io PRIVATE embree)
 fednav_module(features PUBLIC fednav_cloud)
 fednav_module(registration PUBLIC fednav_features fednav_cloud)

@@ -24,3 +24,68 @@ if(FEDNAV_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
 endif()
+
+# ROS 1 bags (optional): Debian's ROS 1 libraries (librosbag-storage-dev with its lz4 and bz2
+# decompression, the sensor_msgs / nav_msgs / geometry_msgs / tf2_msgs headers) and OpenCV's
+# imgcodecs for CompressedImage. Used inside src/io/rosbag_*.cpp only, through the interface target
+# fednav_rosbag, which defines FEDNAV_HAVE_ROSBAG to 1 or 0. Without them the bag reader is not
+# built and Dataset::open of a .bag says "fednav was built without ROS 1 bag support".
+option(FEDNAV_WITH_ROSBAG "Read ROS 1 bags when Debian's ROS 1 libraries are installed" ON)
+add_library(fednav_rosbag INTERFACE)
+set(FEDNAV_HAVE_ROSBAG OFF)
+if(FEDNAV_WITH_ROSBAG)
+  find_path(FEDNAV_ROSBAG_INCLUDE_DIR rosbag/bag.h)
+  find_path(FEDNAV_ROS_MSGS_INCLUDE_DIR sensor_msgs/PointCloud2.h)
+  find_path(FEDNAV_ROS_NAV_MSGS_INCLUDE_DIR nav_msgs/Odometry.h)
+  find_path(FEDNAV_ROS_GEOMETRY_MSGS_INCLUDE_DIR geometry_msgs/TransformStamped.h)
+  find_path(FEDNAV_ROS_TF2_MSGS_INCLUDE_DIR tf2_msgs/TFMessage.h)
+  find_path(FEDNAV_ROS_SERIALIZATION_INCLUDE_DIR ros/serialization.h)
+  # rosbag/bag.h includes pluginlib (for its encryptor plugins), which Debian installs one folder down.
+  find_path(FEDNAV_ROS_PLUGINLIB_INCLUDE_DIR pluginlib/class_loader.hpp PATH_SUFFIXES pluginlib)
+  find_path(FEDNAV_ROS_CLASS_LOADER_INCLUDE_DIR class_loader/multi_library_class_loader.hpp PATH_SUFFIXES class_loader)
+  find_path(FEDNAV_ROS_RCPPUTILS_INCLUDE_DIR rcpputils/shared_library.hpp PATH_SUFFIXES rcpputils)
+  find_path(FEDNAV_ROS_RCUTILS_INCLUDE_DIR rcutils/shared_library.h PATH_SUFFIXES rcutils)
+  find_path(FEDNAV_ROS_AMENT_INDEX_INCLUDE_DIR ament_index_cpp/get_package_prefix.hpp PATH_SUFFIXES ament_index_cpp)
+  set(_fednav_ros_libs "")
+  set(_fednav_ros_missing "")
+  foreach(lib rosbag_storage roslz4 roscpp_serialization rostime cpp_common console_bridge class_loader)
+    find_library(FEDNAV_ROS_LIB_${lib} ${lib})
+    if(FEDNAV_ROS_LIB_${lib})
+      list(APPEND _fednav_ros_libs ${FEDNAV_ROS_LIB_${lib}})
+    else()
+      list(APPEND _fednav_ros_missing lib${lib})
+    endif()
+  endforeach()
+  set(_fednav_ros_dirs ROSBAG ROS_MSGS ROS_NAV_MSGS ROS_GEOMETRY_MSGS ROS_TF2_MSGS ROS_SERIALIZATION ROS_PLUGINLIB
+                       ROS_CLASS_LOADER ROS_RCPPUTILS ROS_RCUTILS ROS_AMENT_INDEX)
+  foreach(dir IN LISTS _fednav_ros_dirs)
+    if(NOT FEDNAV_${dir}_INCLUDE_DIR)
+      list(APPEND _fednav_ros_missing "${dir} headers")
+    endif()
+  endforeach()
+  # OpenCV's config (found above for vision) defines an imported target for every module it has.
+  if(NOT TARGET opencv_imgcodecs)
+    list(APPEND _fednav_ros_missing "OpenCV imgcodecs")
+  endif()
+  if(_fednav_ros_missing)
+    message(STATUS "fednav: ROS 1 bags not supported (missing: ${_fednav_ros_missing}; scripts/install_deps.sh installs them)")
+  else()
+    set(FEDNAV_HAVE_ROSBAG ON)
+    foreach(dir IN LISTS _fednav_ros_dirs)
+      target_include_directories(fednav_rosbag SYSTEM INTERFACE ${FEDNAV_${dir}_INCLUDE_DIR})
+    endforeach()
+    target_link_libraries(fednav_rosbag INTERFACE ${_fednav_ros_libs} opencv_core opencv_imgcodecs)
+    # ROS 1's generated message headers use std::allocator<void>::rebind, which C++20 removed: the
+    # files that include them are compiled as C++17 (their code and fednav's headers allow it).
+    set(FEDNAV_ROSBAG_CXX_OPTIONS -std=c++17)
+    set_source_files_properties(${PROJECT_SOURCE_DIR}/src/io/rosbag_dataset.cpp ${PROJECT_SOURCE_DIR}/src/io/rosbag_decode.cpp
+                                ${PROJECT_SOURCE_DIR}/src/io/rosbag_load.cpp
+                                PROPERTIES COMPILE_OPTIONS "${FEDNAV_ROSBAG_CXX_OPTIONS}")
+    message(STATUS "fednav: ROS 1 bags supported")
+  endif()
+endif()
+if(FEDNAV_HAVE_ROSBAG)
+  target_compile_definitions(fednav_rosbag INTERFACE FEDNAV_HAVE_ROSBAG=1)
+else()
+  target_compile_definitions(fednav_rosbag INTERFACE FEDNAV_HAVE_ROSBAG=0)
+endif()

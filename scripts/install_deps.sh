@@ -12,6 +12,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libembree-dev libtbb-dev libpng-dev
   libpcl-dev libopencv-dev libhdf5-dev
+  # ROS 1 bags (optional in CMake): rosbag_storage with lz4/bz2, and the message headers
+  librosbag-storage-dev libroslz4-dev libbz2-dev libroscpp-core-dev libstd-msgs-dev
+  libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev libtf2-msgs-dev
 )
 if [[ "${1:-}" == "--with-peers" ]]; then
   packages+=(libopen3d-dev python3-matplotlib)
