@@ -5,6 +5,7 @@
 #include <fednav/io/lidar_bin.hpp>
 
 #include "io/dataset_readers.hpp"
+#include "io/rosbag_reader.hpp"
 
 #include <filesystem>
 #include <limits>
@@ -88,21 +89,39 @@ const char* to_string(DatasetLayout layout) {
     case DatasetLayout::tum_rgbd: return "tum-rgbd";
     case DatasetLayout::tum_mono: return "tum-mono";
     case DatasetLayout::pcd_folder: return "pcd-folder";
+    case DatasetLayout::rosbag: return "rosbag";
   }
   return "unknown";
 }
 
-Dataset Dataset::open(const std::string& dir) {
-  if (!fs::is_directory(dir)) throw FileError(dir, "not a folder");
+bool rosbag_supported() { return FEDNAV_HAVE_ROSBAG != 0; }
+
+Dataset Dataset::open(const std::string& path, const DatasetOptions& options) {
+  const bool bag = fs::path(path).extension() == ".bag";
+  if (bag && !fs::is_regular_file(path)) throw FileError(path, "no such bag file");
+  if (!bag && !fs::is_directory(path)) throw FileError(path, "not a folder (nor a ROS 1 bag, *.bag)");
   Dataset d;
-  d.root_ = fs::absolute(dir).lexically_normal().string();
+  d.root_ = fs::absolute(path).lexically_normal().string();
   if (d.root_.size() > 1 && d.root_.back() == '/') d.root_.pop_back();
-  d.c_ = read_layout(fs::path(d.root_), dir);
+  if (bag) {
+#if FEDNAV_HAVE_ROSBAG
+    d.c_ = detail::read_rosbag(d.root_, options.topics);
+#else
+    (void)options;
+    throw FileError(path, "fednav was built without ROS 1 bag support (scripts/install_deps.sh installs the ROS 1 "
+                          "libraries; cmake/FednavDependencies.cmake finds them)");
+#endif
+  } else {
+    d.c_ = read_layout(fs::path(d.root_), path);
+  }
   return d;
 }
 
 CameraFrame Dataset::load_camera_frame(std::size_t i) const {
   if (i >= c_.camera.size()) throw Error(root_ + ": camera frame " + std::to_string(i) + " out of range");
+#if FEDNAV_HAVE_ROSBAG
+  if (c_.bag) return detail::load_bag_frame(*c_.bag, i);
+#endif
   Image8 image = read_png_grey(c_.camera[i].filename);
   CameraFrame frame;
   frame.time = c_.camera[i].time;
@@ -119,6 +138,11 @@ LidarScan Dataset::load_lidar_scan(std::size_t i) const {
     case ScanFormat::fednav_bin: return LidarScan{e.time, read_lidar_bin(e.filename)};
     case ScanFormat::kitti_bin: return LidarScan{e.time, lidar_points(read_cloud(e.filename, CloudFormat::kitti_bin))};
     case ScanFormat::pcd: return LidarScan{e.time, lidar_points(read_cloud(e.filename, CloudFormat::pcd))};
+    case ScanFormat::rosbag:
+#if FEDNAV_HAVE_ROSBAG
+      if (c_.bag) return detail::load_bag_scan(*c_.bag, i);
+#endif
+      break;
   }
   throw Error(root_ + ": unknown scan format");
 }

@@ -9,20 +9,24 @@
 /// - KITTI raw drive (`oxts/`, `velodyne_points/`, `image_00/`, `calib_*.txt` here or one up);
 /// - TUM RGB-D (`rgb.txt`, `rgb/`, `groundtruth.txt`) and TUM monoVO (`times.txt`, `camera.txt`,
 ///   `images/`);
-/// - a folder of PCD scans with a times file (`scans/*.pcd`, `times.txt`, `optimized_poses.txt`).
+/// - a folder of PCD scans with a times file (`scans/*.pcd`, `times.txt`, `optimized_poses.txt`);
+/// - a ROS 1 bag (`*.bag`; when fednav is built with Debian's ROS 1 libraries, rosbag_supported()):
+///   topics found by message type or named in DatasetOptions::topics.
 /// Any subset of a layout's sensors loads; sensors a folder lacks are simply absent (SensorsInfo's
 /// optionals) and named in `notes()`.
 ///
-/// IMU, magnetometer and ground truth are small and loaded at once; images and scans are only
-/// listed and loaded on demand (`load_camera_frame`, `load_lidar_scan`, or through `DatasetStream`).
+/// IMU, magnetometer, odometry, GNSS fixes and ground truth are small and loaded at once; images and
+/// scans are only listed (for a bag: by their position in the bag) and loaded on demand (`load_camera_frame`, `load_lidar_scan`, or through `DatasetStream`).
 /// Files a list names but that are missing are left out of the index and reported in `notes()`.
 
 #include <fednav/core/nav_state.hpp>
 #include <fednav/core/sensor_data.hpp>
 #include <fednav/io/dataset_csv.hpp>
+#include <fednav/io/odometry_gnss.hpp>
 #include <fednav/io/sensors_yaml.hpp>
 
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <string>
 #include <variant>
@@ -31,10 +35,10 @@
 namespace fednav::io {
 
 /// Which layout a folder was read as.
-enum class DatasetLayout { fednav, euroc, kitti_odometry, kitti_raw, tum_rgbd, tum_mono, pcd_folder };
+enum class DatasetLayout { fednav, euroc, kitti_odometry, kitti_raw, tum_rgbd, tum_mono, pcd_folder, rosbag };
 
 /// Name of a layout ("fednav", "euroc", "kitti-odometry", "kitti-raw", "tum-rgbd", "tum-mono",
-/// "pcd-folder").
+/// "pcd-folder", "rosbag").
 [[nodiscard]] const char* to_string(DatasetLayout layout);
 
 /// The file format of the scans in a dataset's LiDAR index.
@@ -42,7 +46,32 @@ enum class ScanFormat {
   fednav_bin,  ///< float32 x y z intensity ring t (lidar_bin.hpp)
   kitti_bin,   ///< float32 x y z reflectance; ring and per-point time absent (stored as 0)
   pcd,         ///< PCD, any DATA kind; intensity, ring and t/time fields used when present
+  rosbag,      ///< sensor_msgs/PointCloud2 messages in a ROS 1 bag (docs/io.md "ROS 1 bags")
 };
+
+/// The topics of a ROS 1 bag to read, one per role. An empty name means "find it by message type":
+/// the first topic in name order of an accepted type (notes() says when there was a choice). A
+/// named topic must exist and have an accepted type (FileError otherwise).
+struct RosbagTopics {
+  std::string imu;          ///< sensor_msgs/Imu
+  std::string lidar;        ///< sensor_msgs/PointCloud2
+  std::string camera;       ///< sensor_msgs/Image or sensor_msgs/CompressedImage
+  std::string camera_info;  ///< sensor_msgs/CameraInfo (intrinsics of the camera)
+  std::string odometry;     ///< nav_msgs/Odometry (wheel odometry)
+  /// geometry_msgs/PoseStamped, geometry_msgs/TransformStamped, or nav_msgs/Odometry. By type only
+  /// the first two are taken, and an Odometry topic whose name contains `ground_truth` or
+  /// `groundtruth`; any other Odometry topic is odometry.
+  std::string groundtruth;
+  std::string gnss;         ///< sensor_msgs/NavSatFix
+};
+
+/// How to open a dataset; the defaults read everything a recording has.
+struct DatasetOptions {
+  RosbagTopics topics;  ///< ROS bags only; ignored for folders
+};
+
+/// True when fednav was built with ROS 1 bag support (cmake/FednavDependencies.cmake).
+[[nodiscard]] bool rosbag_supported();
 
 /// One item of the time-ordered measurement stream.
 using Measurement = std::variant<ImuSample, LidarScan, CameraFrame>;
@@ -50,6 +79,9 @@ using Measurement = std::variant<ImuSample, LidarScan, CameraFrame>;
 class DatasetStream;
 
 namespace detail {
+/// Where the scans and images of a bag are, and the open bag they are read from (src/io/rosbag_*.cpp).
+struct BagSource;
+
 /// What a layout reader (src/io/*_dataset.cpp, kitti_*.cpp, tum_*.cpp, pcd_folder.cpp) fills in.
 struct DatasetContents {
   DatasetLayout layout = DatasetLayout::fednav;
@@ -57,20 +89,25 @@ struct DatasetContents {
   std::vector<ImuSample> imu;
   std::vector<MagnetometerSample> mag;
   std::vector<NavState> groundtruth;
+  std::vector<OdometrySample> odometry;
+  std::vector<GnssFix> gnss;
   std::vector<FileEntry> camera;
   std::vector<FileEntry> lidar;
   ScanFormat lidar_format = ScanFormat::fednav_bin;
   std::vector<std::string> notes;
+  /// Set for a bag: camera and lidar entries are messages in it, not files.
+  std::shared_ptr<BagSource> bag;
 };
 }  // namespace detail
 
 /// An opened dataset folder.
 class Dataset {
  public:
-  /// Opens `dir`, recognising its layout by the files in it; throws FileError (ParseError for a
-  /// bad line) naming the file when it is no known layout or a file in it is malformed or
-  /// inconsistent (counts that do not match, times that do not increase, missing calibration).
-  [[nodiscard]] static Dataset open(const std::string& dir);
+  /// Opens `path`: a folder, recognising its layout by the files in it, or a ROS 1 bag (a file
+  /// ending in `.bag`). Throws FileError (ParseError for a bad line) naming the file when it is no
+  /// known layout or a file in it is malformed or inconsistent (counts that do not match, times
+  /// that do not increase, missing calibration); for a bag also naming the topic.
+  [[nodiscard]] static Dataset open(const std::string& path, const DatasetOptions& options = {});
 
   [[nodiscard]] const std::string& root() const { return root_; }
   [[nodiscard]] DatasetLayout layout() const { return c_.layout; }
@@ -80,9 +117,16 @@ class Dataset {
   [[nodiscard]] const std::vector<MagnetometerSample>& magnetometer() const { return c_.mag; }
   /// Ground truth of the body frame in the world frame; empty when the folder has none.
   [[nodiscard]] const std::vector<NavState>& groundtruth() const { return c_.groundtruth; }
-  /// Images present on disk, in time order (absolute paths in `filename`).
+  /// Odometry messages (wheel odometry of a bag's nav_msgs/Odometry topic), in time order; empty
+  /// when the dataset has none. Not part of stream().
+  [[nodiscard]] const std::vector<OdometrySample>& odometry() const { return c_.odometry; }
+  /// Satellite fixes (a bag's sensor_msgs/NavSatFix topic), in time order; empty when none. Not
+  /// part of stream().
+  [[nodiscard]] const std::vector<GnssFix>& gnss() const { return c_.gnss; }
+  /// Images present on disk, in time order (absolute paths in `filename`; for a bag, the bag's
+  /// path and the topic, `X.bag:/topic`).
   [[nodiscard]] const std::vector<FileEntry>& camera_index() const { return c_.camera; }
-  /// Scans present on disk, in time order (absolute paths in `filename`).
+  /// Scans present on disk, in time order (absolute paths in `filename`; for a bag `X.bag:/topic`).
   [[nodiscard]] const std::vector<FileEntry>& lidar_index() const { return c_.lidar; }
   /// The format of every file in lidar_index().
   [[nodiscard]] ScanFormat lidar_format() const { return c_.lidar_format; }

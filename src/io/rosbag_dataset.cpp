@@ -1,0 +1,514 @@
+// A ROS 1 bag as a dataset (docs/io.md, "ROS 1 bags"): topics chosen by message type (or named in
+// DatasetOptions::topics), one pass over the chosen topics at open that keeps the small messages
+// (IMU, odometry, fixes, ground truth, /tf_static) and only the header stamp and position of each
+// scan and image, and extrinsics from /tf_static, a sensors.yaml beside the bag, or identity.
+#if FEDNAV_HAVE_ROSBAG
+
+#include <fednav/core/error.hpp>
+#include <fednav/io/sensors_yaml.hpp>
+
+#include "io/dataset_readers.hpp"
+#include "io/rosbag_reader.hpp"
+#include "io/rosbag_source.hpp"
+
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/NavSatFix.h>
+#include <std_msgs/Header.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <optional>
+#include <queue>
+#include <set>
+
+namespace fs = std::filesystem;
+
+namespace fednav::io::detail {
+namespace {
+
+const std::string kImu = "sensor_msgs/Imu";
+const std::string kCloud = "sensor_msgs/PointCloud2";
+const std::string kImage = "sensor_msgs/Image";
+const std::string kCompressed = "sensor_msgs/CompressedImage";
+const std::string kCameraInfo = "sensor_msgs/CameraInfo";
+const std::string kOdometry = "nav_msgs/Odometry";
+const std::string kPose = "geometry_msgs/PoseStamped";
+const std::string kTransform = "geometry_msgs/TransformStamped";
+const std::string kFix = "sensor_msgs/NavSatFix";
+const std::string kTf = "tf2_msgs/TFMessage";
+
+using TopicTypes = std::map<std::string, std::string>;  // topic → message type, in name order
+
+std::string join(const std::vector<std::string>& items) {
+  std::string s;
+  for (const std::string& item : items) s += (s.empty() ? "" : ", ") + item;
+  return s;
+}
+
+std::string seconds(Time t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9f", t);
+  return buf;
+}
+
+bool is_groundtruth_name(const std::string& topic) {
+  return topic.find("ground_truth") != std::string::npos || topic.find("groundtruth") != std::string::npos;
+}
+
+// The topic for one role: the one the caller named (which must exist with an accepted type), or the
+// first in name order of an accepted type that `eligible` admits.
+std::string choose_topic(const TopicTypes& types, const std::string& requested, const std::vector<std::string>& accepted,
+                         const std::function<bool(const std::string&, const std::string&)>& eligible, const std::string& role,
+                         const std::string& path, std::vector<std::string>& notes) {
+  const auto accepts = [&](const std::string& type) {
+    return std::find(accepted.begin(), accepted.end(), type) != accepted.end();
+  };
+  if (!requested.empty()) {
+    const auto it = types.find(requested);
+    if (it == types.end()) {
+      throw FileError(path, "topic " + requested + " (DatasetOptions::topics." + role + ") is not in the bag");
+    }
+    if (!accepts(it->second)) {
+      throw FileError(path, "topic " + requested + " (DatasetOptions::topics." + role + ") is a " + it->second +
+                                ", not a " + join(accepted));
+    }
+    return requested;
+  }
+  std::vector<std::string> candidates;
+  for (const auto& [topic, type] : types) {
+    if (accepts(type) && eligible(topic, type)) candidates.push_back(topic);
+  }
+  if (candidates.empty()) return {};
+  if (candidates.size() > 1) {
+    notes.push_back(role + ": topics " + join(candidates) + "; " + candidates.front() +
+                    " used (the first by name; DatasetOptions::topics." + role + " chooses another)");
+  }
+  return candidates.front();
+}
+
+struct ChosenTopics {
+  std::string imu, lidar, camera, camera_info, odometry, groundtruth, gnss, tf_static;
+};
+
+ChosenTopics choose_topics(const TopicTypes& types, const RosbagTopics& wanted, const std::string& path,
+                           std::vector<std::string>& notes) {
+  const auto any = [](const std::string&, const std::string&) { return true; };
+  ChosenTopics t;
+  t.imu = choose_topic(types, wanted.imu, {kImu}, any, "imu", path, notes);
+  t.lidar = choose_topic(types, wanted.lidar, {kCloud}, any, "lidar", path, notes);
+  t.camera = choose_topic(types, wanted.camera, {kImage, kCompressed}, any, "camera", path, notes);
+  t.camera_info = choose_topic(types, wanted.camera_info, {kCameraInfo}, any, "camera_info", path, notes);
+  t.groundtruth = choose_topic(
+      types, wanted.groundtruth, {kPose, kTransform, kOdometry},
+      [](const std::string& topic, const std::string& type) { return type != kOdometry || is_groundtruth_name(topic); },
+      "groundtruth", path, notes);
+  t.odometry = choose_topic(
+      types, wanted.odometry, {kOdometry},
+      [&](const std::string& topic, const std::string&) { return topic != t.groundtruth && !is_groundtruth_name(topic); },
+      "odometry", path, notes);
+  t.gnss = choose_topic(types, wanted.gnss, {kFix}, any, "gnss", path, notes);
+  const auto tf = types.find("/tf_static");
+  if (tf != types.end() && tf->second == kTf) t.tf_static = tf->first;
+
+  const std::set<std::string> used{t.imu, t.lidar, t.camera, t.camera_info, t.odometry, t.groundtruth, t.gnss, t.tf_static};
+  std::vector<std::string> unused;
+  for (const auto& [topic, type] : types) {
+    if (used.count(topic) == 0) unused.push_back(topic + " (" + type + ")");
+  }
+  if (!unused.empty()) notes.push_back("topics not used: " + join(unused));
+  return t;
+}
+
+Eigen::Quaterniond quaternion(const geometry_msgs::Quaternion& q, std::size_t& bad) {
+  const Eigen::Quaterniond e(q.w, q.x, q.y, q.z);
+  if (!(e.norm() > 1e-6)) {  // an unset orientation (all zero): identity, counted
+    ++bad;
+    return Eigen::Quaterniond::Identity();
+  }
+  return e.normalized();
+}
+
+Eigen::Vector3d vec(const geometry_msgs::Vector3& v) { return {v.x, v.y, v.z}; }
+Eigen::Vector3d vec(const geometry_msgs::Point& v) { return {v.x, v.y, v.z}; }
+
+std::string frame_name(std::string frame) {
+  if (!frame.empty() && frame.front() == '/') frame.erase(0, 1);
+  return frame;
+}
+
+// The static transforms of /tf_static as a graph; T_a_b between any two connected frames.
+class StaticFrames {
+ public:
+  void add(const geometry_msgs::TransformStamped& t, std::size_t& bad) {
+    const SE3 T_parent_child(SO3(quaternion(t.transform.rotation, bad)), vec(t.transform.translation));
+    edges_[frame_name(t.header.frame_id)].push_back({frame_name(t.child_frame_id), T_parent_child});
+    edges_[frame_name(t.child_frame_id)].push_back({frame_name(t.header.frame_id), T_parent_child.inverse()});
+  }
+  [[nodiscard]] bool empty() const { return edges_.empty(); }
+  /// T_from_to (takes points of frame `to` into frame `from`), by breadth-first search.
+  [[nodiscard]] std::optional<SE3> find(const std::string& from, const std::string& to) const {
+    if (from == to) return SE3();
+    std::map<std::string, SE3> reached{{from, SE3()}};
+    std::queue<std::string> open;
+    open.push(from);
+    while (!open.empty()) {
+      const std::string frame = open.front();
+      open.pop();
+      const auto it = edges_.find(frame);
+      if (it == edges_.end()) continue;
+      for (const Edge& e : it->second) {
+        if (reached.count(e.to) != 0) continue;
+        reached[e.to] = reached[frame] * e.T_from_to;
+        if (e.to == to) return reached[e.to];
+        open.push(e.to);
+      }
+    }
+    return std::nullopt;
+  }
+
+ private:
+  struct Edge {
+    std::string to;
+    SE3 T_from_to;
+  };
+  std::map<std::string, std::vector<Edge>> edges_;
+};
+
+// Stamps of one topic must not go back; a repeated stamp is dropped (and counted).
+struct TopicClock {
+  std::string topic;
+  Time last = -std::numeric_limits<double>::infinity();
+  std::size_t messages = 0, repeats = 0;
+  std::string frame;  ///< the frame_id of the first message
+
+  bool accept(const std_msgs::Header& h, const std::string& path) {
+    const Time t = to_seconds(h.stamp);
+    if (messages++ == 0) frame = frame_name(h.frame_id);
+    if (t < last) {
+      throw FileError(path, "topic " + topic + ": header stamps go back at message " + std::to_string(messages - 1) +
+                                " (" + seconds(t) + " s after " + seconds(last) + " s)");
+    }
+    if (t == last) {
+      ++repeats;
+      return false;
+    }
+    last = t;
+    return true;
+  }
+  void note_repeats(std::vector<std::string>& notes) const {
+    if (repeats > 0) {
+      notes.push_back("topic " + topic + ": " + std::to_string(repeats) +
+                      " messages repeat the previous header stamp and are left out");
+    }
+  }
+};
+
+// The header of a message, without decoding the rest (std_msgs/Header is the first field of
+// every stamped message).
+std_msgs::Header read_header(const rosbag::MessageInstance& m) {
+  std::vector<std::uint8_t> bytes(m.size());
+  ros::serialization::OStream out(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
+  m.write(out);
+  ros::serialization::IStream in(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
+  std_msgs::Header header;
+  ros::serialization::deserialize(in, header);
+  return header;
+}
+
+template <typename Message>
+boost::shared_ptr<Message> instantiate(const rosbag::MessageInstance& m, const std::string& path) {
+  boost::shared_ptr<Message> msg = m.instantiate<Message>();
+  if (!msg) {
+    throw FileError(path, "topic " + m.getTopic() + ": a " + m.getDataType() + " message does not match the " +
+                              ros::message_traits::DataType<Message>::value() + " definition (MD5 " + m.getMD5Sum() + ")");
+  }
+  return msg;
+}
+
+NavState state_from_pose(Time t, const SE3& T_world_body) {
+  NavState s;
+  s.time = t;
+  s.T_world_body = T_world_body;
+  return s;
+}
+
+// Everything the pass over the bag collects besides DatasetContents.
+struct PassState {
+  TopicClock imu, lidar, camera, odometry, groundtruth, gnss;
+  StaticFrames frames;
+  std::optional<sensor_msgs::CameraInfo> camera_info;
+  std::optional<sensor_msgs::PointCloud2> first_cloud;
+  std::optional<CameraFrame> first_image;
+  std::map<std::string, std::pair<ros::Time, std::uint32_t>> last_bag_time;  // per topic: time, rank
+  std::size_t bad_quaternions = 0, fixes_without_fix = 0;
+  std::string groundtruth_type;
+};
+
+BagMessageRef bag_ref(PassState& p, const rosbag::MessageInstance& m) {
+  const auto it = p.last_bag_time.find(m.getTopic());
+  if (it != p.last_bag_time.end() && it->second.first == m.getTime()) {
+    ++it->second.second;
+    return {m.getTime(), it->second.second};
+  }
+  p.last_bag_time[m.getTopic()] = {m.getTime(), 0};
+  return {m.getTime(), 0};
+}
+
+void read_message(const rosbag::MessageInstance& m, const ChosenTopics& t, const std::string& path, BagSource& source,
+                  PassState& p, DatasetContents& c) {
+  const std::string& topic = m.getTopic();
+  const std::string entry = path + ":" + topic;
+  if (topic == t.lidar || topic == t.camera) {
+    // Scans and images: the header and the position in the bag, decoded later.
+    const BagMessageRef ref = bag_ref(p, m);
+    const std_msgs::Header h = read_header(m);
+    const bool lidar = topic == t.lidar;
+    if (!(lidar ? p.lidar : p.camera).accept(h, path)) return;
+    (lidar ? source.lidar : source.camera).push_back(ref);
+    (lidar ? c.lidar : c.camera).push_back({to_seconds(h.stamp), entry});
+    const std::string where = "topic " + topic + ", message 0";
+    if (lidar && !p.first_cloud) {
+      p.first_cloud = *instantiate<sensor_msgs::PointCloud2>(m, path);
+      (void)decode_point_cloud(*p.first_cloud, path, where);  // refuses a cloud without x, y, z now
+    } else if (!lidar && !p.first_image) {
+      p.first_image = source.camera_compressed ? decode_compressed_image(*instantiate<sensor_msgs::CompressedImage>(m, path), path, where)
+                                               : decode_image(*instantiate<sensor_msgs::Image>(m, path), path, where);
+    }
+  } else if (topic == t.imu) {
+    const auto msg = instantiate<sensor_msgs::Imu>(m, path);
+    if (!p.imu.accept(msg->header, path)) return;
+    c.imu.push_back({to_seconds(msg->header.stamp), vec(msg->angular_velocity), vec(msg->linear_acceleration)});
+  } else if (topic == t.odometry) {
+    const auto msg = instantiate<nav_msgs::Odometry>(m, path);
+    if (!p.odometry.accept(msg->header, path)) return;
+    OdometrySample o;
+    o.time = to_seconds(msg->header.stamp);
+    o.T_odom_child = SE3(SO3(quaternion(msg->pose.pose.orientation, p.bad_quaternions)), vec(msg->pose.pose.position));
+    o.linear_velocity = vec(msg->twist.twist.linear);
+    o.angular_velocity = vec(msg->twist.twist.angular);
+    o.pose_covariance = Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(msg->pose.covariance.data());
+    o.twist_covariance = Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(msg->twist.covariance.data());
+    c.odometry.push_back(o);
+  } else if (topic == t.groundtruth) {
+    p.groundtruth_type = m.getDataType();
+    if (m.getDataType() == kPose) {
+      const auto msg = instantiate<geometry_msgs::PoseStamped>(m, path);
+      if (!p.groundtruth.accept(msg->header, path)) return;
+      c.groundtruth.push_back(state_from_pose(
+          to_seconds(msg->header.stamp),
+          SE3(SO3(quaternion(msg->pose.orientation, p.bad_quaternions)), vec(msg->pose.position))));
+    } else if (m.getDataType() == kTransform) {
+      const auto msg = instantiate<geometry_msgs::TransformStamped>(m, path);
+      if (!p.groundtruth.accept(msg->header, path)) return;
+      c.groundtruth.push_back(state_from_pose(
+          to_seconds(msg->header.stamp),
+          SE3(SO3(quaternion(msg->transform.rotation, p.bad_quaternions)), vec(msg->transform.translation))));
+    } else {
+      const auto msg = instantiate<nav_msgs::Odometry>(m, path);
+      if (!p.groundtruth.accept(msg->header, path)) return;
+      NavState s = state_from_pose(
+          to_seconds(msg->header.stamp),
+          SE3(SO3(quaternion(msg->pose.pose.orientation, p.bad_quaternions)), vec(msg->pose.pose.position)));
+      s.v_world = s.T_world_body.rotation().matrix() * vec(msg->twist.twist.linear);  // twist is in the child frame
+      s.angular_velocity_body = vec(msg->twist.twist.angular);
+      c.groundtruth.push_back(s);
+    }
+  } else if (topic == t.gnss) {
+    const auto msg = instantiate<sensor_msgs::NavSatFix>(m, path);
+    if (!p.gnss.accept(msg->header, path)) return;
+    if (msg->status.status < sensor_msgs::NavSatStatus::STATUS_FIX || !std::isfinite(msg->latitude) ||
+        !std::isfinite(msg->longitude)) {
+      ++p.fixes_without_fix;
+      return;
+    }
+    GnssFix f;
+    f.time = to_seconds(msg->header.stamp);
+    f.latitude_deg = msg->latitude;
+    f.longitude_deg = msg->longitude;
+    f.altitude_m = msg->altitude;
+    f.status = static_cast<GnssFix::Status>(std::min<int>(msg->status.status, 2));
+    f.position_covariance = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(msg->position_covariance.data());
+    f.covariance_type = static_cast<GnssFix::CovarianceType>(std::min<int>(msg->position_covariance_type, 3));
+    c.gnss.push_back(f);
+  } else if (topic == t.camera_info) {
+    if (!p.camera_info) p.camera_info = *instantiate<sensor_msgs::CameraInfo>(m, path);
+  } else if (topic == t.tf_static) {
+    for (const auto& tf : instantiate<tf2_msgs::TFMessage>(m, path)->transforms) p.frames.add(tf, p.bad_quaternions);
+  }
+}
+
+// One pass over the chosen topics in bag order. A bag damaged part-way (a chunk that cannot be
+// read or decompressed) keeps what was read before the damage, with a note.
+void read_messages(rosbag::Bag& bag, const ChosenTopics& t, const std::string& path, BagSource& source, PassState& p,
+                   DatasetContents& c) {
+  std::vector<std::string> topics;
+  for (const std::string* topic : {&t.imu, &t.lidar, &t.camera, &t.camera_info, &t.odometry, &t.groundtruth, &t.gnss, &t.tf_static}) {
+    if (!topic->empty()) topics.push_back(*topic);
+  }
+  if (topics.empty()) return;
+  rosbag::View view(bag, rosbag::TopicQuery(topics));
+  ros::Time reached;
+  std::size_t read = 0;
+  try {
+    for (const rosbag::MessageInstance& m : view) {
+      reached = m.getTime();
+      read_message(m, t, path, source, p, c);
+      ++read;
+    }
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    if (read == 0) throw FileError(path, std::string("cannot read the bag's messages: ") + e.what());
+    c.notes.push_back(path + ": damaged after bag time " + seconds(to_seconds(reached)) + " s (" + e.what() + "): the " +
+                      std::to_string(read) + " messages before it are used, the rest is left out");
+  }
+}
+
+std::optional<SensorsInfo> sensors_beside(const std::string& path) {
+  const fs::path bag(path);
+  for (const fs::path& yaml : {fs::path(bag).replace_extension(".sensors.yaml"), bag.parent_path() / "sensors.yaml"}) {
+    if (fs::is_regular_file(yaml)) return read_sensors_yaml(yaml.string());
+  }
+  return std::nullopt;
+}
+
+CameraInfo camera_info(const PassState& p, double rate_hz, std::vector<std::string>& notes) {
+  CameraInfo info;
+  info.rate_hz = rate_hz;
+  if (p.first_image) {
+    info.width = p.first_image->width;
+    info.height = p.first_image->height;
+  }
+  if (!p.camera_info) {
+    notes.push_back("camera: no sensor_msgs/CameraInfo topic: intrinsics unknown (0) unless sensors.yaml gives them");
+    return info;
+  }
+  const sensor_msgs::CameraInfo& ci = *p.camera_info;
+  info.fx = ci.K[0], info.fy = ci.K[4], info.cx = ci.K[2], info.cy = ci.K[5];
+  if (ci.width > 0) info.width = static_cast<int>(ci.width), info.height = static_cast<int>(ci.height);
+  bool representable = ci.D.empty() || ci.distortion_model == "plumb_bob" || ci.distortion_model == "rational_polynomial";
+  for (std::size_t k = 4; k < ci.D.size(); ++k) representable = representable && ci.D[k] == 0.0;
+  if (representable) {
+    for (std::size_t k = 0; k < 4 && k < ci.D.size(); ++k) info.distortion[k] = ci.D[k];
+  } else {
+    notes.push_back("camera: distortion model '" + ci.distortion_model +
+                    "' has terms CameraInfo cannot hold (k1 k2 p1 p2 only): distortion left 0");
+  }
+  return info;
+}
+
+// T_body_sensor of each sensor: /tf_static, else a sensors.yaml beside the bag, else identity.
+void place_sensors(const std::string& path, const PassState& p, DatasetContents& c) {
+  const std::string body = !c.imu.empty() ? p.imu.frame : !c.lidar.empty() ? p.lidar.frame : p.camera.frame;
+  const std::optional<SensorsInfo> yaml = sensors_beside(path);
+  const auto place = [&](const char* name, const TopicClock& clock, const std::optional<SE3>& from_yaml) {
+    if (auto T = p.frames.find(body, clock.frame)) return *T;
+    if (from_yaml) return *from_yaml;
+    c.notes.push_back(std::string(name) + ": frame '" + clock.frame + "' not related to the body frame '" + body +
+                      "' by /tf_static or a sensors.yaml beside the bag: T_body_sensor = identity");
+    return SE3();
+  };
+  if (c.imu.empty() && c.lidar.empty() && c.camera.empty()) return;
+  c.notes.push_back("body frame: '" + body + "' (the frame of the " +
+                    (!c.imu.empty() ? "IMU" : !c.lidar.empty() ? "LiDAR" : "camera") + " messages)");
+  if (!c.imu.empty()) {
+    ImuInfo info = yaml && yaml->imu ? *yaml->imu : ImuInfo{};
+    std::vector<Time> times(c.imu.size());
+    for (std::size_t k = 0; k < c.imu.size(); ++k) times[k] = c.imu[k].time;
+    info.rate_hz = median_rate_hz(times, info.rate_hz);
+    info.T_body_sensor = SE3();
+    if (!(yaml && yaml->imu)) c.notes.push_back("imu: noise figures not in the bag (0)");
+    c.sensors.imu = info;
+  }
+  if (!c.lidar.empty()) {
+    LidarInfo info = yaml && yaml->lidar ? *yaml->lidar : LidarInfo{};
+    info.rate_hz = median_rate_hz(c.lidar, info.rate_hz);
+    info.T_body_sensor = place("lidar", p.lidar, yaml && yaml->lidar ? std::optional<SE3>(yaml->lidar->T_body_sensor) : std::nullopt);
+    c.sensors.lidar = info;
+  }
+  if (!c.camera.empty()) {
+    CameraInfo info = yaml && yaml->camera && !p.camera_info ? *yaml->camera : camera_info(p, 0.0, c.notes);
+    info.rate_hz = median_rate_hz(c.camera, info.rate_hz);
+    info.T_body_sensor = place("camera", p.camera, yaml && yaml->camera ? std::optional<SE3>(yaml->camera->T_body_sensor) : std::nullopt);
+    c.sensors.camera = info;
+  }
+}
+
+void add_notes(const ChosenTopics& t, const PassState& p, DatasetContents& c) {
+  for (const TopicClock* clock : {&p.imu, &p.lidar, &p.camera, &p.odometry, &p.groundtruth, &p.gnss}) {
+    clock->note_repeats(c.notes);
+  }
+  if (t.imu.empty()) c.notes.push_back("no sensor_msgs/Imu topic: no IMU");
+  else c.notes.push_back("imu: " + t.imu + " (orientation and covariances of the messages not used)");
+  if (t.lidar.empty()) c.notes.push_back("no sensor_msgs/PointCloud2 topic: no LiDAR");
+  else if (p.first_cloud) {
+    const auto unused = unused_cloud_fields(*p.first_cloud);
+    c.notes.push_back("lidar: " + t.lidar + " (point times relative to the header stamp" +
+                      (unused.empty() ? std::string(")") : "; fields not used: " + join(unused) + ")"));
+  }
+  if (t.camera.empty()) c.notes.push_back("no sensor_msgs/Image or CompressedImage topic: no camera");
+  if (!t.odometry.empty()) {
+    c.notes.push_back("odometry: " + t.odometry + " (frame '" + p.odometry.frame + "'), in odometry(), not ground truth");
+  }
+  if (t.groundtruth.empty()) c.notes.push_back("no ground truth topic");
+  else c.notes.push_back("ground truth: " + t.groundtruth + " (" + p.groundtruth_type + ", world frame '" +
+                         p.groundtruth.frame + "'), taken as the body's pose");
+  if (!t.gnss.empty()) c.notes.push_back("gnss: " + t.gnss + ", in gnss()");
+  if (p.fixes_without_fix > 0) {
+    c.notes.push_back("gnss: " + std::to_string(p.fixes_without_fix) + " messages without a fix left out");
+  }
+  if (p.bad_quaternions > 0) {
+    c.notes.push_back(std::to_string(p.bad_quaternions) + " orientations were unset (zero quaternion): identity used");
+  }
+}
+
+}  // namespace
+
+DatasetContents read_rosbag(const std::string& path, const RosbagTopics& wanted) {
+  auto source = std::make_shared<BagSource>();
+  source->path = path;
+  rosbag::Bag bag;
+  try {
+    bag.open(path, rosbag::bagmode::Read);
+  } catch (const rosbag::BagUnindexedException&) {
+    throw FileError(path, "the bag has no index (recording interrupted?); `rosbag reindex` rebuilds it");
+  } catch (const ros::Exception& e) {
+    throw FileError(path, std::string("cannot open the ROS 1 bag: ") + e.what() +
+                              " (a truncated bag loses the index at its end; `rosbag reindex` rebuilds it)");
+  }
+  DatasetContents c;
+  c.layout = DatasetLayout::rosbag;
+  c.lidar_format = ScanFormat::rosbag;
+
+  TopicTypes types;
+  {
+    rosbag::View all(bag);
+    for (const rosbag::ConnectionInfo* info : all.getConnections()) types.emplace(info->topic, info->datatype);
+  }
+  const ChosenTopics t = choose_topics(types, wanted, path, c.notes);
+  source->lidar_topic = t.lidar;
+  source->camera_topic = t.camera;
+  source->camera_compressed = !t.camera.empty() && types.at(t.camera) == kCompressed;
+
+  PassState p;
+  p.imu.topic = t.imu, p.lidar.topic = t.lidar, p.camera.topic = t.camera, p.odometry.topic = t.odometry;
+  p.groundtruth.topic = t.groundtruth, p.gnss.topic = t.gnss;
+  read_messages(bag, t, path, *source, p, c);
+  add_notes(t, p, c);
+  place_sensors(path, p, c);
+  c.bag = std::move(source);
+  return c;
+}
+
+}  // namespace fednav::io::detail
+
+#endif  // FEDNAV_HAVE_ROSBAG
