@@ -342,7 +342,9 @@ void read_message(const rosbag::MessageInstance& m, const ChosenTopics& t, const
   } else if (topic == t.camera_info) {
     if (!p.camera_info) p.camera_info = *instantiate<sensor_msgs::CameraInfo>(m, path);
   } else if (topic == t.tf_static) {
-    for (const auto& tf : instantiate<tf2_msgs::TFMessage>(m, path)->transforms) p.frames.add(tf, p.bad_quaternions);
+    // the message is held for the loop: a range over a temporary's member would outlive it
+    const auto message = instantiate<tf2_msgs::TFMessage>(m, path);
+    for (const auto& tf : message->transforms) p.frames.add(tf, p.bad_quaternions);
   }
 }
 
