@@ -119,6 +119,17 @@ std::vector<NavState> states_from_poses(const std::vector<StampedPose>& poses) {
   return states;
 }
 
+std::vector<NavState> states_from_pose_rows(const std::vector<Time>& times,
+                                            const std::vector<Eigen::Matrix<double, 3, 4>>& rows) {
+  std::vector<StampedPose> poses(times.size());
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+    T.topRows<3>() = rows[k];
+    poses[k] = {times[k], SE3(T)};
+  }
+  return states_from_poses(poses);
+}
+
 double median_rate_hz(const std::vector<Time>& times, double fallback) {
   if (times.size() < 2) return fallback;
   std::vector<double> dt(times.size() - 1);

@@ -47,6 +47,9 @@ void png_size(const std::string& path, int& width, int& height);
 
 /// Ground-truth states from poses (velocities, rates and accelerations left zero).
 std::vector<NavState> states_from_poses(const std::vector<StampedPose>& poses);
+/// Ground-truth states from KITTI-style 3x4 pose rows [R | t], one per time (same counts).
+std::vector<NavState> states_from_pose_rows(const std::vector<Time>& times,
+                                            const std::vector<Eigen::Matrix<double, 3, 4>>& rows);
 
 /// The median rate (1 / median spacing) of increasing times; `fallback` with fewer than 2 times.
 double median_rate_hz(const std::vector<Time>& times, double fallback);

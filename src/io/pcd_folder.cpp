@@ -33,13 +33,7 @@ void add_poses(const fs::path& root, const std::vector<Time>& times, DatasetCont
     throw FileError(path.string(), "has " + std::to_string(matrices.size()) + " poses but times.txt has " +
                                        std::to_string(times.size()) + " times: the counts must match");
   }
-  std::vector<StampedPose> poses(times.size());
-  for (std::size_t k = 0; k < times.size(); ++k) {
-    Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
-    T.topRows<3>() = matrices[k];
-    poses[k] = {times[k], SE3(T)};
-  }
-  c.groundtruth = states_from_poses(poses);
+  c.groundtruth = states_from_pose_rows(times, matrices);
 }
 
 }  // namespace
