@@ -222,16 +222,14 @@ RunResult run(const io::Dataset& dataset, const RunConfig& config, const StagePr
   if (!have_camera) result.notes.push_back("no camera frames: visual methods skipped, filters run without sub-filter 2");
   if (dataset.groundtruth().empty()) result.notes.push_back("no ground truth: trajectories only, no error figures");
 
-  fusion::NavigatorConfig filter_base = config.navigator.filter;
-  apply_imu_info(dataset, filter_base);
+  RunConfig with_imu_info = config;
+  apply_imu_info(dataset, with_imu_info.navigator.filter);
   std::vector<MethodState> running;
-  std::vector<std::size_t> slot(config.methods.size());  // index into running, or npos
+  std::vector<std::size_t> slot(config.methods.size(), std::string::npos);  // index into running
+  std::vector<std::string> skip_reason(config.methods.size());
   for (std::size_t i = 0; i < config.methods.size(); ++i) {
-    std::string why;
-    RunConfig rc = config;
-    rc.navigator.filter = filter_base;
-    std::optional<NavigatorConfig> nc = method_config(config.methods[i], rc, have_imu, have_lidar, have_camera, why);
-    slot[i] = std::string::npos;
+    const std::optional<NavigatorConfig> nc =
+        method_config(config.methods[i], with_imu_info, have_imu, have_lidar, have_camera, skip_reason[i]);
     if (!nc) continue;
     MethodState m;
     m.run.method = config.methods[i];
@@ -249,9 +247,7 @@ RunResult run(const io::Dataset& dataset, const RunConfig& config, const StagePr
 
   for (std::size_t i = 0; i < config.methods.size(); ++i) {
     if (slot[i] == std::string::npos) {
-      std::string why;
-      (void)method_config(config.methods[i], config, have_imu, have_lidar, have_camera, why);
-      result.methods.push_back(skipped(config.methods[i], why));
+      result.methods.push_back(skipped(config.methods[i], skip_reason[i]));
       continue;
     }
     MethodState& m = running[slot[i]];

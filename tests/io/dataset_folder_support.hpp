@@ -1,6 +1,10 @@
 #pragma once
 // Writers of the small synthetic recording folders the dataset-reader tests read back.
+#include <fednav/io/dataset.hpp>
 #include <fednav/io/image_png.hpp>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
@@ -8,6 +12,13 @@
 #include <vector>
 
 namespace fednav::io::test_support {
+
+/// Expects Dataset::open(dir) to throw E with a message naming `file` and saying `what`.
+template <class E>
+void expect_open_error(const std::filesystem::path& dir, const std::string& file, const std::string& what) {
+  EXPECT_THAT([&] { (void)Dataset::open(dir.string()); },
+              ::testing::ThrowsMessage<E>(::testing::AllOf(::testing::HasSubstr(file), ::testing::HasSubstr(what))));
+}
 
 /// Writes `text` to `path`, creating the parent folders.
 inline void write_text(const std::filesystem::path& path, const std::string& text) {

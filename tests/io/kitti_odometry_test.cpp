@@ -20,6 +20,7 @@ using ::testing::AllOf;
 using ::testing::HasSubstr;
 using test_support::write_grey_png;
 using test_support::write_kitti_bin;
+using test_support::expect_open_error;
 using test_support::write_text;
 
 // Tr maps velodyne axes (x forward, y left, z up) to camera axes (x right, y down, z forward).
@@ -132,12 +133,6 @@ TEST(KittiOdometry, AnySubsetOfSensorsLoads) {
   EXPECT_LT((d.sensors().lidar->T_body_sensor.matrix() - Eigen::Matrix4d::Identity()).norm(), 1e-15);
   EXPECT_TRUE(d.groundtruth().empty());
   EXPECT_THAT(d.notes(), ::testing::Contains(HasSubstr("no ground truth")));
-}
-
-template <class E>
-void expect_open_error(const fs::path& dir, const std::string& file, const std::string& what) {
-  EXPECT_THAT([&] { (void)Dataset::open(dir.string()); },
-              ::testing::ThrowsMessage<E>(AllOf(HasSubstr(file), HasSubstr(what))));
 }
 
 TEST(KittiOdometry, CountsThatDoNotMatchAreErrors) {

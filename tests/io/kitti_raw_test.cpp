@@ -22,6 +22,7 @@ using ::testing::AllOf;
 using ::testing::HasSubstr;
 using test_support::write_grey_png;
 using test_support::write_kitti_bin;
+using test_support::expect_open_error;
 using test_support::write_text;
 
 // 2011-09-26 13:02:25 read as UTC is 1317042145 s after 1970-01-01 (Python's calendar.timegm).
@@ -129,12 +130,6 @@ TEST(KittiRaw, ListedFrameWithoutFileIsSkippedWithANote) {
   ASSERT_EQ(d.lidar_index().size(), 1U);
   EXPECT_NEAR(d.lidar_index()[0].time, kT0 + 1.016, 1e-6);
   EXPECT_THAT(d.notes(), ::testing::Contains(HasSubstr("1 of the 2 frames")));
-}
-
-template <class E>
-void expect_open_error(const fs::path& dir, const std::string& file, const std::string& what) {
-  EXPECT_THAT([&] { (void)Dataset::open(dir.string()); },
-              ::testing::ThrowsMessage<E>(AllOf(HasSubstr(file), HasSubstr(what))));
 }
 
 TEST(KittiRaw, BadInputIsAnErrorNamingTheFile) {
