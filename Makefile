@@ -6,12 +6,14 @@
 #   make asan   build and run the tests under AddressSanitizer + UBSan, in build-asan/
 #   make fuzz   build the libFuzzer targets with clang and run each for FUZZ_SECONDS
 #   make bench  build and run the benchmarks
+#   make format        rewrite the C++ files in the style of .clang-format
+#   make format-check  fail, naming the files, when one differs from that style
 
 JOBS ?= $(shell nproc)
 FUZZ_SECONDS ?= 45
 CMAKE_FLAGS ?=
 
-.PHONY: demo test deps build asan fuzz bench clean
+.PHONY: demo test deps build asan fuzz bench clean format format-check
 
 deps:
 	@bash scripts/install_deps.sh
@@ -42,6 +44,12 @@ fuzz: deps
 
 bench: build
 	@bash scripts/run_benchmarks.sh build
+
+format: deps
+	@bash scripts/check_format.sh --fix
+
+format-check: deps
+	@bash scripts/check_format.sh
 
 clean:
 	rm -rf build build-asan build-fuzz

@@ -79,8 +79,8 @@ struct Options {
   /// Gauss-Markov process of correlation time map_tau and stationary σ map_sigma (and the filters
   /// are told so) instead of a walk with the distance
   bool map_lidar = false;
-  double map_tau = 5.0;     ///< s
-  double map_sigma = 0.1;   ///< m
+  double map_tau = 5.0;    ///< s
+  double map_sigma = 0.1;  ///< m
 };
 
 // The VO of the scenario as the --vo-* and --metric-velocity options change it.
@@ -114,7 +114,8 @@ Figures run(const Method& m, synthetic::Path path, const Fault& fault, int seeds
     apply_vo_options(o, c);
     const synthetic::Scenario sc = synthetic::make_scenario(c);
     NavigatorConfig nc = synthetic::matching_config(c, m.mode);
-    if (o.metric_velocity) nc.visual.scale_constant_sigma = nc.visual.scale_markov_sigma = 1e-4;  // nothing left to learn
+    if (o.metric_velocity)
+      nc.visual.scale_constant_sigma = nc.visual.scale_markov_sigma = 1e-4;  // nothing left to learn
     nc.use_lidar = m.lidar;
     nc.use_visual = m.visual;
     nc.main.split_local_states = m.split_local;
@@ -229,16 +230,19 @@ void mode_table(int seeds, double duration, const std::string& only, const Optio
     }
     methods = kept;
   }
-  std::printf("fusion benchmark: %d seeds (from %d) x %.0f s, 200 Hz IMU (MPU-9250 class), LiDAR odometry 10 Hz (heading walk\n"
-              "%g rad/sqrt(m), position walk %g m/sqrt(m), white 2 cm / 5 cm/s / 5 mrad), VO ~28.6 Hz (scale %+g %%,\n"
-              "Markov sigma %g, %g m/s%s), fixes stamped 2.5 ms before their IMU sample; horizontal error, medians over seeds\n"
-              "of the per-run mean / p95 [m]; paper-wls keeps the paper's time-driven LiDAR model, the others the\n"
-              "odometry's distance-driven one\n\n",
-              seeds, o.first_seed, duration, o.heading_walk, o.position_walk, 100.0 * vo.scale_constant, vo.scale_markov,
-              vo.visual_noise, o.metric_velocity ? ", metric: scale known to the filters" : "");
+  std::printf(
+      "fusion benchmark: %d seeds (from %d) x %.0f s, 200 Hz IMU (MPU-9250 class), LiDAR odometry 10 Hz (heading walk\n"
+      "%g rad/sqrt(m), position walk %g m/sqrt(m), white 2 cm / 5 cm/s / 5 mrad), VO ~28.6 Hz (scale %+g %%,\n"
+      "Markov sigma %g, %g m/s%s), fixes stamped 2.5 ms before their IMU sample; horizontal error, medians over seeds\n"
+      "of the per-run mean / p95 [m]; paper-wls keeps the paper's time-driven LiDAR model, the others the\n"
+      "odometry's distance-driven one\n\n",
+      seeds, o.first_seed, duration, o.heading_walk, o.position_walk, 100.0 * vo.scale_constant, vo.scale_markov,
+      vo.visual_noise, o.metric_velocity ? ", metric: scale known to the filters" : "");
   if (o.map_lidar) {
-    std::printf("--map-lidar: the LiDAR is not the odometry above but a map-based localisation, Gauss-Markov error of\n"
-                "tau %g s and sigma %g m, white noise on top, every mode told so\n\n", o.map_tau, o.map_sigma);
+    std::printf(
+        "--map-lidar: the LiDAR is not the odometry above but a map-based localisation, Gauss-Markov error of\n"
+        "tau %g s and sigma %g m, white noise on top, every mode told so\n\n",
+        o.map_tau, o.map_sigma);
   }
   for (synthetic::Path path : {synthetic::Path::kZigzag, synthetic::Path::kCircle}) {
     std::printf("%s path\n", path == synthetic::Path::kZigzag ? "zigzag" : "circle");
@@ -257,14 +261,16 @@ void mode_table(int seeds, double duration, const std::string& only, const Optio
       table.push_back(row);
     }
     const double lidar_only = table[0][0].mean, central = table.back()[0].mean;
-    std::printf("targets (no fault): hybrid/lidar-only <= 0.5, hybrid/centralized <= 1.10, fault increase < 10 %%;\n"
-                "  [in-window]: mean error inside the blackout / degeneracy window (lidar-only: %.3f / %.3f m)\n",
-                table[0][1].window_mean, table[0][2].window_mean);
+    std::printf(
+        "targets (no fault): hybrid/lidar-only <= 0.5, hybrid/centralized <= 1.10, fault increase < 10 %%;\n"
+        "  [in-window]: mean error inside the blackout / degeneracy window (lidar-only: %.3f / %.3f m)\n",
+        table[0][1].window_mean, table[0][2].window_mean);
     for (std::size_t i = 2; i < methods.size(); ++i) {
-      std::printf("  %-20s vs lidar-only %.2f, vs centralized %.2f, blackout %+.1f %% [%.3f], degeneracy %+.1f %% [%.3f]\n",
-                  methods[i].name.c_str(), table[i][0].mean / lidar_only, table[i][0].mean / central,
-                  100.0 * (table[i][1].mean / table[i][0].mean - 1.0), table[i][1].window_mean,
-                  100.0 * (table[i][2].mean / table[i][0].mean - 1.0), table[i][2].window_mean);
+      std::printf(
+          "  %-20s vs lidar-only %.2f, vs centralized %.2f, blackout %+.1f %% [%.3f], degeneracy %+.1f %% [%.3f]\n",
+          methods[i].name.c_str(), table[i][0].mean / lidar_only, table[i][0].mean / central,
+          100.0 * (table[i][1].mean / table[i][0].mean - 1.0), table[i][1].window_mean,
+          100.0 * (table[i][2].mean / table[i][0].mean - 1.0), table[i][2].window_mean);
     }
     std::printf("\n");
   }
@@ -273,11 +279,12 @@ void mode_table(int seeds, double duration, const std::string& only, const Optio
   for (const Method& m : {methods[2], methods[6], methods.back()}) {
     Timing t;
     (void)run(m, synthetic::Path::kZigzag, faults(duration)[0], seeds, duration, o, &t);
-    std::printf("  %-20s %.2f us per IMU sample, %.1f us per fix (update + fusion + feedback), "
-                "%.2f ms per second of data = %.2f %% of real time\n",
-                m.name.c_str(), 1e6 * t.imu_seconds / t.imu, 1e6 * t.fix_seconds / t.fixes,
-                1e3 * (t.imu_seconds + t.fix_seconds) / t.data_seconds,
-                100.0 * (t.imu_seconds + t.fix_seconds) / t.data_seconds);
+    std::printf(
+        "  %-20s %.2f us per IMU sample, %.1f us per fix (update + fusion + feedback), "
+        "%.2f ms per second of data = %.2f %% of real time\n",
+        m.name.c_str(), 1e6 * t.imu_seconds / t.imu, 1e6 * t.fix_seconds / t.fixes,
+        1e3 * (t.imu_seconds + t.fix_seconds) / t.data_seconds,
+        100.0 * (t.imu_seconds + t.fix_seconds) / t.data_seconds);
   }
 }
 
@@ -349,12 +356,13 @@ void trade_off(int seeds, double duration, const Options& base) {
   enum class Lidar { kOdometry, kOdometryPositionsOnly, kMap };
   const std::vector<std::pair<Lidar, const char*>> lidars = {
       {Lidar::kOdometry, "odom."}, {Lidar::kOdometryPositionsOnly, "odom. p"}, {Lidar::kMap, "map"}};
-  std::printf("trade-off: %d seeds (from %d) x %.0f s; mean horizontal error [m], medians over seeds; ratio = vs "
-              "lidar-only (target <= 0.5),\nblackout = the 20 s camera blackout's increase (target < 10 %%). LiDAR: "
-              "odom. = the scenario's odometry, odom. p = its velocity\nrows unused, map = bounded error (tau %g s, "
-              "sigma %g m). Models at the centralised ratio: walk = both errors random walks,\n1st = first-order "
-              "relaxation (D/T)(1/ratio - 1)\n\n",
-              seeds, base.first_seed, duration, base.map_tau, base.map_sigma);
+  std::printf(
+      "trade-off: %d seeds (from %d) x %.0f s; mean horizontal error [m], medians over seeds; ratio = vs "
+      "lidar-only (target <= 0.5),\nblackout = the 20 s camera blackout's increase (target < 10 %%). LiDAR: "
+      "odom. = the scenario's odometry, odom. p = its velocity\nrows unused, map = bounded error (tau %g s, "
+      "sigma %g m). Models at the centralised ratio: walk = both errors random walks,\n1st = first-order "
+      "relaxation (D/T)(1/ratio - 1)\n\n",
+      seeds, base.first_seed, duration, base.map_tau, base.map_sigma);
   for (synthetic::Path path : {synthetic::Path::kZigzag, synthetic::Path::kCircle}) {
     std::printf("%s path\n%-34s %-7s | %-6s %-6s %-6s | %-21s | %-21s | %-8s %s\n",
                 path == synthetic::Path::kZigzag ? "zigzag" : "circle", "VO", "LiDAR", "lidar", "hybrid", "centr.",

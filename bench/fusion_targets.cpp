@@ -1,7 +1,7 @@
 // Can any filter meet the fusion's two targets together, "fused ≤ 0.5 × LiDAR-only" and "a 20 s
-// camera blackout raises the mean error by under 10 %" (docs/fusion.md)? An exact answer for the linear-Gaussian case, where
-// the Kalman filter is the optimal estimator and its covariance is the error's, so no Monte Carlo is
-// needed: a 1-D along-track model over a grid of sensor qualities, each run as its Riccati recursion.
+// camera blackout raises the mean error by under 10 %" (docs/fusion.md)? An exact answer for the linear-Gaussian case,
+// where the Kalman filter is the optimal estimator and its covariance is the error's, so no Monte Carlo is needed: a
+// 1-D along-track model over a grid of sensor qualities, each run as its Riccati recursion.
 //
 //   state  [p, v, b_a, b_L]: position, velocity, accelerometer bias, LiDAR error
 //   IMU    v' = a_meas − b_a + w,  w white (density σ_w), b_a constant (turn-on σ 0.02 m/s²)
@@ -33,10 +33,10 @@ constexpr double kDuration = 120.0, kStep = 0.1;  // s; every sensor at 10 Hz
 constexpr double kBlackoutStart = 42.0, kBlackoutLength = 20.0;
 
 struct Sensors {
-  double imu_noise;      ///< σ_w, m/s²/√Hz
-  double vo_noise;       ///< σ_v, m/s at 10 Hz
-  double lidar_tau;      ///< s; infinity: a random walk
-  double lidar_sigma;    ///< m (Gauss-Markov, stationary) or m/√s (walk)
+  double imu_noise;    ///< σ_w, m/s²/√Hz
+  double vo_noise;     ///< σ_v, m/s at 10 Hz
+  double lidar_tau;    ///< s; infinity: a random walk
+  double lidar_sigma;  ///< m (Gauss-Markov, stationary) or m/√s (walk)
 };
 
 void update(Matrix4& P, const Vector4& h, double variance) {
@@ -79,9 +79,9 @@ struct Outcome {
 };
 
 void print(const char* what, const Outcome& o) {
-  std::printf("  %s: ratio %.2f, blackout %+.1f %% (IMU %.4f m/s^2/sqrt(Hz), VO %.3f m/s, LiDAR tau %g s, sigma %.3f)\n",
-              what, o.ratio, 100.0 * o.cost, o.sensors.imu_noise, o.sensors.vo_noise, o.sensors.lidar_tau,
-              o.sensors.lidar_sigma);
+  std::printf(
+      "  %s: ratio %.2f, blackout %+.1f %% (IMU %.4f m/s^2/sqrt(Hz), VO %.3f m/s, LiDAR tau %g s, sigma %.3f)\n", what,
+      o.ratio, 100.0 * o.cost, o.sensors.imu_noise, o.sensors.vo_noise, o.sensors.lidar_tau, o.sensors.lidar_sigma);
 }
 
 // Counts of one class of configurations: how many reach the ratio, how many meet both targets, the
@@ -102,8 +102,8 @@ void summarise(const char* name, const std::vector<Outcome>& outcomes, bool (*me
       smallest_sigma = std::min(smallest_sigma, o.sensors.lidar_sigma);
     }
   }
-  std::printf("%s: %d configurations, %d reach fused <= 0.5 x LiDAR-only, %d of them with a blackout under +10 %%\n", name,
-              count, reach, both);
+  std::printf("%s: %d configurations, %d reach fused <= 0.5 x LiDAR-only, %d of them with a blackout under +10 %%\n",
+              name, count, reach, both);
   if (cheapest) print("cheapest blackout at <= 0.5", *cheapest);
   if (both > 0) std::printf("  those meeting both: LiDAR tau <= %g s, sigma >= %.3f m\n", longest_tau, smallest_sigma);
 }
@@ -126,14 +126,16 @@ int main() {
       }
     }
   }
-  std::printf("issue 6's targets, exact linear-Gaussian check (optimal filter, 1-D along track, %zu configurations:\n"
-              "IMU 0.0005-0.05 m/s^2/sqrt(Hz), metric VO 0.002-0.5 m/s, LiDAR tau 0.3 s to a random walk, sigma 0.01-1)\n\n",
-              outcomes.size());
+  std::printf(
+      "issue 6's targets, exact linear-Gaussian check (optimal filter, 1-D along track, %zu configurations:\n"
+      "IMU 0.0005-0.05 m/s^2/sqrt(Hz), metric VO 0.002-0.5 m/s, LiDAR tau 0.3 s to a random walk, sigma 0.01-1)\n\n",
+      outcomes.size());
   summarise("every LiDAR", outcomes, [](const Sensors&) { return true; });
   summarise("LiDAR odometry (a random walk)", outcomes, [](const Sensors& s) { return !std::isfinite(s.lidar_tau); });
   summarise("bounded LiDAR, memory >= 10 s", outcomes,
             [](const Sensors& s) { return std::isfinite(s.lidar_tau) && s.lidar_tau >= 10.0; });
   summarise("bounded LiDAR, memory < 10 s", outcomes, [](const Sensors& s) { return s.lidar_tau < 10.0; });
-  summarise("IMU of the scenario's class or worse (>= 0.003)", outcomes, [](const Sensors& s) { return s.imu_noise >= 0.003; });
+  summarise("IMU of the scenario's class or worse (>= 0.003)", outcomes,
+            [](const Sensors& s) { return s.imu_noise >= 0.003; });
   return 0;
 }

@@ -113,7 +113,8 @@ Summary measure(const Variant& v, int runs) {
   }
   s.wall = median(wall);
   s.cpu = median(cpu);
-  for (std::size_t i = 0; i < s.last.stages.size(); ++i) s.stage_medians.emplace_back(s.last.stages[i].first, median(stages[i]));
+  for (std::size_t i = 0; i < s.last.stages.size(); ++i)
+    s.stage_medians.emplace_back(s.last.stages[i].first, median(stages[i]));
   return s;
 }
 
@@ -207,18 +208,18 @@ int main(int argc, char** argv) try {
                         return from_result(r, 0.0, 0.0, 0.0);
                       }});
   for (const double voxel : {0.2, 0.3}) {
-    variants.push_back({fmt::format("ours-src-voxel{}", voxel),
-                        fmt::format("source voxel filter {} m + ICP from 0.5 m (close-guess start), target prepared once",
-                                    voxel),
-                        [&, voxel] {
-                          const auto t0 = Clock::now();
-                          const PointCloud ds = fednav::cloud::voxel_downsample(source, voxel);
-                          const double down = since(t0);
-                          reg::IcpConfig c = ours_config();
-                          c.max_correspondence_distance = 0.5;
-                          const reg::RegistrationResult r = reg::icp(ds.points, prepared, guess, c);
-                          return from_result(r, 0.0, 0.0, down);
-                        }});
+    variants.push_back(
+        {fmt::format("ours-src-voxel{}", voxel),
+         fmt::format("source voxel filter {} m + ICP from 0.5 m (close-guess start), target prepared once", voxel),
+         [&, voxel] {
+           const auto t0 = Clock::now();
+           const PointCloud ds = fednav::cloud::voxel_downsample(source, voxel);
+           const double down = since(t0);
+           reg::IcpConfig c = ours_config();
+           c.max_correspondence_distance = 0.5;
+           const reg::RegistrationResult r = reg::icp(ds.points, prepared, guess, c);
+           return from_result(r, 0.0, 0.0, down);
+         }});
   }
   const PclCloud::Ptr pcl_source = to_pcl(source), pcl_target = to_pcl(target);
   variants.push_back({"pcl-icp", "pcl::IterativeClosestPoint, k-d tree of the target included", [&] {
@@ -269,13 +270,12 @@ int main(int argc, char** argv) try {
   std::vector<Summary> summaries;
   for (const Variant& v : variants) summaries.push_back(measure(v, runs));
   const double ours_cpu = summaries.front().cpu;
-  std::cout << fmt::format("{:<18} {:>9} {:>9} {:>6} {:>6} {:>10} {:>10}  {}\n", "method", "wall ms", "cpu ms", "x ours",
-                           "iter", "d rot deg", "d trans m", "stages (median ms) / what");
+  std::cout << fmt::format("{:<18} {:>9} {:>9} {:>6} {:>6} {:>10} {:>10}  {}\n", "method", "wall ms", "cpu ms",
+                           "x ours", "iter", "d rot deg", "d trans m", "stages (median ms) / what");
   for (std::size_t i = 0; i < variants.size(); ++i) {
     const Summary& s = summaries[i];
     const SE3 est(s.last.T);
-    const double drot =
-        (reference.T_target_source.rotation().inverse() * est.rotation()).angle() * 180.0 / M_PI;
+    const double drot = (reference.T_target_source.rotation().inverse() * est.rotation()).angle() * 180.0 / M_PI;
     const double dtrans = (reference.T_target_source.translation() - est.translation()).norm();
     std::string stages;
     for (const auto& [name, t] : s.stage_medians) stages += fmt::format("{} {:.1f}, ", name, t * 1e3);

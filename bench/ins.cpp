@@ -7,15 +7,15 @@
 //     orientation RMSE beside the Madgwick figures that dlaidig/broad publishes.
 // Usage: bench_ins [--data DIR]   (DIR defaults to the shared data folder)
 #include <fednav/core/euler.hpp>
-#include <fednav/io/broad_hdf5.hpp>
-#include <fednav/io/groundtruth_csv.hpp>
-#include <fednav/io/imu_csv.hpp>
-#include <fednav/io/text_table.hpp>
 #include <fednav/ins/alignment.hpp>
 #include <fednav/ins/error_model.hpp>
 #include <fednav/ins/orientation_error.hpp>
 #include <fednav/ins/orientation_filter.hpp>
 #include <fednav/ins/strapdown.hpp>
+#include <fednav/io/broad_hdf5.hpp>
+#include <fednav/io/groundtruth_csv.hpp>
+#include <fednav/io/imu_csv.hpp>
+#include <fednav/io/text_table.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -109,9 +109,11 @@ void bench_propagation() {
   const double n = static_cast<double>(imu.size());
   std::printf("propagation, 60 s at 200 Hz (median of 7):\n");
   std::printf("  three-sample strapdown  %7.1f ns/sample   position error %.2e m, attitude %.2e rad\n",
-              t_ours / n * 1e9, (ours.p_nav - truth.p_nav).norm(), (ours.R_nav_body * truth.R_nav_body.inverse()).angle());
+              t_ours / n * 1e9, (ours.p_nav - truth.p_nav).norm(),
+              (ours.R_nav_body * truth.R_nav_body.inverse()).angle());
   std::printf("  one-sample baseline     %7.1f ns/sample   position error %.2e m, attitude %.2e rad\n",
-              t_base / n * 1e9, (base.p_nav - truth.p_nav).norm(), (base.R_nav_body * truth.R_nav_body.inverse()).angle());
+              t_base / n * 1e9, (base.p_nav - truth.p_nav).norm(),
+              (base.R_nav_body * truth.R_nav_body.inverse()).angle());
   std::printf("  cost ratio ours/baseline %.2f\n", t_ours / t_base);
 }
 
@@ -166,9 +168,10 @@ void bench_euroc(const std::string& data) {
   const Eigen::Vector3d bias_gt(rows.front().values[11], rows.front().values[12], rows.front().values[13]);
   std::printf("EuRoC V1_01 (ADIS16448): still window %.2f..%.2f s after the first sample\n", w.begin - imu[0].time,
               w.end - imu[0].time);
-  std::printf("  levelling vs vicon2gt: tilt %.2f deg, roll %.2f deg, pitch %.2f deg; gyro bias diff %.2e rad/s (|b| %.3f)\n",
-              tilt * kDeg, wrap_angle(lv.roll - e.roll) * kDeg, wrap_angle(lv.pitch - e.pitch) * kDeg,
-              (lv.mean_angular_velocity - bias_gt).norm(), bias_gt.norm());
+  std::printf(
+      "  levelling vs vicon2gt: tilt %.2f deg, roll %.2f deg, pitch %.2f deg; gyro bias diff %.2e rad/s (|b| %.3f)\n",
+      tilt * kDeg, wrap_angle(lv.roll - e.roll) * kDeg, wrap_angle(lv.pitch - e.pitch) * kDeg,
+      (lv.mean_angular_velocity - bias_gt).norm(), bias_gt.norm());
 
   StrapdownConfig config;
   config.frame.gravity_constant = 9.81;
@@ -203,12 +206,13 @@ void bench_euroc(const std::string& data) {
       P_allan = da.Phi * P_allan * da.Phi.transpose() + da.Qd;
       ins.propagate(imu[k]);
     }
-    std::printf("  %-34s 10 s: position error %.2f m, attitude error %.2f deg; noise-only 1-sigma %.2f m, %.3f deg"
-                " (Allan figures: %.2f m, %.3f deg)\n",
-                label, (ins.state().p_nav - end.T_world_body.translation()).norm(),
-                (ins.state().R_nav_body * end.T_world_body.rotation().inverse()).angle() * kDeg,
-                std::sqrt(P.block<3, 3>(0, 0).trace()), std::sqrt(P.block<3, 3>(6, 6).trace()) * kDeg,
-                std::sqrt(P_allan.block<3, 3>(0, 0).trace()), std::sqrt(P_allan.block<3, 3>(6, 6).trace()) * kDeg);
+    std::printf(
+        "  %-34s 10 s: position error %.2f m, attitude error %.2f deg; noise-only 1-sigma %.2f m, %.3f deg"
+        " (Allan figures: %.2f m, %.3f deg)\n",
+        label, (ins.state().p_nav - end.T_world_body.translation()).norm(),
+        (ins.state().R_nav_body * end.T_world_body.rotation().inverse()).angle() * kDeg,
+        std::sqrt(P.block<3, 3>(0, 0).trace()), std::sqrt(P.block<3, 3>(6, 6).trace()) * kDeg,
+        std::sqrt(P_allan.block<3, 3>(0, 0).trace()), std::sqrt(P_allan.block<3, 3>(6, 6).trace()) * kDeg);
   };
   const NavState& start = state_at(gt, w.end);
   InsState aligned;
@@ -271,9 +275,10 @@ void bench_broad(const std::string& data) {
     gyro_only.mag_gain = 0.0;
     const OrientationError a = run(gyro_only);
     const OrientationError b = run(OrientationFilterConfig{});
-    std::printf("  %-34s gyro-only %5.2f / %5.2f / %5.2f   filter %5.2f / %5.2f / %5.2f   Madgwick %5.2f / %5.2f / %5.2f\n",
-                t.name, a.total * kDeg, a.heading * kDeg, a.inclination * kDeg, b.total * kDeg, b.heading * kDeg,
-                b.inclination * kDeg, t.madgwick[0], t.madgwick[1], t.madgwick[2]);
+    std::printf(
+        "  %-34s gyro-only %5.2f / %5.2f / %5.2f   filter %5.2f / %5.2f / %5.2f   Madgwick %5.2f / %5.2f / %5.2f\n",
+        t.name, a.total * kDeg, a.heading * kDeg, a.inclination * kDeg, b.total * kDeg, b.heading * kDeg,
+        b.inclination * kDeg, t.madgwick[0], t.madgwick[1], t.madgwick[2]);
   }
 }
 

@@ -56,7 +56,7 @@ struct Pair {
   cloud::PointCloud a, b;
   SE3 T_b_a;
   Eigen::Vector3d viewpoint_b = Eigen::Vector3d::Zero();  ///< A's sensor origin in B's frame
-  double voxel = 0.25;                                      ///< Voxel-SIFT voxel for this scan
+  double voxel = 0.25;                                    ///< Voxel-SIFT voxel for this scan
 };
 
 struct Detector {
@@ -68,7 +68,8 @@ struct Detector {
 pcl::PointCloud<pcl::PointXYZ>::Ptr to_pcl(const cloud::PointCloud& c) {
   pcl::PointCloud<pcl::PointXYZ>::Ptr out(new pcl::PointCloud<pcl::PointXYZ>);
   out->reserve(c.size());
-  for (const auto& p : c.points) out->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+  for (const auto& p : c.points)
+    out->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
   return out;
 }
 
@@ -178,8 +179,10 @@ std::vector<Pair> load_pairs(double turn_deg) {
   synthetic("sad_16line_ring/first (16-line, outdoor)", "lidar/sad_16line_ring/first.pcd", 0.25);
   // The room scan holds many duplicated points and is far denser near the scanner than a LiDAR
   // sweep: thinned to 5 cm voxels (for every method alike) so that ISS finishes in seconds.
-  synthetic("pcl_room_scan_pair/room_scan1 (indoor, 5 cm thinned)", "lidar/pcl_room_scan_pair/room_scan1.pcd", 0.15, 0.05);
-  synthetic("kitti_raw_udacity_data_1/0000000000 (64-line road)", "lidar/kitti_raw_udacity_data_1/0000000000.pcd", 0.25);
+  synthetic("pcl_room_scan_pair/room_scan1 (indoor, 5 cm thinned)", "lidar/pcl_room_scan_pair/room_scan1.pcd", 0.15,
+            0.05);
+  synthetic("kitti_raw_udacity_data_1/0000000000 (64-line road)", "lidar/kitti_raw_udacity_data_1/0000000000.pcd",
+            0.25);
 
   // Real second viewpoint: MulRan keyframes 0 and 1, T_1_0 = T_w_1⁻¹ T_w_0 from the SLAM poses.
   const std::string mulran = data + "/lidar/mulran_riverside02_keyframes";
@@ -285,7 +288,8 @@ int main(int argc, char** argv) {
     }
   }
   const auto selected = [&](const std::string& name) {
-    return only.empty() || std::any_of(only.begin(), only.end(), [&](const std::string& w) { return name.find(w) != std::string::npos; });
+    return only.empty() || std::any_of(only.begin(), only.end(),
+                                       [&](const std::string& w) { return name.find(w) != std::string::npos; });
   };
   // The machine may be shared: its load average goes into the table's header, beside the times.
   const auto load_average = [] {
@@ -302,17 +306,28 @@ int main(int argc, char** argv) {
     vs.voxel_size = pair.voxel;
     vs.describe = true;
     for (const auto& [field, value] : overrides) {
-      if (field == "voxel_scale") vs.voxel_size *= value;
-      else if (field == "base_scale") vs.base_scale = value;
-      else if (field == "levels") vs.levels = static_cast<int>(value);
-      else if (field == "mass") vs.mass = static_cast<features::VoxelMass>(static_cast<int>(value));  // 0, 1, 2: occupancy, density, points
-      else if (field == "kernel_extent") vs.kernel_extent = value;
-      else if (field == "scale_exponent") vs.scale_exponent = value;
-      else if (field == "contrast_threshold") vs.contrast_threshold = value;
-      else if (field == "edge_ratio") vs.edge_ratio = value;
-      else if (field == "max_offset") vs.max_offset = value;
-      else if (field == "descriptor_bins") vs.descriptor_bins = static_cast<int>(value);
-      else if (field == "align_grid") vs.align_grid = value != 0.0;
+      if (field == "voxel_scale")
+        vs.voxel_size *= value;
+      else if (field == "base_scale")
+        vs.base_scale = value;
+      else if (field == "levels")
+        vs.levels = static_cast<int>(value);
+      else if (field == "mass")
+        vs.mass = static_cast<features::VoxelMass>(static_cast<int>(value));  // 0, 1, 2: occupancy, density, points
+      else if (field == "kernel_extent")
+        vs.kernel_extent = value;
+      else if (field == "scale_exponent")
+        vs.scale_exponent = value;
+      else if (field == "contrast_threshold")
+        vs.contrast_threshold = value;
+      else if (field == "edge_ratio")
+        vs.edge_ratio = value;
+      else if (field == "max_offset")
+        vs.max_offset = value;
+      else if (field == "descriptor_bins")
+        vs.descriptor_bins = static_cast<int>(value);
+      else if (field == "align_grid")
+        vs.align_grid = value != 0.0;
       else {
         std::cerr << "--set: unknown Voxel-SIFT field " << field << "\n";
         return 2;
@@ -384,9 +399,10 @@ int main(int argc, char** argv) {
 
   if (!only.empty() || !overrides.empty() || turn_deg != 30.0) {
     for (const Row& r : rows) {
-      std::cout << fmt::format("{} | {} | {} | {} kp | {:.1f} ms (CPU {:.1f} ms) | rep {:.3f} (raw {:.3f}, chance {:.3f}) | match {:.3f}\n",
-                               r.scan, r.kind, r.method, r.keypoints, r.seconds * 1e3, r.cpu_seconds * 1e3, r.rep.corrected,
-                               r.rep.raw, r.rep.chance, r.match.precision);
+      std::cout << fmt::format(
+          "{} | {} | {} | {} kp | {:.1f} ms (CPU {:.1f} ms) | rep {:.3f} (raw {:.3f}, chance {:.3f}) | match {:.3f}\n",
+          r.scan, r.kind, r.method, r.keypoints, r.seconds * 1e3, r.cpu_seconds * 1e3, r.rep.corrected, r.rep.raw,
+          r.rep.chance, r.match.precision);
     }
     return 0;
   }
@@ -396,20 +412,25 @@ int main(int argc, char** argv) {
   csv << "scan,pair,method,points,keypoints,total_ms,cpu_ms,ms_per_100_points,points_per_second,repeatability_raw,"
          "repeatability_chance,repeatability_corrected,match_precision,speedup_vs_pcl_iss\n";
   std::string md =
-      "| scan | pair | method | points | keypoints | total ms | CPU ms | ms / 100 pts | rep. raw | chance | rep. corrected | "
+      "| scan | pair | method | points | keypoints | total ms | CPU ms | ms / 100 pts | rep. raw | chance | rep. "
+      "corrected | "
       "match precision | x PCL ISS speed |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Row& r : rows) {
     const double per100 = r.seconds * 1e3 / (static_cast<double>(r.points) / 100.0);
-    csv << fmt::format("\"{}\",\"{}\",\"{}\",{},{},{:.3f},{:.3f},{:.5f},{:.0f},{:.4f},{:.4f},{:.4f},{:.4f},{:.2f}\n", r.scan,
-                       r.kind, r.method, r.points, r.keypoints, r.seconds * 1e3, r.cpu_seconds * 1e3, per100, r.points / r.seconds, r.rep.raw,
-                       r.rep.chance, r.rep.corrected, r.match.precision, r.speedup_vs_pcl_iss);
-    md += fmt::format("| {} | {} | {} | {} | {} | {:.1f} | {:.1f} | {:.4f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.1f} |\n", r.scan,
-                      r.kind, r.method, r.points, r.keypoints, r.seconds * 1e3, r.cpu_seconds * 1e3, per100, r.rep.raw, r.rep.chance,
-                      r.rep.corrected, r.match.precision, r.speedup_vs_pcl_iss);
+    csv << fmt::format("\"{}\",\"{}\",\"{}\",{},{},{:.3f},{:.3f},{:.5f},{:.0f},{:.4f},{:.4f},{:.4f},{:.4f},{:.2f}\n",
+                       r.scan, r.kind, r.method, r.points, r.keypoints, r.seconds * 1e3, r.cpu_seconds * 1e3, per100,
+                       r.points / r.seconds, r.rep.raw, r.rep.chance, r.rep.corrected, r.match.precision,
+                       r.speedup_vs_pcl_iss);
+    md += fmt::format(
+        "| {} | {} | {} | {} | {} | {:.1f} | {:.1f} | {:.4f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.1f} |\n", r.scan,
+        r.kind, r.method, r.points, r.keypoints, r.seconds * 1e3, r.cpu_seconds * 1e3, per100, r.rep.raw, r.rep.chance,
+        r.rep.corrected, r.match.precision, r.speedup_vs_pcl_iss);
   }
   std::ofstream(docs + "/features_table.md")
       << "# Table 1 reproduced: keypoint detectors on real and simulated scans\n\n"
-         "Generated by `build/bench/bench_keypoints " << repeats << "` (bench/keypoints.cpp). Times: wall clock and CPU "
+         "Generated by `build/bench/bench_keypoints "
+      << repeats
+      << "` (bench/keypoints.cpp). Times: wall clock and CPU "
          "time of the thread, medians of "
       << repeats << " runs (our ISS and PCL: " << std::max(1, repeats / 2)
       << "), one thread, no file I/O, freed heap kept mapped for every method (fednav/core/heap.hpp); Voxel-SIFT "
@@ -417,7 +438,8 @@ int main(int argc, char** argv) {
          "corrected = (raw − chance)/(1 − chance), chance from as many random points. Match precision: nearest "
          "neighbour in the Voxel-SIFT descriptor space, computed at every detector's keypoints. 1-minute load "
          "average of the machine at the start and end of the run: "
-      << load_before << " / " << load_average() << " (when it exceeds the number of cores, other jobs shared them and "
+      << load_before << " / " << load_average()
+      << " (when it exceeds the number of cores, other jobs shared them and "
          "the wall times are inflated, the CPU times less so; compare times within one run).\n\n"
       << md;
   std::cout << md;

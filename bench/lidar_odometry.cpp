@@ -68,7 +68,8 @@ Metrics evaluate(const Run& run, const Trajectory& gt) {
   m.final = err.empty() ? 0 : err.back();
   // Relative translation error over 10 m of ground-truth path, from every scan.
   std::vector<double> dist(ref.size(), 0.0);
-  for (std::size_t i = 1; i < ref.size(); ++i) dist[i] = dist[i - 1] + (ref[i].translation() - ref[i - 1].translation()).norm();
+  for (std::size_t i = 1; i < ref.size(); ++i)
+    dist[i] = dist[i - 1] + (ref[i].translation() - ref[i - 1].translation()).norm();
   double sum = 0;
   int n = 0;
   for (std::size_t i = 0, j = 0; i < ref.size(); ++i) {
@@ -193,7 +194,9 @@ int main(int argc, char** argv) {
   }
   if (dirs.empty()) dirs = {"/work/simdata/office_zigzag", "/work/simdata/office_circle"};
 
-  std::printf("| dataset | method | scans | horiz. err mean (m) | p95 (m) | final (m) | RTE %% / 10 m | ms/scan median | failed | degenerate |\n");
+  std::printf(
+      "| dataset | method | scans | horiz. err mean (m) | p95 (m) | final (m) | RTE %% / 10 m | ms/scan median | "
+      "failed | degenerate |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& dir : dirs) {
     const io::Dataset data = io::Dataset::open(dir);

@@ -101,7 +101,8 @@ struct MethodOutcome {
   double mean = NAN, p95 = NAN, seconds = 0.0, realtime = 0.0;
 };
 
-std::map<std::string, MethodOutcome> run_methods(const io::Dataset& data, const std::vector<pipeline::Method>& methods) {
+std::map<std::string, MethodOutcome> run_methods(const io::Dataset& data,
+                                                 const std::vector<pipeline::Method>& methods) {
   pipeline::RunConfig config;
   config.methods = methods;
   const pipeline::RunResult result = pipeline::run(data, config);
@@ -137,11 +138,13 @@ void print_fault_row(const std::string& fault, const std::string& method, const 
     mean_ok += r.mean[i] < 1.1 * r.clean_mean[i];
   }
   const std::size_t n = r.mean.size();
-  std::printf("| %s | %s | %.3f (%d/%zu < 0.5) | %.3f vs %.3f (%d/%zu) | %.3f vs %.3f (%d/%zu) | %.3f vs %.3f (%+.1f %%, %d/%zu < +10 %%) |\n",
-              fault.c_str(), method.c_str(), median(r.in_fault), in_fault_ok, n, median(r.after5),
-              median(r.after5_bound), count(r.after5, r.after5_bound), n, median(r.final_error),
-              median(r.final_bound), count(r.final_error, r.final_bound), n, median(r.mean), median(r.clean_mean),
-              100.0 * (median(r.mean) / median(r.clean_mean) - 1.0), mean_ok, n);
+  std::printf(
+      "| %s | %s | %.3f (%d/%zu < 0.5) | %.3f vs %.3f (%d/%zu) | %.3f vs %.3f (%d/%zu) | %.3f vs %.3f (%+.1f %%, "
+      "%d/%zu < +10 %%) |\n",
+      fault.c_str(), method.c_str(), median(r.in_fault), in_fault_ok, n, median(r.after5), median(r.after5_bound),
+      count(r.after5, r.after5_bound), n, median(r.final_error), median(r.final_bound),
+      count(r.final_error, r.final_bound), n, median(r.mean), median(r.clean_mean),
+      100.0 * (median(r.mean) / median(r.clean_mean) - 1.0), mean_ok, n);
   (void)f;
 }
 
@@ -195,7 +198,9 @@ int main(int argc, char** argv) {
       std::printf("| %s | %.3f | %.3f | %.1f |\n", name.c_str(), median(v), median(clean_p95[name]),
                   median(clean_rt[name]));
     std::printf("\nfaults (medians over seeds; in brackets the seeds that meet the target)\n\n");
-    std::printf("| fault | method | worst during | 5 s after vs 3x clean + 5 cm | final vs 2x clean + 5 cm | mean vs clean |\n");
+    std::printf(
+        "| fault | method | worst during | 5 s after vs 3x clean + 5 cm | final vs 2x clean + 5 cm | mean vs clean "
+        "|\n");
     std::printf("|---|---|---:|---:|---:|---:|\n");
     for (const auto& [fault, per_method] : rows)
       for (const auto& [name, r] : per_method) print_fault_row(fault, name, r, sim::parse_faults(fault).front());

@@ -36,9 +36,9 @@
 #include <fednav/registration/pipeline.hpp>
 
 #include <pcl/features/fpfh.h>
-#include <pcl/keypoints/iss_3d.h>
 #include <pcl/features/normal_3d.h>
 #include <pcl/filters/voxel_grid.h>
+#include <pcl/keypoints/iss_3d.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/registration/gicp.h>
@@ -180,7 +180,8 @@ struct PclFeatures {
 PclFeatures pcl_fpfh(const PclCloud::Ptr& cloud) {
   PclCloud::Ptr coarse(new PclCloud);
   pcl::VoxelGrid<pcl::PointXYZ> grid;
-  grid.setLeafSize(static_cast<float>(kFeatureVoxel), static_cast<float>(kFeatureVoxel), static_cast<float>(kFeatureVoxel));
+  grid.setLeafSize(static_cast<float>(kFeatureVoxel), static_cast<float>(kFeatureVoxel),
+                   static_cast<float>(kFeatureVoxel));
   grid.setInputCloud(cloud);
   grid.filter(*coarse);
   pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
@@ -266,16 +267,18 @@ Estimate run_o3d_fpfh(const std::shared_ptr<o3g::PointCloud>& s, const std::shar
       {std::cref<o3r::CorrespondenceChecker>(edge), std::cref<o3r::CorrespondenceChecker>(distance)},
       o3r::RANSACConvergenceCriteria(100000, 0.999));
   if (!t->HasNormals()) t->EstimateNormals(o3g::KDTreeSearchParamHybrid(0.3, 30));
-  const auto fine = o3r::RegistrationICP(*s, *t, 0.3, global.transformation_, o3r::TransformationEstimationPointToPlane(),
-                                         o3r::ICPConvergenceCriteria(1e-6, 1e-6, 50));
+  const auto fine =
+      o3r::RegistrationICP(*s, *t, 0.3, global.transformation_, o3r::TransformationEstimationPointToPlane(),
+                           o3r::ICPConvergenceCriteria(1e-6, 1e-6, 50));
   return {fine.transformation_, since(t0), fine.fitness_ > 0.0};
 }
 
 Estimate run_o3d_icp_plane(const std::shared_ptr<o3g::PointCloud>& s, const std::shared_ptr<o3g::PointCloud>& t) {
   const auto t0 = Clock::now();
   if (!t->HasNormals()) t->EstimateNormals(o3g::KDTreeSearchParamHybrid(0.3, 30));
-  const auto r = o3r::RegistrationICP(*s, *t, 1.0, Eigen::Matrix4d::Identity(), o3r::TransformationEstimationPointToPlane(),
-                                      o3r::ICPConvergenceCriteria(1e-6, 1e-6, 50));
+  const auto r =
+      o3r::RegistrationICP(*s, *t, 1.0, Eigen::Matrix4d::Identity(), o3r::TransformationEstimationPointToPlane(),
+                           o3r::ICPConvergenceCriteria(1e-6, 1e-6, 50));
   return {r.transformation_, since(t0), r.fitness_ > 0.0};
 }
 #endif
@@ -290,18 +293,22 @@ struct Method {
 
 std::vector<Method> all_methods() {
   std::vector<Method> m;
-  m.push_back({"ours", [](const PointCloud& s, const PointCloud& t) { return run_ours(s, t, reg::Method::voxel_sift); }});
+  m.push_back(
+      {"ours", [](const PointCloud& s, const PointCloud& t) { return run_ours(s, t, reg::Method::voxel_sift); }});
   m.push_back({"ours-icp", [](const PointCloud& s, const PointCloud& t) { return run_ours(s, t, reg::Method::icp); }});
   m.push_back({"ours-icp-plane",
                [](const PointCloud& s, const PointCloud& t) { return run_ours(s, t, reg::Method::icp_plane); }});
   m.push_back({"pcl-icp", [](const PointCloud& s, const PointCloud& t) { return run_pcl_icp(to_pcl(s), to_pcl(t)); }});
-  m.push_back({"pcl-gicp", [](const PointCloud& s, const PointCloud& t) { return run_pcl_gicp(to_pcl(s), to_pcl(t)); }});
-  m.push_back({"pcl-ndt", [](const PointCloud& s, const PointCloud& t) { return run_pcl_ndt(to_pcl(s), to_pcl(t)); }});
-  m.push_back({"pcl-fpfh", [](const PointCloud& s, const PointCloud& t) { return run_pcl_fpfh(to_pcl(s), to_pcl(t)); }});
-#ifdef FEDNAV_HAVE_OPEN3D
-  m.push_back({"o3d-fpfh", [](const PointCloud& s, const PointCloud& t) { return run_o3d_fpfh(to_o3d(s), to_o3d(t)); }});
   m.push_back(
-      {"o3d-icp-plane", [](const PointCloud& s, const PointCloud& t) { return run_o3d_icp_plane(to_o3d(s), to_o3d(t)); }});
+      {"pcl-gicp", [](const PointCloud& s, const PointCloud& t) { return run_pcl_gicp(to_pcl(s), to_pcl(t)); }});
+  m.push_back({"pcl-ndt", [](const PointCloud& s, const PointCloud& t) { return run_pcl_ndt(to_pcl(s), to_pcl(t)); }});
+  m.push_back(
+      {"pcl-fpfh", [](const PointCloud& s, const PointCloud& t) { return run_pcl_fpfh(to_pcl(s), to_pcl(t)); }});
+#ifdef FEDNAV_HAVE_OPEN3D
+  m.push_back(
+      {"o3d-fpfh", [](const PointCloud& s, const PointCloud& t) { return run_o3d_fpfh(to_o3d(s), to_o3d(t)); }});
+  m.push_back({"o3d-icp-plane",
+               [](const PointCloud& s, const PointCloud& t) { return run_o3d_icp_plane(to_o3d(s), to_o3d(t)); }});
 #endif
   return m;
 }
@@ -475,8 +482,8 @@ int main(int argc, char** argv) try {
     }
     const PointCloud raw = fednav::io::read_cloud(scan.path);
     const PointCloud source = fednav::cloud::voxel_downsample(raw, kVoxel);
-    std::cerr << fmt::format("== {}: {} points, {} after the {} m voxel filter\n", scan.name, raw.size(),
-                             source.size(), kVoxel);
+    std::cerr << fmt::format("== {}: {} points, {} after the {} m voxel filter\n", scan.name, raw.size(), source.size(),
+                             kVoxel);
     for (double yaw = 0.0; yaw <= 180.0 + 1e-9; yaw += o.step) {
       const SE3 T_true(SO3::rot_z(yaw * M_PI / 180.0), {1.0, 1.0, 0.0});
       // The moved copy with 1 cm sensor noise, downsampled like the source.
@@ -510,10 +517,10 @@ int main(int argc, char** argv) try {
       const std::size_t i = static_cast<std::size_t>(k) * 9, j = i + 1;  // target i, source j
       if (j >= poses.size()) break;
       const SE3 T_true = poses[i].inverse() * poses[j];
-      const PointCloud target = fednav::cloud::voxel_downsample(
-          fednav::io::read_cloud(mulran + fmt::format("scans/{:06d}.pcd", i)), kVoxel);
-      const PointCloud source = fednav::cloud::voxel_downsample(
-          fednav::io::read_cloud(mulran + fmt::format("scans/{:06d}.pcd", j)), kVoxel);
+      const PointCloud target =
+          fednav::cloud::voxel_downsample(fednav::io::read_cloud(mulran + fmt::format("scans/{:06d}.pcd", i)), kVoxel);
+      const PointCloud source =
+          fednav::cloud::voxel_downsample(fednav::io::read_cloud(mulran + fmt::format("scans/{:06d}.pcd", j)), kVoxel);
       std::string line = fmt::format("  mulran {:02d}->{:02d} ({:.1f} m, {:.1f}°):", j, i, T_true.translation().norm(),
                                      T_true.rotation().angle() * 180.0 / M_PI);
       for (const Method& m : methods) {
@@ -598,9 +605,10 @@ int main(int argc, char** argv) try {
       }
       const double ratio = ours_median.count(d) != 0 ? med / ours_median[d] : NAN;
       const double ratio_cpu = ours_median.count(d + "/cpu") != 0 ? med_cpu / ours_median[d + "/cpu"] : NAN;
-      std::cout << fmt::format("{:<20} {:<15} {:>4}/{:<4} {:>8} {:>10.1f} {:>10.1f} {:>10.3f} {:>11.4f} {:>7.1f} {:>7.1f}\n",
-                               d, m.name, ok, total, reached < 0 ? std::string("-") : fmt::format("{:.0f}", reached),
-                               med * 1e3, med_cpu * 1e3, median(rot), median(trans), ratio, ratio_cpu);
+      std::cout << fmt::format(
+          "{:<20} {:<15} {:>4}/{:<4} {:>8} {:>10.1f} {:>10.1f} {:>10.3f} {:>11.4f} {:>7.1f} {:>7.1f}\n", d, m.name, ok,
+          total, reached < 0 ? std::string("-") : fmt::format("{:.0f}", reached), med * 1e3, med_cpu * 1e3, median(rot),
+          median(trans), ratio, ratio_cpu);
     }
   }
   std::cout << "CSV: " << csv_path << "\n";

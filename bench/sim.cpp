@@ -41,14 +41,18 @@ int main(int argc, char** argv) {
   const sim::SimulationResult r = sim::simulate(config, out);
   const double cpu = cpu_seconds() - cpu0;
   fmt::print("simulate office/zigzag, {:.0f} s of data, all sensors, one thread\n", r.duration);
-  fmt::print("  total          {:7.1f} s wall, {:7.1f} s CPU  -> {:.2f}x real time (wall), {:.2f}x (CPU)\n", r.seconds_total, cpu,
-             r.duration / r.seconds_total, r.duration / cpu);
-  fmt::print("  IMU+mag+truth  {:7.2f} s wall  {:10.0f} IMU samples/s\n", r.seconds_imu, static_cast<double>(r.imu) / r.seconds_imu);
-  fmt::print("  LiDAR          {:7.2f} s wall  {:10.1f} scans/s   (10 Hz sensor: {:.1f}x real time), incl. .bin writing\n",
-             r.seconds_lidar, static_cast<double>(r.lidar) / r.seconds_lidar, static_cast<double>(r.lidar) / r.seconds_lidar / 10.0);
-  fmt::print("  camera         {:7.2f} s wall  {:10.1f} frames/s  (30 Hz sensor: {:.1f}x real time), incl. PNG writing\n",
-             r.seconds_camera, static_cast<double>(r.camera) / r.seconds_camera,
-             static_cast<double>(r.camera) / r.seconds_camera / 30.0);
+  fmt::print("  total          {:7.1f} s wall, {:7.1f} s CPU  -> {:.2f}x real time (wall), {:.2f}x (CPU)\n",
+             r.seconds_total, cpu, r.duration / r.seconds_total, r.duration / cpu);
+  fmt::print("  IMU+mag+truth  {:7.2f} s wall  {:10.0f} IMU samples/s\n", r.seconds_imu,
+             static_cast<double>(r.imu) / r.seconds_imu);
+  fmt::print(
+      "  LiDAR          {:7.2f} s wall  {:10.1f} scans/s   (10 Hz sensor: {:.1f}x real time), incl. .bin writing\n",
+      r.seconds_lidar, static_cast<double>(r.lidar) / r.seconds_lidar,
+      static_cast<double>(r.lidar) / r.seconds_lidar / 10.0);
+  fmt::print(
+      "  camera         {:7.2f} s wall  {:10.1f} frames/s  (30 Hz sensor: {:.1f}x real time), incl. PNG writing\n",
+      r.seconds_camera, static_cast<double>(r.camera) / r.seconds_camera,
+      static_cast<double>(r.camera) / r.seconds_camera / 30.0);
 
   // Camera rendering alone: block quadtree (default) against one ray per pixel, median per frame.
   const sim::World world = sim::load_world("office");

@@ -14,9 +14,9 @@
 #include <fednav/eval/alignment.hpp>
 #include <fednav/eval/association.hpp>
 #include <fednav/eval/ate.hpp>
+#include <fednav/ins/gyro_integration.hpp>
 #include <fednav/io/dataset.hpp>
 #include <fednav/io/image_png.hpp>
-#include <fednav/ins/gyro_integration.hpp>
 #include <fednav/io/trajectory_io.hpp>
 #include <fednav/vision/direct_odometry.hpp>
 #include <fednav/vision/orb_odometry.hpp>
@@ -219,13 +219,14 @@ int main(int argc, char** argv) {
   }
   std::printf("bench_vo: first %.0f s of each sequence; ATE RMSE after Sim(3) alignment over the tracked frames\n\n",
               seconds);
-  std::printf("| sequence                 | method | frames | tracked | ATE m    | path m | ms med | ms p95 | KFs  | lost |\n");
+  std::printf(
+      "| sequence                 | method | frames | tracked | ATE m    | path m | ms med | ms p95 | KFs  | lost |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& dir : sequences) {
     try {
       std::shared_ptr<io::Dataset> keep;
-      const Sequence seq = std::filesystem::exists(dir + "/frames.txt") ? open_tum(dir, seconds)
-                                                                           : open_fednav(dir, seconds, gyro, keep);
+      const Sequence seq =
+          std::filesystem::exists(dir + "/frames.txt") ? open_tum(dir, seconds) : open_fednav(dir, seconds, gyro, keep);
       run_sequence(seq, methods, csv_dir);
     } catch (const std::exception& e) {
       std::printf("| %s | skipped: %s |\n", dir.c_str(), e.what());

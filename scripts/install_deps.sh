@@ -8,6 +8,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   clang libclang-rt-14-dev            # libFuzzer targets and the sanitizer build
+  clang-format-14                     # the checked-in code style (.clang-format)
   libeigen3-dev libnanoflann-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libembree-dev libtbb-dev libpng-dev

@@ -52,7 +52,8 @@ std::string report(const DemoOptions& o, const std::vector<pipeline::NamedRun>& 
       o.seed, o.out, o.seed);
   text += pipeline::results_table(runs);
   text += "\nFigures: ground truth black, start green disc, end blue square;";
-  for (pipeline::Method m : kPlotted) text += " " + pipeline::to_string(m) + " " + pipeline::method_colour_name(m) + ",";
+  for (pipeline::Method m : kPlotted)
+    text += " " + pipeline::to_string(m) + " " + pipeline::method_colour_name(m) + ",";
   text.back() = '.';
   text += "\n\n";
   for (const auto& r : runs) {

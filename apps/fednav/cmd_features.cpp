@@ -50,16 +50,15 @@ int run_features(const FeaturesOptions& o) {
 
   const auto start = std::chrono::steady_clock::now();
   const features::Keypoints k = config.method == "iss" ? features::detect_iss(in.cloud, config.iss)
-                                                      : features::detect_voxel_sift(in.cloud, config.voxel_sift);
+                                                       : features::detect_voxel_sift(in.cloud, config.voxel_sift);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   if (!o.out.empty()) io::write_cloud(o.out, cloud::select(in.cloud, k.source_index));
-  std::string text = fmt::format("fednav features: {} ({} points{}), method {}: {} keypoints{} in {:.2f} ms\n", o.input,
-                                 in.cloud.size(),
-                                 in.dropped_non_finite > 0 ? fmt::format(", {} non-finite dropped", in.dropped_non_finite) : "",
-                                 config.method, k.size(),
-                                 k.descriptors.cols() > 0 ? fmt::format(" with {}-D descriptors", k.descriptors.cols()) : "",
-                                 seconds * 1e3);
+  std::string text = fmt::format(
+      "fednav features: {} ({} points{}), method {}: {} keypoints{} in {:.2f} ms\n", o.input, in.cloud.size(),
+      in.dropped_non_finite > 0 ? fmt::format(", {} non-finite dropped", in.dropped_non_finite) : "", config.method,
+      k.size(), k.descriptors.cols() > 0 ? fmt::format(" with {}-D descriptors", k.descriptors.cols()) : "",
+      seconds * 1e3);
   if (!o.out.empty()) text += "  keypoints written to " + o.out + "\n";
   if (!o.json) {
     std::cout << text;
@@ -93,7 +92,8 @@ void add_features_command(CLI::App& app) {
         sub.add_option("--out", options->out, "write the keypoints to this cloud file (.pcd, .ply or .bin)");
         sub.add_option("--voxel", options->voxel, "voxel-sift: voxel edge in m (default 0.25, for 16-line scans)");
         sub.add_option("--salient-radius", options->salient_radius, "iss: salient radius in m (default 6x resolution)");
-        sub.add_option("--non-max-radius", options->non_max_radius, "iss: non-maximum radius in m (default 4x resolution)");
+        sub.add_option("--non-max-radius", options->non_max_radius,
+                       "iss: non-maximum radius in m (default 4x resolution)");
         sub.add_flag("--json", options->json, "print one JSON object on stdout");
       },
       [options]() { return run_features(*options); });

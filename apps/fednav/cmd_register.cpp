@@ -89,8 +89,7 @@ int run_register(const RegisterOptions& o) {
       "  {}: fitness {:.4f}, rmse {:.4f} m, {} inliers, {} iterations\n"
       "  T_target_source =\n",
       o.source, o.target, source.size(), target.size(), method, config.voxel_size,
-      r.converged ? "converged" : "FAILED (" + r.failure_reason + ")", r.fitness, r.rmse, r.num_inliers,
-      r.iterations);
+      r.converged ? "converged" : "FAILED (" + r.failure_reason + ")", r.fitness, r.rmse, r.num_inliers, r.iterations);
   for (int i = 0; i < 4; ++i) {
     text += fmt::format("    {:12.6f} {:12.6f} {:12.6f} {:12.6f}\n", T(i, 0), T(i, 1), T(i, 2), T(i, 3));
   }
@@ -107,9 +106,14 @@ int run_register(const RegisterOptions& o) {
     return 0;
   }
   std::cerr << text;
-  nlohmann::json out = {{"transform", transform},     {"seconds", t.total},         {"fitness", r.fitness},
-                        {"rmse", r.rmse},             {"converged", r.converged},   {"iterations", r.iterations},
-                        {"inliers", r.num_inliers},   {"method", method},
+  nlohmann::json out = {{"transform", transform},
+                        {"seconds", t.total},
+                        {"fitness", r.fitness},
+                        {"rmse", r.rmse},
+                        {"converged", r.converged},
+                        {"iterations", r.iterations},
+                        {"inliers", r.num_inliers},
+                        {"method", method},
                         {"failure", registration::to_string(r.failure)},
                         {"failure_reason", r.failure_reason},
                         {"stages",
@@ -158,9 +162,10 @@ void add_register_command(CLI::App& app) {
         sub.add_option("--init", options->init,
                        "initial guess of T_target_source for icp / icp-plane: \"16 numbers\" (row-major 4x4) or\n"
                        "x,y,z,yaw (metres, degrees); default identity");
-        options->voxel_option = sub.add_option("--voxel", options->voxel, "voxel size of the downsampling of both clouds, m (0: none)")
-            ->check(CLI::NonNegativeNumber)
-            ->default_str("0.1");
+        options->voxel_option =
+            sub.add_option("--voxel", options->voxel, "voxel size of the downsampling of both clouds, m (0: none)")
+                ->check(CLI::NonNegativeNumber)
+                ->default_str("0.1");
         sub.add_flag("--json", options->json,
                      "print one JSON object on stdout: {transform (16 numbers, row-major), seconds (registration\n"
                      "time without file I/O), fitness, rmse, converged, ...}; human output goes to stderr");

@@ -37,10 +37,9 @@ void print_summary(const pipeline::RunResult& result) {
     }
     if (m.metrics) {
       const auto& x = *m.metrics;
-      std::cerr << fmt::format("  {:<20} {:>9.3f} {:>9.3f} {:>9} {:>10} {:>8.2f}\n", pipeline::to_string(m.method),
-                               x.horizontal.mean, x.horizontal.p95,
-                               x.ate ? fmt::format("{:.3f}", x.ate->rmse) : std::string("—"), x.ate_alignment,
-                               m.seconds);
+      std::cerr << fmt::format(
+          "  {:<20} {:>9.3f} {:>9.3f} {:>9} {:>10} {:>8.2f}\n", pipeline::to_string(m.method), x.horizontal.mean,
+          x.horizontal.p95, x.ate ? fmt::format("{:.3f}", x.ate->rmse) : std::string("—"), x.ate_alignment, m.seconds);
     } else {
       std::cerr << fmt::format("  {:<20} {:>9} {:>9} {:>9} {:>10} {:>8.2f}\n", pipeline::to_string(m.method), "—", "—",
                                "—", "", m.seconds);

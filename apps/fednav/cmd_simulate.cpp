@@ -32,8 +32,9 @@ void progress_bar(double fraction) {
   if (percent == last) return;
   last = percent;
   const int filled = percent * 40 / 100;
-  std::cerr << "\r[" << std::string(static_cast<std::size_t>(filled), '#') << std::string(static_cast<std::size_t>(40 - filled), ' ')
-            << "] " << percent << "%" << (percent >= 100 ? "\n" : "") << std::flush;
+  std::cerr << "\r[" << std::string(static_cast<std::size_t>(filled), '#')
+            << std::string(static_cast<std::size_t>(40 - filled), ' ') << "] " << percent << "%"
+            << (percent >= 100 ? "\n" : "") << std::flush;
 }
 
 int run(const SimulateOptions& o) {
@@ -50,13 +51,21 @@ int run(const SimulateOptions& o) {
   config.pictures = !o.no_pictures;
   const sim::SimulationResult r =
       sim::simulate(config, o.out, stderr_is_terminal() ? std::function<void(double)>(progress_bar) : nullptr);
-  std::cerr << fmt::format("fednav simulate: {:.1f} s of '{}' on path '{}' (seed {}) -> {}\n"
-                           "  imu {} samples, magnetometer {}, lidar {} scans, camera {} frames, ground truth {}\n"
-                           "  {:.1f} s wall clock (imu {:.1f} s, lidar {:.1f} s, camera {:.1f} s)\n",
-                           r.duration, o.world, o.path, o.seed, r.out, r.imu, r.mag, r.lidar, r.camera, r.groundtruth,
-                           r.seconds_total, r.seconds_imu, r.seconds_lidar, r.seconds_camera);
-  if (o.json) print_json({{"out", r.out}, {"imu", r.imu}, {"lidar", r.lidar}, {"camera", r.camera}, {"mag", r.mag},
-                          {"groundtruth", r.groundtruth}, {"duration", r.duration}, {"seconds", r.seconds_total}});
+  std::cerr << fmt::format(
+      "fednav simulate: {:.1f} s of '{}' on path '{}' (seed {}) -> {}\n"
+      "  imu {} samples, magnetometer {}, lidar {} scans, camera {} frames, ground truth {}\n"
+      "  {:.1f} s wall clock (imu {:.1f} s, lidar {:.1f} s, camera {:.1f} s)\n",
+      r.duration, o.world, o.path, o.seed, r.out, r.imu, r.mag, r.lidar, r.camera, r.groundtruth, r.seconds_total,
+      r.seconds_imu, r.seconds_lidar, r.seconds_camera);
+  if (o.json)
+    print_json({{"out", r.out},
+                {"imu", r.imu},
+                {"lidar", r.lidar},
+                {"camera", r.camera},
+                {"mag", r.mag},
+                {"groundtruth", r.groundtruth},
+                {"duration", r.duration},
+                {"seconds", r.seconds_total}});
   return 0;
 }
 
@@ -69,8 +78,10 @@ void add_simulate_command(CLI::App& app) {
       "Simulate the robot (IMU 200 Hz, magnetometer, 16-beam LiDAR 10 Hz, camera 30 Hz, ground truth) in an\n"
       "indoor world and write a dataset folder (EuRoC-style fednav layout) plus preview pictures in OUT/preview/.",
       [options](CLI::App& sub) {
-        sub.add_option("--world", options->world, "built-in world (office, box_room) or world YAML file")->capture_default_str();
-        sub.add_option("--path", options->path, "built-in path (zigzag, circle) or path YAML file")->capture_default_str();
+        sub.add_option("--world", options->world, "built-in world (office, box_room) or world YAML file")
+            ->capture_default_str();
+        sub.add_option("--path", options->path, "built-in path (zigzag, circle) or path YAML file")
+            ->capture_default_str();
         sub.add_option("--seed", options->seed, "random seed: same seed, same bytes")->capture_default_str();
         sub.add_option("--duration", options->duration, "simulated seconds (default: the whole path)");
         sub.add_option("--faults", options->faults,
@@ -81,7 +92,8 @@ void add_simulate_command(CLI::App& app) {
         sub.add_flag("--no-lidar", options->no_lidar, "leave the LiDAR out");
         sub.add_flag("--rolling-shutter", options->rolling_shutter, "expose rows 30 us apart (rolling shutter)");
         sub.add_flag("--no-pictures", options->no_pictures, "do not write OUT/preview/*.png");
-        sub.add_option("--out", options->out, "output folder (created; an existing dataset is overwritten)")->required();
+        sub.add_option("--out", options->out, "output folder (created; an existing dataset is overwritten)")
+            ->required();
         sub.add_flag("--json", options->json, "print {\"out\",\"imu\",\"lidar\",\"camera\",...} on stdout");
       },
       [options]() { return run(*options); });

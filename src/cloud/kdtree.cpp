@@ -10,15 +10,17 @@ namespace {
 struct PointsAdaptor {
   const std::vector<Eigen::Vector3d>* points;
   [[nodiscard]] std::size_t kdtree_get_point_count() const { return points->size(); }
-  [[nodiscard]] double kdtree_get_pt(std::size_t i, std::size_t dim) const { return (*points)[i][static_cast<int>(dim)]; }
+  [[nodiscard]] double kdtree_get_pt(std::size_t i, std::size_t dim) const {
+    return (*points)[i][static_cast<int>(dim)];
+  }
   template <class Box>
   bool kdtree_get_bbox(Box& /*unused*/) const {
     return false;
   }
 };
 
-using Index = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointsAdaptor>, PointsAdaptor,
-                                                  3, std::size_t>;
+using Index = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointsAdaptor>, PointsAdaptor, 3,
+                                                  std::size_t>;
 
 }  // namespace
 
@@ -27,7 +29,8 @@ struct KdTree::Impl {
   PointsAdaptor adaptor{&points};
   Index index;
   Impl(std::vector<Eigen::Vector3d> pts, int leaf_size)
-      : points(std::move(pts)), index(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(static_cast<std::size_t>(leaf_size))) {
+      : points(std::move(pts)),
+        index(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(static_cast<std::size_t>(leaf_size))) {
     if (!points.empty()) index.buildIndex();
   }
 };

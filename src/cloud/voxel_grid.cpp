@@ -68,7 +68,8 @@ PointCloud voxel_downsample(const PointCloud& cloud, double voxel_size) {
   out.points.reserve(acc.size());
   for (const Accumulator& a : acc) out.points.push_back(a.sum / static_cast<double>(a.count));
   if (cloud.has_intensity()) {
-    for (const Accumulator& a : acc) out.intensities.push_back(static_cast<float>(a.intensity / static_cast<double>(a.count)));
+    for (const Accumulator& a : acc)
+      out.intensities.push_back(static_cast<float>(a.intensity / static_cast<double>(a.count)));
   }
   if (cloud.has_time()) {
     for (const Accumulator& a : acc) out.times.push_back(static_cast<float>(a.time / static_cast<double>(a.count)));

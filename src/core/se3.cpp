@@ -2,7 +2,8 @@
 
 namespace fednav {
 
-SE3::SE3(const Eigen::Matrix4d& T) : rotation_(Eigen::Matrix3d(T.topLeftCorner<3, 3>())), translation_(T.topRightCorner<3, 1>()) {}
+SE3::SE3(const Eigen::Matrix4d& T)
+    : rotation_(Eigen::Matrix3d(T.topLeftCorner<3, 3>())), translation_(T.topRightCorner<3, 1>()) {}
 
 SE3 SE3::exp(const Vector6d& xi) {
   const Eigen::Vector3d rho = xi.head<3>();

@@ -86,8 +86,6 @@ Eigen::Matrix3d so3_left_jacobian_inverse(const Eigen::Vector3d& omega) {
 }
 
 Eigen::Matrix3d so3_right_jacobian(const Eigen::Vector3d& omega) { return so3_left_jacobian(-omega); }
-Eigen::Matrix3d so3_right_jacobian_inverse(const Eigen::Vector3d& omega) {
-  return so3_left_jacobian_inverse(-omega);
-}
+Eigen::Matrix3d so3_right_jacobian_inverse(const Eigen::Vector3d& omega) { return so3_left_jacobian_inverse(-omega); }
 
 }  // namespace fednav

@@ -11,9 +11,12 @@ namespace fednav::eval {
 
 std::string to_string(Alignment alignment) {
   switch (alignment) {
-    case Alignment::none: return "none";
-    case Alignment::se3: return "se3";
-    case Alignment::sim3: return "sim3";
+    case Alignment::none:
+      return "none";
+    case Alignment::se3:
+      return "se3";
+    case Alignment::sim3:
+      return "sim3";
   }
   return "none";
 }
@@ -59,8 +62,9 @@ AlignmentResult umeyama(std::span<const Eigen::Vector3d> est, std::span<const Ei
   // Rank ≥ 2 is needed (m − 1 in the paper); relative to the largest singular value so that the
   // test does not depend on the units of the positions.
   if (!(d(0) > 0.0) || !(d(1) > 1e-12 * d(0))) {
-    throw Error("alignment: degenerate point set (the matched positions are collinear or coincide), "
-                "Umeyama alignment is not possible");
+    throw Error(
+        "alignment: degenerate point set (the matched positions are collinear or coincide), "
+        "Umeyama alignment is not possible");
   }
   // S (eq. 43): a reflection is turned into the nearest rotation.
   Eigen::Vector3d s = Eigen::Vector3d::Ones();

@@ -40,8 +40,8 @@ void require_ordered(Poses poses, const char* name) {
       throw Error(std::string("association: the ") + name + "'s time at pose " + std::to_string(i) + " is not finite");
     }
     if (i > 0 && poses[i].time < poses[i - 1].time) {
-      throw Error(std::string("association: the ") + name + "'s time goes back at pose " + std::to_string(i) +
-                  " (" + std::to_string(poses[i].time) + " s after " + std::to_string(poses[i - 1].time) + " s)");
+      throw Error(std::string("association: the ") + name + "'s time goes back at pose " + std::to_string(i) + " (" +
+                  std::to_string(poses[i].time) + " s after " + std::to_string(poses[i - 1].time) + " s)");
     }
   }
 }

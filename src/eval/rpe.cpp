@@ -40,8 +40,8 @@ std::vector<std::pair<std::size_t, std::size_t>> select_rpe_pairs(const PosePair
   std::vector<std::pair<std::size_t, std::size_t>> result;
   for (std::size_t k = 1; k < ids.size(); ++k) result.emplace_back(ids[k - 1], ids[k]);
   if (result.empty()) {
-    throw Error("RPE: delta = " + std::to_string(config.delta) + " " + to_string(config.unit) + " gives no pose pair among " +
-                std::to_string(pairs.size()) + " matched poses; use a smaller delta");
+    throw Error("RPE: delta = " + std::to_string(config.delta) + " " + to_string(config.unit) +
+                " gives no pose pair among " + std::to_string(pairs.size()) + " matched poses; use a smaller delta");
   }
   return result;
 }

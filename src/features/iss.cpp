@@ -34,7 +34,8 @@ Keypoints detect_iss(const cloud::PointCloud& cloud, const IssConfig& config) {
   }
   if (pts.size() < 2) return out;
   const cloud::KdTree tree(pts);
-  const double resolution = (config.salient_radius > 0.0 && config.non_max_radius > 0.0) ? 0.0 : cloud::cloud_resolution(tree);
+  const double resolution =
+      (config.salient_radius > 0.0 && config.non_max_radius > 0.0) ? 0.0 : cloud::cloud_resolution(tree);
   const double salient = config.salient_radius > 0.0 ? config.salient_radius : 6.0 * resolution;
   const double non_max = config.non_max_radius > 0.0 ? config.non_max_radius : 4.0 * resolution;
   const double density_r = config.density_radius > 0.0 ? config.density_radius : salient;
@@ -65,8 +66,9 @@ Keypoints detect_iss(const cloud::PointCloud& cloud, const IssConfig& config) {
       const Eigen::Vector3d d = pts[m.index] - pts[i];
       double w = 1.0;
       if (config.weighting == IssWeighting::density) w = density_weight[m.index];
-      if (config.weighting == IssWeighting::inverse_distance) w = 1.0 / std::sqrt(m.squared_distance);  // eq. 2 as printed
-      if (!std::isfinite(w)) continue;  // a duplicate point at distance 0 has no direction
+      if (config.weighting == IssWeighting::inverse_distance)
+        w = 1.0 / std::sqrt(m.squared_distance);  // eq. 2 as printed
+      if (!std::isfinite(w)) continue;            // a duplicate point at distance 0 has no direction
       cov.noalias() += w * d * d.transpose();
       weight_sum += w;
     }

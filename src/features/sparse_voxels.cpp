@@ -14,9 +14,7 @@ std::uint64_t pack(const Eigen::Vector3i& c) {
          static_cast<std::uint64_t>(c.z()) << 42;
 }
 
-bool in_range(const Eigen::Vector3i& c) {
-  return (c.array() >= 0).all() && (c.array() < (1 << 21)).all();
-}
+bool in_range(const Eigen::Vector3i& c) { return (c.array() >= 0).all() && (c.array() < (1 << 21)).all(); }
 
 std::size_t slot(std::uint64_t key, std::size_t mask) {
   key ^= key >> 31;
@@ -161,7 +159,8 @@ SparseVoxels build_sparse_voxels(const cloud::PointCloud& cloud, double voxel_si
   for (std::size_t b = 0; b < block_counts.size(); ++b) g.block_begin[b + 1] = g.block_begin[b] + block_counts[b];
   g.block_voxels.resize(g.coords.size());
   std::vector<std::uint32_t> bfill(g.block_begin.begin(), g.block_begin.end() - 1);
-  for (std::size_t v = 0; v < g.coords.size(); ++v) g.block_voxels[bfill[block_of_voxel[v]]++] = static_cast<std::uint32_t>(v);
+  for (std::size_t v = 0; v < g.coords.size(); ++v)
+    g.block_voxels[bfill[block_of_voxel[v]]++] = static_cast<std::uint32_t>(v);
   return g;
 }
 

@@ -85,6 +85,7 @@ inline constexpr int max_axis_voxels = (1 << 21) - 64;
 
 /// Voxelises the finite points of `cloud`. Throws fednav::Error when the cloud spans more than
 /// max_axis_voxels voxels on an axis or has more than `max_voxels` occupied voxels.
-[[nodiscard]] SparseVoxels build_sparse_voxels(const cloud::PointCloud& cloud, double voxel_size, std::size_t max_voxels);
+[[nodiscard]] SparseVoxels build_sparse_voxels(const cloud::PointCloud& cloud, double voxel_size,
+                                               std::size_t max_voxels);
 
 }  // namespace fednav::features::detail

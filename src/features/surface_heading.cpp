@@ -128,7 +128,7 @@ double dominant_surface_heading(const cloud::PointCloud& cloud, double cell) {
   constexpr double quarter = std::numbers::pi / 2.0;
   std::vector<double> h(360, 0.0);  // over 4ψ: a quarter of a degree of ψ per bin
   for (const Eigen::Vector3d& n : planar_patch_normals(cloud, cell)) {
-    if (std::fabs(n.z()) > 0.25) continue;  // floors, ceilings, slopes: no heading
+    if (std::fabs(n.z()) > 0.25) continue;       // floors, ceilings, slopes: no heading
     vote(h, std::atan2(n.y(), n.x()), quarter);  // a normal, its opposite and quarter turns agree
   }
   const double peak = smoothed_peak(h, 4);  // σ: one degree of ψ

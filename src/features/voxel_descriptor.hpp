@@ -16,7 +16,8 @@ namespace fednav::features::detail {
 /// equals the voxel size), `grid_neighbours` its neighbours27 when already known. A keypoint
 /// without enough structure around it gets a zero row.
 [[nodiscard]] Descriptors describe_keypoints(const cloud::PointCloud& cloud, const SparseVoxels& grid,
-                                             const std::vector<Eigen::Vector3d>& keypoints, const VoxelSiftConfig& config,
+                                             const std::vector<Eigen::Vector3d>& keypoints,
+                                             const VoxelSiftConfig& config,
                                              const std::vector<std::int32_t>* grid_neighbours = nullptr);
 
 }  // namespace fednav::features::detail

@@ -29,7 +29,8 @@ void check(const VoxelSiftConfig& c) {
   if (!(c.base_scale > 0.0) || !std::isfinite(c.base_scale)) fail("base_scale must be positive");
   if (c.levels < 4 || c.levels > 8) fail("levels must be in [4, 8], got " + std::to_string(c.levels));
   if (!(c.kernel_extent >= 2.0 && c.kernel_extent <= 4.0)) fail("kernel_extent must be in [2, 4]");
-  if (!(c.levels * c.base_scale * c.kernel_extent <= 24.0)) fail("levels x base_scale x kernel_extent must be ≤ 24 voxels");
+  if (!(c.levels * c.base_scale * c.kernel_extent <= 24.0))
+    fail("levels x base_scale x kernel_extent must be ≤ 24 voxels");
   if (!(c.scale_exponent >= 0.0 && c.scale_exponent <= 4.0)) fail("scale_exponent must be in [0, 4]");
   if (!(c.contrast_threshold >= 0.0)) fail("contrast_threshold must be ≥ 0");
   if (!(c.edge_ratio >= 1.0)) fail("edge_ratio must be ≥ 1");
@@ -66,8 +67,9 @@ GaussianTable make_table(const VoxelSiftConfig& c) {
     const double norm = std::pow(std::sqrt(2.0 * std::numbers::pi) * sigma, -3.0);
     for (std::size_t i = 0; i < n; ++i) {
       const double r2 = static_cast<double>(i) / table_steps;
-      if (r2 <= cut2) g.table[i * stride + static_cast<std::size_t>(k)] =
-          static_cast<float>(norm * std::exp(-0.5 * r2 / (sigma * sigma)));
+      if (r2 <= cut2)
+        g.table[i * stride + static_cast<std::size_t>(k)] =
+            static_cast<float>(norm * std::exp(-0.5 * r2 / (sigma * sigma)));
     }
   }
   return g;
@@ -91,10 +93,10 @@ std::vector<Eigen::Vector3f> centroids(const cloud::PointCloud& cloud, const Spa
 /// measures surface (or line) extent, not sampling density nor how the grid cuts the surfaces:
 /// m_v = 2π n_v / ρ_v, ρ_v = Σ_u n_u exp(−‖c_u − c_v‖² / 2) over the 3x3x3 voxels u (centroids c
 /// in voxel units; 2π = ∫ exp(−‖d‖²/2) over a plane, so that a voxel of a densely sampled plane
-/// holds about one unit, as with occupancy). A voxel's mass moves smoothly with its points — one point crossing a voxel face
-/// moves 1/ρ of mass, where binary occupancy would switch a whole unit on or off — and, since a
-/// plane tilted to the grid shares its points among more voxels (|n|₁ per unit area), ρ stays
-/// and the mass per unit area is the same for every orientation.
+/// holds about one unit, as with occupancy). A voxel's mass moves smoothly with its points — one point crossing a voxel
+/// face moves 1/ρ of mass, where binary occupancy would switch a whole unit on or off — and, since a plane tilted to
+/// the grid shares its points among more voxels (|n|₁ per unit area), ρ stays and the mass per unit area is the same
+/// for every orientation.
 std::vector<float> density_mass(const SparseVoxels& g, const std::vector<Eigen::Vector3f>& c,
                                 const std::vector<std::int32_t>& neighbours) {
   std::vector<float> mass(g.size(), 1.f);
@@ -122,7 +124,8 @@ std::vector<float> density_mass(const SparseVoxels& g, const std::vector<Eigen::
 std::vector<float> point_mass(const SparseVoxels& g) {
   std::vector<float> mass(g.size());
   const float mean = static_cast<float>(g.point_index.size()) / static_cast<float>(g.size());
-  for (std::size_t v = 0; v < g.size(); ++v) mass[v] = static_cast<float>(g.point_begin[v + 1] - g.point_begin[v]) / mean;
+  for (std::size_t v = 0; v < g.size(); ++v)
+    mass[v] = static_cast<float>(g.point_begin[v + 1] - g.point_begin[v]) / mean;
   return mass;
 }
 
@@ -154,8 +157,8 @@ constexpr std::array<Lanes, 16> compact_lanes = make_compact_lanes();
 /// the block's centre; a voxel at distance d from the centre visits only the shells up to radius + d
 /// (about half the box), and keeps the indices of the sources within the radius (one store per
 /// source: that compaction, not the arithmetic, is what costs). Row-major [voxel][level].
-std::vector<float> scale_space(const SparseVoxels& g, const std::vector<Eigen::Vector3f>& c, const std::vector<float>& mass,
-                               const GaussianTable& t) {
+std::vector<float> scale_space(const SparseVoxels& g, const std::vector<Eigen::Vector3f>& c,
+                               const std::vector<float>& mass, const GaussianTable& t) {
   const int K = t.levels;
   // Centroids lie inside their voxels, so sources within the radius differ in voxel coordinates
   // by at most floor(radius) + 1.
@@ -218,8 +221,9 @@ std::vector<float> scale_space(const SparseVoxels& g, const std::vector<Eigen::V
         const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
         _mm_storeu_ps(&r2[i], d2);
         const int mask = _mm_movemask_ps(_mm_cmple_ps(d2, vmax));
-        const __m128i picked = _mm_add_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(compact_lanes[mask].data())),
-                                             _mm_set1_epi32(static_cast<int>(i)));
+        const __m128i picked =
+            _mm_add_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(compact_lanes[mask].data())),
+                          _mm_set1_epi32(static_cast<int>(i)));
         _mm_storeu_si128(reinterpret_cast<__m128i*>(&inside_index[inside]), picked);
         inside += static_cast<std::size_t>(compact_lanes[mask].count);
       }
@@ -289,14 +293,15 @@ Keypoints detect_in_grid_frame(const cloud::PointCloud& cloud, const VoxelSiftCo
   const GaussianTable table = make_table(config);
   const std::vector<Eigen::Vector3f> c = centroids(cloud, g);
   const std::vector<std::int32_t> neighbours = detail::neighbours27(g);
-  const std::vector<float> mass = config.mass == VoxelMass::density ? density_mass(g, c, neighbours)
-                                  : config.mass == VoxelMass::points  ? point_mass(g)
-                                                                      : std::vector<float>(g.size(), 1.f);
+  const std::vector<float> mass = config.mass == VoxelMass::density  ? density_mass(g, c, neighbours)
+                                  : config.mass == VoxelMass::points ? point_mass(g)
+                                                                     : std::vector<float>(g.size(), 1.f);
   const std::vector<float> m = scale_space(g, c, mass, table);
   // Eq. 7, scale-normalised: DoG_j = (M_{j+1} − M_j) (σ_mid/δ)^p. p = 1 gives Lindeberg's σ²∇²;
   // p = 2 also undoes the 1/σ fall-off of a blurred surface (LiDAR points sample surfaces).
   std::vector<float> norm(static_cast<std::size_t>(K - 1));
-  for (int j = 0; j + 1 < K; ++j) norm[static_cast<std::size_t>(j)] = static_cast<float>(std::pow(j + 1.5, config.scale_exponent));
+  for (int j = 0; j + 1 < K; ++j)
+    norm[static_cast<std::size_t>(j)] = static_cast<float>(std::pow(j + 1.5, config.scale_exponent));
   const auto dog = [&](std::size_t v, int j) {
     const float* row = &m[v * static_cast<std::size_t>(K)];
     return (row[j + 1] - row[j]) * norm[static_cast<std::size_t>(j)];
@@ -366,7 +371,8 @@ Keypoints detect_in_grid_frame(const cloud::PointCloud& cloud, const VoxelSiftCo
   std::sort(found.begin(), found.end(), [](const Candidate& a, const Candidate& b) {
     return a.voxel != b.voxel ? a.voxel < b.voxel : a.response > b.response;
   });
-  found.erase(std::unique(found.begin(), found.end(), [](const Candidate& a, const Candidate& b) { return a.voxel == b.voxel; }),
+  found.erase(std::unique(found.begin(), found.end(),
+                          [](const Candidate& a, const Candidate& b) { return a.voxel == b.voxel; }),
               found.end());
 
   // Back to the cloud: the input point nearest the refined extremum, within its 3x3x3 voxels.

@@ -26,8 +26,6 @@ Eigen::Matrix3d J_euler_wrt_left_rotation(const SO3& R) {
   return J;
 }
 
-Eigen::Matrix3d J_euler_error_wrt_misalignment(const SO3& R_nav_body) {
-  return -J_euler_wrt_left_rotation(R_nav_body);
-}
+Eigen::Matrix3d J_euler_error_wrt_misalignment(const SO3& R_nav_body) { return -J_euler_wrt_left_rotation(R_nav_body); }
 
 }  // namespace fednav::fusion

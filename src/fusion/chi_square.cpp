@@ -69,14 +69,13 @@ double chi_square_cdf(double x, double dof) {
 double normal_quantile(double p) {
   if (!(p > 0.0 && p < 1.0)) throw Error("normal quantile: p must be in (0, 1), got " + std::to_string(p));
   // Acklam's coefficients.
-  constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
+  constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
                           1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
-  constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
-                          6.680131188771972e+01,  -1.328068155288572e+01};
+  constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02, 6.680131188771972e+01,
+                          -1.328068155288572e+01};
   constexpr double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
                           -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
-  constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
-                          3.754408661907416e+00};
+  constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00, 3.754408661907416e+00};
   constexpr double p_low = 0.02425;
   double x = 0.0;
   if (p < p_low) {
@@ -118,9 +117,13 @@ double chi_square_quantile(double p, double dof) {
   const double a = 0.5 * dof;
   for (int i = 0; i < 200; ++i) {
     const double f = chi_square_cdf(x, dof) - p;
-    if (f < 0.0) lo = x; else hi = x;
+    if (f < 0.0)
+      lo = x;
+    else
+      hi = x;
     // density of χ²(dof) at x
-    const double pdf = x > 0.0 ? std::exp((a - 1.0) * std::log(x) - 0.5 * x - a * std::numbers::ln2 - std::lgamma(a)) : 0.0;
+    const double pdf =
+        x > 0.0 ? std::exp((a - 1.0) * std::log(x) - 0.5 * x - a * std::numbers::ln2 - std::lgamma(a)) : 0.0;
     double next = pdf > 0.0 ? x - f / pdf : 0.5 * (lo + hi);
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
     if (std::abs(next - x) <= 1e-12 * std::max(1.0, x)) return next;

@@ -124,9 +124,7 @@ ins::StepStatus FederatedNavigator::add_imu(const ImuSample& sample) {
   return status;
 }
 
-double FederatedNavigator::share(int id) const {
-  return main_ ? beta_[id] : 1.0;
-}
+double FederatedNavigator::share(int id) const { return main_ ? beta_[id] : 1.0; }
 
 void FederatedNavigator::count_repair(const CovarianceCheck& check) {
   if (check.repaired || check.rejected) ++stats_.covariance_repairs;
@@ -138,7 +136,8 @@ void FederatedNavigator::predict_to_ins_time() {
   // the LiDAR error states: sub-filter 1's local block, the first local states of the centralised EKF
   LocalTransition lidar;
   if (config_.lidar.drift_model != LidarDriftModel::kTimeGaussMarkov) {
-    lidar = lidar_error_transition(layout_, config_.lidar, epoch_displacement_, epoch_distance_, ins_.state().v_nav, dt);
+    lidar =
+        lidar_error_transition(layout_, config_.lidar, epoch_displacement_, epoch_distance_, ins_.state().v_nav, dt);
   }
   for (std::size_t i = 0; i < filters_.size(); ++i) {
     const double q_scale = centralized() ? 1.0 : 1.0 / share(static_cast<int>(i));  // Q_i = β_i⁻¹ Q
@@ -178,10 +177,11 @@ void FederatedNavigator::fuse_and_feed_back() {
   std::vector<int> ids;
   for (int id : {kLidar, kVisual}) {
     if (!monitors_[id].healthy()) continue;
-    inputs.push_back({id, filters_[id].common_x(), filters_[id].common_P(), monitors_[id].innovation_ratio(),
-                      config_.mode == MainFilterMode::kHybrid
-                          ? monitors_[id].innovation_scale(config_.main.wls_decay, config_.main.hybrid_consistency_probability)
-                          : 1.0});
+    inputs.push_back(
+        {id, filters_[id].common_x(), filters_[id].common_P(), monitors_[id].innovation_ratio(),
+         config_.mode == MainFilterMode::kHybrid
+             ? monitors_[id].innovation_scale(config_.main.wls_decay, config_.main.hybrid_consistency_probability)
+             : 1.0});
     ids.push_back(id);
   }
   // Reset modes that fuse by information: a sub-filter whose sensor flagged itself since the last
@@ -228,7 +228,8 @@ void FederatedNavigator::fuse_and_feed_back() {
     } else {
       beta_[id] = fused ? beta[id] : main_->nominal_beta(id);
       if (fused) {
-        f.reset_common(x_g, P_global_, 1.0 / share(id), config_.main.split_local_states);  // fusion reset P_i = β_i⁻¹ P_g
+        f.reset_common(x_g, P_global_, 1.0 / share(id),
+                       config_.main.split_local_states);  // fusion reset P_i = β_i⁻¹ P_g
       } else {
         // excluded: resynchronised to a solution made without its sensor; its local states (its
         // sensor's errors) keep what they knew (SubFilter::resynchronise_common)
@@ -252,10 +253,9 @@ std::array<double, 2> FederatedNavigator::shares_after_exclusion(const std::arra
   return out;
 }
 
-FixReport FederatedNavigator::process_fix(
-    int sensor, Time time, bool finite, bool sensor_ok,
-    const std::function<LinearMeasurement(const ins::InsState&, int, int)>& build,
-    const std::function<void(SubFilter&)>& prepare) {
+FixReport FederatedNavigator::process_fix(int sensor, Time time, bool finite, bool sensor_ok,
+                                          const std::function<LinearMeasurement(const ins::InsState&, int, int)>& build,
+                                          const std::function<void(SubFilter&)>& prepare) {
   ++stats_.fixes[sensor];
   FixReport report;
   report.health = monitors_[sensor].health();
@@ -393,14 +393,17 @@ bool FederatedNavigator::visual_scale_plausible(const VisualFix& fix) {
   const double r = config_.visual.max_scale_ratio;
   if (!(r > 1.0) || !started_) return true;
   const ins::InsState ins = ins_state_at(fix.time);
-  const Eigen::Vector3d v = fix.frame == VelocityFrame::kBody ? Eigen::Vector3d(ins.R_nav_body.inverse() * ins.v_nav)
-                                                              : ins.v_nav;
+  const Eigen::Vector3d v =
+      fix.frame == VelocityFrame::kBody ? Eigen::Vector3d(ins.R_nav_body.inverse() * ins.v_nav) : ins.v_nav;
   // the 12-state model has no vertical channel: horizontal speeds
-  const auto horizontal_or_3d = [&](const Eigen::Vector3d& x) { return layout_.axes() == 2 ? x.head<2>().norm() : x.norm(); };
+  const auto horizontal_or_3d = [&](const Eigen::Vector3d& x) {
+    return layout_.axes() == 2 ? x.head<2>().norm() : x.norm();
+  };
   const double speed = horizontal_or_3d(v);
   if (speed >= config_.visual.scale_test_min_speed) {
     visual_speed_ratios_.push_back(horizontal_or_3d(fix.velocity) / speed);
-    if (static_cast<int>(visual_speed_ratios_.size()) > config_.visual.scale_test_window) visual_speed_ratios_.pop_front();
+    if (static_cast<int>(visual_speed_ratios_.size()) > config_.visual.scale_test_window)
+      visual_speed_ratios_.pop_front();
   }
   bool ok = true;
   if (static_cast<int>(visual_speed_ratios_.size()) == config_.visual.scale_test_window) {
@@ -415,8 +418,9 @@ bool FederatedNavigator::visual_scale_plausible(const VisualFix& fix) {
       // The scale states knew a scale that is gone: when the VO comes back they learn it anew.
       SubFilter& f = centralized() ? filters_[0] : filters_[kVisual];
       const GaussMarkovStates prior = visual_scale_states(config_.visual);
-      f.restart_local(centralized() ? lidar_states_ : 0,
-                      Eigen::Map<const Eigen::VectorXd>(prior.sigma.data(), static_cast<Eigen::Index>(prior.sigma.size())));
+      f.restart_local(
+          centralized() ? lidar_states_ : 0,
+          Eigen::Map<const Eigen::VectorXd>(prior.sigma.data(), static_cast<Eigen::Index>(prior.sigma.size())));
     }
   }
   visual_scale_fault_ = !ok;

@@ -10,10 +10,14 @@ namespace fednav::fusion {
 
 std::string to_string(Health health) {
   switch (health) {
-    case Health::kNotStarted: return "not-started";
-    case Health::kHealthy: return "healthy";
-    case Health::kFlagged: return "flagged";
-    case Health::kProbation: return "probation";
+    case Health::kNotStarted:
+      return "not-started";
+    case Health::kHealthy:
+      return "healthy";
+    case Health::kFlagged:
+      return "flagged";
+    case Health::kProbation:
+      return "probation";
   }
   return "unknown";
 }
@@ -22,8 +26,8 @@ HealthMonitor::HealthMonitor(FaultDetectionConfig config) : config_(config) {
   if (config_.window < 1 || config_.readmit_after < 1) {
     throw Error("fault detection: window and readmit_after must be at least 1");
   }
-  if (!(config_.window_probability > 0.0 && config_.window_probability < 1.0) ||
-      config_.gate_probability < 0.0 || config_.gate_probability >= 1.0) {
+  if (!(config_.window_probability > 0.0 && config_.window_probability < 1.0) || config_.gate_probability < 0.0 ||
+      config_.gate_probability >= 1.0) {
     throw Error("fault detection: probabilities must be in (0, 1) (gate: 0 = off)");
   }
 }

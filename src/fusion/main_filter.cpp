@@ -96,7 +96,8 @@ class HybridMainFilter final : public MainFilter {
   FusedEstimate fuse(const std::vector<LocalEstimate>& inputs) override {
     if (inputs.size() == 1) return pass_through(inputs[0]);
     std::vector<double> scale;
-    for (const auto& in : inputs) scale.push_back(std::isfinite(in.innovation_scale) ? std::max(1.0, in.innovation_scale) : 1.0);
+    for (const auto& in : inputs)
+      scale.push_back(std::isfinite(in.innovation_scale) ? std::max(1.0, in.innovation_scale) : 1.0);
     FusedEstimate out = information_fusion(inputs, scale, share_states_);
     out.beta = normalise(out.beta, config_.min_beta);
     out.reset = true;
@@ -192,19 +193,25 @@ MainFilterMode parse_main_filter_mode(const std::string& name) {
 
 std::string to_string(MainFilterMode mode) {
   switch (mode) {
-    case MainFilterMode::kPaperWls: return "paper-wls";
-    case MainFilterMode::kClassic: return "classic";
-    case MainFilterMode::kClassicNoReset: return "classic-no-reset";
-    case MainFilterMode::kAdaptive: return "adaptive";
-    case MainFilterMode::kCentralized: return "centralized";
-    case MainFilterMode::kHybrid: return "hybrid";
+    case MainFilterMode::kPaperWls:
+      return "paper-wls";
+    case MainFilterMode::kClassic:
+      return "classic";
+    case MainFilterMode::kClassicNoReset:
+      return "classic-no-reset";
+    case MainFilterMode::kAdaptive:
+      return "adaptive";
+    case MainFilterMode::kCentralized:
+      return "centralized";
+    case MainFilterMode::kHybrid:
+      return "hybrid";
   }
   return "unknown";
 }
 
 std::vector<MainFilterMode> all_main_filter_modes() {
-  return {MainFilterMode::kPaperWls, MainFilterMode::kHybrid, MainFilterMode::kClassic, MainFilterMode::kClassicNoReset,
-          MainFilterMode::kAdaptive, MainFilterMode::kCentralized};
+  return {MainFilterMode::kPaperWls,       MainFilterMode::kHybrid,   MainFilterMode::kClassic,
+          MainFilterMode::kClassicNoReset, MainFilterMode::kAdaptive, MainFilterMode::kCentralized};
 }
 
 std::unique_ptr<MainFilter> make_main_filter(MainFilterMode mode, const MainFilterConfig& config,
@@ -220,12 +227,18 @@ std::unique_ptr<MainFilter> make_main_filter(MainFilterMode mode, const MainFilt
     throw Error("main filter: hybrid_consistency_probability must be in (0, 1)");
   }
   switch (mode) {
-    case MainFilterMode::kPaperWls: return std::make_unique<PaperWlsMainFilter>(config);
-    case MainFilterMode::kClassic: return std::make_unique<ClassicMainFilter>(config, true);
-    case MainFilterMode::kClassicNoReset: return std::make_unique<ClassicMainFilter>(config, false);
-    case MainFilterMode::kAdaptive: return std::make_unique<AdaptiveMainFilter>(config, std::move(share_states));
-    case MainFilterMode::kHybrid: return std::make_unique<HybridMainFilter>(config, std::move(share_states));
-    case MainFilterMode::kCentralized: break;
+    case MainFilterMode::kPaperWls:
+      return std::make_unique<PaperWlsMainFilter>(config);
+    case MainFilterMode::kClassic:
+      return std::make_unique<ClassicMainFilter>(config, true);
+    case MainFilterMode::kClassicNoReset:
+      return std::make_unique<ClassicMainFilter>(config, false);
+    case MainFilterMode::kAdaptive:
+      return std::make_unique<AdaptiveMainFilter>(config, std::move(share_states));
+    case MainFilterMode::kHybrid:
+      return std::make_unique<HybridMainFilter>(config, std::move(share_states));
+    case MainFilterMode::kCentralized:
+      break;
   }
   throw Error("main filter: the centralized mode has no main filter (the navigator runs one EKF)");
 }

@@ -102,8 +102,8 @@ LocalTransition lidar_error_transition(const InsLayout& layout, const LidarError
   M.block(v, psi, axes, 1) = J;
   out.Phi = M * Phi1;
   out.Q = M * Q1 * M.transpose();
-  out.Q.block(v, v, axes, axes) += config.velocity_drift_sigma * config.velocity_drift_sigma *
-                                   Eigen::MatrixXd::Identity(axes, axes);
+  out.Q.block(v, v, axes, axes) +=
+      config.velocity_drift_sigma * config.velocity_drift_sigma * Eigen::MatrixXd::Identity(axes, axes);
   out.Q = 0.5 * (out.Q + out.Q.transpose()).eval();
   return out;
 }

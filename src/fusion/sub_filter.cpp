@@ -14,8 +14,8 @@ namespace fednav::fusion {
 SubFilter::SubFilter(int n_ins, GaussMarkovStates local, const Eigen::MatrixXd& P_ins0, KalmanConfig config)
     : n_ins_(n_ins), local_(std::move(local)), config_(config) {
   if (P_ins0.rows() != n_ins || P_ins0.cols() != n_ins) {
-    throw Error("sub-filter: the INS prior is " + std::to_string(P_ins0.rows()) + "x" +
-                std::to_string(P_ins0.cols()) + ", expected " + std::to_string(n_ins) + " square");
+    throw Error("sub-filter: the INS prior is " + std::to_string(P_ins0.rows()) + "x" + std::to_string(P_ins0.cols()) +
+                ", expected " + std::to_string(n_ins) + " square");
   }
   const int n = n_ins + local_.size();
   Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, n);

@@ -71,8 +71,8 @@ LevellingResult level(const std::vector<ImuSample>& imu, const TimeInterval& int
     ++r.samples;
   }
   if (r.samples == 0) {
-    throw Error("levelling: no IMU sample in [" + std::to_string(interval.begin) + ", " +
-                std::to_string(interval.end) + "] s");
+    throw Error("levelling: no IMU sample in [" + std::to_string(interval.begin) + ", " + std::to_string(interval.end) +
+                "] s");
   }
   r.mean_specific_force /= static_cast<double>(r.samples);
   r.mean_angular_velocity /= static_cast<double>(r.samples);
@@ -106,7 +106,8 @@ MagCalibration fit_mag_calibration_planar(const std::vector<MagnetometerSample>&
   Q << k(0), 0.5 * k(1), 0.5 * k(1), k(2);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(Q);
   if (!(eig.eigenvalues().minCoeff() > 1e-6 * eig.eigenvalues().maxCoeff()) || !(eig.eigenvalues().minCoeff() > 0)) {
-    throw Error("magnetometer calibration: the readings do not lie on an ellipse (turn through at least half a circle)");
+    throw Error(
+        "magnetometer calibration: the readings do not lie on an ellipse (turn through at least half a circle)");
   }
   const Eigen::Vector2d c = -0.5 * Q.ldlt().solve(Eigen::Vector2d(k(3), k(4)));
   const double level = 1.0 + c.dot(Q * c);  // (p − c)ᵀ Q (p − c) = level
@@ -115,8 +116,7 @@ MagCalibration fit_mag_calibration_planar(const std::vector<MagnetometerSample>&
   // r = √(a₁a₂), the geometric mean of the semi-axes (area preserved).
   const Eigen::Vector2d lambda = eig.eigenvalues() / level;
   const double r = 1.0 / std::sqrt(std::sqrt(lambda(0) * lambda(1)));
-  const Eigen::Matrix2d sqrtS =
-      eig.eigenvectors() * lambda.cwiseSqrt().asDiagonal() * eig.eigenvectors().transpose();
+  const Eigen::Matrix2d sqrtS = eig.eigenvectors() * lambda.cwiseSqrt().asDiagonal() * eig.eigenvectors().transpose();
   MagCalibration cal;
   cal.hard_iron.head<2>() = centre0 + scale * c;
   cal.soft_iron.topLeftCorner<2, 2>() = r * sqrtS;  // scale-free: r and √S both carry 1/scale

@@ -115,8 +115,8 @@ void van_loan_series(const MatrixXd& F, const MatrixXd& Q, double dt, DiscreteEr
 
 int error_state_size(ErrorModelKind kind) { return kind == ErrorModelKind::k12 ? err12::kSize : err15::kSize; }
 
-ErrorStateModel make_error_model(ErrorModelKind kind, const InsState& ins, const ImuSample& imu,
-                                 const ImuNoise& noise, const NavFrameConfig& frame) {
+ErrorStateModel make_error_model(ErrorModelKind kind, const InsState& ins, const ImuSample& imu, const ImuNoise& noise,
+                                 const NavFrameConfig& frame) {
   const Matrix3d C = ins.R_nav_body.matrix();
   const Eigen::Vector3d f_nav = C * (imu.specific_force - ins.accel_bias);
   const Eigen::Vector3d w_ie = earth_rate_nav(frame);

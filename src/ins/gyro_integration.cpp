@@ -5,8 +5,8 @@
 
 namespace fednav::ins {
 
-std::optional<SO3> integrate_gyro(const std::vector<ImuSample>& imu, Time t0, Time t1,
-                                  const Eigen::Vector3d& gyro_bias, double max_gap) {
+std::optional<SO3> integrate_gyro(const std::vector<ImuSample>& imu, Time t0, Time t1, const Eigen::Vector3d& gyro_bias,
+                                  double max_gap) {
   if (imu.empty() || !(t1 >= t0) || t0 < imu.front().time || t1 > imu.back().time) return std::nullopt;
   // the sample in force at t0: the last one at or before it
   auto it = std::upper_bound(imu.begin(), imu.end(), t0, [](Time t, const ImuSample& s) { return t < s.time; });

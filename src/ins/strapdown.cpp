@@ -189,7 +189,7 @@ void Strapdown::apply_correction(const ErrorCorrection& c) {
   state_.p_nav -= c.delta_p_nav;
   state_.v_nav -= c.delta_v_nav;
   state_.R_nav_body = SO3::exp(c.phi_nav) * state_.R_nav_body;  // R_true ≈ exp(φ) R_ins
-  state_.accel_bias += c.accel_bias_body;                      // ∇ = f_ins − f_true = b − b̂
+  state_.accel_bias += c.accel_bias_body;                       // ∇ = f_ins − f_true = b − b̂
   state_.gyro_bias += c.gyro_bias_body;
   if (config_.hold_vertical) {
     state_.v_nav.z() = 0.0;

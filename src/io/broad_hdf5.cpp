@@ -31,7 +31,10 @@ class Handle {
 // Silences HDF5's own error printing while a reader runs (errors become FileError instead).
 class QuietErrors {
  public:
-  QuietErrors() { H5Eget_auto2(H5E_DEFAULT, &func_, &data_); H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+  QuietErrors() {
+    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
   QuietErrors(const QuietErrors&) = delete;
   QuietErrors& operator=(const QuietErrors&) = delete;
   ~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }

@@ -36,7 +36,8 @@ void write_binary_file(const std::string& path, const std::string& bytes) {
 
 std::string lower_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
 }
 
@@ -90,22 +91,26 @@ enum class PlyType { i8, u8, i16, u16, i32, u32, f32, f64 };
 std::size_t ply_size(PlyType t) {
   switch (t) {
     case PlyType::i8:
-    case PlyType::u8: return 1;
+    case PlyType::u8:
+      return 1;
     case PlyType::i16:
-    case PlyType::u16: return 2;
+    case PlyType::u16:
+      return 2;
     case PlyType::i32:
     case PlyType::u32:
-    case PlyType::f32: return 4;
-    case PlyType::f64: return 8;
+    case PlyType::f32:
+      return 4;
+    case PlyType::f64:
+      return 8;
   }
   return 0;
 }
 
 bool ply_type(const std::string& name, PlyType& t) {
   static const std::pair<const char*, PlyType> table[] = {
-      {"char", PlyType::i8},   {"int8", PlyType::i8},     {"uchar", PlyType::u8},  {"uint8", PlyType::u8},
+      {"char", PlyType::i8},   {"int8", PlyType::i8},     {"uchar", PlyType::u8},   {"uint8", PlyType::u8},
       {"short", PlyType::i16}, {"int16", PlyType::i16},   {"ushort", PlyType::u16}, {"uint16", PlyType::u16},
-      {"int", PlyType::i32},   {"int32", PlyType::i32},   {"uint", PlyType::u32},  {"uint32", PlyType::u32},
+      {"int", PlyType::i32},   {"int32", PlyType::i32},   {"uint", PlyType::u32},   {"uint32", PlyType::u32},
       {"float", PlyType::f32}, {"float32", PlyType::f32}, {"double", PlyType::f64}, {"float64", PlyType::f64}};
   for (const auto& [n, v] : table) {
     if (name == n) {
@@ -122,14 +127,40 @@ double ply_value(const char* p, PlyType t, bool swap) {
   std::memcpy(b, p, n);
   if (swap) std::reverse(b, b + n);
   switch (t) {
-    case PlyType::i8: return static_cast<double>(static_cast<std::int8_t>(b[0]));
-    case PlyType::u8: return static_cast<double>(static_cast<std::uint8_t>(b[0]));
-    case PlyType::i16: { std::int16_t v; std::memcpy(&v, b, 2); return v; }
-    case PlyType::u16: { std::uint16_t v; std::memcpy(&v, b, 2); return v; }
-    case PlyType::i32: { std::int32_t v; std::memcpy(&v, b, 4); return v; }
-    case PlyType::u32: { std::uint32_t v; std::memcpy(&v, b, 4); return v; }
-    case PlyType::f32: { float v; std::memcpy(&v, b, 4); return v; }
-    case PlyType::f64: { double v; std::memcpy(&v, b, 8); return v; }
+    case PlyType::i8:
+      return static_cast<double>(static_cast<std::int8_t>(b[0]));
+    case PlyType::u8:
+      return static_cast<double>(static_cast<std::uint8_t>(b[0]));
+    case PlyType::i16: {
+      std::int16_t v;
+      std::memcpy(&v, b, 2);
+      return v;
+    }
+    case PlyType::u16: {
+      std::uint16_t v;
+      std::memcpy(&v, b, 2);
+      return v;
+    }
+    case PlyType::i32: {
+      std::int32_t v;
+      std::memcpy(&v, b, 4);
+      return v;
+    }
+    case PlyType::u32: {
+      std::uint32_t v;
+      std::memcpy(&v, b, 4);
+      return v;
+    }
+    case PlyType::f32: {
+      float v;
+      std::memcpy(&v, b, 4);
+      return v;
+    }
+    case PlyType::f64: {
+      double v;
+      std::memcpy(&v, b, 8);
+      return v;
+    }
   }
   return 0.0;
 }
@@ -183,11 +214,16 @@ struct PointSink {
 
 const char* to_string(CloudFormat format) {
   switch (format) {
-    case CloudFormat::automatic: return "automatic";
-    case CloudFormat::pcd: return "pcd";
-    case CloudFormat::ply: return "ply";
-    case CloudFormat::kitti_bin: return "kitti-bin";
-    case CloudFormat::fednav_bin: return "fednav-bin";
+    case CloudFormat::automatic:
+      return "automatic";
+    case CloudFormat::pcd:
+      return "pcd";
+    case CloudFormat::ply:
+      return "ply";
+    case CloudFormat::kitti_bin:
+      return "kitti-bin";
+    case CloudFormat::fednav_bin:
+      return "fednav-bin";
   }
   return "unknown";
 }
@@ -247,7 +283,8 @@ cloud::PointCloud parse_ply(const std::string& bytes, const std::string& source)
   if (!ended) throw FileError(source, "PLY header has no end_header (truncated?)");
   const bool ascii = format == "ascii";
   const bool swap = format == "binary_big_endian";
-  if (!ascii && !swap && format != "binary_little_endian") throw FileError(source, "unknown PLY format '" + format + "'");
+  if (!ascii && !swap && format != "binary_little_endian")
+    throw FileError(source, "unknown PLY format '" + format + "'");
 
   cloud::PointCloud cloud;
   bool found_vertex = false;
@@ -268,8 +305,8 @@ cloud::PointCloud parse_ply(const std::string& bytes, const std::string& source)
     // Every other record takes at least one byte (a value, a list length, or an ASCII line), so a
     // count larger than the bytes left is a lie, refused before looping over it.
     if (e.count > bytes.size() - std::min(pos, bytes.size())) {
-      throw FileError(source, "PLY declares " + std::to_string(e.count) + " '" + e.name +
-                                  "' records, more than the file holds");
+      throw FileError(
+          source, "PLY declares " + std::to_string(e.count) + " '" + e.name + "' records, more than the file holds");
     }
     if (is_vertex) cloud.points.reserve(e.count);
     PointSink sink{cloud, has[4], has[5], has[6], source};
@@ -302,7 +339,8 @@ cloud::PointCloud parse_ply(const std::string& bytes, const std::string& source)
           const std::size_t cs = ply_size(prop.count_type);
           if (bytes.size() - std::min(pos, bytes.size()) < cs) throw FileError(source, "PLY data truncated");
           const double c = ply_value(bytes.data() + pos, prop.count_type, swap);
-          if (!(c >= 0.0 && c <= 1e6)) throw FileError(source, "PLY list length " + std::to_string(c) + " out of range");
+          if (!(c >= 0.0 && c <= 1e6))
+            throw FileError(source, "PLY list length " + std::to_string(c) + " out of range");
           n = static_cast<std::size_t>(c);
           pos += cs;
         }
@@ -348,7 +386,8 @@ std::string format_ply(const cloud::PointCloud& cloud) {
 
 cloud::PointCloud parse_kitti_bin(const std::string& bytes, const std::string& source) {
   if (bytes.size() % 16 != 0) {
-    throw FileError(source, "KITTI .bin size " + std::to_string(bytes.size()) + " bytes is not a multiple of 16 (truncated?)");
+    throw FileError(source,
+                    "KITTI .bin size " + std::to_string(bytes.size()) + " bytes is not a multiple of 16 (truncated?)");
   }
   cloud::PointCloud cloud;
   const std::size_t n = bytes.size() / 16;
@@ -364,7 +403,8 @@ cloud::PointCloud parse_kitti_bin(const std::string& bytes, const std::string& s
 
 cloud::PointCloud parse_fednav_bin(const std::string& bytes, const std::string& source) {
   if (bytes.size() % 24 != 0) {
-    throw FileError(source, "fednav .bin size " + std::to_string(bytes.size()) + " bytes is not a multiple of 24 (truncated?)");
+    throw FileError(source,
+                    "fednav .bin size " + std::to_string(bytes.size()) + " bytes is not a multiple of 24 (truncated?)");
   }
   cloud::PointCloud cloud;
   const std::size_t n = bytes.size() / 24;
@@ -398,15 +438,23 @@ CloudReadResult read_cloud_file(const std::string& path, CloudFormat format) {
     result.cloud = read_pcd(path);
     result.format = CloudFormat::pcd;
   } else {
-    if (format == CloudFormat::automatic) (void)resolve_format(path, nullptr);  // unknown extension: refuse before reading
+    if (format == CloudFormat::automatic)
+      (void)resolve_format(path, nullptr);  // unknown extension: refuse before reading
     const std::string bytes = read_binary_file(path);
     if (bytes.empty()) throw FileError(path, "empty file");
     result.format = format == CloudFormat::automatic ? resolve_format(path, &bytes) : format;
     switch (result.format) {
-      case CloudFormat::ply: result.cloud = parse_ply(bytes, path); break;
-      case CloudFormat::kitti_bin: result.cloud = parse_kitti_bin(bytes, path); break;
-      case CloudFormat::fednav_bin: result.cloud = parse_fednav_bin(bytes, path); break;
-      default: throw FileError(path, "no reader for this format");
+      case CloudFormat::ply:
+        result.cloud = parse_ply(bytes, path);
+        break;
+      case CloudFormat::kitti_bin:
+        result.cloud = parse_kitti_bin(bytes, path);
+        break;
+      case CloudFormat::fednav_bin:
+        result.cloud = parse_fednav_bin(bytes, path);
+        break;
+      default:
+        throw FileError(path, "no reader for this format");
     }
   }
   const std::size_t total = result.cloud.size();
@@ -417,15 +465,24 @@ CloudReadResult read_cloud_file(const std::string& path, CloudFormat format) {
   return result;
 }
 
-cloud::PointCloud read_cloud(const std::string& path, CloudFormat format) { return read_cloud_file(path, format).cloud; }
+cloud::PointCloud read_cloud(const std::string& path, CloudFormat format) {
+  return read_cloud_file(path, format).cloud;
+}
 
 void write_cloud(const std::string& path, const cloud::PointCloud& cloud, CloudFormat format) {
   if (format == CloudFormat::automatic) format = resolve_format(path, nullptr);
   switch (format) {
-    case CloudFormat::pcd: write_pcd(path, cloud); return;
-    case CloudFormat::ply: write_binary_file(path, format_ply(cloud)); return;
-    case CloudFormat::fednav_bin: write_binary_file(path, format_fednav_bin(cloud)); return;
-    default: throw FileError(path, std::string("writing ") + to_string(format) + " files is not supported");
+    case CloudFormat::pcd:
+      write_pcd(path, cloud);
+      return;
+    case CloudFormat::ply:
+      write_binary_file(path, format_ply(cloud));
+      return;
+    case CloudFormat::fednav_bin:
+      write_binary_file(path, format_fednav_bin(cloud));
+      return;
+    default:
+      throw FileError(path, std::string("writing ") + to_string(format) + " files is not supported");
   }
 }
 

@@ -26,8 +26,8 @@ void check_plain_keys(const YAML::Node& node, const std::string& source, const s
   if (node.IsMap()) {
     for (const auto& entry : node) {
       if (!entry.first.IsScalar()) {
-        throw FileError(source, (path.empty() ? std::string("top level") : "key '" + path + "'") +
-                                    ": a key is not a plain name");
+        throw FileError(
+            source, (path.empty() ? std::string("top level") : "key '" + path + "'") + ": a key is not a plain name");
       }
       const std::string key = entry.first.Scalar();
       check_plain_keys(entry.second, source, path.empty() ? key : path + "." + key);
@@ -147,7 +147,8 @@ void ConfigMap::read(const std::string& key, std::vector<double>& value) {
   std::vector<double> v;
   for (const auto& item : n) {
     double x = 0.0;
-    if (!convert_scalar(item, x) || !std::isfinite(x)) fail(key, "expected a list of finite numbers, got " + show(item));
+    if (!convert_scalar(item, x) || !std::isfinite(x))
+      fail(key, "expected a list of finite numbers, got " + show(item));
     v.push_back(x);
   }
   value = std::move(v);

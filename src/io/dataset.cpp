@@ -32,9 +32,7 @@ bool looks_like_kitti_raw(const fs::path& root) {
          is_dir(root / "image_00" / "data");
 }
 
-bool looks_like_tum_mono(const fs::path& root) {
-  return is_file(root / "camera.txt") && is_file(root / "times.txt");
-}
+bool looks_like_tum_mono(const fs::path& root) { return is_file(root / "camera.txt") && is_file(root / "times.txt"); }
 
 bool looks_like_pcd_folder(const fs::path& root) {
   if (!is_file(root / "times.txt")) return false;
@@ -82,14 +80,22 @@ std::vector<LidarPoint> lidar_points(const cloud::PointCloud& cloud) {
 
 const char* to_string(DatasetLayout layout) {
   switch (layout) {
-    case DatasetLayout::fednav: return "fednav";
-    case DatasetLayout::euroc: return "euroc";
-    case DatasetLayout::kitti_odometry: return "kitti-odometry";
-    case DatasetLayout::kitti_raw: return "kitti-raw";
-    case DatasetLayout::tum_rgbd: return "tum-rgbd";
-    case DatasetLayout::tum_mono: return "tum-mono";
-    case DatasetLayout::pcd_folder: return "pcd-folder";
-    case DatasetLayout::rosbag: return "rosbag";
+    case DatasetLayout::fednav:
+      return "fednav";
+    case DatasetLayout::euroc:
+      return "euroc";
+    case DatasetLayout::kitti_odometry:
+      return "kitti-odometry";
+    case DatasetLayout::kitti_raw:
+      return "kitti-raw";
+    case DatasetLayout::tum_rgbd:
+      return "tum-rgbd";
+    case DatasetLayout::tum_mono:
+      return "tum-mono";
+    case DatasetLayout::pcd_folder:
+      return "pcd-folder";
+    case DatasetLayout::rosbag:
+      return "rosbag";
   }
   return "unknown";
 }
@@ -108,8 +114,9 @@ Dataset Dataset::open(const std::string& path, const DatasetOptions& options) {
     d.c_ = detail::read_rosbag(d.root_, options.topics);
 #else
     (void)options;
-    throw FileError(path, "fednav was built without ROS 1 bag support (scripts/install_deps.sh installs the ROS 1 "
-                          "libraries; cmake/FednavDependencies.cmake finds them)");
+    throw FileError(path,
+                    "fednav was built without ROS 1 bag support (scripts/install_deps.sh installs the ROS 1 "
+                    "libraries; cmake/FednavDependencies.cmake finds them)");
 #endif
   } else {
     d.c_ = read_layout(fs::path(d.root_), path);
@@ -135,9 +142,12 @@ LidarScan Dataset::load_lidar_scan(std::size_t i) const {
   if (i >= c_.lidar.size()) throw Error(root_ + ": LiDAR scan " + std::to_string(i) + " out of range");
   const FileEntry& e = c_.lidar[i];
   switch (c_.lidar_format) {
-    case ScanFormat::fednav_bin: return LidarScan{e.time, read_lidar_bin(e.filename)};
-    case ScanFormat::kitti_bin: return LidarScan{e.time, lidar_points(read_cloud(e.filename, CloudFormat::kitti_bin))};
-    case ScanFormat::pcd: return LidarScan{e.time, lidar_points(read_cloud(e.filename, CloudFormat::pcd))};
+    case ScanFormat::fednav_bin:
+      return LidarScan{e.time, read_lidar_bin(e.filename)};
+    case ScanFormat::kitti_bin:
+      return LidarScan{e.time, lidar_points(read_cloud(e.filename, CloudFormat::kitti_bin))};
+    case ScanFormat::pcd:
+      return LidarScan{e.time, lidar_points(read_cloud(e.filename, CloudFormat::pcd))};
     case ScanFormat::rosbag:
 #if FEDNAV_HAVE_ROSBAG
       if (c_.bag) return detail::load_bag_scan(*c_.bag, i);

@@ -18,7 +18,8 @@ std::string trim(const std::string& s) {
 
 void check_increasing(long long ns, long long previous, bool first, const std::string& path, std::size_t line) {
   if (!first && ns <= previous) {
-    throw ParseError(path, line, "timestamp " + std::to_string(ns) + (ns == previous ? " repeats" : " goes back in time"));
+    throw ParseError(path, line,
+                     "timestamp " + std::to_string(ns) + (ns == previous ? " repeats" : " goes back in time"));
   }
 }
 
@@ -64,7 +65,8 @@ std::vector<MagnetometerSample> read_mag_csv(const std::string& path) {
   long long previous = 0;
   for (const TableRow& row : rows) {
     if (row.values.size() != 4) {
-      throw ParseError(path, row.line, "expected 4 columns (timestamp ns, m_x, m_y, m_z), got " + std::to_string(row.values.size()));
+      throw ParseError(path, row.line,
+                       "expected 4 columns (timestamp ns, m_x, m_y, m_z), got " + std::to_string(row.values.size()));
     }
     const long long ns = parse_integer_field(row.first, path, row.line);
     check_increasing(ns, previous, samples.empty(), path, row.line);

@@ -28,8 +28,8 @@ std::vector<FileEntry> index_listed_files(const std::string& folder, std::vector
     out.push_back({e.time, file.string()});
   }
   if (missing > 0) {
-    notes.push_back(list.string() + ": " + std::to_string(missing) + " listed files are missing (first: " +
-                    first_missing + "); they are skipped");
+    notes.push_back(list.string() + ": " + std::to_string(missing) +
+                    " listed files are missing (first: " + first_missing + "); they are skipped");
   }
   return out;
 }

@@ -18,7 +18,8 @@ void make_dir(const fs::path& p) {
 }
 }  // namespace
 
-DatasetWriter::DatasetWriter(std::string dir, SensorsInfo sensors) : dir_(std::move(dir)), sensors_(std::move(sensors)) {
+DatasetWriter::DatasetWriter(std::string dir, SensorsInfo sensors)
+    : dir_(std::move(dir)), sensors_(std::move(sensors)) {
   const fs::path root(dir_);
   make_dir(root / "groundtruth");
   if (sensors_.imu) make_dir(root / "imu0");

@@ -20,8 +20,7 @@ std::vector<NavState> parse_groundtruth_csv(const std::string& text, const std::
                                 "t [ns], p_x, p_y, p_z, q_w, q_x, q_y, q_z, v_x, v_y, v_z, ...");
     NavState state;
     state.time = detail::nanosecond_time(row, source);
-    detail::require_increasing(state.time, states.empty() ? 0.0 : states.back().time, states.empty(), source,
-                               row.line);
+    detail::require_increasing(state.time, states.empty() ? 0.0 : states.back().time, states.empty(), source, row.line);
     const std::vector<double>& v = row.values;
     const Eigen::Quaterniond q = detail::unit_quaternion(v[4], v[5], v[6], v[7], source, row.line);
     state.T_world_body = SE3(SO3(q), Eigen::Vector3d(v[1], v[2], v[3]));

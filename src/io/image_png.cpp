@@ -33,10 +33,13 @@ namespace {
 
 // libpng reports errors through longjmp; keep everything that needs destruction outside.
 bool encode(FILE* file, const Image8& image, bool fast, std::string& message) {
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &message, [](png_structp p, png_const_charp text) {
-    *static_cast<std::string*>(png_get_error_ptr(p)) = text;
-    png_longjmp(p, 1);
-  }, nullptr);
+  png_structp png = png_create_write_struct(
+      PNG_LIBPNG_VER_STRING, &message,
+      [](png_structp p, png_const_charp text) {
+        *static_cast<std::string*>(png_get_error_ptr(p)) = text;
+        png_longjmp(p, 1);
+      },
+      nullptr);
   if (png == nullptr) return false;
   png_infop info = png_create_info_struct(png);
   if (info == nullptr || setjmp(png_jmpbuf(png))) {
@@ -77,7 +80,8 @@ void write_png(const std::string& path, const Image8& image, bool fast) {
   std::string message;
   const bool ok = encode(file, image, fast, message);
   const bool closed = std::fclose(file) == 0;
-  if (!ok || !closed) throw FileError(path, "cannot write PNG: " + (message.empty() ? std::string("write error") : message));
+  if (!ok || !closed)
+    throw FileError(path, "cannot write PNG: " + (message.empty() ? std::string("write error") : message));
 }
 
 }  // namespace fednav::io

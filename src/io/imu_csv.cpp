@@ -16,9 +16,9 @@ std::vector<ImuSample> parse_imu_csv(const std::string& text, const std::string&
   long long previous_ns = 0;
   for (const TableRow& row : rows) {
     if (row.values.size() != 7) {
-      throw ParseError(source, row.line,
-                       "expected 7 columns (timestamp ns, w_x, w_y, w_z, a_x, a_y, a_z), got " +
-                           std::to_string(row.values.size()));
+      throw ParseError(
+          source, row.line,
+          "expected 7 columns (timestamp ns, w_x, w_y, w_z, a_x, a_y, a_z), got " + std::to_string(row.values.size()));
     }
     const long long ns = parse_integer_field(row.first, source, row.line);
     if (!samples.empty() && ns <= previous_ns) {

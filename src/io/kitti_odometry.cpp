@@ -53,8 +53,8 @@ void add_scans(const fs::path& root, const std::vector<Time>& times, const std::
     c.notes.push_back(root.string() + ": no velodyne/NNNNNN.bin: no LiDAR");
     return;
   }
-  c.lidar = pair_files_with_times(files, times, (root / "times.txt").string(), (root / "velodyne").string(), true,
-                                  c.notes);
+  c.lidar =
+      pair_files_with_times(files, times, (root / "times.txt").string(), (root / "velodyne").string(), true, c.notes);
   c.lidar_format = ScanFormat::kitti_bin;
   SE3 T_body_lidar;  // identity: without calib.txt the body is the velodyne
   if (calib) {
@@ -63,8 +63,9 @@ void add_scans(const fs::path& root, const std::vector<Time>& times, const std::
     c.notes.push_back(root.string() + ": no calib.txt: the body frame is the velodyne");
   }
   c.sensors.lidar = hdl64e(median_rate_hz(c.lidar, 10.0), T_body_lidar);
-  c.notes.push_back(root.string() + ": KITTI scans carry no ring or per-point time (stored as 0); the scan time is "
-                                    "times.txt's, when the laser faces forward, not the sweep's start");
+  c.notes.push_back(root.string() +
+                    ": KITTI scans carry no ring or per-point time (stored as 0); the scan time is "
+                    "times.txt's, when the laser faces forward, not the sweep's start");
 }
 
 void add_images(const fs::path& root, const std::vector<Time>& times, const std::optional<KittiCalib>& calib,
@@ -75,8 +76,8 @@ void add_images(const fs::path& root, const std::vector<Time>& times, const std:
     return;
   }
   if (!calib) throw FileError((root / "calib.txt").string(), "missing: image_0/ needs its intrinsics P0");
-  c.camera = pair_files_with_times(files, times, (root / "times.txt").string(), (root / "image_0").string(), true,
-                                   c.notes);
+  c.camera =
+      pair_files_with_times(files, times, (root / "times.txt").string(), (root / "image_0").string(), true, c.notes);
   const std::vector<double> P0 = calib->numbers("P0", 12);
   if (P0[3] != 0.0 || P0[7] != 0.0 || P0[11] != 0.0) {
     throw FileError(calib->path(), "P0 has a non-zero 4th column: image_0 is not the reference camera");
@@ -103,8 +104,9 @@ void add_poses(const fs::path& root, const std::vector<Time>& times, bool body_i
                                        std::to_string(times.size()) + " times: the counts must match");
   }
   if (!body_is_cam0) {
-    c.notes.push_back(path.string() + ": poses of cam0 cannot be related to the velodyne without calib.txt's Tr: "
-                                      "no ground truth");
+    c.notes.push_back(path.string() +
+                      ": poses of cam0 cannot be related to the velodyne without calib.txt's Tr: "
+                      "no ground truth");
     return;
   }
   c.groundtruth = states_from_pose_rows(times, matrices);

@@ -72,10 +72,12 @@ std::vector<Time> read_kitti_timestamps(const std::string& path) {
 OxtsRecord read_oxts_file(const std::string& path) {
   const std::string text = read_text_file(path);
   const std::vector<TableRow> rows = parse_numeric_table(text, path);
-  if (rows.size() != 1) throw FileError(path, "expected one line of 30 numbers, got " + std::to_string(rows.size()) + " lines");
+  if (rows.size() != 1)
+    throw FileError(path, "expected one line of 30 numbers, got " + std::to_string(rows.size()) + " lines");
   if (rows[0].values.size() != 30) {
-    throw ParseError(path, rows[0].line, "expected 30 numbers (lat lon alt roll pitch yaw ... orimode), got " +
-                                             std::to_string(rows[0].values.size()));
+    throw ParseError(
+        path, rows[0].line,
+        "expected 30 numbers (lat lon alt roll pitch yaw ... orimode), got " + std::to_string(rows[0].values.size()));
   }
   OxtsRecord r{};
   for (std::size_t k = 0; k < 30; ++k) r[k] = rows[0].values[k];

@@ -117,8 +117,8 @@ DatasetContents read_kitti_raw(const std::string& root_dir) {
   if (fs::is_directory(root / "image_00" / "data")) {
     const SE3 T_body_velo = c.sensors.lidar ? c.sensors.lidar->T_body_sensor
                             : body == Body::imu
-                                ? kitti_raw_require(kitti_raw_calib(root, "calib_imu_to_velo.txt"), root, "calib_imu_to_velo.txt",
-                                          "the camera needs T_velo_imu")
+                                ? kitti_raw_require(kitti_raw_calib(root, "calib_imu_to_velo.txt"), root,
+                                                    "calib_imu_to_velo.txt", "the camera needs T_velo_imu")
                                       .transform_r_t("R", "T")
                                       .inverse()
                                 : SE3();

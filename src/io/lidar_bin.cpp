@@ -18,7 +18,8 @@ std::vector<LidarPoint> read_lidar_bin(const std::string& path) {
   if (!in) throw FileError(path, "cannot open LiDAR scan");
   const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (bytes.size() % kBytesPerPoint != 0) {
-    throw FileError(path, "size " + std::to_string(bytes.size()) + " bytes is not a multiple of 24 (x,y,z,intensity,ring,t float32)");
+    throw FileError(path, "size " + std::to_string(bytes.size()) +
+                              " bytes is not a multiple of 24 (x,y,z,intensity,ring,t float32)");
   }
   std::vector<LidarPoint> points(bytes.size() / kBytesPerPoint);
   for (std::size_t i = 0; i < points.size(); ++i) {

@@ -29,7 +29,8 @@ double parse_value(std::string_view token, const Field& f, const std::string& pa
   const char* last = token.data() + token.size();
   if (first != last && *first == '+') ++first;  // from_chars refuses a leading '+'
   const auto bad = [&](const std::string& why) {
-    return ParseError(path, line_number, "field '" + f.name + "' value '" + std::string(token.substr(0, 20)) + "' " + why);
+    return ParseError(path, line_number,
+                      "field '" + f.name + "' value '" + std::string(token.substr(0, 20)) + "' " + why);
   };
   if (f.type == 'F') {
     double v = 0.0;
@@ -49,7 +50,8 @@ double parse_value(std::string_view token, const Field& f, const std::string& pa
   long long v = 0;
   const auto [ptr, ec] = std::from_chars(first, last, v);
   if (ec != std::errc() || ptr != last) throw bad("is not an integer");
-  if (bits < 64 && (v < -(1ll << (bits - 1)) || v >= (1ll << (bits - 1)))) throw bad("does not fit I" + std::to_string(f.size));
+  if (bits < 64 && (v < -(1ll << (bits - 1)) || v >= (1ll << (bits - 1))))
+    throw bad("does not fit I" + std::to_string(f.size));
   return static_cast<double>(v);
 }
 
@@ -80,8 +82,9 @@ cloud::PointCloud parse_ascii(std::string_view data, const Header& h, const std:
       while (j < line.size() && line[j] != ' ' && line[j] != '\t' && line[j] != '\r') ++j;
       if (j == i) break;
       if (n >= values.size()) {
-        throw ParseError(path, line_number, "ASCII PCD record has more than the " + std::to_string(values.size()) +
-                                                " values the header declares");
+        throw ParseError(
+            path, line_number,
+            "ASCII PCD record has more than the " + std::to_string(values.size()) + " values the header declares");
       }
       values[n] = parse_value(line.substr(i, j - i), *field_of[n], path, line_number);
       ++n;
@@ -89,11 +92,13 @@ cloud::PointCloud parse_ascii(std::string_view data, const Header& h, const std:
     }
     if (n == 0) continue;  // blank line
     if (n != values.size()) {
-      throw ParseError(path, line_number, "ASCII PCD record has " + std::to_string(n) + " values, the header declares " +
-                                              std::to_string(values.size()));
+      throw ParseError(path, line_number,
+                       "ASCII PCD record has " + std::to_string(n) + " values, the header declares " +
+                           std::to_string(values.size()));
     }
     if (out.points.size() == h.points) {
-      throw ParseError(path, line_number, "more ASCII PCD records than the " + std::to_string(h.points) + " POINTS declared");
+      throw ParseError(path, line_number,
+                       "more ASCII PCD records than the " + std::to_string(h.points) + " POINTS declared");
     }
     out.points.emplace_back(values[static_cast<std::size_t>(ix)], values[static_cast<std::size_t>(iy)],
                             values[static_cast<std::size_t>(iz)]);
@@ -108,8 +113,8 @@ cloud::PointCloud parse_ascii(std::string_view data, const Header& h, const std:
     }
   }
   if (out.points.size() < h.points) {
-    throw FileError(path, "truncated PCD: " + std::to_string(out.points.size()) + " ASCII records, the header declares " +
-                              std::to_string(h.points));
+    throw FileError(path, "truncated PCD: " + std::to_string(out.points.size()) +
+                              " ASCII records, the header declares " + std::to_string(h.points));
   }
   return out;
 }

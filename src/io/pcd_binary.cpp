@@ -15,20 +15,29 @@ double value_at(const std::uint8_t* p, const Field& f) {
     return static_cast<double>(v);
   };
   switch (f.type) {
-    case 'F': return f.size == 4 ? load(float{}) : load(double{});
+    case 'F':
+      return f.size == 4 ? load(float{}) : load(double{});
     case 'U':
       switch (f.size) {
-        case 1: return load(std::uint8_t{});
-        case 2: return load(std::uint16_t{});
-        case 4: return load(std::uint32_t{});
-        default: return load(std::uint64_t{});
+        case 1:
+          return load(std::uint8_t{});
+        case 2:
+          return load(std::uint16_t{});
+        case 4:
+          return load(std::uint32_t{});
+        default:
+          return load(std::uint64_t{});
       }
     default:
       switch (f.size) {
-        case 1: return load(std::int8_t{});
-        case 2: return load(std::int16_t{});
-        case 4: return load(std::int32_t{});
-        default: return load(std::int64_t{});
+        case 1:
+          return load(std::int8_t{});
+        case 2:
+          return load(std::int16_t{});
+        case 4:
+          return load(std::int32_t{});
+        default:
+          return load(std::int64_t{});
       }
   }
 }

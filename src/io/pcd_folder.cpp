@@ -54,8 +54,9 @@ DatasetContents read_pcd_folder(const std::string& root_dir) {
   lidar.rate_hz = median_rate_hz(times, 10.0);
   c.sensors.lidar = lidar;
   add_poses(root, times, c);
-  c.notes.push_back(root_dir + ": LiDAR model unknown: beams, elevations and ranges are LidarInfo's defaults; "
-                               "body frame = the scans' frame; no IMU, no camera");
+  c.notes.push_back(root_dir +
+                    ": LiDAR model unknown: beams, elevations and ranges are LidarInfo's defaults; "
+                    "body frame = the scans' frame; no IMU, no camera");
   return c;
 }
 

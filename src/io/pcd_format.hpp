@@ -37,10 +37,10 @@ struct Field {
 struct Header {
   std::vector<Field> fields;
   unsigned long long width = 0, height = 1, points = 0;
-  std::string data;             ///< "ascii", "binary" or "binary_compressed"
-  std::size_t data_offset = 0;  ///< first byte after the DATA line
-  std::size_t data_line = 0;    ///< 1-based line number of the DATA line
-  std::size_t point_step = 0;   ///< bytes of one packed binary record (sum of SIZE x COUNT)
+  std::string data;                   ///< "ascii", "binary" or "binary_compressed"
+  std::size_t data_offset = 0;        ///< first byte after the DATA line
+  std::size_t data_line = 0;          ///< 1-based line number of the DATA line
+  std::size_t point_step = 0;         ///< bytes of one packed binary record (sum of SIZE x COUNT)
   std::size_t values_per_record = 0;  ///< numbers in one ASCII record (sum of COUNT)
 };
 

@@ -38,8 +38,8 @@ unsigned long long whole_number(std::string_view token, const std::string& path,
   unsigned long long v = 0;
   const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
   if (ec != std::errc() || ptr != token.data() + token.size()) {
-    throw FileError(path, where(line_number, line) + ": '" + std::string(token.substr(0, 20)) +
-                              "' is not a non-negative integer");
+    throw FileError(
+        path, where(line_number, line) + ": '" + std::string(token.substr(0, 20)) + "' is not a non-negative integer");
   }
   return v;
 }
@@ -125,8 +125,8 @@ Header parse_header(const std::string& bytes, const std::string& path) {
     f.name = std::string(names[i]);
     const unsigned long long s = whole_number(sizes[i], path, size_line, size_text);
     const char type = types[i].size() == 1 ? types[i][0] : '?';
-    const bool ok = (type == 'F' && (s == 4 || s == 8)) ||
-                    ((type == 'I' || type == 'U') && (s == 1 || s == 2 || s == 4 || s == 8));
+    const bool ok =
+        (type == 'F' && (s == 4 || s == 8)) || ((type == 'I' || type == 'U') && (s == 1 || s == 2 || s == 4 || s == 8));
     if (!ok) {
       throw FileError(path, "PCD field '" + f.name + "' has unsupported SIZE " + std::string(sizes[i].substr(0, 20)) +
                                 " / TYPE " + std::string(types[i].substr(0, 20)));
@@ -190,8 +190,8 @@ Header parse_header(const std::string& bytes, const std::string& path) {
                                 std::to_string(available) + " bytes");
     }
   } else {
-    throw FileError(path, "unknown PCD DATA kind '" + h.data.substr(0, 40) + "' (line " +
-                              std::to_string(h.data_line) + ")");
+    throw FileError(path,
+                    "unknown PCD DATA kind '" + h.data.substr(0, 40) + "' (line " + std::to_string(h.data_line) + ")");
   }
   return h;
 }

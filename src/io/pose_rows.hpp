@@ -21,11 +21,11 @@ inline void require_rows(const std::vector<TableRow>& rows, const std::string& s
 }
 
 /// Throws unless the row has exactly `expected` columns.
-inline void require_columns(const TableRow& row, std::size_t expected, const std::string& source,
-                            const char* layout) {
+inline void require_columns(const TableRow& row, std::size_t expected, const std::string& source, const char* layout) {
   if (row.values.size() != expected) {
-    throw ParseError(source, row.line, "expected " + std::to_string(expected) + " columns (" + layout + "), got " +
-                                           std::to_string(row.values.size()));
+    throw ParseError(
+        source, row.line,
+        "expected " + std::to_string(expected) + " columns (" + layout + "), got " + std::to_string(row.values.size()));
   }
 }
 
@@ -33,13 +33,14 @@ inline void require_columns(const TableRow& row, std::size_t expected, const std
 inline void require_min_columns(const TableRow& row, const TableRow& first, std::size_t minimum,
                                 const std::string& source, const char* layout) {
   if (row.values.size() < minimum) {
-    throw ParseError(source, row.line, "expected at least " + std::to_string(minimum) + " columns (" + layout +
-                                           "), got " + std::to_string(row.values.size()));
+    throw ParseError(source, row.line,
+                     "expected at least " + std::to_string(minimum) + " columns (" + layout + "), got " +
+                         std::to_string(row.values.size()));
   }
   if (row.values.size() != first.values.size()) {
-    throw ParseError(source, row.line, "has " + std::to_string(row.values.size()) + " columns, line " +
-                                           std::to_string(first.line) + " has " +
-                                           std::to_string(first.values.size()));
+    throw ParseError(source, row.line,
+                     "has " + std::to_string(row.values.size()) + " columns, line " + std::to_string(first.line) +
+                         " has " + std::to_string(first.values.size()));
   }
 }
 
@@ -50,8 +51,9 @@ void require_increasing(T time, T previous, bool first, const std::string& sourc
                         bool allow_repeat = false) {
   if (first || time > previous || (allow_repeat && time == previous)) return;
   if (time == previous) throw ParseError(source, line, "duplicate timestamp " + std::to_string(time));
-  throw ParseError(source, line, "timestamp " + std::to_string(time) + " goes back in time (previous " +
-                                     std::to_string(previous) + ")");
+  throw ParseError(
+      source, line,
+      "timestamp " + std::to_string(time) + " goes back in time (previous " + std::to_string(previous) + ")");
 }
 
 /// The unit quaternion w + xi + yj + zk; a zero or overflowing quaternion is an error.
@@ -60,8 +62,9 @@ inline Eigen::Quaterniond unit_quaternion(double w, double x, double y, double z
   const Eigen::Quaterniond q(w, x, y, z);
   const double norm = q.norm();
   if (!(norm > 1e-9) || !std::isfinite(norm)) {
-    throw ParseError(source, line, "quaternion (w x y z) = (" + std::to_string(w) + " " + std::to_string(x) + " " +
-                                       std::to_string(y) + " " + std::to_string(z) + ") cannot be normalised");
+    throw ParseError(source, line,
+                     "quaternion (w x y z) = (" + std::to_string(w) + " " + std::to_string(x) + " " +
+                         std::to_string(y) + " " + std::to_string(z) + ") cannot be normalised");
   }
   return q.normalized();
 }

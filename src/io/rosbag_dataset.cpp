@@ -66,9 +66,10 @@ bool is_groundtruth_name(const std::string& topic) {
 
 // The topic for one role: the one the caller named (which must exist with an accepted type), or the
 // first in name order of an accepted type that `eligible` admits.
-std::string choose_topic(const TopicTypes& types, const std::string& requested, const std::vector<std::string>& accepted,
-                         const std::function<bool(const std::string&, const std::string&)>& eligible, const std::string& role,
-                         const std::string& path, std::vector<std::string>& notes) {
+std::string choose_topic(const TopicTypes& types, const std::string& requested,
+                         const std::vector<std::string>& accepted,
+                         const std::function<bool(const std::string&, const std::string&)>& eligible,
+                         const std::string& role, const std::string& path, std::vector<std::string>& notes) {
   const auto accepts = [&](const std::string& type) {
     return std::find(accepted.begin(), accepted.end(), type) != accepted.end();
   };
@@ -113,13 +114,16 @@ ChosenTopics choose_topics(const TopicTypes& types, const RosbagTopics& wanted, 
       "groundtruth", path, notes);
   t.odometry = choose_topic(
       types, wanted.odometry, {kOdometry},
-      [&](const std::string& topic, const std::string&) { return topic != t.groundtruth && !is_groundtruth_name(topic); },
+      [&](const std::string& topic, const std::string&) {
+        return topic != t.groundtruth && !is_groundtruth_name(topic);
+      },
       "odometry", path, notes);
   t.gnss = choose_topic(types, wanted.gnss, {kFix}, any, "gnss", path, notes);
   const auto tf = types.find("/tf_static");
   if (tf != types.end() && tf->second == kTf) t.tf_static = tf->first;
 
-  const std::set<std::string> used{t.imu, t.lidar, t.camera, t.camera_info, t.odometry, t.groundtruth, t.gnss, t.tf_static};
+  const std::set<std::string> used{t.imu,      t.lidar,       t.camera, t.camera_info,
+                                   t.odometry, t.groundtruth, t.gnss,   t.tf_static};
   std::vector<std::string> unused;
   for (const auto& [topic, type] : types) {
     if (used.count(topic) == 0) unused.push_back(topic + " (" + type + ")");
@@ -229,7 +233,8 @@ boost::shared_ptr<Message> instantiate(const rosbag::MessageInstance& m, const s
   boost::shared_ptr<Message> msg = m.instantiate<Message>();
   if (!msg) {
     throw FileError(path, "topic " + m.getTopic() + ": a " + m.getDataType() + " message does not match the " +
-                              ros::message_traits::DataType<Message>::value() + " definition (MD5 " + m.getMD5Sum() + ")");
+                              ros::message_traits::DataType<Message>::value() + " definition (MD5 " + m.getMD5Sum() +
+                              ")");
   }
   return msg;
 }
@@ -280,8 +285,9 @@ void read_message(const rosbag::MessageInstance& m, const ChosenTopics& t, const
       p.first_cloud = *instantiate<sensor_msgs::PointCloud2>(m, path);
       (void)decode_point_cloud(*p.first_cloud, path, where);  // refuses a cloud without x, y, z now
     } else if (!lidar && !p.first_image) {
-      p.first_image = source.camera_compressed ? decode_compressed_image(*instantiate<sensor_msgs::CompressedImage>(m, path), path, where)
-                                               : decode_image(*instantiate<sensor_msgs::Image>(m, path), path, where);
+      p.first_image = source.camera_compressed
+                          ? decode_compressed_image(*instantiate<sensor_msgs::CompressedImage>(m, path), path, where)
+                          : decode_image(*instantiate<sensor_msgs::Image>(m, path), path, where);
     }
   } else if (topic == t.imu) {
     const auto msg = instantiate<sensor_msgs::Imu>(m, path);
@@ -303,9 +309,9 @@ void read_message(const rosbag::MessageInstance& m, const ChosenTopics& t, const
     if (m.getDataType() == kPose) {
       const auto msg = instantiate<geometry_msgs::PoseStamped>(m, path);
       if (!p.groundtruth.accept(msg->header, path)) return;
-      c.groundtruth.push_back(state_from_pose(
-          to_seconds(msg->header.stamp),
-          SE3(SO3(quaternion(msg->pose.orientation, p.bad_quaternions)), vec(msg->pose.position))));
+      c.groundtruth.push_back(
+          state_from_pose(to_seconds(msg->header.stamp),
+                          SE3(SO3(quaternion(msg->pose.orientation, p.bad_quaternions)), vec(msg->pose.position))));
     } else if (m.getDataType() == kTransform) {
       const auto msg = instantiate<geometry_msgs::TransformStamped>(m, path);
       if (!p.groundtruth.accept(msg->header, path)) return;
@@ -336,7 +342,8 @@ void read_message(const rosbag::MessageInstance& m, const ChosenTopics& t, const
     f.longitude_deg = msg->longitude;
     f.altitude_m = msg->altitude;
     f.status = static_cast<GnssFix::Status>(std::min<int>(msg->status.status, 2));
-    f.position_covariance = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(msg->position_covariance.data());
+    f.position_covariance =
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(msg->position_covariance.data());
     f.covariance_type = static_cast<GnssFix::CovarianceType>(std::min<int>(msg->position_covariance_type, 3));
     c.gnss.push_back(f);
   } else if (topic == t.camera_info) {
@@ -353,7 +360,8 @@ void read_message(const rosbag::MessageInstance& m, const ChosenTopics& t, const
 void read_messages(rosbag::Bag& bag, const ChosenTopics& t, const std::string& path, BagSource& source, PassState& p,
                    DatasetContents& c) {
   std::vector<std::string> topics;
-  for (const std::string* topic : {&t.imu, &t.lidar, &t.camera, &t.camera_info, &t.odometry, &t.groundtruth, &t.gnss, &t.tf_static}) {
+  for (const std::string* topic :
+       {&t.imu, &t.lidar, &t.camera, &t.camera_info, &t.odometry, &t.groundtruth, &t.gnss, &t.tf_static}) {
     if (!topic->empty()) topics.push_back(*topic);
   }
   if (topics.empty()) return;
@@ -370,8 +378,8 @@ void read_messages(rosbag::Bag& bag, const ChosenTopics& t, const std::string& p
     throw;
   } catch (const std::exception& e) {
     if (read == 0) throw FileError(path, std::string("cannot read the bag's messages: ") + e.what());
-    c.notes.push_back(path + ": damaged after bag time " + seconds(to_seconds(reached)) + " s (" + e.what() + "): the " +
-                      std::to_string(read) + " messages before it are used, the rest is left out");
+    c.notes.push_back(path + ": damaged after bag time " + seconds(to_seconds(reached)) + " s (" + e.what() +
+                      "): the " + std::to_string(read) + " messages before it are used, the rest is left out");
   }
 }
 
@@ -397,7 +405,8 @@ CameraInfo camera_info(const PassState& p, double rate_hz, std::vector<std::stri
   const sensor_msgs::CameraInfo& ci = *p.camera_info;
   info.fx = ci.K[0], info.fy = ci.K[4], info.cx = ci.K[2], info.cy = ci.K[5];
   if (ci.width > 0) info.width = static_cast<int>(ci.width), info.height = static_cast<int>(ci.height);
-  bool representable = ci.D.empty() || ci.distortion_model == "plumb_bob" || ci.distortion_model == "rational_polynomial";
+  bool representable =
+      ci.D.empty() || ci.distortion_model == "plumb_bob" || ci.distortion_model == "rational_polynomial";
   for (std::size_t k = 4; k < ci.D.size(); ++k) representable = representable && ci.D[k] == 0.0;
   if (representable) {
     for (std::size_t k = 0; k < 4 && k < ci.D.size(); ++k) info.distortion[k] = ci.D[k];
@@ -421,7 +430,10 @@ void place_sensors(const std::string& path, const PassState& p, DatasetContents&
   };
   if (c.imu.empty() && c.lidar.empty() && c.camera.empty()) return;
   c.notes.push_back("body frame: '" + body + "' (the frame of the " +
-                    (!c.imu.empty() ? "IMU" : !c.lidar.empty() ? "LiDAR" : "camera") + " messages)");
+                    (!c.imu.empty()     ? "IMU"
+                     : !c.lidar.empty() ? "LiDAR"
+                                        : "camera") +
+                    " messages)");
   if (!c.imu.empty()) {
     ImuInfo info = yaml && yaml->imu ? *yaml->imu : ImuInfo{};
     std::vector<Time> times(c.imu.size());
@@ -434,13 +446,15 @@ void place_sensors(const std::string& path, const PassState& p, DatasetContents&
   if (!c.lidar.empty()) {
     LidarInfo info = yaml && yaml->lidar ? *yaml->lidar : LidarInfo{};
     info.rate_hz = median_rate_hz(c.lidar, info.rate_hz);
-    info.T_body_sensor = place("lidar", p.lidar, yaml && yaml->lidar ? std::optional<SE3>(yaml->lidar->T_body_sensor) : std::nullopt);
+    info.T_body_sensor =
+        place("lidar", p.lidar, yaml && yaml->lidar ? std::optional<SE3>(yaml->lidar->T_body_sensor) : std::nullopt);
     c.sensors.lidar = info;
   }
   if (!c.camera.empty()) {
     CameraInfo info = yaml && yaml->camera && !p.camera_info ? *yaml->camera : camera_info(p, 0.0, c.notes);
     info.rate_hz = median_rate_hz(c.camera, info.rate_hz);
-    info.T_body_sensor = place("camera", p.camera, yaml && yaml->camera ? std::optional<SE3>(yaml->camera->T_body_sensor) : std::nullopt);
+    info.T_body_sensor = place("camera", p.camera,
+                               yaml && yaml->camera ? std::optional<SE3>(yaml->camera->T_body_sensor) : std::nullopt);
     c.sensors.camera = info;
   }
 }
@@ -449,9 +463,12 @@ void add_notes(const ChosenTopics& t, const PassState& p, DatasetContents& c) {
   for (const TopicClock* clock : {&p.imu, &p.lidar, &p.camera, &p.odometry, &p.groundtruth, &p.gnss}) {
     clock->note_repeats(c.notes);
   }
-  if (t.imu.empty()) c.notes.push_back("no sensor_msgs/Imu topic: no IMU");
-  else c.notes.push_back("imu: " + t.imu + " (orientation and covariances of the messages not used)");
-  if (t.lidar.empty()) c.notes.push_back("no sensor_msgs/PointCloud2 topic: no LiDAR");
+  if (t.imu.empty())
+    c.notes.push_back("no sensor_msgs/Imu topic: no IMU");
+  else
+    c.notes.push_back("imu: " + t.imu + " (orientation and covariances of the messages not used)");
+  if (t.lidar.empty())
+    c.notes.push_back("no sensor_msgs/PointCloud2 topic: no LiDAR");
   else if (p.first_cloud) {
     const auto unused = unused_cloud_fields(*p.first_cloud);
     c.notes.push_back("lidar: " + t.lidar + " (point times relative to the header stamp" +
@@ -459,11 +476,14 @@ void add_notes(const ChosenTopics& t, const PassState& p, DatasetContents& c) {
   }
   if (t.camera.empty()) c.notes.push_back("no sensor_msgs/Image or CompressedImage topic: no camera");
   if (!t.odometry.empty()) {
-    c.notes.push_back("odometry: " + t.odometry + " (frame '" + p.odometry.frame + "'), in odometry(), not ground truth");
+    c.notes.push_back("odometry: " + t.odometry + " (frame '" + p.odometry.frame +
+                      "'), in odometry(), not ground truth");
   }
-  if (t.groundtruth.empty()) c.notes.push_back("no ground truth topic");
-  else c.notes.push_back("ground truth: " + t.groundtruth + " (" + p.groundtruth_type + ", world frame '" +
-                         p.groundtruth.frame + "'), taken as the body's pose");
+  if (t.groundtruth.empty())
+    c.notes.push_back("no ground truth topic");
+  else
+    c.notes.push_back("ground truth: " + t.groundtruth + " (" + p.groundtruth_type + ", world frame '" +
+                      p.groundtruth.frame + "'), taken as the body's pose");
   if (!t.gnss.empty()) c.notes.push_back("gnss: " + t.gnss + ", in gnss()");
   if (p.fixes_without_fix > 0) {
     c.notes.push_back("gnss: " + std::to_string(p.fixes_without_fix) + " messages without a fix left out");

@@ -20,11 +20,20 @@ using sensor_msgs::PointField;
 
 std::size_t datatype_size(std::uint8_t datatype) {
   switch (datatype) {
-    case PointField::INT8: case PointField::UINT8: return 1;
-    case PointField::INT16: case PointField::UINT16: return 2;
-    case PointField::INT32: case PointField::UINT32: case PointField::FLOAT32: return 4;
-    case PointField::FLOAT64: return 8;
-    default: return 0;
+    case PointField::INT8:
+    case PointField::UINT8:
+      return 1;
+    case PointField::INT16:
+    case PointField::UINT16:
+      return 2;
+    case PointField::INT32:
+    case PointField::UINT32:
+    case PointField::FLOAT32:
+      return 4;
+    case PointField::FLOAT64:
+      return 8;
+    default:
+      return 0;
   }
 }
 
@@ -45,15 +54,24 @@ struct FieldReader {
   [[nodiscard]] double read(const std::uint8_t* point) const {
     const std::uint8_t* p = point + offset;
     switch (datatype) {
-      case PointField::INT8: return read_as<std::int8_t>(p);
-      case PointField::UINT8: return read_as<std::uint8_t>(p);
-      case PointField::INT16: return read_as<std::int16_t>(p);
-      case PointField::UINT16: return read_as<std::uint16_t>(p);
-      case PointField::INT32: return read_as<std::int32_t>(p);
-      case PointField::UINT32: return read_as<std::uint32_t>(p);
-      case PointField::FLOAT32: return read_as<float>(p);
-      case PointField::FLOAT64: return read_as<double>(p);
-      default: return 0.0;
+      case PointField::INT8:
+        return read_as<std::int8_t>(p);
+      case PointField::UINT8:
+        return read_as<std::uint8_t>(p);
+      case PointField::INT16:
+        return read_as<std::int16_t>(p);
+      case PointField::UINT16:
+        return read_as<std::uint16_t>(p);
+      case PointField::INT32:
+        return read_as<std::int32_t>(p);
+      case PointField::UINT32:
+        return read_as<std::uint32_t>(p);
+      case PointField::FLOAT32:
+        return read_as<float>(p);
+      case PointField::FLOAT64:
+        return read_as<double>(p);
+      default:
+        return 0.0;
     }
   }
 };
@@ -72,7 +90,8 @@ FieldReader field_reader(const sensor_msgs::PointCloud2& msg, const std::string&
   if (f == nullptr) return r;
   const std::size_t size = datatype_size(f->datatype);
   if (size == 0) {
-    throw FileError(path, where + ": PointCloud2 field '" + name + "' has unknown datatype " + std::to_string(f->datatype));
+    throw FileError(path,
+                    where + ": PointCloud2 field '" + name + "' has unknown datatype " + std::to_string(f->datatype));
   }
   if (f->offset + size > msg.point_step) {
     throw FileError(path, where + ": PointCloud2 field '" + name + "' (offset " + std::to_string(f->offset) +
@@ -112,7 +131,8 @@ LidarScan decode_point_cloud(const sensor_msgs::PointCloud2& msg, const std::str
   if (!x.present || !y.present || !z.present) {
     std::string names;
     for (const PointField& f : msg.fields) names += (names.empty() ? "" : ", ") + f.name;
-    throw FileError(path, where + ": PointCloud2 without x, y, z fields (it has: " + (names.empty() ? "none" : names) + ")");
+    throw FileError(path,
+                    where + ": PointCloud2 without x, y, z fields (it has: " + (names.empty() ? "none" : names) + ")");
   }
   const FieldReader intensity = field_reader(msg, "intensity", path, where);
   const FieldReader ring = field_reader(msg, "ring", path, where);
@@ -174,18 +194,22 @@ std::vector<std::string> unused_cloud_fields(const sensor_msgs::PointCloud2& msg
 CameraFrame decode_image(const sensor_msgs::Image& msg, const std::string& path, const std::string& where) {
   const std::string& e = msg.encoding;
   std::size_t channels = 0, bytes = 1;
-  if (e == "mono8" || e == "8UC1") channels = 1;
-  else if (e == "mono16" || e == "16UC1") channels = 1, bytes = 2;
-  else if (e == "rgb8" || e == "bgr8" || e == "8UC3") channels = 3;
-  else if (e == "rgba8" || e == "bgra8" || e == "8UC4") channels = 4;
+  if (e == "mono8" || e == "8UC1")
+    channels = 1;
+  else if (e == "mono16" || e == "16UC1")
+    channels = 1, bytes = 2;
+  else if (e == "rgb8" || e == "bgr8" || e == "8UC3")
+    channels = 3;
+  else if (e == "rgba8" || e == "bgra8" || e == "8UC4")
+    channels = 4;
   else {
     throw FileError(path, where + ": image encoding '" + e +
                               "' is not supported (mono8, mono16, rgb8, bgr8, rgba8, bgra8, 8UC1, 16UC1, 8UC3, 8UC4)");
   }
   const std::size_t w = msg.width, h = msg.height, step = msg.step;
   if (w == 0 || h == 0 || step < w * channels * bytes || step * h > msg.data.size()) {
-    throw FileError(path, where + ": image of " + std::to_string(w) + " x " + std::to_string(h) + " " + e +
-                              ", step " + std::to_string(step) + " does not fit its " + std::to_string(msg.data.size()) +
+    throw FileError(path, where + ": image of " + std::to_string(w) + " x " + std::to_string(h) + " " + e + ", step " +
+                              std::to_string(step) + " does not fit its " + std::to_string(msg.data.size()) +
                               " data bytes");
   }
   const bool rgb_order = e == "rgb8" || e == "rgba8";  // 8UC3 / 8UC4 are taken as OpenCV's BGR

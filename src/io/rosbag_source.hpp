@@ -28,7 +28,7 @@ struct BagMessageRef {
 struct BagSource {
   std::string path;
   std::string lidar_topic, camera_topic;
-  bool camera_compressed = false;  ///< sensor_msgs/CompressedImage rather than sensor_msgs/Image
+  bool camera_compressed = false;            ///< sensor_msgs/CompressedImage rather than sensor_msgs/Image
   std::vector<BagMessageRef> lidar, camera;  ///< parallel to DatasetContents::lidar / camera
   // Scans and images are read through one open bag; rosbag::Bag is not thread-safe.
   mutable std::mutex mutex;

@@ -111,7 +111,8 @@ SensorsInfo read_sensors_yaml(const std::string& path) {
     c.fx = v[0], c.fy = v[1], c.cx = v[2], c.cy = v[3];
     std::string model = "radial-tangential";
     m.read("distortion_model", model);
-    if (model != "radial-tangential") m.fail("distortion_model", "only radial-tangential is supported, got '" + model + "'");
+    if (model != "radial-tangential")
+      m.fail("distortion_model", "only radial-tangential is supported, got '" + model + "'");
     if (m.has("distortion_coefficients")) {
       m.read("distortion_coefficients", v);
       if (v.size() != 4) m.fail("distortion_coefficients", "expected [k1, k2, p1, p2]");
@@ -168,8 +169,8 @@ void write_sensors_yaml(const std::string& path, const SensorsInfo& s) {
   if (s.camera) {
     const CameraInfo& c = *s.camera;
     out << "cam0:\n  rate_hz: " << num(c.rate_hz) << "\n  T_body_sensor: " << pose_text(c.T_body_sensor)
-        << "\n  resolution: [" << c.width << ", " << c.height << "]\n  intrinsics: [" << num(c.fx) << ", "
-        << num(c.fy) << ", " << num(c.cx) << ", " << num(c.cy)
+        << "\n  resolution: [" << c.width << ", " << c.height << "]\n  intrinsics: [" << num(c.fx) << ", " << num(c.fy)
+        << ", " << num(c.cx) << ", " << num(c.cy)
         << "]  # fx, fy, cx, cy\n  distortion_model: radial-tangential\n  distortion_coefficients: ["
         << num(c.distortion[0]) << ", " << num(c.distortion[1]) << ", " << num(c.distortion[2]) << ", "
         << num(c.distortion[3]) << "]  # k1, k2, p1, p2\n  line_delay: " << num(c.line_delay) << "  # s per row\n";

@@ -37,8 +37,9 @@ std::vector<TableRow> parse_numeric_table(std::string_view text, const std::stri
       double value = 0.0;
       const auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), value);
       if (ec != std::errc() || ptr != field.data() + field.size()) {
-        throw ParseError(source, line_number, "field " + std::to_string(row.values.size() + 1) + " '" +
-                                                  std::string(field) + "' is not a number");
+        throw ParseError(
+            source, line_number,
+            "field " + std::to_string(row.values.size() + 1) + " '" + std::string(field) + "' is not a number");
       }
       if (!std::isfinite(value)) {
         throw ParseError(source, line_number, "field " + std::to_string(row.values.size() + 1) + " is not finite");

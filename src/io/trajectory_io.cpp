@@ -38,9 +38,9 @@ Eigen::Matrix<double, 3, 4> kitti_matrix(const std::vector<double>& v, const std
   const Eigen::Matrix3d R = T.leftCols<3>();
   const double orthogonality = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (!(orthogonality < 1e-2) || !(R.determinant() > 0.0)) {
-    throw ParseError(source, line, "the 3x3 block is not a rotation matrix (|R^T R - I| = " +
-                                       std::to_string(orthogonality) + ", det = " + std::to_string(R.determinant()) +
-                                       ")");
+    throw ParseError(source, line,
+                     "the 3x3 block is not a rotation matrix (|R^T R - I| = " + std::to_string(orthogonality) +
+                         ", det = " + std::to_string(R.determinant()) + ")");
   }
   return T;
 }

@@ -50,13 +50,16 @@ CameraInfo read_camera_txt(const std::string& path) {
   std::string model, none;
   std::vector<double> p = line_numbers(l1, path, 1, model);
   const std::vector<double> size = line_numbers(l2, path, 2, none);
-  if (size.size() != 2 || !none.empty() || size[0] < 1 || size[1] < 1) throw ParseError(path, 2, "expected 'width height'");
+  if (size.size() != 2 || !none.empty() || size[0] < 1 || size[1] < 1)
+    throw ParseError(path, 2, "expected 'width height'");
   const bool pinhole = (model.empty() || model == "Pinhole" || model == "FOV") && (p.size() == 4 || p.size() == 5) &&
                        (p.size() == 4 || p[4] == 0.0);
   const bool radtan = (model.empty() || model == "RadTan") && p.size() == 8;
   if (!pinhole && !radtan) {
-    throw ParseError(path, 1, "calibration '" + l1 + "' is not read: only Pinhole, RadTan (8 numbers) and FOV with "
-                              "omega = 0 map to the pinhole + radial-tangential CameraInfo");
+    throw ParseError(path, 1,
+                     "calibration '" + l1 +
+                         "' is not read: only Pinhole, RadTan (8 numbers) and FOV with "
+                         "omega = 0 map to the pinhole + radial-tangential CameraInfo");
   }
   CameraInfo cam;
   cam.width = static_cast<int>(size[0]);
@@ -77,8 +80,8 @@ std::map<std::size_t, Time> read_frame_times(const std::string& path) {
   double previous = 0.0;
   for (const TableRow& row : parse_numeric_table(text, path)) {
     if (row.values.size() != 2 && row.values.size() != 3) {
-      throw ParseError(path, row.line, "expected 'id time [exposure_ms]', got " + std::to_string(row.values.size()) +
-                                           " columns");
+      throw ParseError(path, row.line,
+                       "expected 'id time [exposure_ms]', got " + std::to_string(row.values.size()) + " columns");
     }
     const long long id = parse_integer_field(row.first, path, row.line);
     if (id < 0) throw ParseError(path, row.line, "negative frame id");

@@ -79,11 +79,13 @@ CameraInfo kinect_camera(const std::string& name, const std::string& rgb_list, s
     cam.fx = 535.4, cam.fy = 539.2, cam.cx = 320.1, cam.cy = 247.6;
   } else if (has("freiburg1", "fr1") || has("freiburg2", "fr2")) {
     cam.fx = 525.0, cam.fy = 525.0, cam.cx = 319.5, cam.cy = 239.5;
-    notes.push_back(rgb_list + ": freiburg 1/2 camera: TUM's ROS default intrinsics (525, 525, 319.5, 239.5), "
-                               "no distortion; its calibrated model (with k3) needs a camera.yaml");
+    notes.push_back(rgb_list +
+                    ": freiburg 1/2 camera: TUM's ROS default intrinsics (525, 525, 319.5, 239.5), "
+                    "no distortion; its calibrated model (with k3) needs a camera.yaml");
   } else {
-    throw FileError(rgb_list, "cannot tell freiburg 1, 2 or 3 from the '# file:' line or the folder name, and "
-                              "there is no camera.yaml or sensors.yaml beside it for the intrinsics");
+    throw FileError(rgb_list,
+                    "cannot tell freiburg 1, 2 or 3 from the '# file:' line or the folder name, and "
+                    "there is no camera.yaml or sensors.yaml beside it for the intrinsics");
   }
   cam.rate_hz = 30.0;
   return cam;

@@ -7,8 +7,7 @@ namespace fednav::lidar {
 
 void AdaptiveThreshold::update(const SE3& T_predicted_estimated, double motion) {
   if (!(motion >= config_.min_motion)) return;
-  const double e = T_predicted_estimated.rotation().angle() * max_range_ +
-                   T_predicted_estimated.translation().norm();
+  const double e = T_predicted_estimated.rotation().angle() * max_range_ + T_predicted_estimated.translation().norm();
   if (!std::isfinite(e)) return;
   sum_squares_ += e * e;
   ++count_;

@@ -57,8 +57,8 @@ std::optional<double> sweep_span(const LidarScan& scan) {
 
 // The scan prepared for registration: the guess and the de-skewed, subsampled points.
 struct PreparedScan {
-  double dt = 0.0;                      // s since the previous scan (0 at the first)
-  SE3 T_predicted;                      // the guess
+  double dt = 0.0;  // s since the previous scan (0 at the first)
+  SE3 T_predicted;  // the guess
   Vector6d sweep_twist = Vector6d::Zero();
   double search_distance = 0.0;         // m, the prediction's 3σ displacement at typical range
   std::vector<Eigen::Vector3d> frame;   // what enters the map (body frame)
@@ -73,14 +73,14 @@ struct Odometry::Impl {
   SE3 T_world_body0;
   VoxelMap map;
   AdaptiveThreshold threshold;
-  bool started = false;       // a scan has been processed
-  bool lost = false;          // the last scan with points failed to register
+  bool started = false;  // a scan has been processed
+  bool lost = false;     // the last scan with points failed to register
   Time last_time = 0.0;
-  SE3 last_pose;              // T_world_body at last_time
+  SE3 last_pose;  // T_world_body at last_time
   Time last_registered_time = 0.0;
   Vector6d twist = Vector6d::Zero();  // body twist per second, for the constant-velocity model
-  double span = 0.0;          // time span of the last sweep with points (s)
-  SE3 last_map_pose;          // T_world_body of the last scan added to the map
+  double span = 0.0;                  // time span of the last sweep with points (s)
+  SE3 last_map_pose;                  // T_world_body of the last scan added to the map
 
   Impl(const OdometryConfig& c, const SE3& T_bl, const SE3& T0)
       : config(c), T_body_lidar(T_bl), T_world_body0(T0), map(c.map), threshold(c.threshold, c.max_range) {}
@@ -188,8 +188,9 @@ bool Odometry::Impl::register_to_map(const PreparedScan& scan, OdometryResult& r
     }
   }
   if (!reg) {
-    const double wide = std::clamp(std::max(scan.search_distance, 2.0 * tracking_distance),
-                                   config.relocalisation.min_search_distance, config.relocalisation.max_search_distance);
+    const double wide =
+        std::clamp(std::max(scan.search_distance, 2.0 * tracking_distance), config.relocalisation.min_search_distance,
+                   config.relocalisation.max_search_distance);
     Relocalisation found = relocalise(scan.source, map, scan.T_predicted, wide, tracking_distance, config);
     if (!found.result || !accepted(*found.result)) {
       why += (why.empty() ? "" : "; ") + found.failure;
@@ -334,13 +335,20 @@ OdometryResult Odometry::process(const LidarScan& scan, const MotionPrediction& 
 
 const char* to_string(OdometryOutcome outcome) {
   switch (outcome) {
-    case OdometryOutcome::kTracked: return "tracked";
-    case OdometryOutcome::kMapInitialised: return "map initialised";
-    case OdometryOutcome::kRelocalised: return "relocalised";
-    case OdometryOutcome::kRelocalisedGlobal: return "relocalised globally";
-    case OdometryOutcome::kTooFewPoints: return "too few points";
-    case OdometryOutcome::kNotAfterPrevious: return "not after the previous scan";
-    case OdometryOutcome::kFailed: return "failed";
+    case OdometryOutcome::kTracked:
+      return "tracked";
+    case OdometryOutcome::kMapInitialised:
+      return "map initialised";
+    case OdometryOutcome::kRelocalised:
+      return "relocalised";
+    case OdometryOutcome::kRelocalisedGlobal:
+      return "relocalised globally";
+    case OdometryOutcome::kTooFewPoints:
+      return "too few points";
+    case OdometryOutcome::kNotAfterPrevious:
+      return "not after the previous scan";
+    case OdometryOutcome::kFailed:
+      return "failed";
   }
   return "?";
 }

@@ -21,8 +21,8 @@ std::optional<SE3> coarse_search(const std::vector<Eigen::Vector3d>& source, con
   icp.final_correspondence_distance = final_distance;
   icp.kernel = registration::RobustKernel::geman_mcclure;
   icp.kernel_scale = 0.5 * final_distance;
-  icp.min_close_fitness = 0.0;      // judged below, by the scan-to-map registration
-  icp.fail_on_degenerate = false;   // a corridor is held along its axis by the scan-to-map stage
+  icp.min_close_fitness = 0.0;     // judged below, by the scan-to-map registration
+  icp.fail_on_degenerate = false;  // a corridor is held along its axis by the scan-to-map stage
   const registration::RegistrationResult r = registration::icp(source, target, guess, icp);
   if (r.failure == registration::Failure::too_few_points || r.failure == registration::Failure::no_overlap)
     return std::nullopt;

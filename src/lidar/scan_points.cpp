@@ -11,7 +11,8 @@ namespace fednav::lidar {
 
 TimedPoints scan_points(const LidarScan& scan, double min_range, double max_range) {
   if (!(min_range <= max_range)) {
-    throw Error("scan_points: min_range " + std::to_string(min_range) + " exceeds max_range " + std::to_string(max_range));
+    throw Error("scan_points: min_range " + std::to_string(min_range) + " exceeds max_range " +
+                std::to_string(max_range));
   }
   TimedPoints out;
   out.points.reserve(scan.points.size());

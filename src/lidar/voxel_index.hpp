@@ -21,7 +21,8 @@ struct VoxelKey {
 /// The voxel of p for voxels of edge 1 / inv_size (floor per axis). The caller keeps p within
 /// ±2·10⁹ voxels (points are range-filtered before they get here).
 [[nodiscard]] inline VoxelKey voxel_key(const Eigen::Vector3d& p, double inv_size) {
-  return {static_cast<std::int32_t>(std::floor(p.x() * inv_size)), static_cast<std::int32_t>(std::floor(p.y() * inv_size)),
+  return {static_cast<std::int32_t>(std::floor(p.x() * inv_size)),
+          static_cast<std::int32_t>(std::floor(p.y() * inv_size)),
           static_cast<std::int32_t>(std::floor(p.z() * inv_size))};
 }
 

@@ -44,7 +44,8 @@ struct VoxelMap::Impl {
     v.normal.setZero();
     if (v.count < config.min_plane_points) return;
     const cloud::PlaneFit fit = cloud::fit_plane(v.sum_outer, v.sum, static_cast<std::size_t>(v.count));
-    if (fit.normal.isZero() || fit.curvature > config.max_plane_curvature || fit.planarity < config.min_plane_planarity) {
+    if (fit.normal.isZero() || fit.curvature > config.max_plane_curvature ||
+        fit.planarity < config.min_plane_planarity) {
       return;
     }
     v.planar = true;
@@ -63,9 +64,11 @@ VoxelMap::VoxelMap(const VoxelMapConfig& config) : impl_(std::make_unique<Impl>(
     throw Error("VoxelMap: voxel_size must be a positive finite number, got " + std::to_string(config.voxel_size));
   }
   if (config.max_points_per_voxel < 1) {
-    throw Error("VoxelMap: max_points_per_voxel must be at least 1, got " + std::to_string(config.max_points_per_voxel));
+    throw Error("VoxelMap: max_points_per_voxel must be at least 1, got " +
+                std::to_string(config.max_points_per_voxel));
   }
-  if (config.neighbor_plane_points != 0 && (config.neighbor_plane_points < 3 || config.neighbor_plane_points > kMaxNeighbors)) {
+  if (config.neighbor_plane_points != 0 &&
+      (config.neighbor_plane_points < 3 || config.neighbor_plane_points > kMaxNeighbors)) {
     throw Error("VoxelMap: neighbor_plane_points must be 0 or in [3, " + std::to_string(kMaxNeighbors) + "], got " +
                 std::to_string(config.neighbor_plane_points));
   }

@@ -32,9 +32,7 @@ struct Range {
   double hi = std::numeric_limits<double>::infinity();
   bool lo_open = false;
   bool hi_open = false;
-  [[nodiscard]] bool contains(double x) const {
-    return (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi);
-  }
+  [[nodiscard]] bool contains(double x) const { return (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi); }
 };
 inline Range at_least(double lo) { return {lo, std::numeric_limits<double>::infinity(), false, false}; }
 inline Range above(double lo) { return {lo, std::numeric_limits<double>::infinity(), true, false}; }
@@ -57,9 +55,9 @@ struct Note {
 template <class E>
 struct EnumNames;
 
-#define FEDNAV_ENUM_NAMES(E, ...)                                        \
-  template <>                                                            \
-  struct EnumNames<E> {                                                  \
+#define FEDNAV_ENUM_NAMES(E, ...)                                                  \
+  template <>                                                                      \
+  struct EnumNames<E> {                                                            \
     static std::vector<std::pair<E, std::string>> list() { return {__VA_ARGS__}; } \
   }
 
@@ -69,7 +67,8 @@ FEDNAV_ENUM_NAMES(fusion::MainFilterMode, {fusion::MainFilterMode::kPaperWls, "p
                   {fusion::MainFilterMode::kAdaptive, "adaptive"},
                   {fusion::MainFilterMode::kCentralized, "centralized"});
 FEDNAV_ENUM_NAMES(ins::ErrorModelKind, {ins::ErrorModelKind::k12, "12-state"}, {ins::ErrorModelKind::k15, "15-state"});
-FEDNAV_ENUM_NAMES(ins::GravityModel, {ins::GravityModel::kConstant, "constant"}, {ins::GravityModel::kNormal, "normal"});
+FEDNAV_ENUM_NAMES(ins::GravityModel, {ins::GravityModel::kConstant, "constant"},
+                  {ins::GravityModel::kNormal, "normal"});
 FEDNAV_ENUM_NAMES(fusion::LidarDriftModel, {fusion::LidarDriftModel::kTimeGaussMarkov, "time-gauss-markov"},
                   {fusion::LidarDriftModel::kDistanceWalk, "distance-walk"});
 FEDNAV_ENUM_NAMES(fusion::DegeneracyHandling, {fusion::DegeneracyHandling::kDrop, "drop"},

@@ -255,9 +255,12 @@ class YamlReader {
   void read(const std::string& path, const YAML::Node& node, T& field) const {
     if constexpr (std::is_same_v<T, bool>) {
       const std::string text = scalar(path, node, "true or false");
-      if (text == "true" || text == "True") field = true;
-      else if (text == "false" || text == "False") field = false;
-      else fail(path, "expected true or false, got '" + text + "'");
+      if (text == "true" || text == "True")
+        field = true;
+      else if (text == "false" || text == "False")
+        field = false;
+      else
+        fail(path, "expected true or false, got '" + text + "'");
     } else if constexpr (std::is_enum_v<T>) {
       read_enum(path, scalar(path, node, "a name"), field);
     } else if constexpr (std::is_arithmetic_v<T>) {

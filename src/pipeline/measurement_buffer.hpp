@@ -9,8 +9,8 @@
 #include <fednav/core/time.hpp>
 
 #include <cstdint>
-#include <optional>
 #include <map>
+#include <optional>
 #include <utility>
 #include <variant>
 #include <vector>

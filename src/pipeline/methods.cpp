@@ -8,22 +8,32 @@ namespace fednav::pipeline {
 
 std::string to_string(Method method) {
   switch (method) {
-    case Method::kIns: return "ins";
-    case Method::kLidar: return "lidar";
-    case Method::kVisual: return "visual";
-    case Method::kVisualOrb: return "visual-orb";
-    case Method::kLidarIns: return "lidar-ins";
-    case Method::kFederated: return "federated";
-    case Method::kFederatedClassic: return "federated-classic";
-    case Method::kFederatedAdaptive: return "federated-adaptive";
-    case Method::kCentralized: return "centralized";
+    case Method::kIns:
+      return "ins";
+    case Method::kLidar:
+      return "lidar";
+    case Method::kVisual:
+      return "visual";
+    case Method::kVisualOrb:
+      return "visual-orb";
+    case Method::kLidarIns:
+      return "lidar-ins";
+    case Method::kFederated:
+      return "federated";
+    case Method::kFederatedClassic:
+      return "federated-classic";
+    case Method::kFederatedAdaptive:
+      return "federated-adaptive";
+    case Method::kCentralized:
+      return "centralized";
   }
   return "unknown";
 }
 
 std::vector<Method> all_methods() {
-  return {Method::kIns,      Method::kLidar,     Method::kVisual,           Method::kVisualOrb,          Method::kLidarIns,
-          Method::kFederated, Method::kFederatedClassic, Method::kFederatedAdaptive, Method::kCentralized};
+  return {Method::kIns,        Method::kLidar,     Method::kVisual,           Method::kVisualOrb,
+          Method::kLidarIns,   Method::kFederated, Method::kFederatedClassic, Method::kFederatedAdaptive,
+          Method::kCentralized};
 }
 
 std::vector<Method> parse_methods(const std::string& list) {
@@ -46,9 +56,7 @@ std::vector<Method> parse_methods(const std::string& list) {
   return methods;
 }
 
-bool needs_lidar(Method method) {
-  return method == Method::kLidar || method == Method::kLidarIns;
-}
+bool needs_lidar(Method method) { return method == Method::kLidar || method == Method::kLidarIns; }
 
 bool needs_camera(Method method) { return method == Method::kVisual || method == Method::kVisualOrb; }
 

@@ -18,21 +18,30 @@ namespace fednav::pipeline {
 
 const char* to_string(Sensor sensor) {
   switch (sensor) {
-    case Sensor::kImu: return "imu";
-    case Sensor::kLidar: return "lidar";
-    case Sensor::kCamera: return "camera";
+    case Sensor::kImu:
+      return "imu";
+    case Sensor::kLidar:
+      return "lidar";
+    case Sensor::kCamera:
+      return "camera";
   }
   return "?";
 }
 
 const char* to_string(SensorState state) {
   switch (state) {
-    case SensorState::kUnused: return "unused";
-    case SensorState::kWaiting: return "waiting";
-    case SensorState::kHealthy: return "healthy";
-    case SensorState::kSilent: return "silent";
-    case SensorState::kLost: return "lost";
-    case SensorState::kExcluded: return "excluded";
+    case SensorState::kUnused:
+      return "unused";
+    case SensorState::kWaiting:
+      return "waiting";
+    case SensorState::kHealthy:
+      return "healthy";
+    case SensorState::kSilent:
+      return "silent";
+    case SensorState::kLost:
+      return "lost";
+    case SensorState::kExcluded:
+      return "excluded";
   }
   return "?";
 }
@@ -89,13 +98,13 @@ struct Navigator::Impl {
   std::function<void(const NavigatorOutput&)> on_output;
   NavigatorOutput latest;
   NavigatorStats stats;
-  std::array<bool, 3> lost{};              // the front end could not use its latest data
-  Time now = 0.0;                          // latest processed time
+  std::array<bool, 3> lost{};                           // the front end could not use its latest data
+  Time now = 0.0;                                       // latest processed time
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();  // of the alignment, for the open-loop prior
   std::optional<ImuSample> last_imu;
-  std::optional<Time> last_nonholonomic;   // INS time of the last non-holonomic update
-  SO3 R_gyro;                              // body rotation integrated since the previous image
-  std::optional<SO3> R_nav_cam_previous;   // fused camera attitude at the previous image
+  std::optional<Time> last_nonholonomic;                            // INS time of the last non-holonomic update
+  SO3 R_gyro;                                                       // body rotation integrated since the previous image
+  std::optional<SO3> R_nav_cam_previous;                            // fused camera attitude at the previous image
   std::optional<lidar::OdometryResult> last_lidar, previous_lidar;  // metric reference without fusion
   struct ScanAnchor {
     SE3 T_odometry;            // the odometry's pose at the last scan
@@ -192,7 +201,8 @@ void Navigator::Impl::process_imu(const ImuSample& sample) {
   if (!filter) return;
   if (!filter->add_imu(sample).ok()) ++h.refused;
   const Time t = filter->ins_state().time;
-  if (config.nonholonomic_rate > 0.0 && (!last_nonholonomic || t - *last_nonholonomic >= 1.0 / config.nonholonomic_rate)) {
+  if (config.nonholonomic_rate > 0.0 &&
+      (!last_nonholonomic || t - *last_nonholonomic >= 1.0 / config.nonholonomic_rate)) {
     (void)filter->add_nonholonomic(t);
     last_nonholonomic = t;
   }
@@ -410,8 +420,6 @@ const SensorHealth& Navigator::health(Sensor sensor) const { return impl_->lates
 const NavigatorStats& Navigator::stats() const { return impl_->stats; }
 const NavigatorConfig& Navigator::config() const { return impl_->config; }
 const fusion::FederatedNavigator* Navigator::filter() const { return impl_->filter.get(); }
-std::optional<double> Navigator::visual_scale() const {
-  return impl_->visual ? impl_->visual->scale() : std::nullopt;
-}
+std::optional<double> Navigator::visual_scale() const { return impl_->visual ? impl_->visual->scale() : std::nullopt; }
 
 }  // namespace fednav::pipeline

@@ -67,30 +67,48 @@ struct Canvas {
 
 std::array<std::uint8_t, 3> method_colour(Method method) {
   switch (method) {
-    case Method::kIns: return {160, 160, 160};
-    case Method::kLidar: return {0, 110, 230};
-    case Method::kVisual: return {230, 140, 0};
-    case Method::kVisualOrb: return {200, 180, 0};
-    case Method::kLidarIns: return {0, 170, 200};
-    case Method::kFederated: return {220, 0, 0};
-    case Method::kFederatedClassic: return {170, 0, 170};
-    case Method::kFederatedAdaptive: return {120, 60, 0};
-    case Method::kCentralized: return {0, 160, 0};
+    case Method::kIns:
+      return {160, 160, 160};
+    case Method::kLidar:
+      return {0, 110, 230};
+    case Method::kVisual:
+      return {230, 140, 0};
+    case Method::kVisualOrb:
+      return {200, 180, 0};
+    case Method::kLidarIns:
+      return {0, 170, 200};
+    case Method::kFederated:
+      return {220, 0, 0};
+    case Method::kFederatedClassic:
+      return {170, 0, 170};
+    case Method::kFederatedAdaptive:
+      return {120, 60, 0};
+    case Method::kCentralized:
+      return {0, 160, 0};
   }
   return {0, 0, 0};
 }
 
 std::string method_colour_name(Method method) {
   switch (method) {
-    case Method::kIns: return "grey";
-    case Method::kLidar: return "blue";
-    case Method::kVisual: return "orange";
-    case Method::kVisualOrb: return "yellow";
-    case Method::kLidarIns: return "cyan";
-    case Method::kFederated: return "red";
-    case Method::kFederatedClassic: return "purple";
-    case Method::kFederatedAdaptive: return "brown";
-    case Method::kCentralized: return "green";
+    case Method::kIns:
+      return "grey";
+    case Method::kLidar:
+      return "blue";
+    case Method::kVisual:
+      return "orange";
+    case Method::kVisualOrb:
+      return "yellow";
+    case Method::kLidarIns:
+      return "cyan";
+    case Method::kFederated:
+      return "red";
+    case Method::kFederatedClassic:
+      return "purple";
+    case Method::kFederatedAdaptive:
+      return "brown";
+    case Method::kCentralized:
+      return "green";
   }
   return "black";
 }
@@ -135,7 +153,8 @@ io::Image8 plot_trajectories(const std::vector<NavState>& groundtruth, const Run
   double lo_x = std::numeric_limits<double>::max(), lo_y = lo_x, hi_x = -lo_x, hi_y = -lo_x;
   for (const NavState& s : groundtruth) {
     const Eigen::Vector3d p = s.T_world_body.translation();
-    lo_x = std::min(lo_x, p.x()), hi_x = std::max(hi_x, p.x()), lo_y = std::min(lo_y, p.y()), hi_y = std::max(hi_y, p.y());
+    lo_x = std::min(lo_x, p.x()), hi_x = std::max(hi_x, p.x()), lo_y = std::min(lo_y, p.y()),
+    hi_y = std::max(hi_y, p.y());
   }
   if (groundtruth.empty()) lo_x = lo_y = -1, hi_x = hi_y = 1;
   const double pad = 2.0;  // m around the ground truth; estimates beyond it are clipped
@@ -144,15 +163,18 @@ io::Image8 plot_trajectories(const std::vector<NavState>& groundtruth, const Run
   canvas.scale = (size - 2 * canvas.margin) / std::max(hi_x - lo_x + 2 * pad, hi_y - lo_y + 2 * pad);
   const std::array<std::uint8_t, 3> grid{225, 225, 225};
   for (double x = std::floor(canvas.min_x); x < canvas.min_x + size / canvas.scale; x += 1.0)
-    canvas.line(canvas.pixel({x, canvas.min_y - 50, 0}), canvas.pixel({x, canvas.min_y + 50 + size / canvas.scale, 0}), grid);
+    canvas.line(canvas.pixel({x, canvas.min_y - 50, 0}), canvas.pixel({x, canvas.min_y + 50 + size / canvas.scale, 0}),
+                grid);
   for (double y = std::floor(canvas.min_y); y < canvas.min_y + size / canvas.scale; y += 1.0)
-    canvas.line(canvas.pixel({canvas.min_x - 50, y, 0}), canvas.pixel({canvas.min_x + 50 + size / canvas.scale, y, 0}), grid);
+    canvas.line(canvas.pixel({canvas.min_x - 50, y, 0}), canvas.pixel({canvas.min_x + 50 + size / canvas.scale, y, 0}),
+                grid);
   for (Method method : methods) {
     const MethodRun* m = find(result, method);
     if (!m || !m->ran) continue;
     const auto& poses = m->trajectory.poses();
     for (std::size_t i = 1; i < poses.size(); ++i)
-      canvas.line(canvas.pixel(poses[i - 1].translation()), canvas.pixel(poses[i].translation()), method_colour(method), 2);
+      canvas.line(canvas.pixel(poses[i - 1].translation()), canvas.pixel(poses[i].translation()), method_colour(method),
+                  2);
   }
   for (std::size_t i = 1; i < groundtruth.size(); ++i)
     canvas.line(canvas.pixel(groundtruth[i - 1].T_world_body.translation()),

@@ -2,8 +2,8 @@
 #include <fednav/eval/statistics.hpp>
 #include <fednav/fusion/main_filter.hpp>
 #include <fednav/io/trajectory_io.hpp>
-#include <fednav/pipeline/initial_state.hpp>
 #include <fednav/pipeline/config_yaml.hpp>
+#include <fednav/pipeline/initial_state.hpp>
 #include <fednav/pipeline/run.hpp>
 
 #include "config_json.hpp"
@@ -20,10 +20,14 @@ namespace {
 
 fusion::MainFilterMode filter_mode(Method method, const RunConfig& config) {
   switch (method) {
-    case Method::kFederated: return fusion::parse_main_filter_mode(config.federated_mode);
-    case Method::kFederatedAdaptive: return fusion::MainFilterMode::kAdaptive;
-    case Method::kCentralized: return fusion::MainFilterMode::kCentralized;
-    default: return fusion::MainFilterMode::kClassic;  // classic, and lidar-ins (one sub-filter: β = 1)
+    case Method::kFederated:
+      return fusion::parse_main_filter_mode(config.federated_mode);
+    case Method::kFederatedAdaptive:
+      return fusion::MainFilterMode::kAdaptive;
+    case Method::kCentralized:
+      return fusion::MainFilterMode::kCentralized;
+    default:
+      return fusion::MainFilterMode::kClassic;  // classic, and lidar-ins (one sub-filter: β = 1)
   }
 }
 
@@ -82,7 +86,8 @@ std::string method_note(const MethodState& m) {
     const auto scale = m.navigator->visual_scale();
     add(fmt::format("{} VO: {} of {} frames tracked, {} segments, scale {}",
                     c.visual_odometry == VisualOdometryKind::kOrb ? "orb" : "direct", st.visual_tracked,
-                    st.visual_frames, st.visual_segments, scale ? fmt::format("{:.4g} m per unit", *scale) : "unknown"));
+                    st.visual_frames, st.visual_segments,
+                    scale ? fmt::format("{:.4g} m per unit", *scale) : "unknown"));
   }
   return note;
 }
@@ -213,13 +218,14 @@ RunResult run(const io::Dataset& dataset, const RunConfig& config, const StagePr
   const bool have_lidar = dataset.sensors().lidar && !dataset.lidar_index().empty();
   const bool have_camera = dataset.sensors().camera && !dataset.camera_index().empty();
   result.duration = dataset_duration(dataset);
-  result.notes.push_back(fmt::format("start at t = {:.3f} s after a still window of {:.1f} s; heading from {}, "
-                                     "position from {}",
-                                     init.state.time, init.still_window.duration(), init.heading_source,
-                                     init.position_source));
+  result.notes.push_back(
+      fmt::format("start at t = {:.3f} s after a still window of {:.1f} s; heading from {}, "
+                  "position from {}",
+                  init.state.time, init.still_window.duration(), init.heading_source, init.position_source));
   if (!have_imu) result.notes.push_back("no IMU samples: inertial methods skipped, the odometries run alone");
   if (!have_lidar) result.notes.push_back("no LiDAR scans: LiDAR methods skipped, filters run without sub-filter 1");
-  if (!have_camera) result.notes.push_back("no camera frames: visual methods skipped, filters run without sub-filter 2");
+  if (!have_camera)
+    result.notes.push_back("no camera frames: visual methods skipped, filters run without sub-filter 2");
   if (dataset.groundtruth().empty()) result.notes.push_back("no ground truth: trajectories only, no error figures");
 
   RunConfig with_imu_info = config;
@@ -271,8 +277,8 @@ void write_config(const RunConfig& config, const std::string& path) {
 }
 
 nlohmann::json statistics_json(const eval::ErrorStatistics& s) {
-  return {{"mean", s.mean}, {"p95", s.p95}, {"rmse", s.rmse}, {"median", s.median}, {"std", s.std},
-          {"min", s.min},   {"max", s.max}, {"count", s.count}};
+  return {{"mean", s.mean}, {"p95", s.p95}, {"rmse", s.rmse}, {"median", s.median},
+          {"std", s.std},   {"min", s.min}, {"max", s.max},   {"count", s.count}};
 }
 
 }  // namespace
@@ -306,8 +312,11 @@ std::string metrics_json(const RunResult& result) {
     }
     methods[to_string(m.method)] = j;
   }
-  const nlohmann::json out = {{"dataset", result.dataset}, {"duration", result.duration}, {"methods", methods},
-                              {"notes", result.notes}, {"unit", "m, horizontal position error, no alignment"},
+  const nlohmann::json out = {{"dataset", result.dataset},
+                              {"duration", result.duration},
+                              {"methods", methods},
+                              {"notes", result.notes},
+                              {"unit", "m, horizontal position error, no alignment"},
                               {"config", config_json(result.config)}};
   return out.dump(2);
 }

@@ -11,7 +11,9 @@ SE3 scaled(const SE3& T, double scale) { return SE3(T.rotation(), scale * T.tran
 
 VisualFrontEnd::VisualFrontEnd(std::unique_ptr<vision::VisualOdometry> odometry, const SE3& T_body_camera,
                                const VisualFrontEndConfig& config, const SE3& T_nav_body0)
-    : odometry_(std::move(odometry)), T_body_camera_(T_body_camera), config_(config),
+    : odometry_(std::move(odometry)),
+      T_body_camera_(T_body_camera),
+      config_(config),
       T_nav_cam_last_(T_nav_body0 * T_body_camera) {
   if (config.velocity_span < 1) throw Error("visual front end: velocity_span must be at least 1");
   if (!(config.min_scale_path > 0.0)) throw Error("visual front end: min_scale_path must be positive");

@@ -50,26 +50,26 @@ class VisualFrontEnd {
 
  private:
   struct Segment {
-    SE3 T_world_cam_first;              // VO pose at the segment's first frame
-    SE3 T_nav_cam_start;                // where that frame is placed in nav
-    double reference_length = 0.0;      // m
-    double vo_length = 0.0;             // VO units
+    SE3 T_world_cam_first;          // VO pose at the segment's first frame
+    SE3 T_nav_cam_start;            // where that frame is placed in nav
+    double reference_length = 0.0;  // m
+    double vo_length = 0.0;         // VO units
     std::optional<Eigen::Vector3d> last_reference, last_vo;
     Time last_sample = -1e300;
-    std::optional<double> scale;        // fixed scale
+    std::optional<double> scale;  // fixed scale
   };
   void start_segment(const vision::FrameResult& frame);
   void sample_scale(const vision::FrameResult& frame, const std::optional<SE3>& T_nav_body_reference);
   [[nodiscard]] double current_scale() const;
   [[nodiscard]] std::optional<fusion::VisualFix> velocity_fix(const vision::FrameResult& frame,
-                                                             const Eigen::Vector3d& omega_body);
+                                                              const Eigen::Vector3d& omega_body);
 
   std::unique_ptr<vision::VisualOdometry> odometry_;
   SE3 T_body_camera_;
   VisualFrontEndConfig config_;
   std::optional<Segment> segment_;
-  double last_scale_ = 1.0;           // scale of the latest segment that had one
-  SE3 T_nav_cam_last_;                // the latest placed camera pose
+  double last_scale_ = 1.0;  // scale of the latest segment that had one
+  SE3 T_nav_cam_last_;       // the latest placed camera pose
   std::optional<vision::FrameResult> span_start_;
   int span_frames_ = 0;
 };

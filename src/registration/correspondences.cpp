@@ -24,8 +24,9 @@ struct DescriptorAdaptor {
   }
 };
 
-using DescriptorIndex = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, DescriptorAdaptor, float>,
-                                                            DescriptorAdaptor, -1, std::size_t>;
+using DescriptorIndex =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, DescriptorAdaptor, float>,
+                                        DescriptorAdaptor, -1, std::size_t>;
 
 // The nearest and second-nearest rows of `index` to `query`: (index, distance) pairs, distance = ∞
 // when absent.
@@ -85,7 +86,8 @@ std::vector<Correspondence> match_descriptors(const features::Descriptors& sourc
     // Ratio test (Lowe 2004): ambiguous matches, where the runner-up is almost as close, are dropped.
     if (config.ratio < 1.0 && !(nn.d1 < config.ratio * nn.d2)) continue;
     if (config.mutual) {
-      const TwoNearest back = two_nearest(source_index, n_source, target.row(static_cast<Eigen::Index>(nn.first)).data());
+      const TwoNearest back =
+          two_nearest(source_index, n_source, target.row(static_cast<Eigen::Index>(nn.first)).data());
       if (back.first != i) continue;
     }
     matches.push_back({i, nn.first, nn.d1});

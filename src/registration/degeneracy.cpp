@@ -42,9 +42,8 @@ std::string degeneracy_reason(const Degeneracy& d, const DegeneracyThresholds& t
         << d.translation_eigenvalues(0) << " < " << t.min_translation_eigenvalue << ")";
   } else if (!(d.rotation_eigenvalues(2) > 0.0) ||
              d.rotation_eigenvalues(0) < t.min_rotation_ratio * d.rotation_eigenvalues(2)) {
-    out << "degenerate: rotation about (" << d.weakest_rotation.transpose()
-        << ") is not constrained (eigenvalue ratio " << d.rotation_eigenvalues(0) / d.rotation_eigenvalues(2) << " < "
-        << t.min_rotation_ratio << ")";
+    out << "degenerate: rotation about (" << d.weakest_rotation.transpose() << ") is not constrained (eigenvalue ratio "
+        << d.rotation_eigenvalues(0) / d.rotation_eigenvalues(2) << " < " << t.min_rotation_ratio << ")";
   }
   return out.str();
 }

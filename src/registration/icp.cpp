@@ -52,9 +52,9 @@ struct Accumulator {
   Vector6d b = Vector6d::Zero();        // Σ w Jᵀ r
   Matrix6d H_plane = Matrix6d::Zero();  // point-to-plane Σ Jᵀ J (degeneracy), when kept apart from H
   std::size_t count = 0;
-  std::size_t close_count = 0;          // pairs within the final correspondence distance
-  double squared_distance = 0.0;        // Σ ‖T p − q‖²
-  double squared_residual = 0.0;        // Σ w r² of the method's residuals (r scalar or 3-vector)
+  std::size_t close_count = 0;    // pairs within the final correspondence distance
+  double squared_distance = 0.0;  // Σ ‖T p − q‖²
+  double squared_residual = 0.0;  // Σ w r² of the method's residuals (r scalar or 3-vector)
 
   void add(const Accumulator& o) {
     close_count += o.close_count;
@@ -206,8 +206,8 @@ struct Timers {
 
 Accumulator accumulate_all(const std::vector<Eigen::Vector3d>& source, const IcpTarget& target, const SE3& T,
                            double max_distance, double close_distance, bool local, std::size_t stride,
-                           const IcpConfig& config,
-                           std::vector<std::size_t>& partner, std::vector<float>& pair_d2, Timers& timers) {
+                           const IcpConfig& config, std::vector<std::size_t>& partner, std::vector<float>& pair_d2,
+                           Timers& timers) {
   const Eigen::Matrix3d R = T.rotation().matrix();
   const Eigen::Vector3d& t = T.translation();
   const std::size_t n = source.size();
@@ -364,8 +364,8 @@ RegistrationResult icp(const std::vector<Eigen::Vector3d>& source, const IcpTarg
   result.degeneracy = analyse_degeneracy(target.has_normals() ? last.H_plane : last.H, last.count);
   if (!converged) {
     result.failure = Failure::not_converged;
-    result.failure_reason = "not_converged: update still above epsilon after " + std::to_string(config.max_iterations) +
-                            " iterations";
+    result.failure_reason =
+        "not_converged: update still above epsilon after " + std::to_string(config.max_iterations) + " iterations";
     return finish(result);
   }
   if (result.fitness < config.min_fitness) {

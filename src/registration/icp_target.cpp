@@ -27,15 +27,18 @@ using TreeVector = Eigen::Matrix<TreeScalar, 3, 1>;
 struct PointsAdaptor {
   const std::vector<TreeVector>* points;
   [[nodiscard]] std::size_t kdtree_get_point_count() const { return points->size(); }
-  [[nodiscard]] TreeScalar kdtree_get_pt(std::uint32_t i, std::size_t d) const { return (*points)[i][static_cast<int>(d)]; }
+  [[nodiscard]] TreeScalar kdtree_get_pt(std::uint32_t i, std::size_t d) const {
+    return (*points)[i][static_cast<int>(d)];
+  }
   template <class Box>
   bool kdtree_get_bbox(Box& /*unused*/) const {
     return false;
   }
 };
 
-using Index = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<TreeScalar, PointsAdaptor, TreeScalar, std::uint32_t>,
-                                                  PointsAdaptor, 3, std::uint32_t>;
+using Index = nanoflann::KDTreeSingleIndexAdaptor<
+    nanoflann::L2_Simple_Adaptor<TreeScalar, PointsAdaptor, TreeScalar, std::uint32_t>, PointsAdaptor, 3,
+    std::uint32_t>;
 
 // The nearest point strictly closer than a starting bound: nanoflann prunes every branch beyond
 // the current worst distance, so a tight bound skips most of the tree.
@@ -123,8 +126,8 @@ struct IcpTarget::Impl {
 IcpTarget::IcpTarget(std::vector<Eigen::Vector3d> points, std::vector<Eigen::Vector3d> normals)
     : impl_(std::make_unique<Impl>(std::move(points))) {
   if (!normals.empty() && normals.size() != impl_->points.size()) {
-    throw Error("IcpTarget: " + std::to_string(normals.size()) + " normals for " + std::to_string(impl_->points.size()) +
-                " points");
+    throw Error("IcpTarget: " + std::to_string(normals.size()) + " normals for " +
+                std::to_string(impl_->points.size()) + " points");
   }
   impl_->normals = std::move(normals);
 }
@@ -169,7 +172,8 @@ IcpTarget::IcpTarget(const cloud::PointCloud& cloud, int normal_neighbors)
       // The k results hold every point closer than the k-th; the row holds them all but i, or,
       // when a duplicate displaced i from the results, all but the k-th.
       if (result.size() == k && k < pts.size()) {
-        const bool self_found = std::find(indices.begin(), indices.end(), static_cast<std::uint32_t>(i)) != indices.end();
+        const bool self_found =
+            std::find(indices.begin(), indices.end(), static_cast<std::uint32_t>(i)) != indices.end();
         impl_->graph_radius2[i] = static_cast<double>(squared[self_found ? k - 1 : k - 2]) * (1.0 - 1e-5);
       }
     }

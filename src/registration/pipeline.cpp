@@ -4,9 +4,9 @@
 #include <fednav/core/error.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <numeric>
 #include <random>
-#include <chrono>
 #include <string>
 
 namespace fednav::registration {
@@ -14,9 +14,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 // The fine-ICP settings for a method (the ICP methods override the error metric).
 IcpConfig fine_config(const PipelineConfig& config) {
@@ -97,9 +95,9 @@ features::VoxelSiftConfig scaled(features::VoxelSiftConfig config, double scale)
 RegistrationResult register_globally(const cloud::PointCloud& source, const cloud::PointCloud& target,
                                      const std::vector<Eigen::Vector3d>& fine_source, const IcpTarget& prepared,
                                      const PipelineConfig& config, StageTimings& timings) {
-  RegistrationResult result = register_on(
-      [&](const cloud::PointCloud& c) { return features::detect_voxel_sift(c, config.keypoints); }, source, target,
-      fine_source, prepared, config, timings);
+  RegistrationResult result =
+      register_on([&](const cloud::PointCloud& c) { return features::detect_voxel_sift(c, config.keypoints); }, source,
+                  target, fine_source, prepared, config, timings);
   const auto retry = [&](const char* what, const auto& keypoints) {
     if (result.converged || result.failure == Failure::degenerate) return;
     RegistrationResult again = register_on(keypoints, source, target, fine_source, prepared, config, timings);
@@ -232,7 +230,8 @@ RegistrationResult register_keypoints(const features::Keypoints& source_keypoint
 
   // Fig. 2: transform P to P', ICP on the full clouds.
   IcpConfig fine = config.fine_icp;
-  if (small_consensus) fine.min_close_fitness = std::max(fine.min_close_fitness, config.small_consensus_min_close_fitness);
+  if (small_consensus)
+    fine.min_close_fitness = std::max(fine.min_close_fitness, config.small_consensus_min_close_fitness);
   result = icp(source_points, target, T, fine);
   timings.fine_icp = result.timings.fine_icp;
   timings.correspondences = result.timings.correspondences;
@@ -259,8 +258,10 @@ RegistrationResult register_clouds(const cloud::PointCloud& source, const cloud:
   StageTimings timings;
 
   auto stage = Clock::now();
-  const cloud::PointCloud source_ds = config.voxel_size > 0.0 ? cloud::voxel_downsample(source, config.voxel_size) : source;
-  const cloud::PointCloud target_ds = config.voxel_size > 0.0 ? cloud::voxel_downsample(target, config.voxel_size) : target;
+  const cloud::PointCloud source_ds =
+      config.voxel_size > 0.0 ? cloud::voxel_downsample(source, config.voxel_size) : source;
+  const cloud::PointCloud target_ds =
+      config.voxel_size > 0.0 ? cloud::voxel_downsample(target, config.voxel_size) : target;
   timings.downsample = seconds_since(stage);
 
   RegistrationResult result;

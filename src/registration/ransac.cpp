@@ -57,7 +57,8 @@ Score score(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Ve
 
 }  // namespace
 
-std::vector<std::size_t> ransac_inliers(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& tgt,
+std::vector<std::size_t> ransac_inliers(const std::vector<Eigen::Vector3d>& src,
+                                        const std::vector<Eigen::Vector3d>& tgt,
                                         const std::vector<Correspondence>& matches, const SE3& T, double threshold) {
   const double t2 = threshold * threshold;
   const Eigen::Matrix3d R = T.rotation().matrix();
@@ -122,8 +123,8 @@ RegistrationResult ransac_rigid(const std::vector<Eigen::Vector3d>& src, const s
     if (sc.better_than(best)) {
       best = sc;
       best_T = *T;
-      needed = std::min(needed, adaptive_iterations(static_cast<double>(sc.inliers) / static_cast<double>(n),
-                                                    config.confidence));
+      needed = std::min(
+          needed, adaptive_iterations(static_cast<double>(sc.inliers) / static_cast<double>(n), config.confidence));
     }
   }
   result.iterations = drawn;
@@ -159,8 +160,8 @@ RegistrationResult ransac_rigid(const std::vector<Eigen::Vector3d>& src, const s
   if (inliers.size() < config.min_inliers) {
     result.failure = Failure::no_consensus;
     result.failure_reason = "no_consensus: best RANSAC hypothesis has " + std::to_string(inliers.size()) + " of " +
-                            std::to_string(n) + " matches as inliers, at least " +
-                            std::to_string(config.min_inliers) + " needed";
+                            std::to_string(n) + " matches as inliers, at least " + std::to_string(config.min_inliers) +
+                            " needed";
     return result;
   }
   result.converged = true;

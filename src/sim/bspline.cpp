@@ -33,7 +33,8 @@ Eigen::Vector3d UniformBSpline::evaluate(double t, int derivative) const {
   // k-th backward differences of the p+1 control points of this segment, divided by Δ^k.
   std::vector<Eigen::Vector3d> d(control_.begin() + i, control_.begin() + i + p + 1);
   for (int k = 0; k < derivative; ++k) {
-    for (int j = p; j > k; --j) d[static_cast<std::size_t>(j)] = (d[static_cast<std::size_t>(j)] - d[static_cast<std::size_t>(j - 1)]) / dt_;
+    for (int j = p; j > k; --j)
+      d[static_cast<std::size_t>(j)] = (d[static_cast<std::size_t>(j)] - d[static_cast<std::size_t>(j - 1)]) / dt_;
   }
   Eigen::Vector3d value = Eigen::Vector3d::Zero();
   const int q = p - derivative;  // degree of the derivative's basis

@@ -18,7 +18,8 @@ CameraRenderer::CameraRenderer(const World& world, const RayCaster& caster, cons
   grid_h_ = (h + b - 1) / b * b + 1;
   rays_camera_.resize(static_cast<std::size_t>(grid_w_) * grid_h_);
   for (int v = 0; v < grid_h_; ++v)
-    for (int u = 0; u < grid_w_; ++u) rays_camera_[static_cast<std::size_t>(v) * grid_w_ + u] = model_.unproject({u, v}).cast<float>();
+    for (int u = 0; u < grid_w_; ++u)
+      rays_camera_[static_cast<std::size_t>(v) * grid_w_ + u] = model_.unproject({u, v}).cast<float>();
   vignette_.resize(static_cast<std::size_t>(w) * h);
   const double corner = std::hypot(w / 2.0, h / 2.0);
   for (int v = 0; v < h; ++v)
@@ -28,7 +29,8 @@ CameraRenderer::CameraRenderer(const World& world, const RayCaster& caster, cons
     }
   const Eigen::Vector3d l = config_.light_direction.normalized();
   for (const Face& f : world.faces) {
-    face_light_.push_back(static_cast<float>(config_.ambient + (1.0 - config_.ambient) * std::max(0.0, f.normal.dot(l))));
+    face_light_.push_back(
+        static_cast<float>(config_.ambient + (1.0 - config_.ambient) * std::max(0.0, f.normal.dot(l))));
   }
   noise_table_.resize(kNoiseTable);
   for (float& n : noise_table_) n = static_cast<float>(rng_.normal());
@@ -56,7 +58,9 @@ void CameraRenderer::render_radiance(Time t, const std::function<SE3(Time)>& T_w
     const SE3 T = T_world_camera(t + v * c.line_delay);
     rows.push_back({T.rotation().matrix(), T.translation()});
   }
-  const auto pose = [&](int v) -> const RowPose& { return rows[std::min<std::size_t>(rows.size() - 1, static_cast<std::size_t>(v))]; };
+  const auto pose = [&](int v) -> const RowPose& {
+    return rows[std::min<std::size_t>(rows.size() - 1, static_cast<std::size_t>(v))];
+  };
   const auto ray = [&](int u, int v) -> Eigen::Vector3d {
     return pose(v).R * rays_camera_[static_cast<std::size_t>(v) * grid_w_ + u].cast<double>();
   };
@@ -126,8 +130,9 @@ CameraFrame CameraRenderer::render(Time t, const std::function<SE3(Time)>& T_wor
     for (std::size_t i = 0; i < n; ++i) radiance_[i] = static_cast<float>(sum_[i] / samples);
   }
   // Slow exposure changes: two incommensurate sinusoids with per-seed phases.
-  const double exposure = 1.0 + config_.exposure_variation * (0.6 * std::sin(2 * std::numbers::pi * t / 23.0 + phase1_) +
-                                                              0.4 * std::sin(2 * std::numbers::pi * t / 7.3 + phase2_));
+  const double exposure =
+      1.0 + config_.exposure_variation * (0.6 * std::sin(2 * std::numbers::pi * t / 23.0 + phase1_) +
+                                          0.4 * std::sin(2 * std::numbers::pi * t / 7.3 + phase2_));
   const auto gain = static_cast<float>(config_.gain * exposure);
   const auto sigma = static_cast<float>(config_.noise_sigma);
   const std::size_t start = rng_.bits() % kNoiseTable;

@@ -59,7 +59,8 @@ NavState GroundTruth::at(Time t) const {
   state.v_world = Eigen::Vector3d(ds.x(), ds.y(), 0.0);
   state.acceleration_world = Eigen::Vector3d(dds.x(), dds.y(), 0.0);
   const double sr = std::sin(roll), cr = std::cos(roll), sp = std::sin(pitch), cp = std::cos(pitch);
-  state.angular_velocity_body = Eigen::Vector3d(droll - dyaw * sp, dpitch * cr + dyaw * cp * sr, dyaw * cp * cr - dpitch * sr);
+  state.angular_velocity_body =
+      Eigen::Vector3d(droll - dyaw * sp, dpitch * cr + dyaw * cp * sr, dyaw * cp * cr - dpitch * sr);
   return state;
 }
 

@@ -27,7 +27,8 @@ ImuSample ideal_imu(const NavState& truth, double gravity) {
 ImuSimulator::ImuSimulator(const ImuModelConfig& config, std::uint64_t seed) : config_(config), rng_(seed, 101) {
   for (auto [triad, e] : {std::pair{&gyro_, &config_.gyro}, std::pair{&accel_, &config_.accel}}) {
     for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) triad->M(r, c) = (r == c ? 1.0 + e->scale_factor * rng_.normal() : e->misalignment * rng_.normal());
+      for (int c = 0; c < 3; ++c)
+        triad->M(r, c) = (r == c ? 1.0 + e->scale_factor * rng_.normal() : e->misalignment * rng_.normal());
     triad->turn_on = e->turn_on_bias * rng_.normal3();
     triad->markov = e->bias_instability * rng_.normal3();
   }

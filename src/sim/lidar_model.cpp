@@ -9,7 +9,8 @@ namespace fednav::sim {
 LidarSimulator::LidarSimulator(const World& world, const RayCaster& caster, const io::LidarInfo& info,
                                const LidarModelConfig& config, std::uint64_t seed)
     : world_(world), caster_(caster), info_(info), config_(config), rng_(seed, 404) {
-  if (info.beams < 1 || !(info.azimuth_step_deg > 0.0)) throw Error("LiDAR: needs at least one beam and a positive azimuth step");
+  if (info.beams < 1 || !(info.azimuth_step_deg > 0.0))
+    throw Error("LiDAR: needs at least one beam and a positive azimuth step");
   columns_ = static_cast<int>(std::lround(360.0 / info.azimuth_step_deg));
   constexpr double deg = std::numbers::pi / 180.0;
   for (int i = 0; i < info.beams; ++i) {
@@ -31,7 +32,8 @@ LidarScan LidarSimulator::scan(Time t0, const std::function<SE3(Time)>& T_world_
     const double alpha = 2.0 * std::numbers::pi * k / columns_;  // eq. 1: from +y towards +x
     for (std::size_t ring = 0; ring < beam_dirs_.size(); ++ring) {
       const double omega = beam_dirs_[ring];
-      const Eigen::Vector3d d_sensor(std::cos(omega) * std::sin(alpha), std::cos(omega) * std::cos(alpha), std::sin(omega));
+      const Eigen::Vector3d d_sensor(std::cos(omega) * std::sin(alpha), std::cos(omega) * std::cos(alpha),
+                                     std::sin(omega));
       const Eigen::Vector3d d_world = pose.rotation() * d_sensor;
       const auto hit = caster_.intersect(pose.translation(), d_world, info_.max_range);
       if (!hit || hit->distance < info_.min_range) continue;

@@ -64,11 +64,13 @@ TriangleMesh read_obj(const std::string& path) {
     std::vector<std::string> args;
     for (std::string w; words >> w;) args.push_back(w);
     if (keyword == "v") {
-      if (args.size() != 3 && args.size() != 4) throw ParseError(path, line, fmt::format("'v' needs 3 coordinates, got {}", args.size()));
+      if (args.size() != 3 && args.size() != 4)
+        throw ParseError(path, line, fmt::format("'v' needs 3 coordinates, got {}", args.size()));
       mesh.vertices.emplace_back(parse_number(path, line, args[0]), parse_number(path, line, args[1]),
                                  parse_number(path, line, args[2]));
     } else if (keyword == "f") {
-      if (args.size() < 3) throw ParseError(path, line, fmt::format("a face needs at least 3 corners, got {}", args.size()));
+      if (args.size() < 3)
+        throw ParseError(path, line, fmt::format("a face needs at least 3 corners, got {}", args.size()));
       std::vector<std::uint32_t> corners;
       for (const auto& a : args) corners.push_back(parse_corner(path, line, a, mesh.vertices.size()));
       for (std::size_t c = 1; c + 1 < corners.size(); ++c) {
@@ -87,7 +89,8 @@ TriangleMesh read_obj(const std::string& path) {
 
 TriangleMesh read_mesh(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (!std::filesystem::exists(path)) throw FileError(path, "no such mesh file");
   if (ext == ".ply") return read_ply(path);
   if (ext == ".obj") return read_obj(path);

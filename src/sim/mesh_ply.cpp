@@ -34,10 +34,18 @@ std::optional<Scalar> scalar_type(const std::string& name) {
 
 std::size_t scalar_size(Scalar s) {
   switch (s) {
-    case Scalar::i8: case Scalar::u8: return 1;
-    case Scalar::i16: case Scalar::u16: return 2;
-    case Scalar::i32: case Scalar::u32: case Scalar::f32: return 4;
-    case Scalar::f64: return 8;
+    case Scalar::i8:
+    case Scalar::u8:
+      return 1;
+    case Scalar::i16:
+    case Scalar::u16:
+      return 2;
+    case Scalar::i32:
+    case Scalar::u32:
+    case Scalar::f32:
+      return 4;
+    case Scalar::f64:
+      return 8;
   }
   return 0;
 }
@@ -64,16 +72,15 @@ class Body {
       : path_(path), data_(data), pos_(start), line_(line), binary_(binary) {}
 
   // The next value of type `s`; `what` names it in errors ("vertex 3").
-  double next(Scalar s, const std::string& what) {
-    return binary_ ? next_binary(s, what) : next_ascii(s, what);
-  }
+  double next(Scalar s, const std::string& what) { return binary_ ? next_binary(s, what) : next_ascii(s, what); }
 
   [[nodiscard]] std::size_t remaining() const { return data_.size() - pos_; }
 
   // Throws when anything but white space follows the last element.
   void expect_end() {
     if (!binary_) skip_space();
-    if (pos_ < data_.size()) throw FileError(path_, fmt::format("unexpected data after the last element (byte {})", pos_));
+    if (pos_ < data_.size())
+      throw FileError(path_, fmt::format("unexpected data after the last element (byte {})", pos_));
   }
 
  private:
@@ -95,7 +102,8 @@ class Body {
     if (ec != std::errc() || ptr != token.data() + token.size()) {
       throw ParseError(path_, line_, what + ": expected a number, got '" + token + "'");
     }
-    if (is_integer(s) && v != std::floor(v)) throw ParseError(path_, line_, what + ": expected an integer, got '" + token + "'");
+    if (is_integer(s) && v != std::floor(v))
+      throw ParseError(path_, line_, what + ": expected an integer, got '" + token + "'");
     pos_ = end;
     return v;
   }
@@ -115,14 +123,22 @@ class Body {
   double next_binary(Scalar s, const std::string& what) {
     if (remaining() < scalar_size(s)) throw FileError(path_, "truncated: the file ends inside " + what);
     switch (s) {
-      case Scalar::i8: return raw<std::int8_t>();
-      case Scalar::u8: return raw<std::uint8_t>();
-      case Scalar::i16: return raw<std::int16_t>();
-      case Scalar::u16: return raw<std::uint16_t>();
-      case Scalar::i32: return raw<std::int32_t>();
-      case Scalar::u32: return raw<std::uint32_t>();
-      case Scalar::f32: return raw<float>();
-      case Scalar::f64: return raw<double>();
+      case Scalar::i8:
+        return raw<std::int8_t>();
+      case Scalar::u8:
+        return raw<std::uint8_t>();
+      case Scalar::i16:
+        return raw<std::int16_t>();
+      case Scalar::u16:
+        return raw<std::uint16_t>();
+      case Scalar::i32:
+        return raw<std::int32_t>();
+      case Scalar::u32:
+        return raw<std::uint32_t>();
+      case Scalar::f32:
+        return raw<float>();
+      case Scalar::f64:
+        return raw<double>();
     }
     return 0.0;
   }
@@ -173,10 +189,14 @@ Header parse_header(const std::string& path, const std::string& data) {
     if (word == "format") {
       std::string format, version;
       words >> format >> version;
-      if (format == "ascii") h.binary = false;
-      else if (format == "binary_little_endian") h.binary = true;
-      else if (format == "binary_big_endian") throw ParseError(path, line, "big-endian PLY is not supported (convert it to little-endian or ASCII)");
-      else throw ParseError(path, line, "unknown PLY format '" + format + "'");
+      if (format == "ascii")
+        h.binary = false;
+      else if (format == "binary_little_endian")
+        h.binary = true;
+      else if (format == "binary_big_endian")
+        throw ParseError(path, line, "big-endian PLY is not supported (convert it to little-endian or ASCII)");
+      else
+        throw ParseError(path, line, "unknown PLY format '" + format + "'");
       has_format = true;
     } else if (word == "element") {
       Element e;
@@ -188,7 +208,9 @@ Header parse_header(const std::string& path, const std::string& data) {
         throw ParseError(path, line, "malformed element line '" + text + "'");
       }
       // Every element takes at least one byte (or character), so a larger count is a truncated file.
-      if (n > data.size()) throw ParseError(path, line, fmt::format("element '{}' claims {} items, more than the file can hold", e.name, n));
+      if (n > data.size())
+        throw ParseError(path, line,
+                         fmt::format("element '{}' claims {} items, more than the file can hold", e.name, n));
       e.count = static_cast<std::size_t>(n);
       h.elements.push_back(e);
     } else if (word == "property") {
@@ -241,7 +263,8 @@ TriangleMesh read_ply(const std::string& path) {
       if (is_vertex && !p.is_list && p.name == "z") iz = i;
       if (is_face && p.is_list && (p.name == "vertex_indices" || p.name == "vertex_index")) iindices = i;
     }
-    if (is_vertex && (ix < 0 || iy < 0 || iz < 0)) throw FileError(path, "element 'vertex' lacks an x, y or z property");
+    if (is_vertex && (ix < 0 || iy < 0 || iz < 0))
+      throw FileError(path, "element 'vertex' lacks an x, y or z property");
     if (is_face && iindices < 0) throw FileError(path, "element 'face' lacks a 'vertex_indices' list");
     has_vertices |= is_vertex;
     has_faces |= is_face;
@@ -265,11 +288,13 @@ TriangleMesh read_ply(const std::string& path) {
         for (std::size_t c = 0; c < static_cast<std::size_t>(count); ++c) {
           const double index = body.next(prop.type, what);
           if (i != iindices) continue;
-          if (index < 0 || index > 4294967295.0) throw FileError(path, fmt::format("{}: vertex index {} out of range", what, index));
+          if (index < 0 || index > 4294967295.0)
+            throw FileError(path, fmt::format("{}: vertex index {} out of range", what, index));
           corners.push_back(static_cast<std::uint32_t>(index));
         }
         if (i != iindices) continue;
-        if (corners.size() < 3) throw FileError(path, fmt::format("{} has {} corners (at least 3 needed)", what, corners.size()));
+        if (corners.size() < 3)
+          throw FileError(path, fmt::format("{} has {} corners (at least 3 needed)", what, corners.size()));
         for (std::size_t c = 1; c + 1 < corners.size(); ++c) {
           mesh.triangles.push_back({corners[0], corners[c], corners[c + 1]});
           mesh.triangle_polygon.push_back(static_cast<std::uint32_t>(item));

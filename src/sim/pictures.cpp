@@ -35,18 +35,22 @@ Rgb ring_colour(int ring, int rings) {
   const double f = h - i;
   const auto v = [](double x) { return static_cast<std::uint8_t>(std::clamp(x, 0.0, 1.0) * 255); };
   switch (i) {
-    case 0: return {v(1), v(f), 0};
-    case 1: return {v(1 - f), v(1), 0};
-    case 2: return {0, v(1), v(f)};
-    case 3: return {0, v(1 - f), v(1)};
-    default: return {v(f), 0, v(1)};
+    case 0:
+      return {v(1), v(f), 0};
+    case 1:
+      return {v(1 - f), v(1), 0};
+    case 2:
+      return {0, v(1), v(f)};
+    case 3:
+      return {0, v(1 - f), v(1)};
+    default:
+      return {v(f), 0, v(1)};
   }
 }
 
 }  // namespace
 
-io::Image8 render_map(const World& world, const std::vector<Eigen::Vector2d>& path,
-                      double mpp) {
+io::Image8 render_map(const World& world, const std::vector<Eigen::Vector2d>& path, double mpp) {
   const Eigen::Vector2d extent = world.floor_max - world.floor_min;
   io::Image8 im;
   im.width = static_cast<int>(std::ceil(extent.x() / mpp));
@@ -72,7 +76,8 @@ io::Image8 render_map(const World& world, const std::vector<Eigen::Vector2d>& pa
   // height, walls and pillars that reach the ceiling black.
   std::vector<const Footprint*> order;
   for (const Footprint& f : world.footprints) order.push_back(&f);
-  std::stable_sort(order.begin(), order.end(), [](const Footprint* a, const Footprint* b) { return a->z_max < b->z_max; });
+  std::stable_sort(order.begin(), order.end(),
+                   [](const Footprint* a, const Footprint* b) { return a->z_max < b->z_max; });
   for (const Footprint* f : order) {
     Eigen::Vector2d lo = f->corners.front(), hi = lo;
     for (const auto& c : f->corners) lo = lo.cwiseMin(c), hi = hi.cwiseMax(c);
@@ -82,7 +87,8 @@ io::Image8 render_map(const World& world, const std::vector<Eigen::Vector2d>& pa
       colour = {222, 228, 212};
     } else if (f->z_max < world.ceiling_height - 0.01) {
       const auto g = static_cast<std::uint8_t>(std::clamp(200.0 - 40.0 * f->z_max, 60.0, 200.0));
-      colour = {static_cast<std::uint8_t>(g * 0.85), static_cast<std::uint8_t>(g * 0.78), static_cast<std::uint8_t>(g * 0.66)};
+      colour = {static_cast<std::uint8_t>(g * 0.85), static_cast<std::uint8_t>(g * 0.78),
+                static_cast<std::uint8_t>(g * 0.66)};
     }
     for (int y = static_cast<int>(p0.y()); y <= static_cast<int>(p1.y()) + 1; ++y)
       for (int x = static_cast<int>(p0.x()); x <= static_cast<int>(p1.x()) + 1; ++x) {
@@ -100,7 +106,8 @@ io::Image8 render_map(const World& world, const std::vector<Eigen::Vector2d>& pa
     const Eigen::Vector2d s = to_pixel(path.front()), e = to_pixel(path.back());
     disc(im, s.x(), s.y(), 9, {0, 160, 0});
     for (int dy = -6; dy <= 6; ++dy)
-      for (int dx = -6; dx <= 6; ++dx) put(im, static_cast<int>(e.x()) + dx, static_cast<int>(e.y()) + dy, {20, 60, 220});
+      for (int dx = -6; dx <= 6; ++dx)
+        put(im, static_cast<int>(e.x()) + dx, static_cast<int>(e.y()) + dy, {20, 60, 220});
   }
   return im;
 }
@@ -129,7 +136,7 @@ io::Image8 render_scan_bev(const LidarScan& scan, double half_extent, int size) 
     put(im, x + 1, y + 1, colour);
   }
   disc(im, c, c, 4, {255, 255, 255});
-  line(im, {c, c}, {c, c - 16}, 3, {255, 255, 255});   // +x: forward
+  line(im, {c, c}, {c, c - 16}, 3, {255, 255, 255});  // +x: forward
   line(im, {c, c}, {c - 10, c}, 1, {160, 160, 160});  // +y: azimuth 0 (eq. 1)
   return im;
 }

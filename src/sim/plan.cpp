@@ -33,7 +33,8 @@ Route Route::polyline(const std::vector<Eigen::Vector2d>& waypoints, double corn
     const Eigen::Vector2d d1 = (b - a).normalized(), d2 = (c - b).normalized();
     const double turn = std::atan2(d1.x() * d2.y() - d1.y() * d2.x(), d1.dot(d2));  // signed, (−π, π]
     if (std::abs(turn) < 1e-6) continue;
-    if (std::abs(turn) > std::numbers::pi - 1e-3) throw Error("route: waypoint " + std::to_string(i) + " reverses the path");
+    if (std::abs(turn) > std::numbers::pi - 1e-3)
+      throw Error("route: waypoint " + std::to_string(i) + " reverses the path");
     // Tangent length of the rounding arc; at most 45 % of each adjacent segment.
     const double limit = 0.45 * std::min((b - a).norm(), (c - b).norm());
     const double r = std::min(corner_radius, limit / std::tan(std::abs(turn) / 2));
@@ -105,8 +106,10 @@ std::vector<Eigen::Vector3d> drive_route(const Route& route, const MotionLimits&
     v[k] = limit;
   }
   v.front() = v.back() = 0.0;
-  for (std::size_t k = 1; k <= n; ++k) v[k] = std::min(v[k], std::sqrt(v[k - 1] * v[k - 1] + 2 * limits.max_acceleration * ds));
-  for (std::size_t k = n; k-- > 0;) v[k] = std::min(v[k], std::sqrt(v[k + 1] * v[k + 1] + 2 * limits.max_acceleration * ds));
+  for (std::size_t k = 1; k <= n; ++k)
+    v[k] = std::min(v[k], std::sqrt(v[k - 1] * v[k - 1] + 2 * limits.max_acceleration * ds));
+  for (std::size_t k = n; k-- > 0;)
+    v[k] = std::min(v[k], std::sqrt(v[k + 1] * v[k + 1] + 2 * limits.max_acceleration * ds));
   // Time at each grid point (trapezoid rule), then samples every dt by interpolation.
   std::vector<double> t(n + 1, 0.0);
   for (std::size_t k = 1; k <= n; ++k) t[k] = t[k - 1] + 2 * ds / std::max(v[k - 1] + v[k], 1e-9);

@@ -26,7 +26,8 @@ void prepare_output(const std::string& out) {
   const fs::path root(out);
   if (fs::exists(root) && !fs::is_directory(root)) throw FileError(out, "exists and is not a folder");
   if (fs::exists(root) && !fs::is_empty(root)) {
-    if (!fs::exists(root / "sensors.yaml")) throw FileError(out, "folder is not empty and not a dataset; refusing to write into it");
+    if (!fs::exists(root / "sensors.yaml"))
+      throw FileError(out, "folder is not empty and not a dataset; refusing to write into it");
     for (const char* sub : {"imu0", "mag0", "cam0", "lidar0", "groundtruth", "preview"}) fs::remove_all(root / sub);
   }
 }
@@ -50,7 +51,8 @@ SimulationResult simulate(const SimulationConfig& config, const std::string& out
   if (config.duration) {
     if (!(*config.duration > 0.0)) throw Error(fmt::format("--duration: must be positive, got {}", *config.duration));
     if (*config.duration > truth.duration() + 1e-9) {
-      throw Error(fmt::format("--duration {:.1f} s: path '{}' lasts only {:.1f} s", *config.duration, path.name, truth.duration()));
+      throw Error(fmt::format("--duration {:.1f} s: path '{}' lasts only {:.1f} s", *config.duration, path.name,
+                              truth.duration()));
     }
     duration = *config.duration;
   }
@@ -140,7 +142,8 @@ SimulationResult simulate(const SimulationConfig& config, const std::string& out
       io::write_png((preview / "camera.png").string(),
                     io::Image8{preview_frame.width, preview_frame.height, 1, preview_frame.pixels}, false);
     }
-    if (!preview_scan.points.empty()) io::write_png((preview / "lidar_bev.png").string(), render_scan_bev(preview_scan), false);
+    if (!preview_scan.points.empty())
+      io::write_png((preview / "lidar_bev.png").string(), render_scan_bev(preview_scan), false);
   }
   result.imu = writer.imu_count();
   result.mag = writer.magnetometer_count();

@@ -45,7 +45,8 @@ std::vector<float> make_pattern(TextureKind kind, int n, std::uint64_t seed) {
       break;
     case TextureKind::carpet:  // fine grain with mottling
       for (int y = 0; y < n; ++y)
-        for (int x = 0; x < n; ++x) at(x, y) = 0.55F + 0.5F * fbm(x, y, n, 64, 2, seed) + 0.4F * fbm(x, y, n, 8, 2, seed + 9) - 0.2F;
+        for (int x = 0; x < n; ++x)
+          at(x, y) = 0.55F + 0.5F * fbm(x, y, n, 64, 2, seed) + 0.4F * fbm(x, y, n, 8, 2, seed + 9) - 0.2F;
       break;
     case TextureKind::concrete:
       for (int y = 0; y < n; ++y)
@@ -63,7 +64,8 @@ std::vector<float> make_pattern(TextureKind kind, int n, std::uint64_t seed) {
         for (int x = 0; x < n; ++x) {
           const int row = y / 8, xs = x + (row % 2) * 12;
           const bool mortar = (y % 8 == 0) || (xs % 25 == 0);
-          const float shade = 0.75F + 0.5F * static_cast<float>(mix64(seed ^ mix64(row * 1000 + xs / 25)) >> 40) / 16777216.0F;
+          const float shade =
+              0.75F + 0.5F * static_cast<float>(mix64(seed ^ mix64(row * 1000 + xs / 25)) >> 40) / 16777216.0F;
           at(x, y) = mortar ? 1.8F : shade * (0.85F + 0.3F * fbm(x, y, n, 32, 2, seed));
         }
       break;
@@ -79,8 +81,9 @@ std::vector<float> make_pattern(TextureKind kind, int n, std::uint64_t seed) {
         for (int y = -h; y <= h; ++y)
           for (int x = -w; x <= w; ++x) {
             const bool inside = shape == 0 ? true
-                                : shape == 1 ? (x * x) / double(w * w) + (y * y) / double(h * h) <= 1.0
-                                             : (std::abs(y) < h / 2 && ((x + w) / 6) % 3 != 2 && ((y + h) / 4) % 2 == 0);
+                                : shape == 1
+                                    ? (x * x) / double(w * w) + (y * y) / double(h * h) <= 1.0
+                                    : (std::abs(y) < h / 2 && ((x + w) / 6) % 3 != 2 && ((y + h) / 4) % 2 == 0);
             if (inside) at(((cx + x) % n + n) % n, ((cy + y) % n + n) % n) = g;
           }
       }
@@ -108,7 +111,8 @@ TextureBank::TextureBank(const World& world, std::uint64_t seed) {
       for (int y = 0; y < n; ++y)
         for (int x = 0; x < n; ++x) {
           const std::size_t i = static_cast<std::size_t>(2 * y) * (2 * n) + 2 * x;
-          coarse[static_cast<std::size_t>(y) * n + x] = 0.25F * (fine[i] + fine[i + 1] + fine[i + 2 * n] + fine[i + 2 * n + 1]);
+          coarse[static_cast<std::size_t>(y) * n + x] =
+              0.25F * (fine[i] + fine[i + 1] + fine[i + 2 * n] + fine[i + 2 * n + 1]);
         }
       tile.size.push_back(n);
       tile.levels.push_back(std::move(coarse));
@@ -130,7 +134,9 @@ float TextureBank::reflectance(int face, const Eigen::Vector2d& uv, double footp
   const Tile& tile = tiles_[static_cast<std::size_t>(face_kind_[f])];
   if (tile.size.front() == 1) return albedo;
   const double ratio = footprint / tile.texel;
-  const auto level = ratio <= 1.0 ? std::size_t{0} : std::min<std::size_t>(static_cast<std::size_t>(std::ilogb(ratio)), tile.levels.size() - 1);
+  const auto level = ratio <= 1.0
+                         ? std::size_t{0}
+                         : std::min<std::size_t>(static_cast<std::size_t>(std::ilogb(ratio)), tile.levels.size() - 1);
   const auto mask = static_cast<long>(tile.size[level] - 1);  // sizes are powers of two
   const double scale = 1.0 / (tile.texel * static_cast<double>(1 << level));
   const auto x = static_cast<long>(std::floor((uv.x() + face_offset_[f].x()) * scale)) & mask;

@@ -24,7 +24,8 @@ void set_texture_axes(Face& face, const Eigen::Vector3d& origin) {
 std::vector<Eigen::Vector2d> rectangle(const Eigen::Vector2d& center, const Eigen::Vector2d& half, double yaw) {
   const double c = std::cos(yaw), s = std::sin(yaw);
   std::vector<Eigen::Vector2d> corners;
-  for (const auto& d : {Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, -1), Eigen::Vector2d(1, 1), Eigen::Vector2d(-1, 1)}) {
+  for (const auto& d :
+       {Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, -1), Eigen::Vector2d(1, 1), Eigen::Vector2d(-1, 1)}) {
     const Eigen::Vector2d local(d.x() * half.x(), d.y() * half.y());
     corners.push_back(center + Eigen::Vector2d(c * local.x() - s * local.y(), s * local.x() + c * local.y()));
   }

@@ -34,8 +34,10 @@ Eigen::Vector3d read_xyz(ConfigMap& m, const std::string& key) {
 
 double read_positive(ConfigMap& m, const std::string& key, double fallback, bool required) {
   double v = fallback;
-  if (required) m.require(key, v);
-  else m.read(key, v);
+  if (required)
+    m.require(key, v);
+  else
+    m.read(key, v);
   if (!(v > 0.0)) m.fail(key, "must be positive");
   return v;
 }
@@ -151,12 +153,14 @@ void add_object(ConfigMap& o, World& world, const std::string& base_dir, int obj
   } else {
     o.fail("type", "unknown object type '" + type + "' (wall, box, desk, cylinder, mesh)");
   }
-  for (std::size_t f = first_footprint; f < world.footprints.size(); ++f) parts.push_back(prism_part(world.footprints[f], object));
+  for (std::size_t f = first_footprint; f < world.footprints.size(); ++f)
+    parts.push_back(prism_part(world.footprints[f], object));
   o.reject_unknown_keys();
 }
 
 // Objects must not interpenetrate; the error names the later object of the first such pair.
-void check_interpenetration(const ConfigMap& top, const std::vector<ConvexPart>& parts, const std::vector<std::string>& types) {
+void check_interpenetration(const ConfigMap& top, const std::vector<ConvexPart>& parts,
+                            const std::vector<std::string>& types) {
   const auto found = find_interpenetration(parts);
   if (!found) return;
   const ConvexPart &a = parts[found->first], &b = parts[found->second];
@@ -165,10 +169,12 @@ void check_interpenetration(const ConfigMap& top, const std::vector<ConvexPart>&
   };
   const std::string key = fmt::format("objects[{}]", b.object);
   if (a.object == b.object && a.mesh_face == b.mesh_face) {
-    top.fail(key, fmt::format("face {} of the mesh is not a convex polygon: its triangles overlap by {:.3g} m", b.mesh_face, found->depth));
+    top.fail(key, fmt::format("face {} of the mesh is not a convex polygon: its triangles overlap by {:.3g} m",
+                              b.mesh_face, found->depth));
   }
   if (a.object == b.object) {
-    top.fail(key, fmt::format("the mesh intersects itself: faces {} and {} cross (by {:.3g} m)", a.mesh_face, b.mesh_face, found->depth));
+    top.fail(key, fmt::format("the mesh intersects itself: faces {} and {} cross (by {:.3g} m)", a.mesh_face,
+                              b.mesh_face, found->depth));
   }
   const auto side = [&](const ConvexPart& p) {
     return p.mesh_face >= 0 ? fmt::format("face {} of {}", p.mesh_face, name(p)) : name(p);
@@ -200,7 +206,8 @@ World parse_world(const std::string& text, const std::string& source, const std:
   ConfigMap floor = top.child("floor");
   world.floor_min = read_xy(floor, "min");
   world.floor_max = read_xy(floor, "max");
-  if ((world.floor_max - world.floor_min).minCoeff() <= 0.0) floor.fail("max", "the floor has no area (max must exceed min)");
+  if ((world.floor_max - world.floor_min).minCoeff() <= 0.0)
+    floor.fail("max", "the floor has no area (max must exceed min)");
   const int floor_material = material_of(floor, world);
   floor.reject_unknown_keys();
   ConfigMap ceiling = top.child("ceiling");

@@ -19,8 +19,8 @@ void require(bool ok, const std::string& problem) {
 }  // namespace
 
 void validate(const PinholeCamera& c) {
-  require(c.width >= 32 && c.height >= 32, "image size " + std::to_string(c.width) + "x" + std::to_string(c.height) +
-                                               " (need at least 32x32)");
+  require(c.width >= 32 && c.height >= 32,
+          "image size " + std::to_string(c.width) + "x" + std::to_string(c.height) + " (need at least 32x32)");
   require(std::isfinite(c.fx) && std::isfinite(c.fy) && c.fx > 0 && c.fy > 0,
           "focal lengths fx = " + std::to_string(c.fx) + ", fy = " + std::to_string(c.fy) + " (need > 0)");
   require(std::isfinite(c.cx) && std::isfinite(c.cy) && c.cx >= 0 && c.cy >= 0 && c.cx < c.width && c.cy < c.height,
@@ -71,8 +71,8 @@ Undistorter::Undistorter(const PinholeCamera& camera) : camera_(camera) {
 ImageF Undistorter::apply(const CameraFrame& frame) const {
   const int w = camera_.width, h = camera_.height;
   if (frame.width != w || frame.height != h) {
-    throw Error("vision: frame of " + std::to_string(frame.width) + "x" + std::to_string(frame.height) +
-                " px for a " + std::to_string(w) + "x" + std::to_string(h) + " camera");
+    throw Error("vision: frame of " + std::to_string(frame.width) + "x" + std::to_string(frame.height) + " px for a " +
+                std::to_string(w) + "x" + std::to_string(h) + " camera");
   }
   const std::size_t n = static_cast<std::size_t>(w) * h;
   if (frame.pixels.size() != n) {

@@ -36,8 +36,9 @@ Projection project(const Eigen::Matrix3f& R, const Eigen::Vector3f& t, const Key
 float pattern_ssd(const KeyframePoint& p, const Projection& q, const PyramidLevel& cur, float ea, float b) {
   float ssd = 0;
   for (int k = 0; k < kPatternSize; ++k) {
-    const float r = cur.sample_intensity(q.u + static_cast<float>(kPattern[k][0]), q.v + static_cast<float>(kPattern[k][1])) -
-                    (ea * p.reference[k] + b);
+    const float r =
+        cur.sample_intensity(q.u + static_cast<float>(kPattern[k][0]), q.v + static_cast<float>(kPattern[k][1])) -
+        (ea * p.reference[k] + b);
     ssd += r * r;
   }
   return ssd;

@@ -69,10 +69,10 @@ class DirectOdometry final : public VisualOdometry {
   DirectConfig config_;
   State state_ = State::empty;
   Keyframe kf_;
-  SE3 T_cur_kf_;           // latest estimate relative to the keyframe
-  Affine affine_;          // latest brightness relative to the keyframe
+  SE3 T_cur_kf_;                         // latest estimate relative to the keyframe
+  Affine affine_;                        // latest brightness relative to the keyframe
   SE3 T_world_prev_, T_world_prevprev_;  // constant-motion model
-  SE3 T_world_last_good_;  // where a new initialisation starts
+  SE3 T_world_last_good_;                // where a new initialisation starts
   int init_frames_ = 0;
 };
 
@@ -112,7 +112,8 @@ void DirectOdometry::begin_initialisation(ImagePyramid pyramid, FrameResult& res
   result.tracked_points = static_cast<int>(kf_.points.size());
 }
 
-void DirectOdometry::step_initialisation(const ImagePyramid& pyramid, const SE3& T_prev_cur_guess, FrameResult& result) {
+void DirectOdometry::step_initialisation(const ImagePyramid& pyramid, const SE3& T_prev_cur_guess,
+                                         FrameResult& result) {
   const SE3 T_world_guess = T_world_prev_ * T_prev_cur_guess;
   const detail::InitStep step = detail::initialise_step(kf_, pyramid, T_world_guess.inverse() * kf_.T_world_kf, affine_,
                                                         config_.tracking, config_.init, config_.depth);

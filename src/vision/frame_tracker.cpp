@@ -82,7 +82,7 @@ struct Evaluation {
   double energy = 0.0;
   double kept_sq = 0.0;  // Σ r² of kept residuals
   int kept = 0;
-  int projected = 0;     // pattern residuals whose point projected inside
+  int projected = 0;  // pattern residuals whose point projected inside
   int points = 0;
   Matrix8d H = Matrix8d::Zero();
   Vector8d g = Vector8d::Zero();
@@ -213,9 +213,8 @@ TrackResult track_frame(const std::vector<std::vector<LevelPoint>>& points, cons
   Affine affine = affine_guess;
   const int levels = static_cast<int>(std::min(points.size(), cur.levels.size()));
   TrackResult result;
-  const double prior_weight = config.rotation_prior_sigma > 0.0
-                                  ? std::pow(config.photometric_sigma / config.rotation_prior_sigma, 2)
-                                  : 0.0;
+  const double prior_weight =
+      config.rotation_prior_sigma > 0.0 ? std::pow(config.photometric_sigma / config.rotation_prior_sigma, 2) : 0.0;
   for (int l = levels - 1; l >= 0; --l) {
     const auto& pts = points[static_cast<std::size_t>(l)];
     const PyramidLevel& level = cur.levels[static_cast<std::size_t>(l)];
@@ -265,8 +264,7 @@ TrackResult track_frame(const std::vector<std::vector<LevelPoint>>& points, cons
       result.rms = current.kept > 0 ? std::sqrt(current.kept_sq / current.kept) : 0.0;
       result.points = current.points;
       result.residuals = current.kept;
-      result.inlier_ratio =
-          current.projected > 0 ? static_cast<double>(current.kept) / current.projected : 0.0;
+      result.inlier_ratio = current.projected > 0 ? static_cast<double>(current.kept) / current.projected : 0.0;
     }
   }
   result.T_cur_kf = T;

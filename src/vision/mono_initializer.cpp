@@ -80,7 +80,8 @@ JointSystem evaluate(const Keyframe& kf, const std::vector<std::array<float, kPa
     A.col(1) << 0, cur.fy * iz, -cur.fy * ys * iz, -cur.fy * (1 + ys * ys), cur.fy * xs * ys, cur.fy * xs;
     const double du_dd = cur.fx * (t.x() - xs * t.z()) / pc.z(), dv_dd = cur.fy * (t.y() - ys * t.z()) / pc.z();
     for (int p = 0; p < kPatternSize; ++p) {
-      const IntensityGradient s = cur.sample(u + static_cast<float>(kPattern[p][0]), v + static_cast<float>(kPattern[p][1]));
+      const IntensityGradient s =
+          cur.sample(u + static_cast<float>(kPattern[p][0]), v + static_cast<float>(kPattern[p][1]));
       const float r = s[0] - (ea * refs[i][p] + b);
       const float ar = std::abs(r);
       if (ar > cutoff) {
@@ -133,7 +134,8 @@ InitStep initialise_step(Keyframe& kf, const ImagePyramid& cur, const SE3& T_cur
   for (std::size_t i = 0; i < idepth.size(); ++i) {
     idepth[i] = kf.points[i].idepth;
   }
-  const int levels = std::min<int>({3, static_cast<int>(cur.levels.size()), static_cast<int>(kf.pyramid.levels.size())});
+  const int levels =
+      std::min<int>({3, static_cast<int>(cur.levels.size()), static_cast<int>(kf.pyramid.levels.size())});
   // Before the baseline is large enough the depths are held near 1; afterwards only lightly.
   const double parallax_before = T.translation().norm() * median_of(idepth);
   const double alpha = parallax_before < init.min_parallax ? init.depth_prior_weight : 1e-2 * init.depth_prior_weight;

@@ -11,8 +11,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fednav::vision {
@@ -77,7 +77,9 @@ class OrbOdometry final : public VisualOdometry {
   // landmark per feature). Returns (landmark, feature) pairs.
   [[nodiscard]] std::vector<std::pair<int, int>> search_by_projection(const Features& f, const SE3& T_cam_world,
                                                                       double radius) const;
-  [[nodiscard]] cv::Point2d pixel(const Features& f, int i) const { return f.keypoints[static_cast<std::size_t>(i)].pt; }
+  [[nodiscard]] cv::Point2d pixel(const Features& f, int i) const {
+    return f.keypoints[static_cast<std::size_t>(i)].pt;
+  }
   [[nodiscard]] Eigen::Vector3d ray(const cv::Point2d& p) const {
     const PinholeCamera& c = undistorter_.camera();
     return Eigen::Vector3d((p.x - c.cx) / c.fx, (p.y - c.cy) / c.fy, 1.0).normalized();
@@ -93,7 +95,7 @@ class OrbOdometry final : public VisualOdometry {
   std::vector<Eigen::Vector3d> landmarks_;  // world = camera frame of the initialisation's first frame
   cv::Mat landmark_descriptors_;            // row i: the latest descriptor that observed landmark i
   SE3 T_world_map_;                         // where the current map's world sits (after a re-initialisation)
-  SE3 T_cam_world_, T_cam_world_prev_;     // current and previous frame poses (map frame)
+  SE3 T_cam_world_, T_cam_world_prev_;      // current and previous frame poses (map frame)
   SE3 T_world_last_good_;
   int init_frames_ = 0;
 };
@@ -258,7 +260,8 @@ void OrbOdometry::add_landmarks(Features& f, const std::vector<cv::DMatch>& matc
   std::vector<cv::Point2d> a, b;
   std::vector<const cv::DMatch*> which;
   for (const cv::DMatch& m : matches) {
-    if (keyframe_.landmark[static_cast<std::size_t>(m.trainIdx)] < 0 && f.landmark[static_cast<std::size_t>(m.queryIdx)] < 0) {
+    if (keyframe_.landmark[static_cast<std::size_t>(m.trainIdx)] < 0 &&
+        f.landmark[static_cast<std::size_t>(m.queryIdx)] < 0) {
       a.push_back(pixel(keyframe_, m.trainIdx));
       b.push_back(pixel(f, m.queryIdx));
       which.push_back(&m);
@@ -391,8 +394,9 @@ void OrbOdometry::track_pose(Features f, const std::optional<SO3>& rotation_prio
   }
   cv::Mat rvec, tvec, inliers;
   to_cv(guess, rvec, tvec);
-  const bool ok = cv::solvePnPRansac(object, image, K_, cv::noArray(), rvec, tvec, true, 200,
-                                     static_cast<float>(config_.pnp_reprojection_px), 0.99, inliers, cv::SOLVEPNP_ITERATIVE);
+  const bool ok =
+      cv::solvePnPRansac(object, image, K_, cv::noArray(), rvec, tvec, true, 200,
+                         static_cast<float>(config_.pnp_reprojection_px), 0.99, inliers, cv::SOLVEPNP_ITERATIVE);
   if (!ok || inliers.rows < config_.min_tracked) {
     result.status = "lost: PnP found " + std::to_string(ok ? inliers.rows : 0) + " inliers";
     state_ = State::empty;
@@ -442,7 +446,8 @@ void OrbOdometry::track_pose(Features f, const std::optional<SO3>& rotation_prio
   // New keyframe when the tracked landmarks thin out and the baseline allows triangulation: the
   // features of both frames without landmarks are matched and triangulated.
   if (count < config_.keyframe_below) {
-    const double baseline = (T_cam_world_.inverse().translation() - keyframe_.T_cam_world.inverse().translation()).norm();
+    const double baseline =
+        (T_cam_world_.inverse().translation() - keyframe_.T_cam_world.inverse().translation()).norm();
     if (baseline > 0.02) {  // 2 % of the median depth of the initial map
       add_landmarks(f, match(f.descriptors, keyframe_.descriptors));
       keyframe_ = std::move(f);

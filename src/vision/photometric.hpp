@@ -29,13 +29,13 @@ struct Affine {
 
 /// A point of a keyframe, at full resolution.
 struct KeyframePoint {
-  Eigen::Vector2f pixel;       ///< px, level 0 of the undistorted keyframe
-  Eigen::Vector3f ray;         ///< (x_n, y_n, 1): the point is ray / idepth in the keyframe
-  float idepth = 1.0f;         ///< inverse depth, 1/(unit of the map's scale)
-  float info = 0.0f;           ///< information of idepth (1/σ²)
+  Eigen::Vector2f pixel;                        ///< px, level 0 of the undistorted keyframe
+  Eigen::Vector3f ray;                          ///< (x_n, y_n, 1): the point is ray / idepth in the keyframe
+  float idepth = 1.0f;                          ///< inverse depth, 1/(unit of the map's scale)
+  float info = 0.0f;                            ///< information of idepth (1/σ²)
   std::array<float, kPatternSize> reference{};  ///< keyframe intensities over the pattern
-  int failures = 0;            ///< consecutive frames whose depth measurement was rejected
-  bool anchor = false;         ///< mature when the keyframe was made: its depth carries the map's scale
+  int failures = 0;                             ///< consecutive frames whose depth measurement was rejected
+  bool anchor = false;  ///< mature when the keyframe was made: its depth carries the map's scale
 };
 
 /// A keyframe: its pyramid, pose and points.
@@ -66,9 +66,9 @@ struct LevelPoint {
 struct TrackResult {
   SE3 T_cur_kf;
   Affine affine;
-  double rms = 0.0;          ///< grey levels, over the kept residuals at level 0
-  int points = 0;            ///< points whose pattern centre projected inside at level 0
-  int residuals = 0;         ///< residuals kept at level 0
+  double rms = 0.0;           ///< grey levels, over the kept residuals at level 0
+  int points = 0;             ///< points whose pattern centre projected inside at level 0
+  int residuals = 0;          ///< residuals kept at level 0
   double inlier_ratio = 0.0;  ///< kept / projected pattern residuals at level 0
 };
 

@@ -65,7 +65,8 @@ std::vector<Eigen::Vector2i> select_points(const PyramidLevel& level, const Poin
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const int rx = std::min(rw - 1, x / config.region_size), ry = std::min(rh - 1, y / config.region_size);
-      threshold[static_cast<std::size_t>(y) * w + x] = median[static_cast<std::size_t>(ry) * rw + rx] + config.threshold_offset;
+      threshold[static_cast<std::size_t>(y) * w + x] =
+          median[static_cast<std::size_t>(ry) * rw + rx] + config.threshold_offset;
     }
   }
 
@@ -142,8 +143,9 @@ std::vector<Eigen::Vector2i> select_points(const PyramidLevel& level, const Poin
     }
     cell = std::max(1.0, cell * std::sqrt(ratio));
   }
-  std::sort(points.begin(), points.end(),
-            [](const Eigen::Vector2i& a, const Eigen::Vector2i& c) { return a.y() != c.y() ? a.y() < c.y() : a.x() < c.x(); });
+  std::sort(points.begin(), points.end(), [](const Eigen::Vector2i& a, const Eigen::Vector2i& c) {
+    return a.y() != c.y() ? a.y() < c.y() : a.x() < c.x();
+  });
   return points;
 }
 

@@ -19,7 +19,8 @@ std::vector<Eigen::Vector3d> random_points(std::size_t n, unsigned seed) {
 std::vector<Neighbor> brute_force(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& q) {
   std::vector<Neighbor> all;
   for (std::size_t i = 0; i < pts.size(); ++i) all.push_back({i, (pts[i] - q).squaredNorm()});
-  std::sort(all.begin(), all.end(), [](const Neighbor& a, const Neighbor& b) { return a.squared_distance < b.squared_distance; });
+  std::sort(all.begin(), all.end(),
+            [](const Neighbor& a, const Neighbor& b) { return a.squared_distance < b.squared_distance; });
   return all;
 }
 

@@ -62,10 +62,10 @@ TEST(SE3, InterpolateEndsAndMidpoint) {
 TEST(Euler, RoundTripAndConvention) {
   const EulerZYX angles{0.7, -0.3, 0.2};
   const SO3 R = from_euler_zyx(angles);
-  const Eigen::Matrix3d expected = (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()) *
-                                    Eigen::AngleAxisd(-0.3, Eigen::Vector3d::UnitY()) *
-                                    Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()))
-                                       .toRotationMatrix();
+  const Eigen::Matrix3d expected =
+      (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(-0.3, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
   EXPECT_LT((R.matrix() - expected).norm(), 1e-12);
   const EulerZYX back = to_euler_zyx(R);
   EXPECT_NEAR(back.yaw, 0.7, 1e-12);

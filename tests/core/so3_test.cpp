@@ -9,8 +9,10 @@ namespace fednav {
 namespace {
 
 std::vector<Eigen::Vector3d> sample_rotation_vectors() {
-  std::vector<Eigen::Vector3d> out = {Eigen::Vector3d::Zero(), Eigen::Vector3d(1e-10, 0, 0),
-                                      Eigen::Vector3d(0, 1e-6, -2e-6), Eigen::Vector3d(0.3, -0.2, 0.1),
+  std::vector<Eigen::Vector3d> out = {Eigen::Vector3d::Zero(),
+                                      Eigen::Vector3d(1e-10, 0, 0),
+                                      Eigen::Vector3d(0, 1e-6, -2e-6),
+                                      Eigen::Vector3d(0.3, -0.2, 0.1),
                                       Eigen::Vector3d(0, 0, std::numbers::pi - 1e-9),
                                       Eigen::Vector3d(1, 1, 1).normalized() * (std::numbers::pi - 1e-6)};
   std::mt19937 rng(7);

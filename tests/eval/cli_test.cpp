@@ -31,9 +31,9 @@ struct CliRun {
 CliRun run(const std::string& args) {
   // CTest runs each test case as its own process, in parallel: the folder is named after the case.
   static int counter = 0;
-  const std::string dir = test::scratch_dir(std::string("eval_cli_") +
-                                            ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
-                                            std::to_string(counter++));
+  const std::string dir =
+      test::scratch_dir(std::string("eval_cli_") + ::testing::UnitTest::GetInstance()->current_test_info()->name() +
+                        "_" + std::to_string(counter++));
   const std::string command = kBinary + " eval " + args + " >" + dir + "/out 2>" + dir + "/err";
   const int status = std::system(command.c_str());
   CliRun r;
@@ -43,9 +43,9 @@ CliRun run(const std::string& args) {
   return r;
 }
 
-#define FEDNAV_REQUIRE_BINARY()                                                                  \
-  do {                                                                                           \
-    if (!std::filesystem::exists(kBinary)) GTEST_SKIP() << "fednav not built: " << kBinary;     \
+#define FEDNAV_REQUIRE_BINARY()                                                             \
+  do {                                                                                      \
+    if (!std::filesystem::exists(kBinary)) GTEST_SKIP() << "fednav not built: " << kBinary; \
   } while (0)
 
 std::string shared(const std::string& name) { return test::shared_data("trajectories/" + name); }
@@ -71,7 +71,7 @@ TEST(EvalCli, JsonMatchesEvoOnTum) {
   FEDNAV_REQUIRE_BINARY();
   FEDNAV_REQUIRE_SHARED_DATA("trajectories/reference_metrics.json");
   const CliRun r = run("--gt " + shared("fr2_desk_groundtruth.txt") + " --est " + shared("fr2_desk_ORB_kf_mono.txt") +
-                    " --align sim3 --json");
+                       " --align sim3 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto json = nlohmann::json::parse(r.out);  // exactly one JSON object on stdout
   const auto evo = reference_row("fr2_desk_ORB_kf_mono.txt");
@@ -87,7 +87,7 @@ TEST(EvalCli, KittiEurocAndDistanceDelta) {
   FEDNAV_REQUIRE_BINARY();
   FEDNAV_REQUIRE_SHARED_DATA("trajectories/reference_metrics.json");
   const CliRun kitti = run("--format kitti --gt " + shared("KITTI_00_gt.txt") + " --est " + shared("KITTI_00_ORB.txt") +
-                        " --delta 10 --delta-unit m --json");
+                           " --delta 10 --delta-unit m --json");
   ASSERT_EQ(kitti.code, 0) << kitti.err;
   const auto orb = reference_row("KITTI_00_ORB.txt");
   const auto kitti_json = nlohmann::json::parse(kitti.out);
@@ -96,7 +96,7 @@ TEST(EvalCli, KittiEurocAndDistanceDelta) {
   expect_stats(kitti_json.at("rpe").at("trans"), orb.at("rpe_trans_delta10m_noalign"));
 
   const CliRun euroc = run("--format euroc --gt " + shared("V102_groundtruth.csv") + " --est " + shared("V102.txt") +
-                        " --align se3 --json");
+                           " --align se3 --json");
   ASSERT_EQ(euroc.code, 0) << euroc.err;
   const auto euroc_json = nlohmann::json::parse(euroc.out);
   EXPECT_EQ(euroc_json.at("matched"), 798);
@@ -151,16 +151,17 @@ TEST(EvalCli, BadInputIsOneLineNamingFileAndProblem) {
                {"late.tum", "good.tum", "no overlapping timestamps"});
   expect_error(gt + write("two.tum", "0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n") + " --align se3",
                {"two.tum", "at least 3 matched poses, got 2"});
-  expect_error(gt + write("line.tum", "0 0 0 0 0 0 0 1\n1 1 1 1 0 0 0 1\n2 2 2 2 0 0 0 1\n3 3 3 3 0 0 0 1\n") +
-                   " --align se3",
-               {"line.tum", "collinear"});
+  expect_error(
+      gt + write("line.tum", "0 0 0 0 0 0 0 1\n1 1 1 1 0 0 0 1\n2 2 2 2 0 0 0 1\n3 3 3 3 0 0 0 1\n") + " --align se3",
+      {"line.tum", "collinear"});
   expect_error("--format kitti --gt " + write("a.kitti", "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 1 0 1 0 0 0 0 1 0\n") +
                    " --est " + write("b.kitti", "1 0 0 0 0 1 0 0 0 0 1 0\n"),
                {"b.kitti", "the reference has 2 poses, the estimate 1"});
   expect_error(gt + good + " --delta 1.5", {"positive integer"});
   expect_error(gt + good + " --gt-times " + good, {"--format kitti only"});
   // A repeated timestamp is kept, as evo keeps it, with a note.
-  const CliRun repeated = run(gt + write("repeat.tum", "0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n2 2 1 0 0 0 0 1\n"));
+  const CliRun repeated =
+      run(gt + write("repeat.tum", "0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n2 2 1 0 0 0 0 1\n"));
   EXPECT_EQ(repeated.code, 0) << repeated.err;
   EXPECT_THAT(repeated.err, HasSubstr("repeat.tum: 1 repeated timestamp(s)"));
 }

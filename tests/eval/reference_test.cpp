@@ -100,9 +100,12 @@ TEST(EvoReference, EveryRowMatchesEvo) {
       const ErrorStatistics& ours = metric.what == Metric::ate         ? result.ate.translation
                                     : metric.what == Metric::rpe_trans ? result.rpe.translation
                                                                        : result.rpe.rotation_deg;
-      const std::map<std::string, double> values = {{"rmse", ours.rmse}, {"mean", ours.mean},
-                                                    {"median", ours.median}, {"std", ours.std},
-                                                    {"min", ours.min},   {"max", ours.max},
+      const std::map<std::string, double> values = {{"rmse", ours.rmse},
+                                                    {"mean", ours.mean},
+                                                    {"median", ours.median},
+                                                    {"std", ours.std},
+                                                    {"min", ours.min},
+                                                    {"max", ours.max},
                                                     {"sse", ours.rmse * ours.rmse * static_cast<double>(ours.count)}};
       double row_worst = 0.0;
       for (const auto& [name, value] : values) {

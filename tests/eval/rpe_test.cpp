@@ -102,7 +102,8 @@ std::pair<Trajectory, Trajectory> sim3_pair(double scale) {
   const SE3 T_est_ref(SO3::exp(Eigen::Vector3d(0.2, 0.1, 1.0)), Eigen::Vector3d(3, 1, -2));
   for (int i = 0; i < 100; ++i) {
     const double t = 0.1 * i;
-    const SE3 T(SO3::rot_z(0.3 * t) * SO3::rot_x(0.1 * std::sin(t)), Eigen::Vector3d(std::cos(t), std::sin(t), 0.1 * t));
+    const SE3 T(SO3::rot_z(0.3 * t) * SO3::rot_x(0.1 * std::sin(t)),
+                Eigen::Vector3d(std::cos(t), std::sin(t), 0.1 * t));
     ref.push_back(t, T);
     SE3 E = T_est_ref * T;
     E.translation() = scale * E.translation();

@@ -30,14 +30,22 @@ double pcl_value(const pcl::PCLPointCloud2& c, const char* name, std::size_t i) 
       return static_cast<double>(v);
     };
     switch (f.datatype) {
-      case pcl::PCLPointField::INT8: return load(std::int8_t{});
-      case pcl::PCLPointField::UINT8: return load(std::uint8_t{});
-      case pcl::PCLPointField::INT16: return load(std::int16_t{});
-      case pcl::PCLPointField::UINT16: return load(std::uint16_t{});
-      case pcl::PCLPointField::INT32: return load(std::int32_t{});
-      case pcl::PCLPointField::UINT32: return load(std::uint32_t{});
-      case pcl::PCLPointField::FLOAT32: return load(float{});
-      default: return load(double{});
+      case pcl::PCLPointField::INT8:
+        return load(std::int8_t{});
+      case pcl::PCLPointField::UINT8:
+        return load(std::uint8_t{});
+      case pcl::PCLPointField::INT16:
+        return load(std::int16_t{});
+      case pcl::PCLPointField::UINT16:
+        return load(std::uint16_t{});
+      case pcl::PCLPointField::INT32:
+        return load(std::int32_t{});
+      case pcl::PCLPointField::UINT32:
+        return load(std::uint32_t{});
+      case pcl::PCLPointField::FLOAT32:
+        return load(float{});
+      default:
+        return load(double{});
     }
   }
   return std::nan("");

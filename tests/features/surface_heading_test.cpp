@@ -24,7 +24,9 @@ cloud::PointCloud room(double heading, unsigned seed) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::normal_distribution<double> noise(0.0, 0.01);
   cloud::PointCloud c;
-  const auto add = [&](double x, double y, double z) { c.points.emplace_back(x + noise(rng), y + noise(rng), z + noise(rng)); };
+  const auto add = [&](double x, double y, double z) {
+    c.points.emplace_back(x + noise(rng), y + noise(rng), z + noise(rng));
+  };
   for (int i = 0; i < 8000; ++i) add(-5 + 10 * u(rng), -3 + 6 * u(rng), 0.0);
   for (int i = 0; i < 3000; ++i) {
     add(-5 + 10 * u(rng), -3.0, 3 * u(rng));

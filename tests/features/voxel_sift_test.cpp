@@ -26,7 +26,7 @@ cloud::PointCloud scene(unsigned seed) {
   cloud::PointCloud c;
   for (int i = 0; i < 12000; ++i) c.points.emplace_back(-10 + 20 * u(rng), -10 + 20 * u(rng), -1.5);  // ground
   for (int i = 0; i < 5000; ++i) c.points.emplace_back(-6 + 12 * u(rng), 6.0, -1.5 + 3 * u(rng));     // wall
-  for (int i = 0; i < 3000; ++i) c.points.emplace_back(6.0, -2 + 8 * u(rng), -1.5 + 3 * u(rng));       // side wall
+  for (int i = 0; i < 3000; ++i) c.points.emplace_back(6.0, -2 + 8 * u(rng), -1.5 + 3 * u(rng));      // side wall
   const Eigen::Vector2d poles[] = {{2, 2}, {-3, 1}, {-1, -4}, {4, -5}, {-6, -2}};
   for (const auto& q : poles) {
     for (int i = 0; i < 400; ++i) {
@@ -75,7 +75,8 @@ TEST(VoxelSift, DescriptorIsInvariantToARigidMotion) {
   kb.descriptors = describe_voxel_sift(b, kb.points, cb);
   // Voxels cut the moved cloud differently, so descriptors agree closely, not exactly.
   std::vector<float> agreement;
-  for (Eigen::Index i = 0; i < ka.descriptors.rows(); ++i) agreement.push_back(ka.descriptors.row(i).dot(kb.descriptors.row(i)));
+  for (Eigen::Index i = 0; i < ka.descriptors.rows(); ++i)
+    agreement.push_back(ka.descriptors.row(i).dot(kb.descriptors.row(i)));
   std::sort(agreement.begin(), agreement.end());
   EXPECT_GT(agreement[agreement.size() / 2], 0.65f);
   // And a keypoint's own partner is its best match far more often than chance (1 in N): the

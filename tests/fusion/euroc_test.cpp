@@ -59,9 +59,9 @@ std::optional<TruthRow> truth_at(const std::vector<TruthRow>& rows, Time t) {
 }
 
 struct EurocResult {
-  double rms_position = 0.0;   ///< 3D, m
-  double rms_horizontal = 0.0; ///< m
-  double mean_nees = 0.0;      ///< over [δp, δv], 6 dof
+  double rms_position = 0.0;    ///< 3D, m
+  double rms_horizontal = 0.0;  ///< m
+  double mean_nees = 0.0;       ///< over [δp, δv], 6 dof
   std::size_t epochs = 0;
 };
 

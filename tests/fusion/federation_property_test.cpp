@@ -26,8 +26,8 @@ LinearSystem make_system(bool process_noise) {
                       : Eigen::MatrixXd::Zero(4, 4);
   s.P0 = Eigen::Vector4d(1.0, 0.5, 2.0, 0.3).asDiagonal();
   Eigen::MatrixXd H1(2, 4), H2(2, 4);
-  H1 << 1, 0, 0, 0, 0, 0, 1, 0;      // "LiDAR": positions
-  H2 << 0, 1, 0, 0, 0, 0.3, 0, 1;    // "VO": velocities
+  H1 << 1, 0, 0, 0, 0, 0, 1, 0;    // "LiDAR": positions
+  H2 << 0, 1, 0, 0, 0, 0.3, 0, 1;  // "VO": velocities
   s.H = {H1, H2};
   s.R = {Eigen::Matrix2d::Identity() * 0.04, Eigen::Matrix2d(Eigen::Vector2d(0.01, 0.02).asDiagonal())};
   return s;
@@ -39,8 +39,8 @@ void run_comparison(bool process_noise, bool reset, double tolerance, bool expec
   SubFilter central(4, {}, sys.P0);
   std::vector<SubFilter> local;
   for (double b : beta) local.emplace_back(4, GaussMarkovStates{}, sys.P0 / b);
-  const auto main = make_main_filter(reset ? MainFilterMode::kClassic : MainFilterMode::kClassicNoReset,
-                                     MainFilterConfig{0.3});
+  const auto main =
+      make_main_filter(reset ? MainFilterMode::kClassic : MainFilterMode::kClassicNoReset, MainFilterConfig{0.3});
   std::mt19937 rng(42);
   std::normal_distribution<double> N(0.0, 1.0);
   Eigen::Vector4d truth(0.5, -0.2, 1.0, 0.1);
@@ -56,8 +56,8 @@ void run_comparison(bool process_noise, bool reset, double tolerance, bool expec
       central.update(meas.back(), 0.0);
       local[i].update(meas.back(), 0.0);
     }
-    const FusedEstimate fused = main->fuse({{0, local[0].common_x(), local[0].common_P(), 1.0},
-                                            {1, local[1].common_x(), local[1].common_P(), 1.0}});
+    const FusedEstimate fused = main->fuse(
+        {{0, local[0].common_x(), local[0].common_P(), 1.0}, {1, local[1].common_x(), local[1].common_P(), 1.0}});
     EXPECT_NEAR(fused.beta[0], 0.3, 1e-15);
     if (fused.reset) {
       for (std::size_t i = 0; i < local.size(); ++i) local[i].reset_common(fused.x, fused.P, 1.0 / beta[i]);
@@ -90,7 +90,8 @@ TEST(FederationProperty, ResetKeepsLocalStatesConditionallyConsistent) {
   SubFilter f(1, local, Eigen::MatrixXd::Identity(1, 1));
   f.reset_common(Eigen::VectorXd::Zero(1), Eigen::MatrixXd::Identity(1, 1));
   // set the correlated joint state through a measurement of c − l (couples the two)
-  LinearMeasurement m{Eigen::VectorXd::Constant(1, 0.5), Eigen::RowVector2d(1.0, -1.0), Eigen::MatrixXd::Constant(1, 1, 0.5)};
+  LinearMeasurement m{Eigen::VectorXd::Constant(1, 0.5), Eigen::RowVector2d(1.0, -1.0),
+                      Eigen::MatrixXd::Constant(1, 1, 0.5)};
   f.update(m, 0.0);
   const Eigen::Vector2d x = f.filter().x();
   const Eigen::Matrix2d Pj = f.filter().P();

@@ -76,7 +76,7 @@ TEST(HybridMainFilter, DynamicFactorsAreSharesOfThePositionInformation) {
   const double share_lidar = (1.0 / 0.01) / (1.0 / 0.01 + 1.0);  // of the position information
   EXPECT_NEAR(position.beta[0], share_lidar, 1e-9);
   EXPECT_NEAR(position.beta[0] + position.beta[1], 1.0, 1e-12);
-  EXPECT_LT(all.beta[0], 0.26);  // (0.99 + 3 x 1e-6) / 4: starved
+  EXPECT_LT(all.beta[0], 0.26);                   // (0.99 + 3 x 1e-6) / 4: starved
   EXPECT_LT((all.x - position.x).norm(), 1e-12);  // the fused estimate itself does not change
   EXPECT_LT((all.P - position.P).norm(), 1e-12);
   EXPECT_THROW((void)make_main_filter(MainFilterMode::kHybrid, config, {4})->fuse(in), Error);
@@ -191,7 +191,8 @@ TEST(SubFilter, ResynchronisedLocalStatesKeepWhatTheyKnew) {
   EXPECT_EQ(f.filter().x()[1], x_local);
 }
 
-synthetic::RunErrors run(const synthetic::Config& c, const NavigatorConfig& nc, std::vector<Health>* lidar_health = nullptr) {
+synthetic::RunErrors run(const synthetic::Config& c, const NavigatorConfig& nc,
+                         std::vector<Health>* lidar_health = nullptr) {
   const synthetic::Scenario sc = synthetic::make_scenario(c);
   FederatedNavigator nav(nc, sc.initial);
   synthetic::RunErrors e = synthetic::run(nav, sc);

@@ -1,9 +1,9 @@
 #include <fednav/core/error.hpp>
 #include <fednav/fusion/kalman_filter.hpp>
 
+#include <gtest/gtest.h>
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
-#include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
@@ -78,8 +78,8 @@ TEST(KalmanFilter, PredictWithIndefiniteNoiseIsRepaired) {
 TEST(KalmanFilter, NonFiniteInputsNeverReachTheState) {
   KalmanFilter kf(Eigen::VectorXd::Zero(2), Eigen::MatrixXd::Identity(2, 2));
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  const UpdateResult r = kf.update(Eigen::Vector2d(nan, 0.0), Eigen::MatrixXd::Identity(2, 2),
-                                   Eigen::MatrixXd::Identity(2, 2));
+  const UpdateResult r =
+      kf.update(Eigen::Vector2d(nan, 0.0), Eigen::MatrixXd::Identity(2, 2), Eigen::MatrixXd::Identity(2, 2));
   EXPECT_FALSE(r.applied);
   EXPECT_FALSE(r.innovation.valid);
   Eigen::MatrixXd Phi = Eigen::MatrixXd::Identity(2, 2);
@@ -88,8 +88,8 @@ TEST(KalmanFilter, NonFiniteInputsNeverReachTheState) {
   EXPECT_TRUE(kf.x().allFinite());
   EXPECT_TRUE(kf.P().allFinite());
   // a measurement noise that makes S indefinite is refused, not NaN
-  const UpdateResult bad = kf.update(Eigen::Vector2d(1, 1), Eigen::MatrixXd::Identity(2, 2),
-                                     -10.0 * Eigen::MatrixXd::Identity(2, 2));
+  const UpdateResult bad =
+      kf.update(Eigen::Vector2d(1, 1), Eigen::MatrixXd::Identity(2, 2), -10.0 * Eigen::MatrixXd::Identity(2, 2));
   EXPECT_FALSE(bad.applied);
   EXPECT_TRUE(kf.P().allFinite());
 }

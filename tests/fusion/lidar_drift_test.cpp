@@ -132,7 +132,8 @@ TEST(LidarDrift, ThePapersTimeDrivenModelStaysTheDefault) {
   // the time model ignores the motion: its transition is the Gauss–Markov diagonal
   const InsLayout L = make_ins_layout(ins::ErrorModelKind::k12);
   const LidarErrorConfig paper;
-  const LocalTransition t = lidar_error_transition(L, paper, Eigen::Vector3d(1, 2, 0), 3.0, Eigen::Vector3d(4, 5, 0), 0.1);
+  const LocalTransition t =
+      lidar_error_transition(L, paper, Eigen::Vector3d(1, 2, 0), 3.0, Eigen::Vector3d(4, 5, 0), 0.1);
   Eigen::VectorXd phi, q;
   lidar_error_states(L, paper).discretize(0.1, phi, q);
   EXPECT_TRUE(t.Phi.isApprox(Eigen::MatrixXd(phi.asDiagonal())));

@@ -4,8 +4,8 @@
 #include <fednav/fusion/attitude_jacobian.hpp>
 #include <fednav/fusion/measurements.hpp>
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 
 #include <random>
 
@@ -77,17 +77,17 @@ TEST_P(MeasurementJacobian, LidarMatchesFiniteDifferences) {
       fix.R_nav_body = from_euler_zyx({e[0], e[1], e[2]});
       return make_lidar_measurement(L, perturb(L, truth, x.head(L.size)), fix, config, L.size, n).z;
     };
-    const LinearMeasurement lin = make_lidar_measurement(L, truth, LidarFix{0.0, truth.p_nav, truth.v_nav,
-                                                                            truth.R_nav_body, {}, false},
-                                                         config, L.size, n);
+    const LinearMeasurement lin = make_lidar_measurement(
+        L, truth, LidarFix{0.0, truth.p_nav, truth.v_nav, truth.R_nav_body, {}, false}, config, L.size, n);
     ASSERT_EQ(lin.H.rows(), m);
     EXPECT_LT(lin.z.norm(), 1e-12);
     constexpr double h = 1e-6;
     for (int j = 0; j < n; ++j) {
       const Eigen::VectorXd e = Eigen::VectorXd::Unit(n, j) * h;
       const Eigen::VectorXd col = (z_of(e) - z_of(-e)) / (2 * h);
-      EXPECT_LT((col - lin.H.col(j)).norm(), 1e-6) << "column " << j << "\n" << col.transpose() << "\n"
-                                                  << lin.H.col(j).transpose();
+      EXPECT_LT((col - lin.H.col(j)).norm(), 1e-6) << "column " << j << "\n"
+                                                   << col.transpose() << "\n"
+                                                   << lin.H.col(j).transpose();
     }
     EXPECT_EQ(lin.R.rows(), m);  // the configured noise (no covariance in the fix)
     EXPECT_NEAR(lin.R(0, 0), config.position_noise * config.position_noise, 1e-15);
@@ -106,13 +106,14 @@ TEST_P(MeasurementJacobian, VisualMatchesFiniteDifferencesInBodyAndNavFrames) {
       auto fix_of = [&](double k) {
         VisualFix fix;
         fix.frame = frame;
-        fix.velocity = (1.0 + k) * (frame == VelocityFrame::kBody ? Eigen::Vector3d(truth.R_nav_body.inverse() * truth.v_nav)
-                                                                   : truth.v_nav);
+        fix.velocity =
+            (1.0 + k) *
+            (frame == VelocityFrame::kBody ? Eigen::Vector3d(truth.R_nav_body.inverse() * truth.v_nav) : truth.v_nav);
         return fix;
       };
       auto z_of = [&](const Eigen::VectorXd& x) {
-        return make_visual_measurement(L, perturb(L, truth, x.head(L.size)), fix_of(x[L.size] + x[L.size + 1]),
-                                       config, L.size, n)
+        return make_visual_measurement(L, perturb(L, truth, x.head(L.size)), fix_of(x[L.size] + x[L.size + 1]), config,
+                                       L.size, n)
             .z;
       };
       const LinearMeasurement lin = make_visual_measurement(L, truth, fix_of(0.0), config, L.size, n);

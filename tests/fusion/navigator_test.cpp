@@ -20,8 +20,7 @@ using synthetic::Path;
 
 // Mean NEES of the navigation errors [δp, δv, φ] (9 dof, 15-state model) over Monte-Carlo runs,
 // checked against the two-sided 99 % band of the average of N χ²(9) variables at every second.
-void expect_consistent(MainFilterMode mode, int runs, double duration, double min_fraction_inside,
-                       bool two_sided) {
+void expect_consistent(MainFilterMode mode, int runs, double duration, double min_fraction_inside, bool two_sided) {
   const int checkpoints = static_cast<int>(duration) - 5;  // every second from t = 5 s
   std::vector<double> nees_sum(checkpoints, 0.0);
   double nis_sum = 0.0;
@@ -178,7 +177,8 @@ TEST(Navigator, CameraBlackoutExcludesSubFilterTwoAndReadmitsIt) {
       (sc.visual[vi].time < 40.0 ? during : after).push_back(r.health);
       ++vi;
     }
-    max_err = std::max(max_err, (nav.state().T_world_body.translation() - sc.truth[k].T_world_body.translation()).norm());
+    max_err =
+        std::max(max_err, (nav.state().T_world_body.translation() - sc.truth[k].T_world_body.translation()).norm());
   }
   EXPECT_EQ(during.back(), Health::kFlagged);
   EXPECT_EQ(after.back(), Health::kHealthy);
@@ -369,8 +369,8 @@ TEST(Navigator, RepeatedExclusionsDoNotDrainTheInformation) {
     };
     const Outcome reference = run(clean);
     const Outcome dropped = run(flagged);
-    std::cout << to_string(mode) << ": horizontal σ " << reference.sigma << " -> " << dropped.sigma
-              << " m, mean error " << reference.error << " -> " << dropped.error << " m\n";
+    std::cout << to_string(mode) << ": horizontal σ " << reference.sigma << " -> " << dropped.sigma << " m, mean error "
+              << reference.error << " -> " << dropped.error << " m\n";
     EXPECT_TRUE(dropped.finite) << to_string(mode);
     // paper-wls as printed diverges with the consistent split of the local states (see above) and
     // the LiDAR is not re-admitted every time

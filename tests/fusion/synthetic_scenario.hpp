@@ -67,8 +67,8 @@ inline Truth truth_at(Path path, double t) {
 }
 
 struct Window {
-  double start = -1.0;     ///< s; < 0 = none
-  double duration = 0.0;   ///< s
+  double start = -1.0;    ///< s; < 0 = none
+  double duration = 0.0;  ///< s
   [[nodiscard]] bool contains(double t) const { return start >= 0.0 && t >= start && t < start + duration; }
 };
 
@@ -86,27 +86,27 @@ struct Config {
   double gyro_turn_on = 0.001;  ///< rad/s, σ of the turn-on gyro bias
   // LiDAR odometry errors (what sub-filter 1 models): Gauss-Markov drift from zero + white noise
   double lidar_tau = 120.0;
-  double lidar_pos_drift = 0.5;     ///< m, stationary σ of the position drift
-  double lidar_vel_drift = 0.01;    ///< m/s
-  double lidar_att_drift = 0.01;    ///< rad
-  double lidar_pos_noise = 0.02;    ///< m
-  double lidar_vel_noise = 0.05;    ///< m/s
-  double lidar_att_noise = 0.005;   ///< rad
+  double lidar_pos_drift = 0.5;    ///< m, stationary σ of the position drift
+  double lidar_vel_drift = 0.01;   ///< m/s
+  double lidar_att_drift = 0.01;   ///< rad
+  double lidar_pos_noise = 0.02;   ///< m
+  double lidar_vel_noise = 0.05;   ///< m/s
+  double lidar_att_noise = 0.005;  ///< rad
   LidarModel lidar_model = LidarModel::kGaussMarkov;
-  double odometry_position_walk = 0.05;  ///< m/√m (kOdometry): position random walk per √(distance)
-  double odometry_heading_walk = 0.0015; ///< rad/√m (kOdometry): heading random walk per √(distance)
-  double fix_time_offset = 0.0;          ///< s, in [0, 1/imu_rate): fixes stamped before their IMU sample
+  double odometry_position_walk = 0.05;   ///< m/√m (kOdometry): position random walk per √(distance)
+  double odometry_heading_walk = 0.0015;  ///< rad/√m (kOdometry): heading random walk per √(distance)
+  double fix_time_offset = 0.0;           ///< s, in [0, 1/imu_rate): fixes stamped before their IMU sample
   // VO errors (what sub-filter 2 models)
-  double scale_constant = 0.1;      ///< the random constant δk_c
-  double scale_markov = 0.02;       ///< σ of δk_m
-  double scale_tau = 60.0;          ///< s
-  double visual_noise = 0.05;       ///< m/s per axis
+  double scale_constant = 0.1;  ///< the random constant δk_c
+  double scale_markov = 0.02;   ///< σ of δk_m
+  double scale_tau = 60.0;      ///< s
+  double visual_noise = 0.05;   ///< m/s per axis
   // faults
-  Window camera_blackout;           ///< VO reports tracking lost
+  Window camera_blackout;  ///< VO reports tracking lost
   /// LiDAR flags degeneracy (direction x) and its output slides at 0.2 m/s along x; the slide
   /// vanishes after the spell (kGaussMarkov) or stays in the odometry (kOdometry)
   Window lidar_degenerate;
-  bool flag_degeneracy = true;      ///< false: the degenerate output is not flagged (χ² must catch it)
+  bool flag_degeneracy = true;  ///< false: the degenerate output is not flagged (χ² must catch it)
   /// the VO's scale collapses (a monocular failure it does not notice): its velocities are
   /// multiplied by collapsed_scale inside the window, tracking_ok stays true
   Window scale_collapse;
@@ -119,7 +119,7 @@ struct Scenario {
   std::vector<NavState> truth;  ///< at the IMU times
   std::vector<LidarFix> lidar;
   std::vector<VisualFix> visual;
-  ins::InsState initial;        ///< the true state at t = 0 (zero bias estimates)
+  ins::InsState initial;                                      ///< the true state at t = 0 (zero bias estimates)
   Eigen::Vector3d accel_bias_true = Eigen::Vector3d::Zero();  ///< at t = 0, body
   Eigen::Vector3d gyro_bias_true = Eigen::Vector3d::Zero();
 };
@@ -197,8 +197,8 @@ inline Scenario make_scenario(const Config& c) {
         fix.p_nav = odometry_p + c.lidar_pos_noise * randn3();
         fix.v_nav = SO3::rot_z(heading_drift) * sf.v + c.lidar_vel_noise * randn3();
         if (degenerate) fix.v_nav.x() += 0.2;
-        const Eigen::Vector3d ypr = Eigen::Vector3d(sf.yaw + heading_drift, drift[7], drift[8]) +
-                                    c.lidar_att_noise * randn3();
+        const Eigen::Vector3d ypr =
+            Eigen::Vector3d(sf.yaw + heading_drift, drift[7], drift[8]) + c.lidar_att_noise * randn3();
         fix.R_nav_body = from_euler_zyx({ypr[0], ypr[1], ypr[2]});
       } else {
         fix.p_nav = sf.p + drift.head<3>() + c.lidar_pos_noise * randn3();
@@ -296,10 +296,13 @@ inline RunErrors run(FederatedNavigator& nav, const Scenario& sc,
   for (std::size_t k = 0; k < sc.imu.size(); ++k) {
     nav.add_imu(sc.imu[k]);
     const double t = sc.imu[k].time;
-    while (li < sc.lidar.size() && sc.lidar[li].time <= t + 1e-9) out.lidar_reports.push_back(nav.add_lidar(sc.lidar[li++]));
-    while (vi < sc.visual.size() && sc.visual[vi].time <= t + 1e-9) out.visual_reports.push_back(nav.add_visual(sc.visual[vi++]));
+    while (li < sc.lidar.size() && sc.lidar[li].time <= t + 1e-9)
+      out.lidar_reports.push_back(nav.add_lidar(sc.lidar[li++]));
+    while (vi < sc.visual.size() && sc.visual[vi].time <= t + 1e-9)
+      out.visual_reports.push_back(nav.add_visual(sc.visual[vi++]));
     const NavState est = nav.state();
-    out.horizontal.push_back((est.T_world_body.translation() - sc.truth[k].T_world_body.translation()).head<2>().norm());
+    out.horizontal.push_back(
+        (est.T_world_body.translation() - sc.truth[k].T_world_body.translation()).head<2>().norm());
     if (on_sample) on_sample(nav, sc.truth[k]);
   }
   return out;

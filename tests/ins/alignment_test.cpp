@@ -75,7 +75,8 @@ TEST(Alignment, StillDetectorFindsTheStillStretches) {
 // through the steady acceleration (and the constant-velocity cruise after it).
 TEST(Alignment, StillDetectorEndsAtASteadyGentleAcceleration) {
   std::mt19937 rng(5);
-  std::vector<ImuSample> imu = still_imu(SO3(), 5.0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.005, 1e-3, rng);
+  std::vector<ImuSample> imu =
+      still_imu(SO3(), 5.0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.005, 1e-3, rng);
   for (int k = 1; k * kT <= 10.0; ++k) {
     ImuSample s;
     s.time = 5.0 + k * kT;
@@ -100,8 +101,7 @@ TEST(Alignment, HeadingFromTiltedMagnetometer) {
       // With declination D the field points D east of true north.
       const double D = 0.2;
       const Eigen::Vector3d field_declined = SO3::rot_z(-D) * kFieldNav;
-      EXPECT_NEAR(wrap_angle(heading_from_magnetometer(R.inverse() * field_declined, roll, pitch, D) - yaw), 0.0,
-                  1e-9);
+      EXPECT_NEAR(wrap_angle(heading_from_magnetometer(R.inverse() * field_declined, roll, pitch, D) - yaw), 0.0, 1e-9);
     }
   }
 }
@@ -128,8 +128,8 @@ TEST(Alignment, PlanarHardSoftIronFitRecoversAKnownDistortion) {
   double worst_cal = 0.0;
   for (std::size_t i = 0; i < mag.size(); ++i) {
     worst_raw = std::max(worst_raw, std::abs(wrap_angle(heading_from_magnetometer(mag[i].field, 0, 0) - yaws[i])));
-    worst_cal = std::max(worst_cal,
-                         std::abs(wrap_angle(heading_from_magnetometer(cal.apply(mag[i].field), 0, 0) - yaws[i])));
+    worst_cal =
+        std::max(worst_cal, std::abs(wrap_angle(heading_from_magnetometer(cal.apply(mag[i].field), 0, 0) - yaws[i])));
   }
   EXPECT_GT(worst_raw, 0.3);                             // uncalibrated: tens of degrees off
   EXPECT_LT(worst_cal, 2.0 * std::numbers::pi / 180.0);  // calibrated: within the noise

@@ -4,9 +4,9 @@
 #include <fednav/ins/error_model.hpp>
 #include <fednav/ins/strapdown.hpp>
 
+#include <gtest/gtest.h>
 #include <Eigen/Eigenvalues>
 #include <unsupported/Eigen/MatrixFunctions>
-#include <gtest/gtest.h>
 
 #include <array>
 #include <cmath>
@@ -93,7 +93,8 @@ TEST(ErrorModel, Phi12PredictsTheHorizontalChannelOfAGroundRobot) {
   wrong.propagate(motion.imu(t0));
   Eigen::MatrixXd Phi = Eigen::MatrixXd::Identity(12, 12);
   for (int k = 1; k <= 1000; ++k) {
-    const ErrorStateModel m = make_error_model(ErrorModelKind::k12, nominal.state(), *nominal.last_sample(), ImuNoise{});
+    const ErrorStateModel m =
+        make_error_model(ErrorModelKind::k12, nominal.state(), *nominal.last_sample(), ImuNoise{});
     Phi = discretize_van_loan(m, T).Phi * Phi;
     const ImuSample s = motion.imu(t0 + k * T);
     nominal.propagate(s);
@@ -130,9 +131,9 @@ TEST(ErrorModel, F15MatchesFiniteDifferencesOfTheMechanisation) {
   const double h = 1e-6;
   for (int i = 0; i < 15; ++i) {
     const Vector15d e = Vector15d::Unit(i) * h;
-    J.col(i) = (error_state_between(step(perturb(base, e)), after) -
-                error_state_between(step(perturb(base, -e)), after)) /
-               (2.0 * h);
+    J.col(i) =
+        (error_state_between(step(perturb(base, e)), after) - error_state_between(step(perturb(base, -e)), after)) /
+        (2.0 * h);
   }
   const Eigen::MatrixXd F_fd = (J - Eigen::MatrixXd::Identity(15, 15)) / dt;
   const ErrorStateModel m = make_error_model(ErrorModelKind::k15, base, motion.imu(t), ImuNoise{}, frame);

@@ -7,15 +7,15 @@
 
 #include <fednav/core/error.hpp>
 #include <fednav/core/euler.hpp>
-#include <fednav/io/broad_hdf5.hpp>
-#include <fednav/io/groundtruth_csv.hpp>
-#include <fednav/io/imu_csv.hpp>
-#include <fednav/io/text_table.hpp>
 #include <fednav/ins/alignment.hpp>
 #include <fednav/ins/error_model.hpp>
 #include <fednav/ins/orientation_error.hpp>
 #include <fednav/ins/orientation_filter.hpp>
 #include <fednav/ins/strapdown.hpp>
+#include <fednav/io/broad_hdf5.hpp>
+#include <fednav/io/groundtruth_csv.hpp>
+#include <fednav/io/imu_csv.hpp>
+#include <fednav/io/text_table.hpp>
 
 #include <gtest/gtest.h>
 
@@ -102,8 +102,8 @@ TEST(RealImu, EurocFreeInertialDriftOver10sIsWhatTheLevellingTiltPredicts) {
   const NavState& end = state_at(gt, s.time + 10.0);
   Eigen::MatrixXd P = Eigen::MatrixXd::Zero(15, 15);
   for (; imu[k].time <= end.time; ++k) {
-    const auto m = make_error_model(ErrorModelKind::k15, ins.state(), *ins.last_sample(), euroc_adis16448_noise(),
-                                    config.frame);
+    const auto m =
+        make_error_model(ErrorModelKind::k15, ins.state(), *ins.last_sample(), euroc_adis16448_noise(), config.frame);
     const auto d = discretize_van_loan(m, imu[k].time - ins.state().time);
     P = d.Phi * P * d.Phi.transpose() + d.Qd;
     ASSERT_TRUE(ins.propagate(imu[k]).ok());

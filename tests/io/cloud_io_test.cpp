@@ -75,19 +75,21 @@ TEST(CloudIo, KittiBinIsDetectedAndReflectanceBecomesIntensity) {
 
 TEST(CloudIo, AsciiPcdAndPlyWithNanPointsDropThemWithACount) {
   const std::string dir = test::scratch_dir("cloud_io_ascii");
-  write_bytes(dir + "/a.pcd",
-              "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z intensity ring\nSIZE 4 4 4 4 2\nTYPE F F F F U\nCOUNT 1 1 1 1 1\n"
-              "WIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n1 2 3 0.5 7\nnan nan nan 0 0\n4 5 6 1 9\n");
+  write_bytes(
+      dir + "/a.pcd",
+      "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z intensity ring\nSIZE 4 4 4 4 2\nTYPE F F F F U\nCOUNT 1 1 1 1 1\n"
+      "WIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n1 2 3 0.5 7\nnan nan nan 0 0\n4 5 6 1 9\n");
   const CloudReadResult r = read_cloud_file(dir + "/a.pcd");
   ASSERT_EQ(r.cloud.size(), 2u);
   EXPECT_EQ(r.dropped_non_finite, 1u);
   EXPECT_EQ(r.cloud.rings[1], 9);
   EXPECT_DOUBLE_EQ(r.cloud.points[1].y(), 5.0);
 
-  write_bytes(dir + "/a.ply",
-              "ply\nformat ascii 1.0\ncomment x\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
-              "property uchar ring\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
-              "1 2 3 4\n5 6 7 8\n3 0 1 1\n");
+  write_bytes(
+      dir + "/a.ply",
+      "ply\nformat ascii 1.0\ncomment x\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
+      "property uchar ring\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+      "1 2 3 4\n5 6 7 8\n3 0 1 1\n");
   const cloud::PointCloud p = read_cloud(dir + "/a.ply");
   ASSERT_EQ(p.size(), 2u);
   EXPECT_EQ(p.rings[1], 8);
@@ -136,8 +138,7 @@ TEST(CloudIo, BadFilesThrowFileErrorNamingTheFile) {
 // input with 10^15 property-less "face" records before the vertices ran for minutes), and binary
 // records without properties are skipped: they take no bytes.
 TEST(CloudIo, PlyElementCountsAreBoundedByTheBytesLeft) {
-  const std::string vertices =
-      "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+  const std::string vertices = "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
   const std::string huge = "element face 999999999999999\n";
   EXPECT_THROW((void)parse_ply("ply\nformat ascii 1.0\n" + huge + vertices + "1 2 3\n", "a.ply"), FileError);
   EXPECT_THROW((void)parse_ply("ply\nformat ascii 1.0\n" + huge + "property uchar n\n" + vertices + "1 2 3\n", "b.ply"),
@@ -147,9 +148,9 @@ TEST(CloudIo, PlyElementCountsAreBoundedByTheBytesLeft) {
   const cloud::PointCloud c = parse_ply("ply\nformat binary_little_endian 1.0\n" + huge + vertices + one, "c.ply");
   ASSERT_EQ(c.size(), 1u);
   EXPECT_EQ(c.points[0].z(), 3.0);
-  EXPECT_THROW((void)parse_ply("ply\nformat binary_little_endian 1.0\n" + huge + "property uchar n\n" + vertices + one,
-                               "d.ply"),
-               FileError);
+  EXPECT_THROW(
+      (void)parse_ply("ply\nformat binary_little_endian 1.0\n" + huge + "property uchar n\n" + vertices + one, "d.ply"),
+      FileError);
 }
 
 TEST(CloudIo, RealSixteenLineScanWithUint8Ring) {

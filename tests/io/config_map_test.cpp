@@ -58,7 +58,8 @@ TEST(ConfigMap, NamesFileAndKeyOnErrors) {
                 map.require("b", b);
               }),
               HasSubstr("key 'b': required but missing"));
-  EXPECT_THAT(error_of([] { (void)ConfigMap::parse("a: [1, 2\n", "bad.yaml"); }), HasSubstr("bad.yaml: malformed YAML"));
+  EXPECT_THAT(error_of([] { (void)ConfigMap::parse("a: [1, 2\n", "bad.yaml"); }),
+              HasSubstr("bad.yaml: malformed YAML"));
   EXPECT_THAT(error_of([] { (void)ConfigMap::parse("- 1\n- 2\n", "list.yaml"); }), HasSubstr("not a mapping"));
   // Found by the fuzzer: a list used as a mapping key.
   EXPECT_THAT(error_of([] { (void)ConfigMap::parse("?  :: :[1a,\xba:[1a\x9e", "odd.yaml"); }), HasSubstr("odd.yaml"));

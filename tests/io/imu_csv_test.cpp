@@ -21,7 +21,8 @@ std::string error_of(const std::string& text) {
 }
 
 TEST(ImuCsv, ParsesAndRoundTrips) {
-  const auto samples = parse_imu_csv("#timestamp,...\n\n1000000000,0.1,0.2,0.3,1,2,9.81\n1005000000,0,0,0,0,0,9.8\n", "imu.csv");
+  const auto samples =
+      parse_imu_csv("#timestamp,...\n\n1000000000,0.1,0.2,0.3,1,2,9.81\n1005000000,0,0,0,0,0,9.8\n", "imu.csv");
   ASSERT_EQ(samples.size(), 2u);
   EXPECT_DOUBLE_EQ(samples[0].time, 1.0);
   EXPECT_DOUBLE_EQ(samples[1].time, 1.005);

@@ -16,12 +16,12 @@ namespace fs = std::filesystem;
 namespace fednav::io {
 namespace {
 
-using ::testing::AllOf;
-using ::testing::HasSubstr;
+using test_support::expect_open_error;
 using test_support::write_grey_png;
 using test_support::write_kitti_bin;
-using test_support::expect_open_error;
 using test_support::write_text;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
 
 // Tr maps velodyne axes (x forward, y left, z up) to camera axes (x right, y down, z forward).
 constexpr const char* kCalib =

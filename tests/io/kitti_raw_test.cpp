@@ -18,12 +18,12 @@ namespace fs = std::filesystem;
 namespace fednav::io {
 namespace {
 
-using ::testing::AllOf;
-using ::testing::HasSubstr;
+using test_support::expect_open_error;
 using test_support::write_grey_png;
 using test_support::write_kitti_bin;
-using test_support::expect_open_error;
 using test_support::write_text;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
 
 // 2011-09-26 13:02:25 read as UTC is 1317042145 s after 1970-01-01 (Python's calendar.timegm).
 constexpr double kT0 = 1317042145.0;
@@ -50,8 +50,10 @@ fs::path write_drive(const std::string& name) {
              "R_rect_00: 1 0 0 0 1 0 0 0 1\n"
              "P_rect_00: 721.5377 0 609.5593 0 0 721.5377 172.854 0 0 0 1 0\n");
   write_text(drive / "oxts" / "timestamps.txt", "2011-09-26 13:02:25.951199337\n2011-09-26 13:02:26.061279744\n");
-  write_text(drive / "oxts" / "data" / "0000000000.txt", oxts_line("0 0 100", "0", "1 2 9 9 0.5 0.1 0.2 9.81 7 7 7 0.01 0.02 0.03 8 8 8 0.1 0.1 4 10 5 5 5"));
-  write_text(drive / "oxts" / "data" / "0000000001.txt", oxts_line("0 1e-5 102", "1.5707963267948966",
+  write_text(drive / "oxts" / "data" / "0000000000.txt",
+             oxts_line("0 0 100", "0", "1 2 9 9 0.5 0.1 0.2 9.81 7 7 7 0.01 0.02 0.03 8 8 8 0.1 0.1 4 10 5 5 5"));
+  write_text(drive / "oxts" / "data" / "0000000001.txt",
+             oxts_line("0 1e-5 102", "1.5707963267948966",
                        "2 3 9 9 1.5 1.1 0.2 9.81 7 7 7 0.01 0.02 1.03 8 8 8 0.1 0.1 4 10 5 5 5"));
   write_text(drive / "velodyne_points" / "timestamps_start.txt",
              "2011-09-26 13:02:25.912520074\n2011-09-26 13:02:26.016000000\n");
@@ -86,7 +88,7 @@ TEST(KittiRaw, RoundTripExactValues) {
   const Eigen::Vector3d east(6378137.0 * 1e-5 * std::numbers::pi / 180.0, 0.0, 2.0);
   EXPECT_LT((d.groundtruth()[1].T_world_body.translation() - east).norm(), 1e-9);
   EXPECT_LT((d.groundtruth()[1].T_world_body.rotation() * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(),
-            1e-12);  // yaw 90 deg: forward is north
+            1e-12);                                                       // yaw 90 deg: forward is north
   EXPECT_EQ(d.groundtruth()[1].v_world, Eigen::Vector3d(3.0, 2.0, 1.5));  // (ve, vn, vu)
 
   // Scans at their start stamps; velodyne at T_velo_imu^-1 = +0.8 m forward, -0.3 m up of the IMU.

@@ -52,7 +52,8 @@ std::string error_of(const std::string& dir, const std::string& name, const std:
 TEST(PcdAscii, SameCloudAsTheBinaryPathFloatsRoundedAlike) {
   const std::string dir = test::scratch_dir("pcd_ascii_same");
   write_cloud(dir + "/b.pcd", three_points());
-  write_bytes(dir + "/a.pcd", kHeader + "1.5 -2.25 3.1 0.5 0 0\n\n0.1 0.2 0.3 7 15 0.05\r\n-40.7\t12 +1e-3 255 7 0.0999\n");
+  write_bytes(dir + "/a.pcd",
+              kHeader + "1.5 -2.25 3.1 0.5 0 0\n\n0.1 0.2 0.3 7 15 0.05\r\n-40.7\t12 +1e-3 255 7 0.0999\n");
   const CloudReadResult a = read_cloud_file(dir + "/a.pcd");
   const CloudReadResult b = read_cloud_file(dir + "/b.pcd");
   ASSERT_EQ(a.cloud.size(), 3u);
@@ -165,8 +166,7 @@ TEST(PcdBinary, CorruptCompressedBlocksAreRefused) {
   EXPECT_NE(error_of(dir, "size.pcd", header + sizes(25, 23) + literal).find("uncompressed size"), std::string::npos);
   EXPECT_NE(error_of(dir, "long.pcd", header + sizes(26, 24) + literal).find("truncated"), std::string::npos);
   // A ratio LZF cannot reach: a tiny file must not make us allocate gigabytes.
-  const std::string big_header =
-      "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 300000000\nDATA binary_compressed\n";
+  const std::string big_header = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 300000000\nDATA binary_compressed\n";
   EXPECT_NE(error_of(dir, "bomb.pcd", big_header + sizes(25, 3600000000u) + literal).find("cannot hold"),
             std::string::npos);
 }

@@ -16,9 +16,9 @@ namespace fs = std::filesystem;
 namespace fednav::io {
 namespace {
 
+using test_support::write_text;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
-using test_support::write_text;
 
 TEST(PcdFolder, ReadsTheRealMulranKeyframes) {
   FEDNAV_REQUIRE_SHARED_DATA("lidar/mulran_riverside02_keyframes/times.txt");

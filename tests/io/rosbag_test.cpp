@@ -38,9 +38,9 @@ namespace {
 using ::testing::Contains;
 using ::testing::HasSubstr;
 
-#define FEDNAV_REQUIRE_ROSBAG()                                                               \
-  do {                                                                                        \
-    if (!rosbag_supported()) GTEST_SKIP() << "fednav was built without ROS 1 bag support";   \
+#define FEDNAV_REQUIRE_ROSBAG()                                                            \
+  do {                                                                                     \
+    if (!rosbag_supported()) GTEST_SKIP() << "fednav was built without ROS 1 bag support"; \
   } while (0)
 
 TEST(Rosbag, WithoutRosSupportABagIsAClearError) {
@@ -138,9 +138,7 @@ TEST(Rosbag, ReadsTheRealHuskyBagQuickly) {
 
   // First values against a direct reading of the same messages.
   rosbag::Bag bag(path, rosbag::bagmode::Read);
-  const auto first = [&](const std::string& topic) {
-    return *rosbag::View(bag, rosbag::TopicQuery(topic)).begin();
-  };
+  const auto first = [&](const std::string& topic) { return *rosbag::View(bag, rosbag::TopicQuery(topic)).begin(); };
   const auto imu = first("/imu/data").instantiate<sensor_msgs::Imu>();
   EXPECT_EQ(d.imu().front().time, imu->header.stamp.sec + 1e-9 * imu->header.stamp.nsec);
   EXPECT_EQ(d.imu().front().angular_velocity.x(), imu->angular_velocity.x);
@@ -181,7 +179,7 @@ sensor_msgs::PointCloud2 velodyne_cloud(double t) {
   c.header.frame_id = "velodyne";
   c.height = 1, c.width = 3, c.point_step = 22, c.row_step = 66, c.is_dense = true;
   using F = sensor_msgs::PointField;
-  c.fields = {field("x", 0, F::FLOAT32), field("y", 4, F::FLOAT32), field("z", 8, F::FLOAT32),
+  c.fields = {field("x", 0, F::FLOAT32),          field("y", 4, F::FLOAT32),    field("z", 8, F::FLOAT32),
               field("intensity", 12, F::FLOAT32), field("ring", 16, F::UINT16), field("time", 18, F::FLOAT32)};
   c.data.resize(66);
   for (int k = 0; k < 3; ++k) {
@@ -201,7 +199,7 @@ sensor_msgs::PointCloud2 ouster_cloud(double t) {
   c.header.frame_id = "os_sensor";
   c.height = 2, c.width = 1, c.point_step = 24, c.row_step = 24, c.is_dense = false;
   using F = sensor_msgs::PointField;
-  c.fields = {field("x", 0, F::FLOAT32), field("y", 4, F::FLOAT32), field("z", 8, F::FLOAT32),
+  c.fields = {field("x", 0, F::FLOAT32), field("y", 4, F::FLOAT32),   field("z", 8, F::FLOAT32),
               field("t", 12, F::UINT32), field("ring", 16, F::UINT8), field("reflectivity", 18, F::UINT16)};
   c.data.assign(48, 0);
   put<float>(c.data, 0, 3.0f);
@@ -274,7 +272,8 @@ std::string write_test_bag(const std::string& dir, rosbag::CompressionType compr
 
 TEST(Rosbag, WrittenBagReadsBackExactly) {
   FEDNAV_REQUIRE_ROSBAG();
-  for (const auto compression : {rosbag::compression::Uncompressed, rosbag::compression::LZ4, rosbag::compression::BZ2}) {
+  for (const auto compression :
+       {rosbag::compression::Uncompressed, rosbag::compression::LZ4, rosbag::compression::BZ2}) {
     SCOPED_TRACE(static_cast<int>(compression));
     const std::string path = write_test_bag(test::scratch_dir("rosbag_roundtrip"), compression);
     const Dataset d = Dataset::open(path);
@@ -390,7 +389,8 @@ TEST(Rosbag, BadMessagesAreErrorsNamingFileAndTopic) {
     m.encoding = "yuv422";
     bag.write("/cam", stamp(1.0), m);
   }
-  EXPECT_THAT(open_error(dir + "/yuv.bag"), HasSubstr("topic /cam, message 0: image encoding 'yuv422' is not supported"));
+  EXPECT_THAT(open_error(dir + "/yuv.bag"),
+              HasSubstr("topic /cam, message 0: image encoding 'yuv422' is not supported"));
   {
     rosbag::Bag bag(dir + "/jpeg.bag", rosbag::bagmode::Write);
     sensor_msgs::CompressedImage m;

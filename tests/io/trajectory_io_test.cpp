@@ -29,8 +29,8 @@ std::string tum_error(const std::string& text) {
 }
 
 TEST(TumIo, ParsesSkippingCommentsAndBlankLines) {
-  const Trajectory t = parse_tum("# timestamp tx ty tz qx qy qz qw\n\n  1.5 1 2 3 0 0 0 1\n# mid\n2.5 4 5 6 0 0 1 0\n",
-                                 "est.tum");
+  const Trajectory t =
+      parse_tum("# timestamp tx ty tz qx qy qz qw\n\n  1.5 1 2 3 0 0 0 1\n# mid\n2.5 4 5 6 0 0 1 0\n", "est.tum");
   ASSERT_EQ(t.size(), 2u);
   EXPECT_DOUBLE_EQ(t.time(0), 1.5);
   EXPECT_EQ(t.pose(0).translation(), Eigen::Vector3d(1, 2, 3));
@@ -39,8 +39,8 @@ TEST(TumIo, ParsesSkippingCommentsAndBlankLines) {
 }
 
 TEST(TumIo, NormalisesQuaternionsAndRoundTrips) {
-  const Trajectory t = parse_tum("1311868164.363181 0.1 -0.2 0.3 0 0 0.2 0.4\n1311868164.399026 1 2 3 0.1 0.2 0.3 0.9\n",
-                                 "est.tum");
+  const Trajectory t =
+      parse_tum("1311868164.363181 0.1 -0.2 0.3 0 0 0.2 0.4\n1311868164.399026 1 2 3 0.1 0.2 0.3 0.9\n", "est.tum");
   EXPECT_NEAR(t.pose(0).rotation().quaternion().norm(), 1.0, 1e-15);
   const std::string path = test::scratch_dir("trajectory_io") + "/round.tum";
   write_tum(path, t);
@@ -69,8 +69,9 @@ TEST(TumIo, PoseListKeepsRepeatedTimestampsOnlyWhenAsked) {
   const std::string text = "1 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n2 0 0 0 0 0 0 1\n";
   EXPECT_EQ(parse_tum_poses(text, "a.tum", TimeOrder::non_decreasing).size(), 3u);
   EXPECT_THROW((void)parse_tum_poses(text, "a.tum", TimeOrder::increasing), ParseError);
-  EXPECT_THAT(error_of([] { (void)parse_tum_poses("2 0 0 0 0 0 0 1\n1 0 0 0 0 0 0 1\n", "a.tum", TimeOrder::non_decreasing); }),
-              HasSubstr("a.tum:2: timestamp 1.000000 goes back in time"));
+  EXPECT_THAT(
+      error_of([] { (void)parse_tum_poses("2 0 0 0 0 0 0 1\n1 0 0 0 0 0 0 1\n", "a.tum", TimeOrder::non_decreasing); }),
+      HasSubstr("a.tum:2: timestamp 1.000000 goes back in time"));
 }
 
 const char* kKittiLine = "1 0 0 1.5 0 1 0 2.5 0 0 1 3.5\n";

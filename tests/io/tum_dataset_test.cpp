@@ -15,10 +15,10 @@ namespace fs = std::filesystem;
 namespace fednav::io {
 namespace {
 
-using ::testing::AllOf;
-using ::testing::HasSubstr;
 using test_support::write_grey_png;
 using test_support::write_text;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
 
 TEST(TumRgbd, ReadsTheRealTeddySnippet) {
   FEDNAV_REQUIRE_SHARED_DATA("vision/tum_fr3_teddy_first200/rgb.txt");
@@ -54,12 +54,15 @@ TEST(TumRgbd, ReadsTheRealTeddySnippet) {
 
 fs::path write_rgbd(const std::string& name, const std::string& sequence_line) {
   const fs::path dir = test::scratch_dir(name);
-  write_text(dir / "rgb.txt", "# color images\n" + sequence_line + "# timestamp filename\n"
-                              "1305031102.175304 rgb/1305031102.175304.png\n1305031102.211214 rgb/1305031102.211214.png\n");
+  write_text(dir / "rgb.txt",
+             "# color images\n" + sequence_line +
+                 "# timestamp filename\n"
+                 "1305031102.175304 rgb/1305031102.175304.png\n1305031102.211214 rgb/1305031102.211214.png\n");
   write_grey_png(dir / "rgb" / "1305031102.175304.png", 8, 6);
   write_grey_png(dir / "rgb" / "1305031102.211214.png", 8, 6);
-  write_text(dir / "groundtruth.txt", "# timestamp tx ty tz qx qy qz qw\n1305031102.1 1 2 3 0 0 0 1\n"
-                                      "1305031102.1 1 2 3 0 0 0 1\n1305031102.2 1.5 2 3 0 0 1 0\n");
+  write_text(dir / "groundtruth.txt",
+             "# timestamp tx ty tz qx qy qz qw\n1305031102.1 1 2 3 0 0 0 1\n"
+             "1305031102.1 1 2 3 0 0 0 1\n1305031102.2 1.5 2 3 0 0 1 0\n");
   return dir;
 }
 
@@ -128,7 +131,8 @@ TEST(TumMono, RoundTripRelativePinhole) {
 }
 
 TEST(TumMono, AbsoluteRadTan) {
-  const Dataset d = Dataset::open(write_mono("tum_mono_radtan", "RadTan 400 401 320 240 -0.2 0.05 0.001 -0.002").string());
+  const Dataset d =
+      Dataset::open(write_mono("tum_mono_radtan", "RadTan 400 401 320 240 -0.2 0.05 0.001 -0.002").string());
   const CameraInfo& cam = *d.sensors().camera;
   EXPECT_EQ(cam.fx, 400.0);
   EXPECT_EQ(cam.cy, 240.0);
@@ -138,8 +142,8 @@ TEST(TumMono, AbsoluteRadTan) {
 TEST(TumMono, BadInputIsAnErrorNamingTheFile) {
   fs::path dir = write_mono("tum_mono_fov", "0.535 0.669 0.493 0.500 0.897");
   EXPECT_THAT([&] { (void)Dataset::open(dir.string()); },
-              ::testing::ThrowsMessage<ParseError>(AllOf(HasSubstr((dir / "camera.txt").string() + ":1"),
-                                                         HasSubstr("is not read"))));
+              ::testing::ThrowsMessage<ParseError>(
+                  AllOf(HasSubstr((dir / "camera.txt").string() + ":1"), HasSubstr("is not read"))));
   dir = write_mono("tum_mono_backwards", "Pinhole 0.5 0.625 0.5 0.5 0");
   write_text(dir / "times.txt", "00000 1000.25 20.0\n00001 1000.20 20.5\n");
   EXPECT_THAT([&] { (void)Dataset::open(dir.string()); },

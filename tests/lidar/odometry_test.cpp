@@ -4,8 +4,8 @@
 
 #include "lidar/synthetic_lidar.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 
 #include <cmath>
 #include <functional>
@@ -31,7 +31,8 @@ Sequence simulate(const Scene& scene, const std::function<SE3(double)>& T_world_
   const SE3 T_bl = mounting();
   for (int i = 0; i < count; ++i) {
     const double t0 = i * sweep.period;
-    s.scans.push_back(test::sweep(scene, t0, [&](double t) { return T_world_body(t) * T_bl; }, sweep, i + 1));
+    s.scans.push_back(test::sweep(
+        scene, t0, [&](double t) { return T_world_body(t) * T_bl; }, sweep, i + 1));
   }
   return s;
 }
@@ -43,7 +44,8 @@ double ease(double t) { return t < 1.0 ? 0.5 * t * t : t - 0.5; }
 // A curved path through the office room at walking speed, turning.
 SE3 office_path(double t) {
   t = ease(t);
-  return SE3(SO3::rot_z(0.3 * t + 0.1 * std::sin(t)), Eigen::Vector3d(3.0 + 0.6 * t, 6.0 + 0.8 * std::sin(0.5 * t), 0.1));
+  return SE3(SO3::rot_z(0.3 * t + 0.1 * std::sin(t)),
+             Eigen::Vector3d(3.0 + 0.6 * t, 6.0 + 0.8 * std::sin(0.5 * t), 0.1));
 }
 
 TEST(Odometry, RecoversKnownMotionWithSmallDrift) {

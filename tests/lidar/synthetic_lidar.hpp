@@ -19,7 +19,7 @@
 namespace fednav::test {
 
 struct Scene {
-  Eigen::AlignedBox3d room;                 // the walls, floor and ceiling: rays end on its inside
+  Eigen::AlignedBox3d room;                  // the walls, floor and ceiling: rays end on its inside
   std::vector<Eigen::AlignedBox3d> pillars;  // solid boxes inside the room
 };
 
@@ -55,9 +55,9 @@ inline double cast(const Scene& scene, const Eigen::Vector3d& o, const Eigen::Ve
 struct SweepConfig {
   int beams = 16;
   double elevation_min = -15.0 * M_PI / 180, elevation_max = 15.0 * M_PI / 180;
-  int columns = 900;          // 0.4° azimuth steps
-  double period = 0.1;        // s per sweep
-  double noise = 0.0;         // range noise σ (m)
+  int columns = 900;    // 0.4° azimuth steps
+  double period = 0.1;  // s per sweep
+  double noise = 0.0;   // range noise σ (m)
   double max_range = 60.0;
 };
 

@@ -38,7 +38,8 @@ TEST(Metrics, ConstantOffsetGivesItsLengthAndZeroAlignedError) {
   const auto gt = curve(101, 0.1);
   Trajectory estimate;
   for (const NavState& s : gt)
-    estimate.push_back(s.time, SE3(s.T_world_body.rotation(), s.T_world_body.translation() + Eigen::Vector3d(0.3, -0.4, 2.0)));
+    estimate.push_back(s.time,
+                       SE3(s.T_world_body.rotation(), s.T_world_body.translation() + Eigen::Vector3d(0.3, -0.4, 2.0)));
   const MethodMetrics m = compute_metrics(gt, estimate, false);
   EXPECT_EQ(m.horizontal.count, 101u);
   EXPECT_NEAR(m.horizontal.mean, 0.5, 1e-12);  // |(0.3, −0.4)|; the vertical offset is not horizontal
@@ -53,7 +54,8 @@ TEST(Metrics, LinearDriftMatchesAHandComputation) {
   const auto gt = curve(11, 1.0);  // t = 0..10 s
   Trajectory estimate;
   for (const NavState& s : gt)  // drift 0.1 m/s along x
-    estimate.push_back(s.time, SE3(s.T_world_body.rotation(), s.T_world_body.translation() + Eigen::Vector3d(0.1 * s.time, 0, 0)));
+    estimate.push_back(
+        s.time, SE3(s.T_world_body.rotation(), s.T_world_body.translation() + Eigen::Vector3d(0.1 * s.time, 0, 0)));
   const MethodMetrics m = compute_metrics(gt, estimate, false, 1.0);
   // errors 0, 0.1, ..., 1.0: mean 0.5, numpy p95 = 0.95, final 1.0
   EXPECT_NEAR(m.horizontal.mean, 0.5, 1e-12);
@@ -67,7 +69,8 @@ TEST(Metrics, LinearDriftMatchesAHandComputation) {
 TEST(Metrics, ScaledEstimateNeedsSim3) {
   const auto gt = curve(50, 0.2);
   Trajectory estimate;
-  for (const NavState& s : gt) estimate.push_back(s.time, SE3(s.T_world_body.rotation(), 0.5 * s.T_world_body.translation()));
+  for (const NavState& s : gt)
+    estimate.push_back(s.time, SE3(s.T_world_body.rotation(), 0.5 * s.T_world_body.translation()));
   const MethodMetrics se3 = compute_metrics(gt, estimate, false);
   const MethodMetrics sim3 = compute_metrics(gt, estimate, true);
   ASSERT_TRUE(se3.ate && sim3.ate);

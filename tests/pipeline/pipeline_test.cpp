@@ -106,7 +106,8 @@ TEST(VisualFrontEnd, RecoversTheScaleAndTheBodyVelocity) {
       ++fixes;
     }
     if (front.scale())
-      worst_position = std::max(worst_position, (step.T_nav_body->translation() - gt.T_world_body.translation()).norm());
+      worst_position =
+          std::max(worst_position, (step.T_nav_body->translation() - gt.T_world_body.translation()).norm());
   }
   ASSERT_TRUE(front.scale().has_value());
   EXPECT_NEAR(*front.scale(), 4.0, 1e-6);

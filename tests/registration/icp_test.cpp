@@ -25,8 +25,8 @@ IcpConfig config_for(IcpMethod method) {
 }
 
 // ICP of `source` to `target` (already moved by T_true) from guesses around T_true.
-void expect_recovery(const Scene& source, const Scene& target, const SE3& T_true, IcpMethod method,
-                     double rot_tol_deg, double trans_tol) {
+void expect_recovery(const Scene& source, const Scene& target, const SE3& T_true, IcpMethod method, double rot_tol_deg,
+                     double trans_tol) {
   const IcpTarget prepared(target.points, target.normals);
   const std::vector<Vector6d> perturbations = [] {
     std::vector<Vector6d> v;

@@ -18,8 +18,7 @@ std::vector<Eigen::Vector3d> random_points(std::size_t n, unsigned seed) {
 }
 
 TEST(FitRigid, RecoversKnownMotionsIncludingNearPi) {
-  const std::vector<SE3> motions = {SE3(),
-                                    SE3(SO3::exp({0.1, -0.2, 0.3}), {1.0, 2.0, -3.0}),
+  const std::vector<SE3> motions = {SE3(), SE3(SO3::exp({0.1, -0.2, 0.3}), {1.0, 2.0, -3.0}),
                                     SE3(SO3::rot_z(M_PI - 1e-3), {-4.0, 0.5, 0.0}),
                                     SE3(SO3::exp(Eigen::Vector3d(1.0, 1.0, 0.0).normalized() * M_PI), {0.0, 0.0, 1.0})};
   const auto source = random_points(50, 3);
@@ -62,7 +61,8 @@ TEST(FitRigid, RejectsUnderdeterminedInput) {
   const std::vector<Eigen::Vector3d> line = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}};
   EXPECT_FALSE(fit_rigid(line, line).has_value());
   EXPECT_FALSE(fit_rigid(line, {{0, 0, 0}}).has_value());
-  EXPECT_FALSE(fit_rigid({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {0.0, 0.0, 0.0}).has_value());
+  EXPECT_FALSE(
+      fit_rigid({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {0.0, 0.0, 0.0}).has_value());
 }
 
 }  // namespace

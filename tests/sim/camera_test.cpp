@@ -52,8 +52,9 @@ struct MarkerRoom : ::testing::Test {
   io::CameraInfo info = default_sensor_suite().camera;
   CameraRenderConfig config;
   // Camera at (2, 2.2, 1.2) looking along +x, slightly yawed.
-  SE3 T_world_camera{SO3::rot_z(0.1) * SO3(Eigen::Matrix3d((Eigen::Matrix3d() << 0, 0, 1, -1, 0, 0, 0, -1, 0).finished())),
-                     Eigen::Vector3d(2.0, 2.2, 1.2)};
+  SE3 T_world_camera{
+      SO3::rot_z(0.1) * SO3(Eigen::Matrix3d((Eigen::Matrix3d() << 0, 0, 1, -1, 0, 0, 0, -1, 0).finished())),
+      Eigen::Vector3d(2.0, 2.2, 1.2)};
   MarkerRoom() {
     config.noise_sigma = 0.0;
     config.exposure_variation = 0.0;
@@ -68,9 +69,12 @@ struct MarkerRoom : ::testing::Test {
 TEST_F(MarkerRoom, TheBoxAppearsWhereItsCornersProject) {
   const CameraFrame frame = render(config);
   const PinholeRadtan camera(info);
-  const auto pixel = [&](const Eigen::Vector3d& p_world) { return *camera.project(T_world_camera.inverse() * p_world); };
+  const auto pixel = [&](const Eigen::Vector3d& p_world) {
+    return *camera.project(T_world_camera.inverse() * p_world);
+  };
   const auto grey = [&](const Eigen::Vector2d& uv) {
-    return frame.pixels[static_cast<std::size_t>(std::lround(uv.y())) * frame.width + static_cast<std::size_t>(std::lround(uv.x()))];
+    return frame.pixels[static_cast<std::size_t>(std::lround(uv.y())) * frame.width +
+                        static_cast<std::size_t>(std::lround(uv.x()))];
   };
   // The front face of the box is x = 5.8, y in [2.3, 2.7], z in [0.85, 1.15].
   EXPECT_EQ(grey(pixel({5.8, 2.5, 1.0})), 0);
@@ -119,7 +123,8 @@ TEST_F(MarkerRoom, RollingShutterExposesRowsAtTheirOwnTimes) {
   info.line_delay = 1e-4;  // 48 ms from the first to the last row
   const auto still = [&](Time) { return T_world_camera; };
   const auto turning = [&](Time t) { return SE3(SO3::rot_z(2.0 * t), Eigen::Vector3d::Zero()) * T_world_camera; };
-  CameraRenderer rolling(world, *caster, textures, info, config, 1), global_shutter(world, *caster, textures, global, config, 1);
+  CameraRenderer rolling(world, *caster, textures, info, config, 1),
+      global_shutter(world, *caster, textures, global, config, 1);
   EXPECT_EQ(rolling.render(0.0, still).pixels, global_shutter.render(0.0, still).pixels);
   const CameraFrame r = rolling.render(0.0, turning), g = global_shutter.render(0.0, turning);
   // The first row is exposed at t = 0 in both; later rows differ once the camera has turned.
@@ -138,7 +143,8 @@ double gradient_energy(const CameraFrame& f) {
   double e = 0.0;
   for (int v = 0; v < f.height; ++v)
     for (int u = 0; u + 1 < f.width; ++u) {
-      const double d = f.pixels[static_cast<std::size_t>(v) * f.width + u + 1] - f.pixels[static_cast<std::size_t>(v) * f.width + u];
+      const double d =
+          f.pixels[static_cast<std::size_t>(v) * f.width + u + 1] - f.pixels[static_cast<std::size_t>(v) * f.width + u];
       e += d * d;
     }
   return e;
@@ -162,7 +168,8 @@ TEST_F(MarkerRoom, MotionBlurSmoothsAMovingEdgeAndLeavesAStillImageAsItIs) {
   const auto transition = [&](const CameraFrame& f) {  // pixels strictly between black and the wall's grey
     const std::size_t row = static_cast<std::size_t>(std::lround(edge.y())) * f.width;
     int n = 0;
-    for (int u = std::max(0, static_cast<int>(edge.x()) - 40); u < std::min(f.width, static_cast<int>(edge.x()) + 40); ++u) {
+    for (int u = std::max(0, static_cast<int>(edge.x()) - 40); u < std::min(f.width, static_cast<int>(edge.x()) + 40);
+         ++u) {
       n += f.pixels[row + u] > 20 && f.pixels[row + u] < 150;
     }
     return n;

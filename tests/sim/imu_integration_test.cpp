@@ -45,8 +45,10 @@ ImuSample midpoint(const std::vector<ImuSample>& m, std::size_t k) {
   const std::size_t a = k == 0 ? 0 : k - 1, b = k, c = k + 1, d = std::min(k + 2, m.size() - 1);
   ImuSample s;
   s.time = 0.5 * (m[b].time + m[c].time);
-  s.angular_velocity = (-m[a].angular_velocity + 9 * m[b].angular_velocity + 9 * m[c].angular_velocity - m[d].angular_velocity) / 16;
-  s.specific_force = (-m[a].specific_force + 9 * m[b].specific_force + 9 * m[c].specific_force - m[d].specific_force) / 16;
+  s.angular_velocity =
+      (-m[a].angular_velocity + 9 * m[b].angular_velocity + 9 * m[c].angular_velocity - m[d].angular_velocity) / 16;
+  s.specific_force =
+      (-m[a].specific_force + 9 * m[b].specific_force + 9 * m[c].specific_force - m[d].specific_force) / 16;
   return s;
 }
 

@@ -21,7 +21,8 @@ TEST(Magnetometer, IdealReadingIsTheWorldFieldRotatedIntoTheBody) {
   MagModelConfig config;
   config.errors = false;
   MagSimulator mag(config, 1);
-  for (const SO3& R : {SO3(), SO3::rot_z(0.7), SO3::rot_z(-2.0) * SO3::rot_x(0.3), SO3::exp(Eigen::Vector3d(0.4, -1.1, 2.5))}) {
+  for (const SO3& R :
+       {SO3(), SO3::rot_z(0.7), SO3::rot_z(-2.0) * SO3::rot_x(0.3), SO3::exp(Eigen::Vector3d(0.4, -1.1, 2.5))}) {
     const Eigen::Vector3d m = mag.measure(state_at(0.0, R)).field;
     EXPECT_LT((m - R.matrix().transpose() * config.field_world).norm(), 1e-12);
     EXPECT_NEAR(m.norm(), config.field_world.norm(), 1e-12);
@@ -62,7 +63,8 @@ TEST(Magnetometer, NoiseHardIronAndQuantisationHaveTheConfiguredStatistics) {
     offset_sum2 += (m - ideal).squaredNorm() / 3.0;
   }
   const double per_axis = std::sqrt(offset_sum2 / seeds);  // hard iron plus the averaged noise
-  const double expected_offset = std::sqrt(config.hard_iron_sigma * config.hard_iron_sigma + expected * expected / 50.0);
+  const double expected_offset =
+      std::sqrt(config.hard_iron_sigma * config.hard_iron_sigma + expected * expected / 50.0);
   EXPECT_NEAR(per_axis, expected_offset, 0.1 * expected_offset);
   MagSimulator a(config, 3), b(config, 3);
   EXPECT_EQ(a.measure(state_at(0.0, R)).field, b.measure(state_at(0.0, R)).field) << "same seed, same readings";

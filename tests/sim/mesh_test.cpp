@@ -51,7 +51,8 @@ struct MeshFiles : ::testing::Test {
     s << "# a cube\no cube\n";
     for (const auto& c : kCorners) s << "v " << c.x() << ' ' << c.y() << ' ' << c.z() << '\n';
     s << "vn 0 0 1\nusemtl grey\n";
-    for (const auto& q : kQuads) s << "f " << q[0] + 1 << "//1 " << q[1] + 1 << "//1 " << q[2] + 1 << "//1 " << q[3] + 1 << "//1\n";
+    for (const auto& q : kQuads)
+      s << "f " << q[0] + 1 << "//1 " << q[1] + 1 << "//1 " << q[2] + 1 << "//1 " << q[3] + 1 << "//1\n";
     return s.str();
   }
   static std::string ply_header(const std::string& format, std::size_t vertices, std::size_t faces) {
@@ -63,7 +64,8 @@ struct MeshFiles : ::testing::Test {
     std::ostringstream s;
     s << ply_header("ascii", 8, 12) << std::fixed << std::setprecision(6);
     for (const auto& c : kCorners) s << c.x() << ' ' << c.y() << ' ' << c.z() << " 200\n";
-    for (const auto& q : kQuads) s << "3 " << q[0] << ' ' << q[1] << ' ' << q[2] << "\n3 " << q[0] << ' ' << q[2] << ' ' << q[3] << '\n';
+    for (const auto& q : kQuads)
+      s << "3 " << q[0] << ' ' << q[1] << ' ' << q[2] << "\n3 " << q[0] << ' ' << q[2] << ' ' << q[3] << '\n';
     return s.str();
   }
   static std::string cube_ply_binary() {
@@ -121,7 +123,8 @@ TEST_F(MeshFiles, ObjQuadsAreFanTriangulated) {
   EXPECT_EQ(m.triangle_polygon, (std::vector<std::uint32_t>{0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5}));
   EXPECT_EQ(m.triangles[1], (std::array<std::uint32_t, 3>{0, 2, 1}));
   // Negative (relative) indices and a pentagon.
-  const TriangleMesh p = read_obj(write("penta.obj", "v 0 0 0\nv 1 0 0\nv 1.5 1 0\nv 0.5 1.5 0\nv -0.5 1 0\nf -5 -4 -3 -2 -1\n"));
+  const TriangleMesh p =
+      read_obj(write("penta.obj", "v 0 0 0\nv 1 0 0\nv 1.5 1 0\nv 0.5 1.5 0\nv -0.5 1 0\nf -5 -4 -3 -2 -1\n"));
   EXPECT_EQ(p.triangles.size(), 3U);
   EXPECT_EQ(p.triangles[2], (std::array<std::uint32_t, 3>{0, 3, 4}));
 }
@@ -145,7 +148,8 @@ TEST_F(MeshFiles, BadFilesAreErrorsNamingTheFileAndThePlace) {
     return error_of([&] { (void)read_mesh(path); });
   };
   const std::string binary = cube_ply_binary();
-  EXPECT_THAT(ply_error(binary.substr(0, binary.size() - 7)), AllOf(HasSubstr("bad.ply"), HasSubstr("truncated"), HasSubstr("face 11")));
+  EXPECT_THAT(ply_error(binary.substr(0, binary.size() - 7)),
+              AllOf(HasSubstr("bad.ply"), HasSubstr("truncated"), HasSubstr("face 11")));
   EXPECT_THAT(ply_error(binary.substr(0, 60)), AllOf(HasSubstr("bad.ply"), HasSubstr("truncated")));
   EXPECT_THAT(ply_error(binary + "x"), HasSubstr("after the last element"));
   std::string ascii = cube_ply_ascii();
@@ -162,24 +166,30 @@ TEST_F(MeshFiles, BadFilesAreErrorsNamingTheFileAndThePlace) {
   EXPECT_THAT(ply_error("ply\nformat binary_big_endian 1.0\nend_header\n"), HasSubstr("big-endian"));
   EXPECT_THAT(ply_error("solid cube\n"), HasSubstr("not a PLY file"));
   EXPECT_THAT(ply_error("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"), HasSubstr("end_header"));
-  EXPECT_THAT(ply_error("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n"
-                        "0 0 0\n1 0 0\n0 1 0\n"),
-              HasSubstr("no faces"));
+  EXPECT_THAT(
+      ply_error(
+          "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n"
+          "0 0 0\n1 0 0\n0 1 0\n"),
+      HasSubstr("no faces"));
   EXPECT_THAT(ply_error("ply\nformat ascii 1.0\nelement vertex 99999999999\nproperty float x\nend_header\n"),
               HasSubstr("more than the file can hold"));
-  EXPECT_THAT(obj_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"), AllOf(HasSubstr("bad.obj:4"), HasSubstr("out of range")));
-  EXPECT_THAT(obj_error("v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n"), AllOf(HasSubstr("bad.obj:2"), HasSubstr("non-finite")));
+  EXPECT_THAT(obj_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"),
+              AllOf(HasSubstr("bad.obj:4"), HasSubstr("out of range")));
+  EXPECT_THAT(obj_error("v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n"),
+              AllOf(HasSubstr("bad.obj:2"), HasSubstr("non-finite")));
   EXPECT_THAT(obj_error("v 0 0 0\nv 1 0 0\nf 1 2\n"), AllOf(HasSubstr("bad.obj:3"), HasSubstr("at least 3")));
   EXPECT_THAT(obj_error("v 0 0 0\n"), HasSubstr("no faces"));
   EXPECT_THAT(obj_error("v 0 0 0\ncurv 0 1 1 2\n"), AllOf(HasSubstr("bad.obj:2"), HasSubstr("'curv'")));
-  EXPECT_THAT(error_of([&] { (void)read_mesh((dir / "missing.ply").string()); }), AllOf(HasSubstr("missing.ply"), HasSubstr("no such")));
+  EXPECT_THAT(error_of([&] { (void)read_mesh((dir / "missing.ply").string()); }),
+              AllOf(HasSubstr("missing.ply"), HasSubstr("no such")));
   EXPECT_THAT(error_of([&] { (void)read_mesh(write("cube.stl", "solid")); }), HasSubstr("unknown mesh format"));
 }
 
 TEST_F(MeshFiles, RayCastOnAMeshCubeGivesTheAnalyticDistance) {
   write("cube.obj", cube_obj());
   // Scale 2, yawed 30°, standing on the floor at (5, 5): a 2 m cube. The file is found next to the world.
-  const World world = load_world(world_with("  - {type: mesh, file: cube.obj, position: [5, 5, 0], yaw_deg: 30, scale: 2, material: white}\n"));
+  const World world = load_world(
+      world_with("  - {type: mesh, file: cube.obj, position: [5, 5, 0], yaw_deg: 30, scale: 2, material: white}\n"));
   const auto caster = make_ray_caster(world);
   const double yaw = 30.0 * std::numbers::pi / 180.0;
   for (double y : {4.6, 5.0, 5.2}) {

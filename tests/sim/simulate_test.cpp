@@ -35,7 +35,8 @@ std::map<std::string, std::string> folder_bytes(const std::string& dir) {
 }
 
 TEST(Simulate, SameSeedSameBytesOtherSeedOtherBytes) {
-  const std::string a = test::scratch_dir("sim_seed_a"), b = test::scratch_dir("sim_seed_b"), c = test::scratch_dir("sim_seed_c");
+  const std::string a = test::scratch_dir("sim_seed_a"), b = test::scratch_dir("sim_seed_b"),
+                    c = test::scratch_dir("sim_seed_c");
   SimulationConfig config = short_run(1.0);
   (void)simulate(config, a);
   (void)simulate(config, b);
@@ -90,7 +91,8 @@ TEST(Simulate, DatasetReadsBackAsWritten) {
   EXPECT_EQ(imu, r.imu);
   EXPECT_EQ(scans, r.lidar);
   EXPECT_EQ(frames, r.camera);
-  for (const char* picture : {"map.png", "camera.png", "lidar_bev.png"}) EXPECT_TRUE(fs::exists(fs::path(dir) / "preview" / picture));
+  for (const char* picture : {"map.png", "camera.png", "lidar_bev.png"})
+    EXPECT_TRUE(fs::exists(fs::path(dir) / "preview" / picture));
 }
 
 TEST(Simulate, FaultsRemoveOrBlankMeasurementsButNotGroundTruth) {

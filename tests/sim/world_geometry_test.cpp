@@ -45,7 +45,8 @@ TEST(WorldGeometry, AWallCrossingAPillarIsAnError) {
               AllOf(HasSubstr("'objects[1]'"), HasSubstr("a cylinder"), HasSubstr("objects[0] (a wall)")));
   // Stacked: a box standing on a box is fine, one sunk 1 cm into it is not.
   const std::string lower = "  - {type: box, center: [7, 7, 0.5], size: [1, 1, 1], material: white}\n";
-  EXPECT_EQ(world_error(lower + "  - {type: box, center: [7, 7, 1.25], size: [0.5, 0.5, 0.5], material: white}\n"), "no error");
+  EXPECT_EQ(world_error(lower + "  - {type: box, center: [7, 7, 1.25], size: [0.5, 0.5, 0.5], material: white}\n"),
+            "no error");
   EXPECT_THAT(world_error(lower + "  - {type: box, center: [7, 7, 1.24], size: [0.5, 0.5, 0.5], material: white}\n"),
               AllOf(HasSubstr("'objects[2]'"), HasSubstr("0.01 m")));
 }
@@ -85,7 +86,8 @@ TEST(SolidOverlap, DepthOfTwoUnitCubesIsTheirOverlap) {
   EXPECT_LE(overlap_depth(t, triangle_part(b, c, {1, 1, 0.3}, 0, 1)), 1e-12);
   EXPECT_LE(overlap_depth(t, triangle_part(b, c, {1, 1, 0}, 0, 1)), 1e-12);
   EXPECT_GT(overlap_depth(t, triangle_part({0.1, 0.1, 0}, {0.9, 0.1, 0}, {0.1, 0.9, 0}, 0, 1)), -1e-12);
-  const auto found = find_interpenetration({t, triangle_part({0.2, 0.2, -0.5}, {0.2, 0.2, 0.5}, {0.6, 0.1, 0.0}, 0, 1)});
+  const auto found =
+      find_interpenetration({t, triangle_part({0.2, 0.2, -0.5}, {0.2, 0.2, 0.5}, {0.6, 0.1, 0.0}, 0, 1)});
   ASSERT_TRUE(found.has_value());
   EXPECT_EQ(found->first, 0U);
   EXPECT_EQ(found->second, 1U);
@@ -109,7 +111,8 @@ TEST(PathInWorld, APathThroughAWallNamesTheFileTheLegAndTheTime) {
               AllOf(HasSubstr("bad_path.yaml"), HasSubstr("'waypoints'"), HasSubstr("obstacle"),
                     HasSubstr("between waypoints[1] and waypoints[2]"), HasSubstr("t = ")));
   EXPECT_THAT(path_error("name: p\nwaypoints: [{x: 6, y: 2}, {x: 6, y: 8}, {x: 12, y: 8}]\n"),
-              AllOf(HasSubstr("bad_path.yaml"), HasSubstr("leaves the floor"), HasSubstr("between waypoints[1] and waypoints[2]")));
+              AllOf(HasSubstr("bad_path.yaml"), HasSubstr("leaves the floor"),
+                    HasSubstr("between waypoints[1] and waypoints[2]")));
   EXPECT_THAT(path_error("name: p\ncircle: {center: [2, 7], radius: 2.5}\n"),
               AllOf(HasSubstr("'circle'"), HasSubstr("on the circle"), HasSubstr("t = ")));
 }

@@ -1,13 +1,13 @@
 // Bad world and path YAML: errors name the file and the field.
 #include <fednav/core/error.hpp>
-#include <fednav/io/text_table.hpp>
 #include <fednav/io/sensors_yaml.hpp>
+#include <fednav/io/text_table.hpp>
 #include <fednav/sim/path_yaml.hpp>
 #include <fednav/sim/sensor_suite.hpp>
 #include <fednav/sim/world_yaml.hpp>
 
-#include <gtest/gtest.h>
 #include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 namespace fednav::sim {
 namespace {
@@ -46,16 +46,24 @@ TEST(WorldYaml, ErrorsNameTheFileAndTheKey) {
     t.replace(t.find(from), from.size(), to);
     return t;
   };
-  EXPECT_THAT(world_error(kRoom + "colour: red\n"), AllOf(HasSubstr("bad_world.yaml"), HasSubstr("'colour'"), HasSubstr("unknown key")));
-  EXPECT_THAT(world_error(with("thickness: 0.2", "thicknes: 0.2")), AllOf(HasSubstr("bad_world.yaml"), HasSubstr("objects[0].thicknes")));
-  EXPECT_THAT(world_error(with("0.2, material: white}", "0.2, material: gold}")), AllOf(HasSubstr("objects[0].material"), HasSubstr("gold")));
-  EXPECT_THAT(world_error(with("to: [5, 8]", "to: [5, 0]")), AllOf(HasSubstr("objects[0].to"), HasSubstr("zero length")));
+  EXPECT_THAT(world_error(kRoom + "colour: red\n"),
+              AllOf(HasSubstr("bad_world.yaml"), HasSubstr("'colour'"), HasSubstr("unknown key")));
+  EXPECT_THAT(world_error(with("thickness: 0.2", "thicknes: 0.2")),
+              AllOf(HasSubstr("bad_world.yaml"), HasSubstr("objects[0].thicknes")));
+  EXPECT_THAT(world_error(with("0.2, material: white}", "0.2, material: gold}")),
+              AllOf(HasSubstr("objects[0].material"), HasSubstr("gold")));
+  EXPECT_THAT(world_error(with("to: [5, 8]", "to: [5, 0]")),
+              AllOf(HasSubstr("objects[0].to"), HasSubstr("zero length")));
   EXPECT_THAT(world_error(with("max: [10, 10]", "max: [0, 10]")), AllOf(HasSubstr("floor.max"), HasSubstr("no area")));
-  EXPECT_THAT(world_error(with("type: wall, from: [5, 0], to: [5, 8]", "type: box, center: [5, 5, 1], size: [1, 0, 1]")),
-              AllOf(HasSubstr("objects[0].size"), HasSubstr("positive")));
-  EXPECT_THAT(world_error(kRoom.substr(0, kRoom.find("objects:"))), AllOf(HasSubstr("bad_world.yaml"), HasSubstr("'objects'")));
-  EXPECT_THAT(world_error(with("from: [5, 0]", "from: [50, 0]")), AllOf(HasSubstr("objects[0].from"), HasSubstr("outside the floor")));
-  EXPECT_THAT(world_error(with("type: wall", "type: sphere")), AllOf(HasSubstr("objects[0].type"), HasSubstr("sphere")));
+  EXPECT_THAT(
+      world_error(with("type: wall, from: [5, 0], to: [5, 8]", "type: box, center: [5, 5, 1], size: [1, 0, 1]")),
+      AllOf(HasSubstr("objects[0].size"), HasSubstr("positive")));
+  EXPECT_THAT(world_error(kRoom.substr(0, kRoom.find("objects:"))),
+              AllOf(HasSubstr("bad_world.yaml"), HasSubstr("'objects'")));
+  EXPECT_THAT(world_error(with("from: [5, 0]", "from: [50, 0]")),
+              AllOf(HasSubstr("objects[0].from"), HasSubstr("outside the floor")));
+  EXPECT_THAT(world_error(with("type: wall", "type: sphere")),
+              AllOf(HasSubstr("objects[0].type"), HasSubstr("sphere")));
 }
 
 TEST(WorldYaml, UnknownWorldNameOrFileIsAnError) {
@@ -65,11 +73,13 @@ TEST(WorldYaml, UnknownWorldNameOrFileIsAnError) {
 
 TEST(WorldYaml, BuiltInsAreTheFilesInConfigs) {
   for (const char* name : {"office", "box_room"}) {
-    EXPECT_EQ(builtin_world_yaml(name), io::read_text_file(std::string(FEDNAV_SOURCE_DIR) + "/configs/worlds/" + name + ".yaml"))
+    EXPECT_EQ(builtin_world_yaml(name),
+              io::read_text_file(std::string(FEDNAV_SOURCE_DIR) + "/configs/worlds/" + name + ".yaml"))
         << name;
   }
   for (const char* name : {"zigzag", "circle"}) {
-    EXPECT_EQ(builtin_path_yaml(name), io::read_text_file(std::string(FEDNAV_SOURCE_DIR) + "/configs/paths/" + name + ".yaml"))
+    EXPECT_EQ(builtin_path_yaml(name),
+              io::read_text_file(std::string(FEDNAV_SOURCE_DIR) + "/configs/paths/" + name + ".yaml"))
         << name;
   }
 }
@@ -101,10 +111,12 @@ TEST(PathYaml, ErrorsNameTheFileAndTheField) {
               AllOf(HasSubstr("bad_path.yaml"), HasSubstr("'waypoints'"), HasSubstr("leaves the floor")));
   EXPECT_THAT(path_error("name: p\ncircle: {center: [2.5, 5], radius: 4}\n"),
               AllOf(HasSubstr("bad_path.yaml"), HasSubstr("'circle'")));
-  EXPECT_THAT(path_error(ok + "speed: 3\n"), AllOf(HasSubstr("bad_path.yaml"), HasSubstr("'speed'"), HasSubstr("unknown key")));
+  EXPECT_THAT(path_error(ok + "speed: 3\n"),
+              AllOf(HasSubstr("bad_path.yaml"), HasSubstr("'speed'"), HasSubstr("unknown key")));
   EXPECT_THAT(path_error(ok + "standstill: 2\n"), AllOf(HasSubstr("'standstill'"), HasSubstr("[5, 600]")));
   EXPECT_THAT(path_error(ok + "cruise_speed: 2\n"), HasSubstr("'cruise_speed'"));
-  EXPECT_THAT(path_error("name: p\nwaypoints: [{x: 2, y: 2}]\n"), AllOf(HasSubstr("'waypoints'"), HasSubstr("at least 2")));
+  EXPECT_THAT(path_error("name: p\nwaypoints: [{x: 2, y: 2}]\n"),
+              AllOf(HasSubstr("'waypoints'"), HasSubstr("at least 2")));
   EXPECT_THAT(path_error("name: p\nwaypoints: [{x: 2, y: 2, z: 1}, {x: 2, y: 5}]\n"), HasSubstr("waypoints[0].z"));
   EXPECT_THAT(path_error("name: p\n"), HasSubstr("exactly one of"));
 }

@@ -25,9 +25,9 @@ inline std::string scratch_dir(const std::string& name) {
 
 }  // namespace fednav::test
 
-#define FEDNAV_REQUIRE_SHARED_DATA(relative)                                                   \
-  do {                                                                                         \
-    if (!std::filesystem::exists(::fednav::test::shared_data(relative))) {                     \
-      GTEST_SKIP() << "shared data missing: " << ::fednav::test::shared_data(relative);        \
-    }                                                                                          \
+#define FEDNAV_REQUIRE_SHARED_DATA(relative)                                            \
+  do {                                                                                  \
+    if (!std::filesystem::exists(::fednav::test::shared_data(relative))) {              \
+      GTEST_SKIP() << "shared data missing: " << ::fednav::test::shared_data(relative); \
+    }                                                                                   \
   } while (0)

@@ -12,8 +12,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 namespace fednav::vision {

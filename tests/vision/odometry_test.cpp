@@ -78,8 +78,9 @@ TEST_P(Odometry, FollowsARenderedSequenceUpToScale) {
 }
 
 TEST_P(Odometry, StaticCameraEstimatesNoMotion) {
-  const test::RenderedSequence seq =
-      test::render_sequence(25, [](Time) { return test::looking_along_x({1.0, 2.0, 1.2}, 0.1); });
+  const test::RenderedSequence seq = test::render_sequence(25, [](Time) {
+    return test::looking_along_x({1.0, 2.0, 1.2}, 0.1);
+  });
   auto vo = make(GetParam(), seq.camera);
   for (const CameraFrame& f : seq.frames) {
     const FrameResult r = vo->track(f);

@@ -18,8 +18,7 @@ class Error : public std::runtime_error {
 /// An error about one input file: the message reads "<path>: <problem>".
 class FileError : public Error {
  public:
-  FileError(const std::string& path, const std::string& problem)
-      : Error(path + ": " + problem), path_(path) {}
+  FileError(const std::string& path, const std::string& problem) : Error(path + ": " + problem), path_(path) {}
   /// The file the error is about.
   [[nodiscard]] const std::string& path() const { return path_; }
 

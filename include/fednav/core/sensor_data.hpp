@@ -14,15 +14,15 @@ namespace fednav {
 
 /// One IMU reading, in the IMU's own frame.
 struct ImuSample {
-  Time time = 0.0;                                          ///< s
+  Time time = 0.0;                                             ///< s
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  ///< gyroscope, rad/s
   Eigen::Vector3d specific_force = Eigen::Vector3d::Zero();    ///< accelerometer, m/s² (gravity included)
 };
 
 /// One magnetometer reading, in the magnetometer's frame.
 struct MagnetometerSample {
-  Time time = 0.0;                                     ///< s
-  Eigen::Vector3d field = Eigen::Vector3d::Zero();     ///< µT
+  Time time = 0.0;                                  ///< s
+  Eigen::Vector3d field = Eigen::Vector3d::Zero();  ///< µT
 };
 
 /// One LiDAR return in the sensor frame, as stored in the fednav `.bin` layout.

@@ -13,7 +13,7 @@ namespace fednav {
 
 /// One pose of a trajectory.
 struct StampedPose {
-  Time time = 0.0;  ///< seconds
+  Time time = 0.0;   ///< seconds
   SE3 T_world_body;  ///< the body's pose in the trajectory's world frame
 };
 

@@ -31,7 +31,7 @@ enum class Alignment {
 /// The similarity p_ref = scale · R_ref_est · p_est + t_ref_est.
 struct AlignmentResult {
   Eigen::Isometry3d T_ref_est = Eigen::Isometry3d::Identity();  ///< rotation R_ref_est and translation t_ref_est
-  double scale = 1.0;  ///< 1 unless Sim(3)
+  double scale = 1.0;                                           ///< 1 unless Sim(3)
   std::size_t count = 0;  ///< number of position pairs used (0 for Alignment::none)
 };
 

@@ -20,7 +20,7 @@ namespace fednav::eval {
 /// Matched poses: ref[k] and est[k] belong to the same instant. The poses are T_world_body in each
 /// trajectory's own world frame (alignment relates the two).
 struct PosePairs {
-  std::vector<Time> times;  ///< time of each pair (the estimate's timestamp), s
+  std::vector<Time> times;             ///< time of each pair (the estimate's timestamp), s
   std::vector<Eigen::Isometry3d> ref;  ///< reference (ground-truth) poses
   std::vector<Eigen::Isometry3d> est;  ///< estimated poses, same length
   std::vector<std::size_t> ref_index;  ///< index of ref[k] in the reference poses

@@ -12,8 +12,8 @@ namespace fednav::eval {
 
 /// ATE of one set of (already aligned) pose pairs.
 struct AteResult {
-  ErrorStatistics translation;  ///< |p_est − p_ref|, m
-  ErrorStatistics horizontal;   ///< |(p_est − p_ref)_xy|, m (the paper's horizontal position error)
+  ErrorStatistics translation;    ///< |p_est − p_ref|, m
+  ErrorStatistics horizontal;     ///< |(p_est − p_ref)_xy|, m (the paper's horizontal position error)
   std::vector<double> errors;     ///< the 3D error of each pair, m
   std::vector<double> errors_xy;  ///< the horizontal error of each pair, m
 };

@@ -30,10 +30,10 @@ struct EvaluationConfig {
 
 /// Everything one evaluation yields.
 struct EvaluationResult {
-  std::size_t matched = 0;     ///< number of matched pose pairs
-  AlignmentResult alignment;   ///< the transformation applied to the estimate
-  AteResult ate;               ///< absolute error after alignment
-  RpeResult rpe;               ///< relative error after alignment
+  std::size_t matched = 0;    ///< number of matched pose pairs
+  AlignmentResult alignment;  ///< the transformation applied to the estimate
+  AteResult ate;              ///< absolute error after alignment
+  RpeResult rpe;              ///< relative error after alignment
 };
 
 /// Associates, aligns and computes ATE and RPE. Throws fednav::Error on no overlap, a degenerate

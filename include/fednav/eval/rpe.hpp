@@ -35,11 +35,11 @@ struct RpeConfig {
 
 /// RPE of one set of pose pairs.
 struct RpeResult {
-  ErrorStatistics translation;  ///< |t(E)|, m
-  ErrorStatistics rotation_deg;  ///< angle of R(E), deg
+  ErrorStatistics translation;                             ///< |t(E)|, m
+  ErrorStatistics rotation_deg;                            ///< angle of R(E), deg
   std::vector<std::pair<std::size_t, std::size_t>> pairs;  ///< (i, j) indices into the PosePairs
-  std::vector<double> translation_errors;  ///< per pair, m
-  std::vector<double> rotation_errors_deg;  ///< per pair, deg
+  std::vector<double> translation_errors;                  ///< per pair, m
+  std::vector<double> rotation_errors_deg;                 ///< per pair, deg
 };
 
 /// The pairs (i, j) as evo's filters with all_pairs = false, chosen on the estimated poses:

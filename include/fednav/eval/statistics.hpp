@@ -10,13 +10,13 @@ namespace fednav::eval {
 
 /// Statistics of a non-empty series of errors (the unit is the series').
 struct ErrorStatistics {
-  double rmse = 0.0;    ///< sqrt(mean(e²))
-  double mean = 0.0;    ///< arithmetic mean
-  double median = 0.0;  ///< middle value; mean of the two middle values for an even count (numpy.median)
-  double std = 0.0;     ///< population standard deviation, sqrt(mean((e - mean)²)) (numpy.std, ddof = 0)
-  double min = 0.0;     ///< smallest error
-  double max = 0.0;     ///< largest error
-  double p95 = 0.0;     ///< 95th percentile, linear interpolation between order statistics (numpy.percentile)
+  double rmse = 0.0;      ///< sqrt(mean(e²))
+  double mean = 0.0;      ///< arithmetic mean
+  double median = 0.0;    ///< middle value; mean of the two middle values for an even count (numpy.median)
+  double std = 0.0;       ///< population standard deviation, sqrt(mean((e - mean)²)) (numpy.std, ddof = 0)
+  double min = 0.0;       ///< smallest error
+  double max = 0.0;       ///< largest error
+  double p95 = 0.0;       ///< 95th percentile, linear interpolation between order statistics (numpy.percentile)
   std::size_t count = 0;  ///< number of errors
 };
 

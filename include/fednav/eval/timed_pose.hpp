@@ -20,7 +20,7 @@ namespace fednav::eval {
 
 /// One pose of a trajectory to evaluate.
 struct TimedPose {
-  Time time = 0.0;                                                ///< s (the frame index for KITTI files)
+  Time time = 0.0;                                                 ///< s (the frame index for KITTI files)
   Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();  ///< [R t; 0 1] as read
 };
 

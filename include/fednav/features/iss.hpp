@@ -25,12 +25,12 @@ enum class IssWeighting {
 /// ISS parameters. Radii given as 0 are taken as a multiple of the cloud resolution (mean
 /// nearest-neighbour distance), the usual way ISS is configured.
 struct IssConfig {
-  double salient_radius = 0.0;      ///< m, neighbourhood of the scatter matrix; 0 → 6 x resolution
-  double non_max_radius = 0.0;      ///< m, non-maximum suppression of λ3; 0 → 4 x resolution
-  double density_radius = 0.0;      ///< m, `density` weighting only; 0 → salient radius
-  double gamma_21 = 0.975;          ///< λ2/λ1 must be below this; (0, 1], lower → stricter
-  double gamma_32 = 0.975;          ///< λ3/λ2 must be below this; (0, 1], lower → stricter
-  int min_neighbors = 5;            ///< neighbours (the point itself included) within both radii; ≥ 1
+  double salient_radius = 0.0;  ///< m, neighbourhood of the scatter matrix; 0 → 6 x resolution
+  double non_max_radius = 0.0;  ///< m, non-maximum suppression of λ3; 0 → 4 x resolution
+  double density_radius = 0.0;  ///< m, `density` weighting only; 0 → salient radius
+  double gamma_21 = 0.975;      ///< λ2/λ1 must be below this; (0, 1], lower → stricter
+  double gamma_32 = 0.975;      ///< λ3/λ2 must be below this; (0, 1], lower → stricter
+  int min_neighbors = 5;        ///< neighbours (the point itself included) within both radii; ≥ 1
   IssWeighting weighting = IssWeighting::density;
 };
 

@@ -13,9 +13,9 @@ namespace fednav::features {
 
 /// Settings of the quality measures.
 struct QualityConfig {
-  double epsilon = 0.2;     ///< m, a keypoint repeats when one of the other cloud lies this close
-  int random_trials = 5;    ///< random draws averaged for the chance rate; ≥ 1
-  unsigned seed = 1;        ///< random draws are reproducible
+  double epsilon = 0.2;   ///< m, a keypoint repeats when one of the other cloud lies this close
+  int random_trials = 5;  ///< random draws averaged for the chance rate; ≥ 1
+  unsigned seed = 1;      ///< random draws are reproducible
 };
 
 /// Repeatability of keypoints A (in cloud A's frame) in keypoints B (in cloud B's frame).
@@ -26,7 +26,7 @@ struct Repeatability {
   /// The same rate for as many random points of cloud A and of cloud B as there are keypoints
   /// (a dense detector repeats by luck; this measures the luck).
   double chance = 0.0;
-  double corrected = 0.0;    ///< (raw − chance) / (1 − chance); 0 = no better than chance
+  double corrected = 0.0;  ///< (raw − chance) / (1 − chance); 0 = no better than chance
 };
 
 /// Repeatability of `a` in `b`, where T_b_a maps cloud A's frame into cloud B's.

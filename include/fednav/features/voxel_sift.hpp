@@ -98,7 +98,8 @@ struct VoxelSiftConfig {
 
 /// The Voxel-SIFT descriptor at arbitrary positions (e.g. another detector's keypoints), one row
 /// each; the configuration's descriptor fields apply. Zero rows where the region holds < 3 cells.
-[[nodiscard]] Descriptors describe_voxel_sift(const cloud::PointCloud& cloud, const std::vector<Eigen::Vector3d>& positions,
-                                             const VoxelSiftConfig& config = {});
+[[nodiscard]] Descriptors describe_voxel_sift(const cloud::PointCloud& cloud,
+                                              const std::vector<Eigen::Vector3d>& positions,
+                                              const VoxelSiftConfig& config = {});
 
 }  // namespace fednav::features

@@ -43,12 +43,12 @@ namespace fednav::fusion {
 
 /// Prior standard deviations of the INS errors at start.
 struct InitialUncertainty {
-  double position = 0.02;     ///< m, per axis
-  double velocity = 0.02;     ///< m/s, per axis
-  double tilt = 0.005;        ///< rad, φ_E and φ_N (after levelling)
-  double heading = 0.02;      ///< rad, φ_U
-  double accel_bias = 0.05;   ///< m/s², per axis
-  double gyro_bias = 0.002;   ///< rad/s, per axis
+  double position = 0.02;    ///< m, per axis
+  double velocity = 0.02;    ///< m/s, per axis
+  double tilt = 0.005;       ///< rad, φ_E and φ_N (after levelling)
+  double heading = 0.02;     ///< rad, φ_U
+  double accel_bias = 0.05;  ///< m/s², per axis
+  double gyro_bias = 0.002;  ///< rad/s, per axis
 };
 
 /// The prior covariance of the INS error states of a layout.
@@ -62,15 +62,15 @@ struct NavigatorConfig {
     ins::StrapdownConfig c;
     c.hold_vertical = true;
     return c;
-  }();                               ///< INS mechanisation
-  ins::ImuNoise imu_noise;           ///< IMU noise figures (process noise of the error model)
-  InitialUncertainty initial;        ///< prior of the INS errors
-  LidarErrorConfig lidar;            ///< sub-filter 1 model
-  VisualErrorConfig visual;          ///< sub-filter 2 model
-  FaultDetectionConfig faults;       ///< χ² tests, exclusion and re-admission
-  MainFilterConfig main;             ///< main-filter settings
-  bool use_lidar = true;             ///< run sub-filter 1 (false: its fixes are ignored)
-  bool use_visual = true;            ///< run sub-filter 2 (false: its fixes are ignored)
+  }();                          ///< INS mechanisation
+  ins::ImuNoise imu_noise;      ///< IMU noise figures (process noise of the error model)
+  InitialUncertainty initial;   ///< prior of the INS errors
+  LidarErrorConfig lidar;       ///< sub-filter 1 model
+  VisualErrorConfig visual;     ///< sub-filter 2 model
+  FaultDetectionConfig faults;  ///< χ² tests, exclusion and re-admission
+  MainFilterConfig main;        ///< main-filter settings
+  bool use_lidar = true;        ///< run sub-filter 1 (false: its fixes are ignored)
+  bool use_visual = true;       ///< run sub-filter 2 (false: its fixes are ignored)
   /// s, largest |fix time − INS time| accepted; the fix is compared with the INS moved to the fix's
   /// own time with the last IMU sample's rates (a fix between two IMU samples is not misaligned).
   double max_fix_latency = 0.02;
@@ -100,21 +100,21 @@ enum class FixOutcome {
 /// The report of one fix.
 struct FixReport {
   FixOutcome outcome = FixOutcome::kUpdated;
-  double nis = 0.0;           ///< normalised innovation squared (when computed)
-  int dof = 0;                ///< its dimension
+  double nis = 0.0;                     ///< normalised innovation squared (when computed)
+  int dof = 0;                          ///< its dimension
   Health health = Health::kNotStarted;  ///< of the sensor's sub-filter after the fix
 };
 
 /// Counters of a run.
 struct NavigatorStats {
-  std::size_t imu_samples = 0;         ///< samples offered
-  std::size_t imu_refused = 0;         ///< refused by the INS (order, duplicate, non-finite)
-  std::size_t fusions = 0;             ///< main-filter epochs with at least one sub-filter fused
-  std::size_t covariance_repairs = 0;  ///< covariances lifted to PD (or steps refused as not finite)
-  std::array<std::size_t, 2> fixes{};          ///< offered, [LiDAR, VO]
-  std::array<std::size_t, 2> updates{};        ///< applied
-  std::array<std::size_t, 2> refused{};        ///< refused for time, no IMU, non-finite, numerics
-  std::size_t scale_faults = 0;                ///< VO fixes flagged by the scale test (VisualErrorConfig::max_scale_ratio)
+  std::size_t imu_samples = 0;           ///< samples offered
+  std::size_t imu_refused = 0;           ///< refused by the INS (order, duplicate, non-finite)
+  std::size_t fusions = 0;               ///< main-filter epochs with at least one sub-filter fused
+  std::size_t covariance_repairs = 0;    ///< covariances lifted to PD (or steps refused as not finite)
+  std::array<std::size_t, 2> fixes{};    ///< offered, [LiDAR, VO]
+  std::array<std::size_t, 2> updates{};  ///< applied
+  std::array<std::size_t, 2> refused{};  ///< refused for time, no IMU, non-finite, numerics
+  std::size_t scale_faults = 0;          ///< VO fixes flagged by the scale test (VisualErrorConfig::max_scale_ratio)
 };
 
 /// The federated (or centralised) navigator.
@@ -222,13 +222,13 @@ class FederatedNavigator {
   std::optional<Time> last_zupt_time_;
   std::optional<Time> last_nonholonomic_time_;
   int lidar_states_ = 0;
-  std::optional<Time> degenerate_since_;  // start of the current degenerate LiDAR spell
-  double degenerate_elapsed_ = 0.0;       // s, of that spell at the last degenerate fix
-  double degenerate_slide_sigma_ = 0.0;   // m, σ of the slide X_L was given over that spell
-  Eigen::MatrixXd degenerate_axes_;       // of the current (or last) spell, measured axes
+  std::optional<Time> degenerate_since_;                    // start of the current degenerate LiDAR spell
+  double degenerate_elapsed_ = 0.0;                         // s, of that spell at the last degenerate fix
+  double degenerate_slide_sigma_ = 0.0;                     // m, σ of the slide X_L was given over that spell
+  Eigen::MatrixXd degenerate_axes_;                         // of the current (or last) spell, measured axes
   Eigen::Vector3d lidar_offset_ = Eigen::Vector3d::Zero();  // estimated odometry slide, nav
-  std::deque<double> visual_speed_ratios_;  // |v_VO| / |v_INS| of the latest fixes
-  bool visual_scale_fault_ = false;         // the last VO fix failed the scale test
+  std::deque<double> visual_speed_ratios_;                  // |v_VO| / |v_INS| of the latest fixes
+  bool visual_scale_fault_ = false;                         // the last VO fix failed the scale test
   Eigen::MatrixXd Phi_acc_;
   Eigen::MatrixXd Q_acc_;
   // INS motion since the last epoch, for the distance-driven LiDAR drift (LidarDriftModel)

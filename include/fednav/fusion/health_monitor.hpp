@@ -23,7 +23,7 @@ struct FaultDetectionConfig {
   double gate_probability = 0.9999;   ///< one innovation is refused when NIS > χ²_p(m); 0 = no gate
   int window = 10;                    ///< innovations in the windowed test (≥ 1)
   double window_probability = 0.999;  ///< exclude when Σ NIS > χ²_p(Σ m) over the window; higher → fewer alarms
-  int readmit_after = 5;              ///< consecutive innovations with NIS ≤ χ²_p(m) (p = window_probability) to re-admit
+  int readmit_after = 5;  ///< consecutive innovations with NIS ≤ χ²_p(m) (p = window_probability) to re-admit
 };
 
 /// The health of a sub-filter.
@@ -39,10 +39,10 @@ enum class Health {
 
 /// Counters of a monitor.
 struct HealthStats {
-  std::size_t innovations = 0;  ///< innovations recorded
-  std::size_t gated = 0;        ///< single innovations refused by the gate
-  std::size_t exclusions = 0;   ///< transitions into kFlagged or kProbation
-  std::size_t readmissions = 0; ///< transitions back to kHealthy
+  std::size_t innovations = 0;   ///< innovations recorded
+  std::size_t gated = 0;         ///< single innovations refused by the gate
+  std::size_t exclusions = 0;    ///< transitions into kFlagged or kProbation
+  std::size_t readmissions = 0;  ///< transitions back to kHealthy
 };
 
 /// The state machine of one sub-filter's health.

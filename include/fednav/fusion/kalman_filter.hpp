@@ -10,9 +10,9 @@ namespace fednav::fusion {
 
 /// What a covariance check found and did.
 struct CovarianceCheck {
-  bool repaired = false;            ///< true when eigenvalues were lifted to the floor
-  bool rejected = false;            ///< true when the new covariance was not finite and the old one was kept
-  double min_eigenvalue = 0.0;      ///< smallest eigenvalue before repair (computed only when P failed Cholesky)
+  bool repaired = false;        ///< true when eigenvalues were lifted to the floor
+  bool rejected = false;        ///< true when the new covariance was not finite and the old one was kept
+  double min_eigenvalue = 0.0;  ///< smallest eigenvalue before repair (computed only when P failed Cholesky)
 };
 
 /// Symmetrises `P`; when it fails a Cholesky test (or a variance is below `floor`), lifts its
@@ -21,10 +21,10 @@ struct CovarianceCheck {
 
 /// The innovation of one measurement and its statistics.
 struct Innovation {
-  Eigen::VectorXd residual;   ///< ν = z − H x
-  Eigen::MatrixXd S;          ///< H P Hᵀ + R
-  double nis = 0.0;           ///< νᵀ S⁻¹ ν
-  bool valid = false;         ///< false when S is not positive definite or ν is not finite
+  Eigen::VectorXd residual;  ///< ν = z − H x
+  Eigen::MatrixXd S;         ///< H P Hᵀ + R
+  double nis = 0.0;          ///< νᵀ S⁻¹ ν
+  bool valid = false;        ///< false when S is not positive definite or ν is not finite
 };
 
 /// The outcome of one update.
@@ -56,8 +56,7 @@ class KalmanFilter {
 
   /// Joseph-form update with z = H x + v. When `gate` > 0 the update is refused if NIS > gate
   /// (the χ² quantile of the caller's choice). An invalid innovation is refused too.
-  UpdateResult update(const Eigen::VectorXd& z, const Eigen::MatrixXd& H, const Eigen::MatrixXd& R,
-                      double gate = 0.0);
+  UpdateResult update(const Eigen::VectorXd& z, const Eigen::MatrixXd& H, const Eigen::MatrixXd& R, double gate = 0.0);
 
   [[nodiscard]] int size() const { return static_cast<int>(x_.size()); }
   [[nodiscard]] const Eigen::VectorXd& x() const { return x_; }

@@ -22,7 +22,7 @@ namespace fednav::fusion {
 
 /// The main-filter modes.
 enum class MainFilterMode {
-  kPaperWls,        ///< "paper-wls": X = a X̂₁ + b X̂₂, a + b = 1, a, b by weighted least squares (eqs. 18–19), the dynamic β
+  kPaperWls,  ///< "paper-wls": X = a X̂₁ + b X̂₂, a + b = 1, a, b by weighted least squares (eqs. 18–19), the dynamic β
   kClassic,         ///< "classic": Carlson's federated filter, fixed β, fusion-reset
   kClassicNoReset,  ///< "classic-no-reset": Carlson's federated filter, fixed β, no reset
   kAdaptive,        ///< "adaptive": minimum-variance fusion, covariances scaled by innovation statistics
@@ -48,15 +48,16 @@ struct MainFilterConfig {
   /// β of sub-filter 1 (LiDAR) in the classic modes, (0, 1); sub-filter 2 gets 1 − β₁. With one
   /// sub-filter taking part, it gets β = 1.
   double classic_beta_lidar = 0.5;
-  int wls_window = 10;          ///< paper-wls: k, epochs in the least-squares window (eq. 19)
-  double wls_decay = 0.8;       ///< paper-wls, hybrid: weight of an epoch j steps old is decay^j, (0, 1]; lower → recent epochs count more
+  int wls_window = 10;  ///< paper-wls: k, epochs in the least-squares window (eq. 19)
+  double wls_decay =
+      0.8;  ///< paper-wls, hybrid: weight of an epoch j steps old is decay^j, (0, 1]; lower → recent epochs count more
   /// hybrid: a sub-filter's covariance is inflated only by the part of its innovation scale that a
   /// consistent filter exceeds with probability 1 − p (s_i = max(1, ŝ_i / (χ²_p(ν)/ν)), ν the
   /// effective dof of the weighted window, ≈ 50 with the defaults: s_i > 1 once ŝ_i > 2.1);
   /// higher → fewer inflations. (0, 1). Tuned on the benchmark's seeds 1–3 (0.99 inflated the
   /// LiDAR filter for its ordinary model mismatch: 1.36× the centralised error instead of 1.03×).
   double hybrid_consistency_probability = 0.999999;
-  double min_beta = 0.05;       ///< floor of every dynamic β (paper-wls, adaptive), keeps P_i = P_g/β bounded
+  double min_beta = 0.05;  ///< floor of every dynamic β (paper-wls, adaptive), keeps P_i = P_g/β bounded
   /// At a reset, inflate the part of the local states (X_L, δk) explained by the common states
   /// together with them (true, consistent) or keep the local marginals (false; better on the
   /// EuRoC real-IMU test, over-confident on the synthetic LiDAR drift). See SubFilter::reset_common.
@@ -65,9 +66,9 @@ struct MainFilterConfig {
 
 /// One sub-filter's contribution to a fusion.
 struct LocalEstimate {
-  int id = 0;                 ///< which sub-filter (0 = LiDAR, 1 = VO): the nominal β and the WLS history use it
-  Eigen::VectorXd x;          ///< common-state estimate
-  Eigen::MatrixXd P;          ///< its covariance
+  int id = 0;                     ///< which sub-filter (0 = LiDAR, 1 = VO): the nominal β and the WLS history use it
+  Eigen::VectorXd x;              ///< common-state estimate
+  Eigen::MatrixXd P;              ///< its covariance
   double innovation_ratio = 1.0;  ///< windowed mean NIS / dof of the sub-filter (adaptive mode)
   /// hybrid mode: covariance scale s_i ≥ 1 from the weighted least squares of the recent
   /// innovations (HealthMonitor::innovation_scale); 1 = consistent.

@@ -36,8 +36,8 @@ struct LinearMeasurement {
 /// First-order Gauss–Markov states ẋ = −x/τ + w, stationary standard deviation σ; τ ≤ 0 means a
 /// random constant (no driving noise, σ is then its prior standard deviation).
 struct GaussMarkovStates {
-  std::vector<double> tau;    ///< s
-  std::vector<double> sigma;  ///< stationary (or prior) standard deviation
+  std::vector<double> tau;            ///< s
+  std::vector<double> sigma;          ///< stationary (or prior) standard deviation
   std::vector<double> initial_sigma;  ///< prior standard deviation at start (empty: `sigma`)
   [[nodiscard]] int size() const { return static_cast<int>(tau.size()); }
   /// Exact discretisation over dt: Φ = e^{−dt/τ}, Q_d = σ² (1 − e^{−2dt/τ}) (diagonals).
@@ -74,7 +74,7 @@ enum class LidarDriftModel {
 /// LiDAR error model and noise of sub-filter 1.
 struct LidarErrorConfig {
   LidarDriftModel drift_model = LidarDriftModel::kTimeGaussMarkov;  ///< default: the paper's
-  double tau = 120.0;                   ///< s, correlation time of X_L (the paper: 100–150 s)
+  double tau = 120.0;  ///< s, correlation time of X_L (the paper: 100–150 s)
   /// m, stationary σ of the Gauss–Markov position error (kDistanceWalk: only its prior, below)
   double position_drift_sigma = 0.10;
   /// m/s, stationary σ of the velocity error (kDistanceWalk: σ of the velocity error beyond the
@@ -83,14 +83,14 @@ struct LidarErrorConfig {
   /// rad, stationary σ of the heading/pitch/roll errors (kDistanceWalk: of pitch and roll; the
   /// heading's is only its prior)
   double attitude_drift_sigma = 0.01;
-  double position_walk = 0.05;    ///< m/√m, kDistanceWalk: position random walk per √(distance), per axis
-  double heading_walk = 0.0015;   ///< rad/√m, kDistanceWalk: heading random walk per √(distance)
+  double position_walk = 0.05;   ///< m/√m, kDistanceWalk: position random walk per √(distance), per axis
+  double heading_walk = 0.0015;  ///< rad/√m, kDistanceWalk: heading random walk per √(distance)
   /// s, kDistanceWalk: an optional Gauss–Markov decay of δp_L and δψ_L on top of the walks
   /// (e^{−Δt/τ}); ≤ 0 = none, the odometry keeps its error (the default)
   double distance_tau = 0.0;
-  double position_noise = 0.02;         ///< m, white noise σ when a fix carries no covariance
-  double velocity_noise = 0.05;         ///< m/s, white noise σ when a fix carries no covariance
-  double attitude_noise = 0.005;        ///< rad, white noise σ when a fix carries no covariance
+  double position_noise = 0.02;   ///< m, white noise σ when a fix carries no covariance
+  double velocity_noise = 0.05;   ///< m/s, white noise σ when a fix carries no covariance
+  double attitude_noise = 0.005;  ///< rad, white noise σ when a fix carries no covariance
   /// Prior σ of X_L at start as a fraction of the stationary σ: the odometry starts at the known
   /// initial pose, so its errors start near zero. 1 = stationary prior.
   double initial_fraction = 0.1;

@@ -31,16 +31,16 @@ struct TimeInterval {
 /// specific-force axis stay below the thresholds, |mean f| is near g and the mean f has not moved
 /// from that of the interval's first window.
 struct StillDetectorConfig {
-  double window = 1.0;            ///< s, length of the test window (> 0)
-  double gyro_std_max = 0.01;     ///< rad/s, per-axis std of the rate; higher → more permissive
-  double accel_std_max = 0.08;    ///< m/s², per-axis std of the specific force; higher → more permissive
-  double gravity_tolerance = 0.3; ///< m/s², allowed | |mean f| − g |
+  double window = 1.0;             ///< s, length of the test window (> 0)
+  double gyro_std_max = 0.01;      ///< rad/s, per-axis std of the rate; higher → more permissive
+  double accel_std_max = 0.08;     ///< m/s², per-axis std of the specific force; higher → more permissive
+  double gravity_tolerance = 0.3;  ///< m/s², allowed | |mean f| − g |
   /// m/s², largest change of the window's mean specific force from that of the interval's first
   /// window. A gentle, steady acceleration (a ground robot pulling away at 0.25 m/s²) has no
   /// variance and keeps |f| ≈ g, but tilts the mean f: without this test a still interval would
   /// run on into the motion. Higher → more permissive.
   double mean_shift_max = 0.05;
-  double gravity = 9.80665;       ///< m/s², the local g
+  double gravity = 9.80665;  ///< m/s², the local g
 };
 
 /// Maximal intervals (each at least one window long) over which the IMU is still, in time order.
@@ -49,11 +49,11 @@ struct StillDetectorConfig {
 
 /// Roll, pitch and gyro bias from a still interval.
 struct LevellingResult {
-  double roll = 0.0;                                     ///< rad
-  double pitch = 0.0;                                    ///< rad
-  Eigen::Vector3d mean_specific_force = Eigen::Vector3d::Zero();  ///< m/s², body
-  Eigen::Vector3d mean_angular_velocity = Eigen::Vector3d::Zero(); ///< rad/s, body: the gyro bias
-  std::size_t samples = 0;                               ///< samples averaged
+  double roll = 0.0;                                                ///< rad
+  double pitch = 0.0;                                               ///< rad
+  Eigen::Vector3d mean_specific_force = Eigen::Vector3d::Zero();    ///< m/s², body
+  Eigen::Vector3d mean_angular_velocity = Eigen::Vector3d::Zero();  ///< rad/s, body: the gyro bias
+  std::size_t samples = 0;                                          ///< samples averaged
 };
 
 /// Levels on the samples with time in `interval`; throws fednav::Error when it holds none or the
@@ -92,10 +92,10 @@ struct AlignmentConfig {
 
 /// Result of `align_static`.
 struct AlignmentResult {
-  InsState state;              ///< attitude and gyro bias set, v = 0, p = 0, time = window end
-  LevellingResult levelling;   ///< the averages used
-  TimeInterval window;         ///< the still window used
-  double yaw = 0.0;            ///< rad
+  InsState state;             ///< attitude and gyro bias set, v = 0, p = 0, time = window end
+  LevellingResult levelling;  ///< the averages used
+  TimeInterval window;        ///< the still window used
+  double yaw = 0.0;           ///< rad
   bool heading_from_magnetometer = false;
 };
 

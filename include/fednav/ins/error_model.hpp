@@ -46,11 +46,11 @@ enum class ErrorModelKind {
 
 /// State indices of the 15-state model.
 namespace err15 {
-inline constexpr int kPos = 0;       ///< δp_E, δp_N, δp_U
-inline constexpr int kVel = 3;       ///< δv_E, δv_N, δv_U
-inline constexpr int kAtt = 6;       ///< φ_E, φ_N, φ_U
-inline constexpr int kAccBias = 9;   ///< ∇_x, ∇_y, ∇_z (body)
-inline constexpr int kGyroBias = 12; ///< ε_x, ε_y, ε_z (body)
+inline constexpr int kPos = 0;        ///< δp_E, δp_N, δp_U
+inline constexpr int kVel = 3;        ///< δv_E, δv_N, δv_U
+inline constexpr int kAtt = 6;        ///< φ_E, φ_N, φ_U
+inline constexpr int kAccBias = 9;    ///< ∇_x, ∇_y, ∇_z (body)
+inline constexpr int kGyroBias = 12;  ///< ε_x, ε_y, ε_z (body)
 inline constexpr int kSize = 15;
 }  // namespace err15
 

@@ -16,12 +16,12 @@ namespace fednav::ins {
 
 /// Attitude, velocity, position and the IMU bias estimates that the INS compensates.
 struct InsState {
-  Time time = 0.0;                                         ///< s, time of the last integrated sample
-  SO3 R_nav_body;                                          ///< attitude, body → nav
-  Eigen::Vector3d v_nav = Eigen::Vector3d::Zero();         ///< velocity in nav (ENU), m/s
-  Eigen::Vector3d p_nav = Eigen::Vector3d::Zero();         ///< position in nav (ENU), m
-  Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero();    ///< accelerometer bias estimate, body axes, m/s²
-  Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();     ///< gyroscope bias estimate, body axes, rad/s
+  Time time = 0.0;                                       ///< s, time of the last integrated sample
+  SO3 R_nav_body;                                        ///< attitude, body → nav
+  Eigen::Vector3d v_nav = Eigen::Vector3d::Zero();       ///< velocity in nav (ENU), m/s
+  Eigen::Vector3d p_nav = Eigen::Vector3d::Zero();       ///< position in nav (ENU), m
+  Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero();  ///< accelerometer bias estimate, body axes, m/s²
+  Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();   ///< gyroscope bias estimate, body axes, rad/s
 };
 
 /// The INS state as a NavState (pose, velocity; rates and acceleration left zero).

@@ -23,11 +23,11 @@ namespace fednav::ins {
 /// Gains and gates of the complementary filter.
 struct OrientationFilterConfig {
   // Defaults: one common set for the four BROAD trials in ../shared/data/imu/broad (docs/ins.md).
-  double accel_gain = 0.1;      ///< k_a, rad/s per unit error; higher → faster tilt correction, more acceleration leak
-  double mag_gain = 0.01;       ///< k_m, rad/s per unit error; 0 = no magnetometer
-  double bias_gain = 0.0;       ///< k_i, 1/s²; 0 = keep the initial gyro bias (from a still window)
-  double accel_gate = 0.2;      ///< m/s²: the accelerometer corrects only when | |f| − g | is below this
-  double gravity = 9.80665;     ///< m/s²
+  double accel_gain = 0.1;   ///< k_a, rad/s per unit error; higher → faster tilt correction, more acceleration leak
+  double mag_gain = 0.01;    ///< k_m, rad/s per unit error; 0 = no magnetometer
+  double bias_gain = 0.0;    ///< k_i, 1/s²; 0 = keep the initial gyro bias (from a still window)
+  double accel_gate = 0.2;   ///< m/s²: the accelerometer corrects only when | |f| − g | is below this
+  double gravity = 9.80665;  ///< m/s²
   MagCalibration mag_calibration;  ///< applied to every magnetometer reading
 };
 

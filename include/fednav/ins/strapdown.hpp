@@ -45,44 +45,44 @@ struct StrapdownConfig {
 
 /// What one call of `propagate` did.
 enum class StepOutcome {
-  kPropagated,          ///< the state moved to the sample's time
-  kStarted,             ///< first sample at the state's time: kept as the previous sample only
-  kRefusedOutOfOrder,   ///< sample time earlier than the state's time: ignored
-  kRefusedDuplicate,    ///< sample time equal to the last sample's time: ignored
-  kRefusedNonFinite,    ///< NaN or infinite value in the sample: ignored
+  kPropagated,         ///< the state moved to the sample's time
+  kStarted,            ///< first sample at the state's time: kept as the previous sample only
+  kRefusedOutOfOrder,  ///< sample time earlier than the state's time: ignored
+  kRefusedDuplicate,   ///< sample time equal to the last sample's time: ignored
+  kRefusedNonFinite,   ///< NaN or infinite value in the sample: ignored
 };
 
 /// The status of one propagation step.
 struct StepStatus {
   StepOutcome outcome = StepOutcome::kPropagated;
-  double dt = 0.0;            ///< s, the interval integrated (0 when refused)
-  bool gap_bridged = false;   ///< dt was longer than gap_factor × nominal_period
-  bool saturated = false;     ///< some axis of the sample was at or beyond its range
+  double dt = 0.0;           ///< s, the interval integrated (0 when refused)
+  bool gap_bridged = false;  ///< dt was longer than gap_factor × nominal_period
+  bool saturated = false;    ///< some axis of the sample was at or beyond its range
   /// True when the state moved (kPropagated).
   [[nodiscard]] bool ok() const { return outcome == StepOutcome::kPropagated; }
 };
 
 /// Counters over the life of a Strapdown.
 struct StrapdownStats {
-  std::size_t propagated = 0;          ///< samples integrated
+  std::size_t propagated = 0;  ///< samples integrated
   std::size_t refused_out_of_order = 0;
   std::size_t refused_duplicate = 0;
   std::size_t refused_non_finite = 0;
-  std::size_t gaps_bridged = 0;        ///< steps longer than gap_factor × nominal_period
-  double bridged_time = 0.0;           ///< s, total duration of those steps
-  std::size_t saturated = 0;           ///< samples flagged as saturated
-  std::size_t corrections = 0;         ///< calls of apply_correction
+  std::size_t gaps_bridged = 0;  ///< steps longer than gap_factor × nominal_period
+  double bridged_time = 0.0;     ///< s, total duration of those steps
+  std::size_t saturated = 0;     ///< samples flagged as saturated
+  std::size_t corrections = 0;   ///< calls of apply_correction
 };
 
 /// Estimated INS errors to feed back, in the conventions of error_model.hpp:
 /// every error is INS minus truth, the misalignment φ satisfies R_true ≈ exp(φ) R_ins, and the bias
 /// errors are the residual (uncompensated) sensor errors in body axes.
 struct ErrorCorrection {
-  Eigen::Vector3d delta_p_nav = Eigen::Vector3d::Zero();     ///< δp = p_ins − p_true, m (ENU)
-  Eigen::Vector3d delta_v_nav = Eigen::Vector3d::Zero();     ///< δv = v_ins − v_true, m/s (ENU)
-  Eigen::Vector3d phi_nav = Eigen::Vector3d::Zero();         ///< misalignment φ, rad (ENU)
-  Eigen::Vector3d accel_bias_body = Eigen::Vector3d::Zero(); ///< ∇ = f_ins − f_true, m/s² (body)
-  Eigen::Vector3d gyro_bias_body = Eigen::Vector3d::Zero();  ///< ε = ω_ins − ω_true, rad/s (body)
+  Eigen::Vector3d delta_p_nav = Eigen::Vector3d::Zero();      ///< δp = p_ins − p_true, m (ENU)
+  Eigen::Vector3d delta_v_nav = Eigen::Vector3d::Zero();      ///< δv = v_ins − v_true, m/s (ENU)
+  Eigen::Vector3d phi_nav = Eigen::Vector3d::Zero();          ///< misalignment φ, rad (ENU)
+  Eigen::Vector3d accel_bias_body = Eigen::Vector3d::Zero();  ///< ∇ = f_ins − f_true, m/s² (body)
+  Eigen::Vector3d gyro_bias_body = Eigen::Vector3d::Zero();   ///< ε = ω_ins − ω_true, rad/s (body)
 };
 
 /// The strapdown INS.

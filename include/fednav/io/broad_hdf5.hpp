@@ -19,12 +19,12 @@ namespace fednav::io {
 
 /// One BROAD trial; every vector has one entry per sample, sample k at time k / sampling_rate.
 struct BroadTrial {
-  double sampling_rate = 0.0;                 ///< Hz (285.714 for BROAD)
-  std::vector<ImuSample> imu;                 ///< gyroscope and accelerometer, IMU frame
-  std::vector<MagnetometerSample> mag;        ///< magnetometer, IMU frame, µT
-  std::vector<Eigen::Quaterniond> opt_quat;   ///< truth R_enu_imu (Hamilton); NaN where unknown
-  std::vector<Eigen::Vector3d> opt_pos;       ///< truth position, m; NaN where unknown
-  std::vector<bool> movement;                 ///< true for the samples the benchmark scores
+  double sampling_rate = 0.0;                ///< Hz (285.714 for BROAD)
+  std::vector<ImuSample> imu;                ///< gyroscope and accelerometer, IMU frame
+  std::vector<MagnetometerSample> mag;       ///< magnetometer, IMU frame, µT
+  std::vector<Eigen::Quaterniond> opt_quat;  ///< truth R_enu_imu (Hamilton); NaN where unknown
+  std::vector<Eigen::Vector3d> opt_pos;      ///< truth position, m; NaN where unknown
+  std::vector<bool> movement;                ///< true for the samples the benchmark scores
 };
 
 /// Reads a BROAD trial file. Throws FileError when the file cannot be opened, a dataset is missing

@@ -24,8 +24,8 @@ enum class CloudFormat { automatic, pcd, ply, kitti_bin, fednav_bin };
 
 /// What read_cloud_file found.
 struct CloudReadResult {
-  cloud::PointCloud cloud;             ///< finite points only, with their attributes
-  std::size_t dropped_non_finite = 0;  ///< points dropped because a coordinate was NaN or inf
+  cloud::PointCloud cloud;                      ///< finite points only, with their attributes
+  std::size_t dropped_non_finite = 0;           ///< points dropped because a coordinate was NaN or inf
   CloudFormat format = CloudFormat::automatic;  ///< the format actually read
 };
 

@@ -16,8 +16,9 @@
 /// optionals) and named in `notes()`.
 ///
 /// IMU, magnetometer, odometry, GNSS fixes and ground truth are small and loaded at once; images and
-/// scans are only listed (for a bag: by their position in the bag) and loaded on demand (`load_camera_frame`, `load_lidar_scan`, or through `DatasetStream`).
-/// Files a list names but that are missing are left out of the index and reported in `notes()`.
+/// scans are only listed (for a bag: by their position in the bag) and loaded on demand (`load_camera_frame`,
+/// `load_lidar_scan`, or through `DatasetStream`). Files a list names but that are missing are left out of the index
+/// and reported in `notes()`.
 
 #include <fednav/core/nav_state.hpp>
 #include <fednav/core/sensor_data.hpp>
@@ -62,7 +63,7 @@ struct RosbagTopics {
   /// the first two are taken, and an Odometry topic whose name contains `ground_truth` or
   /// `groundtruth`; any other Odometry topic is odometry.
   std::string groundtruth;
-  std::string gnss;         ///< sensor_msgs/NavSatFix
+  std::string gnss;  ///< sensor_msgs/NavSatFix
 };
 
 /// How to open a dataset; the defaults read everything a recording has.

@@ -15,10 +15,10 @@ namespace fednav::io {
 /// One odometry message (nav_msgs/Odometry): the pose of the child frame (the robot's base) in the
 /// odometry frame, and its twist in the child frame, as ROS defines them (REP 105).
 struct OdometrySample {
-  Time time = 0.0;                                                 ///< s, header stamp
-  SE3 T_odom_child;                                                ///< pose of the child frame in the odometry frame
-  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();      ///< m/s, child frame
-  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();     ///< rad/s, child frame
+  Time time = 0.0;                                             ///< s, header stamp
+  SE3 T_odom_child;                                            ///< pose of the child frame in the odometry frame
+  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();   ///< m/s, child frame
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  ///< rad/s, child frame
   /// Covariance of (x, y, z, roll, pitch, yaw) as the message gives it (m², rad²; row-major 6x6).
   Eigen::Matrix<double, 6, 6> pose_covariance = Eigen::Matrix<double, 6, 6>::Zero();
   /// Covariance of (vx, vy, vz, wx, wy, wz) (m²/s², rad²/s²).

@@ -28,13 +28,13 @@ namespace fednav::io {
 struct ImuInfo {
   double rate_hz = 200.0;
   SE3 T_body_sensor;
-  std::string model;                         ///< the part the figures come from
-  double gravity = 9.81;                     ///< |g| used by the recording, m/s²
-  double gyroscope_noise_density = 0.0;      ///< rad/s/√Hz (white noise)
-  double gyroscope_random_walk = 0.0;        ///< rad/s²/√Hz (bias diffusion)
-  double gyroscope_bias_instability = 0.0;   ///< rad/s (Gauss–Markov bias σ)
-  double accelerometer_noise_density = 0.0;  ///< m/s²/√Hz
-  double accelerometer_random_walk = 0.0;    ///< m/s³/√Hz
+  std::string model;                            ///< the part the figures come from
+  double gravity = 9.81;                        ///< |g| used by the recording, m/s²
+  double gyroscope_noise_density = 0.0;         ///< rad/s/√Hz (white noise)
+  double gyroscope_random_walk = 0.0;           ///< rad/s²/√Hz (bias diffusion)
+  double gyroscope_bias_instability = 0.0;      ///< rad/s (Gauss–Markov bias σ)
+  double accelerometer_noise_density = 0.0;     ///< m/s²/√Hz
+  double accelerometer_random_walk = 0.0;       ///< m/s³/√Hz
   double accelerometer_bias_instability = 0.0;  ///< m/s²
 };
 
@@ -52,7 +52,7 @@ struct CameraInfo {
   SE3 T_body_sensor;
   int width = 640;
   int height = 480;
-  double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;  ///< px
+  double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;         ///< px
   std::array<double, 4> distortion{0.0, 0.0, 0.0, 0.0};  ///< k1, k2, p1, p2
   double line_delay = 0.0;  ///< s between consecutive rows (rolling shutter; 0 = global shutter)
 };
@@ -65,8 +65,8 @@ struct LidarInfo {
   double elevation_min_deg = -15.0;
   double elevation_max_deg = 15.0;
   double azimuth_step_deg = 0.2;
-  double min_range = 0.3;          ///< m
-  double max_range = 100.0;        ///< m
+  double min_range = 0.3;           ///< m
+  double max_range = 100.0;         ///< m
   double range_noise_sigma = 0.02;  ///< m
 };
 

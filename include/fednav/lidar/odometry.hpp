@@ -74,13 +74,13 @@ struct MotionPrediction {
 
 /// How a scan was used.
 enum class OdometryOutcome {
-  kTracked,           ///< registered against the map from the prediction
-  kMapInitialised,    ///< the first usable scan: it defines the map at the initial pose
-  kRelocalised,       ///< registered by the wide search after a gap or a failure
-  kRelocalisedGlobal, ///< registered by the global (Fig. 2) registration
-  kTooFewPoints,      ///< rejected: fewer than min_points returns within the range limits
-  kNotAfterPrevious,  ///< rejected: its time is not after the previous scan's
-  kFailed,            ///< rejected: no registration passed its checks
+  kTracked,            ///< registered against the map from the prediction
+  kMapInitialised,     ///< the first usable scan: it defines the map at the initial pose
+  kRelocalised,        ///< registered by the wide search after a gap or a failure
+  kRelocalisedGlobal,  ///< registered by the global (Fig. 2) registration
+  kTooFewPoints,       ///< rejected: fewer than min_points returns within the range limits
+  kNotAfterPrevious,   ///< rejected: its time is not after the previous scan's
+  kFailed,             ///< rejected: no registration passed its checks
 };
 
 /// A short name of an outcome ("tracked", "relocalised", ...).
@@ -140,12 +140,12 @@ struct OdometryConfig {
 
 /// The odometry's estimate after one scan.
 struct OdometryResult {
-  Time time = 0.0;        ///< s, the instant the pose refers to (the scan is de-skewed to it)
-  SE3 T_world_body;       ///< body pose in the odometry's world frame (= the initial pose's frame)
+  Time time = 0.0;   ///< s, the instant the pose refers to (the scan is de-skewed to it)
+  SE3 T_world_body;  ///< body pose in the odometry's world frame (= the initial pose's frame)
   Eigen::Vector3d velocity_world = Eigen::Vector3d::Zero();  ///< body velocity, m/s, world axes
   /// Covariance of the pose error, [position (m, world axes); rotation (rad, world axes)].
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity();
-  bool valid = false;       ///< false: registration failed, the pose is a prediction only
+  bool valid = false;                                  ///< false: registration failed, the pose is a prediction only
   OdometryOutcome outcome = OdometryOutcome::kFailed;  ///< how the scan was used
   /// velocity_world is the pose difference over at most RelocalisationConfig::max_gap; false
   /// after a gap (a mean over the gap is no velocity) and at the first scan.
@@ -154,18 +154,18 @@ struct OdometryResult {
   /// Smallest / largest eigenvalue of the translation block of the ICP normal equations (the
   /// dimensionless part: rotation eigenvalues are in m²); 0 → unconstrained, 1 → isotropic.
   double degeneracy = 0.0;
-  std::string status;       ///< "ok", or why not (details beside `outcome`)
-  double seconds = 0.0;     ///< CPU time of this scan
+  std::string status;    ///< "ok", or why not (details beside `outcome`)
+  double seconds = 0.0;  ///< CPU time of this scan
 
   // Diagnostics.
   registration::Degeneracy degeneracy_detail;  ///< eigenvalues and weakest directions of H / Σw
-  int iterations = 0;                   ///< ICP iterations
-  std::size_t correspondences = 0;      ///< ICP pairs at the last iteration
-  std::size_t planar_correspondences = 0;  ///< of which point-to-plane
-  double correspondence_distance = 0.0;  ///< the adaptive threshold used (m)
-  std::size_t input_points = 0;         ///< returns within the range limits
-  std::size_t registered_points = 0;    ///< points registered after subsampling
-  std::size_t map_points = 0;           ///< points in the local map after this scan
+  int iterations = 0;                          ///< ICP iterations
+  std::size_t correspondences = 0;             ///< ICP pairs at the last iteration
+  std::size_t planar_correspondences = 0;      ///< of which point-to-plane
+  double correspondence_distance = 0.0;        ///< the adaptive threshold used (m)
+  std::size_t input_points = 0;                ///< returns within the range limits
+  std::size_t registered_points = 0;           ///< points registered after subsampling
+  std::size_t map_points = 0;                  ///< points in the local map after this scan
 };
 
 /// Scan-to-map LiDAR odometry.

@@ -24,6 +24,7 @@ struct TimedPoints {
 
 /// The first point of every occupied voxel of edge `voxel_size` (m), in input order.
 /// Throws fednav::Error when voxel_size is not a positive finite number.
-[[nodiscard]] std::vector<Eigen::Vector3d> voxel_subsample(const std::vector<Eigen::Vector3d>& points, double voxel_size);
+[[nodiscard]] std::vector<Eigen::Vector3d> voxel_subsample(const std::vector<Eigen::Vector3d>& points,
+                                                           double voxel_size);
 
 }  // namespace fednav::lidar

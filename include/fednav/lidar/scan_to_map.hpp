@@ -51,11 +51,11 @@ struct ScanToMapConfig {
 
 /// What one registration gives.
 struct ScanToMapResult {
-  SE3 T_world_body;            ///< the estimate (the guess when it failed)
-  bool ok = false;             ///< false: too few pairs
-  std::string failure;         ///< why not ok
-  bool converged = false;      ///< the step became small before the iteration cap
-  int iterations = 0;          ///< Gauss–Newton steps
+  SE3 T_world_body;                 ///< the estimate (the guess when it failed)
+  bool ok = false;                  ///< false: too few pairs
+  std::string failure;              ///< why not ok
+  bool converged = false;           ///< the step became small before the iteration cap
+  int iterations = 0;               ///< Gauss–Newton steps
   std::size_t correspondences = 0;  ///< pairs at the last linearisation
   std::size_t planar = 0;           ///< of which point-to-plane
   double fitness = 0.0;             ///< correspondences / source points

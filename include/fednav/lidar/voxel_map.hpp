@@ -44,7 +44,7 @@ struct MapNeighbor {
   /// The plane is the voxel's (fitted to up to max_points_per_voxel points, several rings and
   /// scans); false → fitted to the query's few nearest points (noisier normals).
   bool voxel_plane = false;
-  double squared_distance = 0.0;                     ///< m²
+  double squared_distance = 0.0;  ///< m²
 };
 
 class VoxelMap {

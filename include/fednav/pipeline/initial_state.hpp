@@ -19,10 +19,10 @@ namespace fednav::pipeline {
 
 /// The start of every method.
 struct InitialState {
-  ins::InsState state;              ///< at the end of the still window (v = 0)
-  ins::TimeInterval still_window;   ///< the interval the levelling used
-  std::string heading_source;       ///< "groundtruth", "magnetometer" or "none (yaw 0)"
-  std::string position_source;      ///< "groundtruth" or "origin"
+  ins::InsState state;             ///< at the end of the still window (v = 0)
+  ins::TimeInterval still_window;  ///< the interval the levelling used
+  std::string heading_source;      ///< "groundtruth", "magnetometer" or "none (yaw 0)"
+  std::string position_source;     ///< "groundtruth" or "origin"
 };
 
 /// Aligns on the dataset's IMU. Without an IMU, the start is the ground truth's pose (else the

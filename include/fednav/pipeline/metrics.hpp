@@ -16,12 +16,12 @@ namespace fednav::pipeline {
 
 /// Error figures of one method.
 struct MethodMetrics {
-  eval::ErrorStatistics horizontal;      ///< |Δ(x, y)|, m, no alignment
+  eval::ErrorStatistics horizontal;          ///< |Δ(x, y)|, m, no alignment
   std::optional<eval::ErrorStatistics> ate;  ///< translation ATE, m, after `ate_alignment`
-  std::string ate_alignment;             ///< "se3" or "sim3"
-  std::string ate_note;                  ///< why there is no ATE (e.g. a degenerate alignment)
-  double coverage = 0.0;                 ///< share of the ground truth's time span the estimate covers
-  double final_horizontal = 0.0;         ///< horizontal error at the last evaluated instant, m
+  std::string ate_alignment;                 ///< "se3" or "sim3"
+  std::string ate_note;                      ///< why there is no ATE (e.g. a degenerate alignment)
+  double coverage = 0.0;                     ///< share of the ground truth's time span the estimate covers
+  double final_horizontal = 0.0;             ///< horizontal error at the last evaluated instant, m
 };
 
 /// Compares `estimate` with the ground truth at the ground truth's times, decimated to

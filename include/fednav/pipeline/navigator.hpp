@@ -93,9 +93,9 @@ struct NavigatorConfig {
   /// 60 ms from the INS time (a 3-frame velocity fix is stamped at its span's middle, 33 ms before
   /// it exists).
   fusion::NavigatorConfig filter = default_filter_config();
-  lidar::OdometryConfig lidar;       ///< the LiDAR odometry
-  vision::DirectConfig direct;       ///< the direct VO
-  VisualFrontEndConfig visual;       ///< scale and velocity fixes of the VO
+  lidar::OdometryConfig lidar;  ///< the LiDAR odometry
+  vision::DirectConfig direct;  ///< the direct VO
+  VisualFrontEndConfig visual;  ///< scale and velocity fixes of the VO
   /// Hz of the non-holonomic constraint (fusion::FederatedNavigator::add_nonholonomic): a wheeled
   /// ground robot does not slide sideways, which bounds the INS's drift while no sensor aids it
   /// (a LiDAR gap, a blind camera). 0 → off (hand-held sensors, drones). ≥ 0.
@@ -117,8 +117,8 @@ struct NavigatorConfig {
 
 /// Where the sensors sit on the body and what the camera is.
 struct SensorRig {
-  std::optional<SE3> T_body_lidar;            ///< the LiDAR's mounting (none: no LiDAR)
-  std::optional<SE3> T_body_camera;           ///< the camera's mounting (none: no camera)
+  std::optional<SE3> T_body_lidar;              ///< the LiDAR's mounting (none: no LiDAR)
+  std::optional<SE3> T_body_camera;             ///< the camera's mounting (none: no camera)
   std::optional<vision::PinholeCamera> camera;  ///< its intrinsics
 };
 
@@ -131,12 +131,12 @@ struct NavigatorStart {
 
 /// The condition of one sensor's stream and front end.
 enum class SensorState {
-  kUnused,     ///< not in the configuration
-  kWaiting,    ///< configured, nothing received yet
-  kHealthy,    ///< data arriving and used
-  kSilent,     ///< no data for longer than silence_timeout
-  kLost,       ///< the front end could not use the latest data (registration failed, VO lost)
-  kExcluded,   ///< fault detection keeps its sub-filter out of the fusion
+  kUnused,    ///< not in the configuration
+  kWaiting,   ///< configured, nothing received yet
+  kHealthy,   ///< data arriving and used
+  kSilent,    ///< no data for longer than silence_timeout
+  kLost,      ///< the front end could not use the latest data (registration failed, VO lost)
+  kExcluded,  ///< fault detection keeps its sub-filter out of the fusion
 };
 /// "unused", "waiting", ...
 [[nodiscard]] const char* to_string(SensorState state);
@@ -178,16 +178,16 @@ struct AddResult {
 /// Counters and CPU time of a navigator.
 struct NavigatorStats {
   std::size_t outputs = 0;
-  std::size_t lidar_relocalisations = 0;  ///< scans registered by re-localisation
-  std::size_t lidar_failures = 0;         ///< scans that could not be registered
-  std::size_t visual_segments = 0;        ///< VO (re-)initialisations
-  std::size_t visual_fixes = 0;           ///< velocity fixes given to the filter
-  std::size_t visual_tracked = 0;         ///< frames the VO tracked
-  std::size_t visual_frames = 0;          ///< frames the VO saw
+  std::size_t lidar_relocalisations = 0;        ///< scans registered by re-localisation
+  std::size_t lidar_failures = 0;               ///< scans that could not be registered
+  std::size_t visual_segments = 0;              ///< VO (re-)initialisations
+  std::size_t visual_fixes = 0;                 ///< velocity fixes given to the filter
+  std::size_t visual_tracked = 0;               ///< frames the VO tracked
+  std::size_t visual_frames = 0;                ///< frames the VO saw
   std::array<std::size_t, 2> excluded_fixes{};  ///< fixes kept out by fault detection [LiDAR, VO]
-  double seconds = 0.0;                   ///< thread CPU time spent inside add() and flush()
-  std::vector<double> scan_seconds;       ///< CPU s of each scan (front end and filter update)
-  std::vector<double> frame_seconds;      ///< CPU s of each image (front end and filter update)
+  double seconds = 0.0;                         ///< thread CPU time spent inside add() and flush()
+  std::vector<double> scan_seconds;             ///< CPU s of each scan (front end and filter update)
+  std::vector<double> frame_seconds;            ///< CPU s of each image (front end and filter update)
 };
 
 /// The streaming navigator. Not thread-safe: one caller at a time.

@@ -11,8 +11,8 @@
 #include <fednav/io/dataset.hpp>
 #include <fednav/lidar/odometry.hpp>
 #include <fednav/pipeline/methods.hpp>
-#include <fednav/pipeline/navigator.hpp>
 #include <fednav/pipeline/metrics.hpp>
+#include <fednav/pipeline/navigator.hpp>
 
 #include <map>
 #include <optional>
@@ -31,8 +31,8 @@ struct RunConfig {
   /// minimum-variance matrix weights ("hybrid", fusion/main_filter.hpp); "paper-wls" is eqs. 18–19
   /// as printed, which diverges on the office paths (docs/fusion.md).
   std::string federated_mode = "hybrid";
-  double output_rate = 20.0;            ///< Hz of the recorded trajectories (at most)
-  double metrics_rate = 10.0;           ///< Hz of the error evaluation
+  double output_rate = 20.0;   ///< Hz of the recorded trajectories (at most)
+  double metrics_rate = 10.0;  ///< Hz of the error evaluation
 };
 
 /// The sensors' mountings and the camera's intrinsics of a dataset, as the navigator takes them.
@@ -47,13 +47,13 @@ struct RunConfig {
 /// What one method produced.
 struct MethodRun {
   Method method = Method::kIns;
-  bool ran = false;                       ///< false: skipped, see `note`
-  std::string note;                       ///< why skipped, or remarks (scale, exclusions, ...)
-  Trajectory trajectory;                  ///< body poses in the navigation frame
-  std::optional<MethodMetrics> metrics;   ///< with ground truth
-  double seconds = 0.0;                   ///< CPU time of the method (front ends included, file reading not)
-  double realtime_factor = 0.0;           ///< recording length / seconds
-  NavigatorStats stats;                   ///< the navigator's counters
+  bool ran = false;                      ///< false: skipped, see `note`
+  std::string note;                      ///< why skipped, or remarks (scale, exclusions, ...)
+  Trajectory trajectory;                 ///< body poses in the navigation frame
+  std::optional<MethodMetrics> metrics;  ///< with ground truth
+  double seconds = 0.0;                  ///< CPU time of the method (front ends included, file reading not)
+  double realtime_factor = 0.0;          ///< recording length / seconds
+  NavigatorStats stats;                  ///< the navigator's counters
 };
 
 /// The result of a run.

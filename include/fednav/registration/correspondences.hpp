@@ -12,9 +12,9 @@ namespace fednav::registration {
 
 /// A source keypoint paired with a target keypoint.
 struct Correspondence {
-  std::size_t source = 0;   ///< index of the source keypoint
-  std::size_t target = 0;   ///< index of the target keypoint
-  double distance = 0.0;    ///< Euclidean descriptor distance (matching) or point distance (ICP)
+  std::size_t source = 0;  ///< index of the source keypoint
+  std::size_t target = 0;  ///< index of the target keypoint
+  double distance = 0.0;   ///< Euclidean descriptor distance (matching) or point distance (ICP)
 };
 
 /// How matches are kept.

@@ -100,8 +100,7 @@ struct PipelineConfig {
 /// degenerate geometry, no convergence) come back as a result with `converged` false and the
 /// reason; bad configurations throw fednav::Error.
 [[nodiscard]] RegistrationResult register_clouds(const cloud::PointCloud& source, const cloud::PointCloud& target,
-                                                 const PipelineConfig& config = {},
-                                                 const SE3& initial_guess = SE3());
+                                                 const PipelineConfig& config = {}, const SE3& initial_guess = SE3());
 
 /// The stages after detection, for callers that keep keypoints (the odometry's map): match →
 /// RANSAC → keypoint ICP → fine ICP of `source_points` against `target`. Timings of those stages only.

@@ -12,14 +12,14 @@ namespace fednav::registration {
 
 /// Why a registration failed. `none` means success.
 enum class Failure {
-  none,                ///< success
-  too_few_points,      ///< a cloud has fewer points than the method needs
-  too_few_keypoints,   ///< the detector found too few keypoints in one of the clouds
-  too_few_matches,     ///< descriptor matching left too few correspondences for RANSAC
-  no_consensus,        ///< RANSAC found no hypothesis with enough inliers
-  no_overlap,          ///< too few source points have a target point within the correspondence distance
-  degenerate,          ///< the geometry does not constrain all six degrees of freedom
-  not_converged,       ///< the iteration cap was reached before the update became small
+  none,               ///< success
+  too_few_points,     ///< a cloud has fewer points than the method needs
+  too_few_keypoints,  ///< the detector found too few keypoints in one of the clouds
+  too_few_matches,    ///< descriptor matching left too few correspondences for RANSAC
+  no_consensus,       ///< RANSAC found no hypothesis with enough inliers
+  no_overlap,         ///< too few source points have a target point within the correspondence distance
+  degenerate,         ///< the geometry does not constrain all six degrees of freedom
+  not_converged,      ///< the iteration cap was reached before the update became small
 };
 
 /// The name of a failure, e.g. "no_overlap".

@@ -29,15 +29,15 @@ namespace fednav::sim {
 
 /// Image formation settings.
 struct CameraRenderConfig {
-  double ambient = 0.75;            ///< share of light coming from everywhere, 0..1 (higher → flatter)
+  double ambient = 0.75;                           ///< share of light coming from everywhere, 0..1 (higher → flatter)
   Eigen::Vector3d light_direction{0.3, 0.5, 0.8};  ///< towards the light, world frame
-  double gain = 250.0;              ///< DN for radiance 1
-  double exposure_variation = 0.05;  ///< relative amplitude of slow exposure changes (0 = fixed)
-  double noise_sigma = 1.5;         ///< DN, Gaussian image noise (0 = none)
-  double vignetting = 0.2;          ///< relative brightness loss at the corners
-  int blur_samples = 1;             ///< > 1: motion blur over `exposure_time`
-  double exposure_time = 0.008;     ///< s
-  int block = 8;                    ///< px, block size of the corner-ray speed-up (1 = every pixel)
+  double gain = 250.0;                             ///< DN for radiance 1
+  double exposure_variation = 0.05;                ///< relative amplitude of slow exposure changes (0 = fixed)
+  double noise_sigma = 1.5;                        ///< DN, Gaussian image noise (0 = none)
+  double vignetting = 0.2;                         ///< relative brightness loss at the corners
+  int blur_samples = 1;                            ///< > 1: motion blur over `exposure_time`
+  double exposure_time = 0.008;                    ///< s
+  int block = 8;                                   ///< px, block size of the corner-ray speed-up (1 = every pixel)
 };
 
 /// Renders the frames of one camera.

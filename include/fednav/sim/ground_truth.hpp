@@ -19,10 +19,10 @@ namespace fednav::sim {
 /// How the ground truth is built from a route.
 struct GroundTruthConfig {
   MotionLimits limits;
-  double standstill = 6.0;       ///< s at rest at the start and at the end (static alignment needs ≥ 5)
-  double body_height = 0.10;     ///< m, z of the body (IMU) frame above the floor
-  double unevenness_deg = 0.3;   ///< amplitude of pitch and roll from the floor, deg
-  double knot_spacing = 0.2;     ///< s between B-spline control points
+  double standstill = 6.0;      ///< s at rest at the start and at the end (static alignment needs ≥ 5)
+  double body_height = 0.10;    ///< m, z of the body (IMU) frame above the floor
+  double unevenness_deg = 0.3;  ///< amplitude of pitch and roll from the floor, deg
+  double knot_spacing = 0.2;    ///< s between B-spline control points
 };
 
 /// The robot's motion over [0, duration()].

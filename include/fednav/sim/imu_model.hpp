@@ -28,25 +28,25 @@ namespace fednav::sim {
 
 /// Errors of one triad (gyroscope or accelerometer).
 struct TriadErrors {
-  double noise_density = 0.0;     ///< unit/√Hz (white noise)
-  double random_walk = 0.0;       ///< unit/s/√Hz (bias diffusion)
-  double bias_instability = 0.0;  ///< unit, σ of the Gauss–Markov bias
+  double noise_density = 0.0;       ///< unit/√Hz (white noise)
+  double random_walk = 0.0;         ///< unit/s/√Hz (bias diffusion)
+  double bias_instability = 0.0;    ///< unit, σ of the Gauss–Markov bias
   double correlation_time = 100.0;  ///< s, of the Gauss–Markov bias
-  double turn_on_bias = 0.0;      ///< unit, σ of the constant bias drawn per seed
-  double scale_factor = 0.0;      ///< σ of the relative scale error per axis
-  double misalignment = 0.0;      ///< rad, σ of each cross-axis coupling term
-  double quantum = 0.0;           ///< unit per LSB (0 = no quantisation)
+  double turn_on_bias = 0.0;        ///< unit, σ of the constant bias drawn per seed
+  double scale_factor = 0.0;        ///< σ of the relative scale error per axis
+  double misalignment = 0.0;        ///< rad, σ of each cross-axis coupling term
+  double quantum = 0.0;             ///< unit per LSB (0 = no quantisation)
 };
 
 /// IMU model configuration (defaults: MPU-9250, see the file comment).
 struct ImuModelConfig {
   double rate_hz = 200.0;
-  double gravity = 9.81;     ///< m/s²
-  bool errors = true;        ///< false: ideal measurements
-  bool earth_rate = false;   ///< add the Earth rate to the gyroscope
+  double gravity = 9.81;       ///< m/s²
+  bool errors = true;          ///< false: ideal measurements
+  bool earth_rate = false;     ///< add the Earth rate to the gyroscope
   double latitude_deg = 39.9;  ///< for the Earth rate
-  TriadErrors gyro{1.745e-4, 2.0e-5, 4.8e-5, 100.0, 8.7e-4, 0.003, 1.7e-3, 1.332e-4};        ///< rad/s
-  TriadErrors accel{2.943e-3, 4.0e-4, 3.9e-4, 100.0, 0.049, 0.003, 1.7e-3, 5.985e-4};        ///< m/s²
+  TriadErrors gyro{1.745e-4, 2.0e-5, 4.8e-5, 100.0, 8.7e-4, 0.003, 1.7e-3, 1.332e-4};  ///< rad/s
+  TriadErrors accel{2.943e-3, 4.0e-4, 3.9e-4, 100.0, 0.049, 0.003, 1.7e-3, 5.985e-4};  ///< m/s²
 };
 
 /// Magnetometer model configuration (AK8963 inside the MPU-9250).
@@ -55,9 +55,9 @@ struct MagModelConfig {
   bool errors = true;
   /// Earth field in ENU, µT (IGRF near Beijing: 28 µT horizontal north, 47 µT down; declination ignored).
   Eigen::Vector3d field_world{0.0, 28.0, -47.0};
-  double noise_sigma = 0.6;     ///< µT per sample
+  double noise_sigma = 0.6;      ///< µT per sample
   double hard_iron_sigma = 1.0;  ///< µT, σ of the constant offset drawn per seed
-  double quantum = 0.15;        ///< µT per LSB
+  double quantum = 0.15;         ///< µT per LSB
 };
 
 /// The ideal IMU reading of a ground-truth state (specific force and body rate, no Earth rate).

@@ -25,10 +25,10 @@ namespace fednav::sim {
 
 /// LiDAR model settings beyond the sensor description.
 struct LidarModelConfig {
-  double dropout = 0.01;             ///< probability that a return is lost
-  double max_incidence_deg = 86.0;   ///< grazing returns beyond this are lost
-  bool motion_distortion = true;     ///< false: the whole sweep from the start pose, t = 0 for all points
-  bool noise = true;                 ///< false: exact ranges, no dropouts
+  double dropout = 0.01;            ///< probability that a return is lost
+  double max_incidence_deg = 86.0;  ///< grazing returns beyond this are lost
+  bool motion_distortion = true;    ///< false: the whole sweep from the start pose, t = 0 for all points
+  bool noise = true;                ///< false: exact ranges, no dropouts
 };
 
 /// Produces sweeps of one LiDAR.

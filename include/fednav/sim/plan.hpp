@@ -14,9 +14,9 @@ namespace fednav::sim {
 /// Motion limits of the robot (TurtleBot2 / Kobuki figures: 0.7 m/s and 3 rad/s at most; we
 /// drive gently, as the paper's experiments did, at 0.2–0.5 m/s).
 struct MotionLimits {
-  double cruise_speed = 0.4;      ///< m/s on straight stretches
+  double cruise_speed = 0.4;       ///< m/s on straight stretches
   double max_acceleration = 0.25;  ///< m/s², along and across the path
-  double max_yaw_rate = 0.5;      ///< rad/s
+  double max_yaw_rate = 0.5;       ///< rad/s
 };
 
 /// One piece of a route: a line from `start` to `end`, or an arc about `center`.

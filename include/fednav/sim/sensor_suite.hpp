@@ -18,9 +18,9 @@ struct SensorSuite {
   bool use_imu = true, use_mag = true, use_camera = true, use_lidar = true;
   ImuModelConfig imu;
   MagModelConfig mag;
-  io::CameraInfo camera;        ///< set by default_sensor_suite()
+  io::CameraInfo camera;  ///< set by default_sensor_suite()
   CameraRenderConfig render;
-  io::LidarInfo lidar;          ///< set by default_sensor_suite()
+  io::LidarInfo lidar;  ///< set by default_sensor_suite()
   LidarModelConfig lidar_model;
 };
 

@@ -17,22 +17,22 @@ namespace fednav::sim {
 
 /// What to simulate.
 struct SimulationConfig {
-  std::string world = "office";   ///< built-in name or world YAML file
-  std::string path = "zigzag";    ///< built-in name (zigzag, circle) or path YAML file
+  std::string world = "office";  ///< built-in name or world YAML file
+  std::string path = "zigzag";   ///< built-in name (zigzag, circle) or path YAML file
   std::uint64_t seed = 1;
   std::optional<double> duration;  ///< s; default: the whole path; must not exceed it
   std::vector<Fault> faults;
   SensorSuite sensors = default_sensor_suite();
-  bool pictures = true;            ///< write OUT/preview/*.png
+  bool pictures = true;  ///< write OUT/preview/*.png
 };
 
 /// What a run produced.
 struct SimulationResult {
   std::string out;
-  double duration = 0.0;          ///< simulated seconds
+  double duration = 0.0;  ///< simulated seconds
   std::size_t imu = 0, mag = 0, lidar = 0, camera = 0, groundtruth = 0;
   double seconds_imu = 0.0, seconds_lidar = 0.0, seconds_camera = 0.0;  ///< wall-clock time per sensor
-  double seconds_total = 0.0;     ///< wall-clock time of the whole run, file writing included
+  double seconds_total = 0.0;  ///< wall-clock time of the whole run, file writing included
 };
 
 /// Runs a simulation and writes the dataset to `out_dir`. `progress` (optional) is called with the

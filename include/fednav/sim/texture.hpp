@@ -26,11 +26,11 @@ class TextureBank {
 
  private:
   struct Tile {
-    double texel = 0.01;  // m per texel at level 0
-    std::vector<int> size;                    // texels per side, per level (square, power of two)
+    double texel = 0.01;                     // m per texel at level 0
+    std::vector<int> size;                   // texels per side, per level (square, power of two)
     std::vector<std::vector<float>> levels;  // multiplier of the material albedo (mean ≈ 1)
   };
-  std::vector<Tile> tiles_;                  // one per TextureKind
+  std::vector<Tile> tiles_;                   // one per TextureKind
   std::vector<Eigen::Vector2f> face_offset_;  // m
   std::vector<float> face_albedo_;
   std::vector<int> face_kind_;

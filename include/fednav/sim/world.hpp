@@ -71,14 +71,14 @@ int add_polygon(World& world, const std::vector<Eigen::Vector3d>& corners, int m
 /// A box: centre (m), full size (m), rotation about z (rad); the 6 faces point outwards.
 void add_box(World& world, const Eigen::Vector3d& center, const Eigen::Vector3d& size, double yaw, int material);
 /// A vertical wall from (x,y) `from` to `to`, `thickness` across, from z = z0 to z0 + height.
-void add_wall(World& world, const Eigen::Vector2d& from, const Eigen::Vector2d& to, double thickness,
-              double z0, double height, int material);
+void add_wall(World& world, const Eigen::Vector2d& from, const Eigen::Vector2d& to, double thickness, double z0,
+              double height, int material);
 /// A vertical cylinder (a prism of `segments` facets) standing on z = z0.
-void add_cylinder(World& world, const Eigen::Vector2d& center, double radius, double z0, double height,
-                  int material, int segments = 24);
+void add_cylinder(World& world, const Eigen::Vector2d& center, double radius, double z0, double height, int material,
+                  int segments = 24);
 /// A desk: a 4 cm top at `height` over two side panels.
-void add_desk(World& world, const Eigen::Vector2d& center, const Eigen::Vector2d& size, double height,
-              double yaw, int material);
+void add_desk(World& world, const Eigen::Vector2d& center, const Eigen::Vector2d& size, double height, double yaw,
+              int material);
 /// Every triangle of a mesh, already placed in the world frame, as a face of its own (normals by
 /// the right-hand rule of the corner order). Throws fednav::Error for a degenerate triangle.
 void add_mesh(World& world, const TriangleMesh& mesh, int material);

@@ -40,13 +40,13 @@ struct DirectTrackingConfig {
                                     ///< (doubled per coarser level); lower → stricter
   int iterations_fine = 6;          ///< LM iterations at level 0
   int iterations_coarse = 12;       ///< LM iterations at the coarsest level (linear in between)
-  double affine_prior = 50.0;       ///< weight (1/σ² in grey² units) pulling a, b to the keyframe's; higher → stiffer
-  double max_rms = 22.0;            ///< grey levels; above → lost
-  double min_inlier_ratio = 0.4;    ///< share of the projected pattern residuals kept; below → lost
-  int min_points = 40;              ///< fewer usable points → lost
-  double max_gain_change = 1.1;     ///< |a| (log gain) against the keyframe; above → lost (a black or
-                                    ///< saturated frame is "explained" by a gain of 0 otherwise)
-  double min_contrast = 3.0;        ///< grey levels, standard deviation of the frame; below → blank, lost
+  double affine_prior = 50.0;  ///< weight (1/σ² in grey² units) pulling a, b to the keyframe's; higher → stiffer
+  double max_rms = 22.0;       ///< grey levels; above → lost
+  double min_inlier_ratio = 0.4;  ///< share of the projected pattern residuals kept; below → lost
+  int min_points = 40;            ///< fewer usable points → lost
+  double max_gain_change = 1.1;   ///< |a| (log gain) against the keyframe; above → lost (a black or
+                                  ///< saturated frame is "explained" by a gain of 0 otherwise)
+  double min_contrast = 3.0;      ///< grey levels, standard deviation of the frame; below → blank, lost
   /// rad, σ of a rotation prior (track()'s rotation_prior, e.g. the gyro between two frames): the
   /// rotation is then held to it with weight (photometric_sigma / σ)², not only started from it.
   /// Why held: a narrow forward-looking camera hardly tells a small yaw from a sideways step; left
@@ -57,34 +57,34 @@ struct DirectTrackingConfig {
   /// gyro's true ~3e-5 rad per frame: with 5e-5 the scale falls 5x in 20 s, with 1e-5 it holds.
   /// ≤ 0 → start only.
   double rotation_prior_sigma = 1e-5;
-  double photometric_sigma = 6.0;   ///< grey levels, typical residual: the unit of the prior's weight
+  double photometric_sigma = 6.0;  ///< grey levels, typical residual: the unit of the prior's weight
 };
 
 /// Monocular initialisation.
 struct DirectInitConfig {
-  double min_parallax = 0.06;      ///< |t| · median inverse depth to accept (baseline / depth); higher → later, safer
-  int min_frames = 6;              ///< frames after the first before the map may be accepted
-  int max_frames = 90;             ///< restart from the newest frame after this many without success
+  double min_parallax = 0.06;  ///< |t| · median inverse depth to accept (baseline / depth); higher → later, safer
+  int min_frames = 6;          ///< frames after the first before the map may be accepted
+  int max_frames = 90;         ///< restart from the newest frame after this many without success
   double depth_prior_weight = 1000.0;  ///< information of the prior idepth = 1 of each point while the
                                        ///< baseline is small (1 % of it afterwards); higher → steadier, slower
-  int min_points = 150;            ///< fewer selected points → "lost: too little texture"
+  int min_points = 150;                ///< fewer selected points → "lost: too little texture"
 };
 
 /// Inverse-depth filter of keyframe points.
 struct DirectDepthConfig {
-  float intensity_sigma = 4.0f;      ///< grey levels, noise of one pattern residual (sets depth information)
-  int max_search_steps = 40;         ///< samples of the epipolar search
-  float max_search_rms = 14.0f;      ///< grey levels; a search result worse than this is discarded
+  float intensity_sigma = 4.0f;         ///< grey levels, noise of one pattern residual (sets depth information)
+  int max_search_steps = 40;            ///< samples of the epipolar search
+  float max_search_rms = 14.0f;         ///< grey levels; a search result worse than this is discarded
   float mature_relative_sigma = 0.25f;  ///< σ(idepth)/idepth below which a point is used for tracking
-  float max_relative_info = 1e4f;    ///< cap of information · idepth² (no overconfidence)
+  float max_relative_info = 1e4f;       ///< cap of information · idepth² (no overconfidence)
   float propagated_info_factor = 0.5f;  ///< information kept when a depth moves to the next keyframe
 };
 
 /// Keyframe creation (flows in share of width + height, as DSO's setting_kfGlobalWeight terms).
 struct DirectKeyframeConfig {
-  double translation_flow = 0.035;  ///< mean flow caused by translation alone; lower → more keyframes
-  double total_flow = 0.12;         ///< mean flow of rotation and translation
-  double min_visible = 0.7;         ///< share of keyframe points still inside the image; higher → more keyframes
+  double translation_flow = 0.035;     ///< mean flow caused by translation alone; lower → more keyframes
+  double total_flow = 0.12;            ///< mean flow of rotation and translation
+  double min_visible = 0.7;            ///< share of keyframe points still inside the image; higher → more keyframes
   double max_brightness_change = 0.7;  ///< |a| (log gain) relative to the keyframe
 };
 

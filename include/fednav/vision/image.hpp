@@ -26,7 +26,7 @@ using IntensityGradient = Eigen::Vector3f;
 struct PyramidLevel {
   int width = 0;
   int height = 0;
-  float fx = 0, fy = 0, cx = 0, cy = 0;  ///< px of this level
+  float fx = 0, fy = 0, cx = 0, cy = 0;   ///< px of this level
   std::vector<IntensityGradient> pixels;  ///< width * height
 
   [[nodiscard]] const IntensityGradient& at(int x, int y) const {

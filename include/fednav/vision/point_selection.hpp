@@ -17,11 +17,11 @@ namespace fednav::vision {
 
 /// Point selection settings.
 struct PointSelectionConfig {
-  int target_points = 1500;       ///< wanted number of points (±20 % is reached); higher → denser, slower
-  int region_size = 32;           ///< px, side of the regions with their own threshold
-  float threshold_offset = 7.0f;  ///< grey levels added to a region's median gradient; higher → stricter
+  int target_points = 1500;          ///< wanted number of points (±20 % is reached); higher → denser, slower
+  int region_size = 32;              ///< px, side of the regions with their own threshold
+  float threshold_offset = 7.0f;     ///< grey levels added to a region's median gradient; higher → stricter
   float second_pass_factor = 0.75f;  ///< threshold factor for the second pass on 2x cells, 0..1
-  int border = 8;                 ///< px kept free at the image edges (the residual pattern reaches 2 px)
+  int border = 8;                    ///< px kept free at the image edges (the residual pattern reaches 2 px)
 };
 
 /// Selects points on a pyramid level (level 0: full resolution); pixel coordinates, row-major order.

@@ -5,8 +5,8 @@
 /// of the federated filter estimates that scale's error (docs/paper.md, eqs. 14–17).
 
 #include <fednav/core/se3.hpp>
-#include <fednav/core/so3.hpp>
 #include <fednav/core/sensor_data.hpp>
+#include <fednav/core/so3.hpp>
 #include <fednav/core/time.hpp>
 
 #include <array>
