@@ -20,6 +20,7 @@ option(FEDNAV_WERROR "Treat warnings as errors" ON)
 set(FEDNAV_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Real recordings")
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
 include(FednavDependencies)
 include(FednavModule)
 
@@ -53,3 +54,4 @@ endif()
 if(FEDNAV_FUZZ)
   add_subdirectory(fuzz)
 endif()
+include(FednavInstall)

@@ -6,6 +6,7 @@
 #   make asan   build and run the tests under AddressSanitizer + UBSan, in build-asan/
 #   make fuzz   build the libFuzzer targets with clang and run each for FUZZ_SECONDS
 #   make bench  build and run the benchmarks
+#   make package  install into a temporary prefix and build examples/external against the package
 #   make format        rewrite the C++ files in the style of .clang-format
 #   make format-check  fail, naming the files, when one differs from that style
 
@@ -13,7 +14,7 @@ JOBS ?= $(shell nproc)
 FUZZ_SECONDS ?= 45
 CMAKE_FLAGS ?=
 
-.PHONY: demo test deps build asan fuzz bench clean format format-check
+.PHONY: demo test deps build asan fuzz bench clean format format-check package
 
 deps:
 	@bash scripts/install_deps.sh
@@ -44,6 +45,9 @@ fuzz: deps
 
 bench: build
 	@bash scripts/run_benchmarks.sh build
+
+package: build
+	@bash scripts/check_package.sh build
 
 format: deps
 	@bash scripts/check_format.sh --fix

@@ -8,7 +8,9 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PNG REQUIRED)     # io: PNG images (inside io/image_png.cpp)
 find_package(embree 3 REQUIRED) # sim: ray casting (inside sim/embree_ray_caster.cpp)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc features2d calib3d)  # vision: ORB baseline (inside vision/orb_odometry.cpp)
+# vision: ORB baseline (inside vision/orb_odometry.cpp). OpenCV's config defines a target for each of its modules.
+set(FEDNAV_OPENCV_COMPONENTS core imgproc features2d calib3d)
+find_package(OpenCV REQUIRED COMPONENTS ${FEDNAV_OPENCV_COMPONENTS})
 
 # PCL is used only for PCD I/O (inside one .cpp of io/) and, in tests and benchmarks, as the
 # reference implementation we compare against.

@@ -25,7 +25,8 @@ function(fednav_module name)
     return()
   endif()
   add_library(fednav_${name} STATIC ${sources})
-  target_include_directories(fednav_${name} PUBLIC "${PROJECT_SOURCE_DIR}/include"
+  target_include_directories(fednav_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                                             PRIVATE "${PROJECT_SOURCE_DIR}/src")
   set(public_deps "")
   foreach(dep IN LISTS ARG_PUBLIC)
@@ -33,6 +34,11 @@ function(fednav_module name)
       list(APPEND public_deps ${dep})
     endif()
   endforeach()
-  target_link_libraries(fednav_${name} PUBLIC ${public_deps} fednav_options PRIVATE ${ARG_PRIVATE})
+  # The warning and sanitizer flags are the project's own: they reach its targets, not an installed
+  # package's users.
+  target_link_libraries(fednav_${name} PUBLIC ${public_deps} $<BUILD_INTERFACE:fednav_options> PRIVATE ${ARG_PRIVATE})
+  # Installed as fednav::NAME (find_package(fednav), cmake/FednavInstall.cmake).
+  set_target_properties(fednav_${name} PROPERTIES EXPORT_NAME ${name})
+  add_library(fednav::${name} ALIAS fednav_${name})
   set_property(GLOBAL APPEND PROPERTY FEDNAV_MODULES fednav_${name})
 endfunction()
