@@ -10,11 +10,16 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(FEDNAV_BUILD_TESTS "Build the GoogleTest suites" ON)
-option(FEDNAV_BUILD_BENCH "Build the benchmark programs in bench/" ON)
+option(FEDNAV_BUILD_BENCH "Build the benchmark programs in bench/ (make bench)" OFF)
 option(FEDNAV_BUILD_APPS "Build the fednav command-line program" ON)
 option(FEDNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FEDNAV_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 option(FEDNAV_WERROR "Treat warnings as errors" ON)
+# Build speed: a fresh `make test` compiles ~230 files on about one core. Unity builds compile each
+# target's sources in batches (shared headers parsed, shared templates instantiated once a batch);
+# the precompiled headers hold the standard library, Eigen and GoogleTest.
+option(FEDNAV_UNITY_BUILD "Compile each target's sources in unity batches" ON)
+option(FEDNAV_PRECOMPILE_HEADERS "Precompile the standard, Eigen and GoogleTest headers" ON)
 
 # Where the shared real recordings live: ../shared/data relative to the project root.
 set(FEDNAV_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Real recordings")

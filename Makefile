@@ -2,10 +2,10 @@
 #   make demo   install what is missing, configure, build, run `fednav demo`
 #   make test   install what is missing, configure, build, run every test
 #   make deps   install the missing Debian packages, nothing else
-#   make build  configure and build (Release) into build/
+#   make build  configure and build (Release) into build/: library, CLI, examples, tests
 #   make asan   build and run the tests under AddressSanitizer + UBSan, in build-asan/
 #   make fuzz   build the libFuzzer targets with clang and run each for FUZZ_SECONDS
-#   make bench  build and run the benchmarks
+#   make bench  build with the benchmarks and run them
 #   make package  install into a temporary prefix and build examples/external against the package
 #   make format        rewrite the C++ files in the style of .clang-format
 #   make format-check  fail, naming the files, when one differs from that style
@@ -20,7 +20,7 @@ deps:
 	@bash scripts/install_deps.sh
 
 build: deps
-	@cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) >/dev/null
+	@cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DFEDNAV_BUILD_BENCH=OFF $(CMAKE_FLAGS) >/dev/null
 	@cmake --build build -j $(JOBS)
 
 test: build
@@ -38,12 +38,14 @@ asan: deps
 
 fuzz: deps
 	@cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
-	  -DCMAKE_CXX_COMPILER=clang++ -DFEDNAV_FUZZ=ON -DFEDNAV_BUILD_TESTS=OFF -DFEDNAV_BUILD_BENCH=OFF \
+	  -DCMAKE_CXX_COMPILER=clang++ -DFEDNAV_FUZZ=ON -DFEDNAV_PRECOMPILE_HEADERS=OFF -DFEDNAV_UNITY_BUILD=OFF -DFEDNAV_BUILD_TESTS=OFF -DFEDNAV_BUILD_BENCH=OFF \
 	  -DFEDNAV_BUILD_APPS=OFF >/dev/null
 	@cmake --build build-fuzz -j $(JOBS) --target fuzzers
 	@bash scripts/run_fuzzers.sh build-fuzz $(FUZZ_SECONDS)
 
-bench: build
+bench: deps
+	@cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DFEDNAV_BUILD_BENCH=ON $(CMAKE_FLAGS) >/dev/null
+	@cmake --build build -j $(JOBS)
 	@bash scripts/run_benchmarks.sh build
 
 package: build

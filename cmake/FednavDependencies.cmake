@@ -82,7 +82,7 @@ if(FEDNAV_WITH_ROSBAG)
     set(FEDNAV_ROSBAG_CXX_OPTIONS -std=c++17)
     set_source_files_properties(${PROJECT_SOURCE_DIR}/src/io/rosbag_dataset.cpp ${PROJECT_SOURCE_DIR}/src/io/rosbag_decode.cpp
                                 ${PROJECT_SOURCE_DIR}/src/io/rosbag_load.cpp
-                                PROPERTIES COMPILE_OPTIONS "${FEDNAV_ROSBAG_CXX_OPTIONS}")
+                                PROPERTIES COMPILE_OPTIONS "${FEDNAV_ROSBAG_CXX_OPTIONS}" SKIP_PRECOMPILE_HEADERS ON)
     message(STATUS "fednav: ROS 1 bags supported")
   endif()
 endif()

@@ -25,5 +25,13 @@ foreach(dir IN LISTS test_dirs)
   if(EXISTS "${dir}/CMakeLists.txt")
     include("${dir}/CMakeLists.txt")
   endif()
+  # Test files are compiled one by one: batches of them took longer than the files alone (their
+  # Eigen-heavy bodies optimise worse in one big unit), and they reuse helper names.
+  if(NOT first_suite)
+    set(first_suite ${target})
+    fednav_speed_up(${target} NO_UNITY HEADERS ${FEDNAV_PCH_HEADERS} <gtest/gtest.h> <gmock/gmock.h>)
+  else()
+    fednav_speed_up(${target} NO_UNITY PCH_FROM ${first_suite})
+  endif()
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
