@@ -65,30 +65,25 @@ SE3 parse_initial_guess(const std::string& text) {
               " numbers");
 }
 
-int run_register(const RegisterOptions& o) {
+// The settings file's registration section (or the defaults), with the command line's overrides.
+registration::PipelineConfig register_config(const RegisterOptions& o) {
   registration::PipelineConfig config =
       o.config.empty() ? registration::PipelineConfig{} : pipeline::read_registration_config(o.config);
   if (!o.method.empty()) config.method = registration::parse_method(o.method);
   if (o.voxel_option->count() > 0) config.voxel_size = o.voxel;
-  const std::string method = registration::to_string(config.method);
-  const SE3 guess = o.init.empty() ? SE3() : parse_initial_guess(o.init);
-  if (config.method == registration::Method::voxel_sift && !o.init.empty()) {
-    std::cerr << "fednav register: note: voxel-sift is a global method, --init is not used\n";
-  }
-  const cloud::PointCloud source = io::read_cloud(o.source);
-  const cloud::PointCloud target = io::read_cloud(o.target);
+  return config;
+}
 
-  const registration::RegistrationResult r = registration::register_clouds(source, target, config, guess);
-
+// The human-readable report: clouds, outcome, transform, stage times, degeneracy.
+std::string register_text(const RegisterOptions& o, std::size_t source_points, std::size_t target_points,
+                          const registration::PipelineConfig& config, const registration::RegistrationResult& r) {
   const Eigen::Matrix4d T = r.T_target_source.matrix();
-  std::vector<double> transform(16);
-  for (int i = 0; i < 16; ++i) transform[static_cast<std::size_t>(i)] = T(i / 4, i % 4);
   const auto& t = r.timings;
   std::string text = fmt::format(
       "fednav register: {} -> {} ({} / {} points, method {}, voxel {} m)\n"
       "  {}: fitness {:.4f}, rmse {:.4f} m, {} inliers, {} iterations\n"
       "  T_target_source =\n",
-      o.source, o.target, source.size(), target.size(), method, config.voxel_size,
+      o.source, o.target, source_points, target_points, registration::to_string(config.method), config.voxel_size,
       r.converged ? "converged" : "FAILED (" + r.failure_reason + ")", r.fitness, r.rmse, r.num_inliers, r.iterations);
   for (int i = 0; i < 4; ++i) {
     text += fmt::format("    {:12.6f} {:12.6f} {:12.6f} {:12.6f}\n", T(i, 0), T(i, 1), T(i, 2), T(i, 3));
@@ -101,40 +96,59 @@ int run_register(const RegisterOptions& o) {
       t.keypoint_icp * 1e3, t.fine_icp * 1e3, r.degeneracy.translation_eigenvalues(0),
       r.degeneracy.translation_eigenvalues(1), r.degeneracy.translation_eigenvalues(2),
       r.degeneracy.rotation_condition);
+  return text;
+}
+
+// A finite number, or null (JSON has no infinity).
+nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+// The --json object (docs/design.md, the CLI contract).
+nlohmann::json register_json(const registration::PipelineConfig& config, const registration::RegistrationResult& r) {
+  const Eigen::Matrix4d T = r.T_target_source.matrix();
+  std::vector<double> transform(16);
+  for (int i = 0; i < 16; ++i) transform[static_cast<std::size_t>(i)] = T(i / 4, i % 4);
+  const auto& t = r.timings;
+  const Eigen::Vector3d& e = r.degeneracy.translation_eigenvalues;
+  return {{"transform", transform},
+          {"seconds", t.total},
+          {"fitness", r.fitness},
+          {"rmse", r.rmse},
+          {"converged", r.converged},
+          {"iterations", r.iterations},
+          {"inliers", r.num_inliers},
+          {"method", registration::to_string(config.method)},
+          {"failure", registration::to_string(r.failure)},
+          {"failure_reason", r.failure_reason},
+          {"stages",
+           {{"downsample", t.downsample},
+            {"prepare", t.prepare},
+            {"features", t.features},
+            {"matching", t.matching},
+            {"ransac", t.ransac},
+            {"keypoint_icp", t.keypoint_icp},
+            {"fine_icp", t.fine_icp}}},
+          {"degeneracy",
+           {{"translation_eigenvalues", {e(0), e(1), e(2)}},
+            {"translation_condition", finite_or_null(r.degeneracy.translation_condition)},
+            {"rotation_condition", finite_or_null(r.degeneracy.rotation_condition)}}}};
+}
+
+int run_register(const RegisterOptions& o) {
+  const registration::PipelineConfig config = register_config(o);
+  const SE3 guess = o.init.empty() ? SE3() : parse_initial_guess(o.init);
+  if (config.method == registration::Method::voxel_sift && !o.init.empty()) {
+    std::cerr << "fednav register: note: voxel-sift is a global method, --init is not used\n";
+  }
+  const cloud::PointCloud source = io::read_cloud(o.source);
+  const cloud::PointCloud target = io::read_cloud(o.target);
+  const registration::RegistrationResult r = registration::register_clouds(source, target, config, guess);
+  const std::string text = register_text(o, source.size(), target.size(), config, r);
   if (!o.json) {
     std::cout << text;
     return 0;
   }
   std::cerr << text;
-  nlohmann::json out = {{"transform", transform},
-                        {"seconds", t.total},
-                        {"fitness", r.fitness},
-                        {"rmse", r.rmse},
-                        {"converged", r.converged},
-                        {"iterations", r.iterations},
-                        {"inliers", r.num_inliers},
-                        {"method", method},
-                        {"failure", registration::to_string(r.failure)},
-                        {"failure_reason", r.failure_reason},
-                        {"stages",
-                         {{"downsample", t.downsample},
-                          {"prepare", t.prepare},
-                          {"features", t.features},
-                          {"matching", t.matching},
-                          {"ransac", t.ransac},
-                          {"keypoint_icp", t.keypoint_icp},
-                          {"fine_icp", t.fine_icp}}},
-                        {"degeneracy",
-                         {{"translation_eigenvalues",
-                           {r.degeneracy.translation_eigenvalues(0), r.degeneracy.translation_eigenvalues(1),
-                            r.degeneracy.translation_eigenvalues(2)}},
-                          {"translation_condition", std::isfinite(r.degeneracy.translation_condition)
-                                                        ? nlohmann::json(r.degeneracy.translation_condition)
-                                                        : nlohmann::json(nullptr)},
-                          {"rotation_condition", std::isfinite(r.degeneracy.rotation_condition)
-                                                     ? nlohmann::json(r.degeneracy.rotation_condition)
-                                                     : nlohmann::json(nullptr)}}}};
-  print_json(out);
+  print_json(register_json(config, r));
   return 0;
 }
 

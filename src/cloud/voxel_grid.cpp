@@ -1,22 +1,13 @@
 #include <fednav/cloud/voxel_grid.hpp>
+#include <fednav/cloud/voxel_index.hpp>
 #include <fednav/core/error.hpp>
 
 #include <cmath>
 #include <limits>
 #include <string>
-#include <unordered_map>
 
 namespace fednav::cloud {
 namespace {
-
-struct VoxelHash {
-  std::size_t operator()(const Eigen::Vector3i& v) const noexcept {
-    // Three large primes (Teschner et al. 2003), the usual spatial hash.
-    return static_cast<std::size_t>(static_cast<std::uint32_t>(v.x()) * 73856093u ^
-                                    static_cast<std::uint32_t>(v.y()) * 19349663u ^
-                                    static_cast<std::uint32_t>(v.z()) * 83492791u);
-  }
-};
 
 struct Accumulator {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -47,18 +38,19 @@ PointCloud voxel_downsample(const PointCloud& cloud, double voxel_size) {
     throw Error("voxel_downsample: voxel size must be positive and finite, got " + std::to_string(voxel_size));
   }
   cloud.check_consistent("voxel_downsample");
-  std::unordered_map<Eigen::Vector3i, std::size_t, VoxelHash> slot_of;
-  slot_of.reserve(cloud.size() / 2 + 1);
+  VoxelIndex index;
+  index.reserve(cloud.size() / 2 + 1);
   std::vector<Accumulator> acc;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3d& p = cloud.points[i];
     if (!p.allFinite()) continue;
-    const auto [it, inserted] = slot_of.try_emplace(voxel_of(p, voxel_size), acc.size());
-    if (inserted) {
+    const auto next = static_cast<std::uint32_t>(acc.size());
+    const std::uint32_t slot = index.insert(voxel_of(p, voxel_size), next);
+    if (slot == next) {
       acc.emplace_back();
       if (cloud.has_ring()) acc.back().ring = cloud.rings[i];
     }
-    Accumulator& a = acc[it->second];
+    Accumulator& a = acc[slot];
     a.sum += p;
     if (cloud.has_intensity()) a.intensity += cloud.intensities[i];
     if (cloud.has_time()) a.time += cloud.times[i];
@@ -76,6 +68,22 @@ PointCloud voxel_downsample(const PointCloud& cloud, double voxel_size) {
   }
   if (cloud.has_ring()) {
     for (const Accumulator& a : acc) out.rings.push_back(a.ring);
+  }
+  return out;
+}
+
+std::vector<Eigen::Vector3d> voxel_subsample(const std::vector<Eigen::Vector3d>& points, double voxel_size) {
+  if (!(voxel_size > 0.0) || !std::isfinite(voxel_size)) {
+    throw Error("voxel_subsample: voxel_size must be a positive finite number, got " + std::to_string(voxel_size));
+  }
+  VoxelIndex index;
+  index.reserve(points.size());
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(points.size());
+  for (const Eigen::Vector3d& p : points) {
+    if (!p.allFinite()) continue;
+    const auto next = static_cast<std::uint32_t>(out.size());
+    if (index.insert(voxel_of(p, voxel_size), next) == next) out.push_back(p);
   }
   return out;
 }

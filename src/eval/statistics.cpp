@@ -1,4 +1,5 @@
 #include <fednav/core/error.hpp>
+#include <fednav/core/order_statistics.hpp>
 #include <fednav/eval/statistics.hpp>
 
 #include <algorithm>
@@ -6,41 +7,6 @@
 #include <vector>
 
 namespace fednav::eval {
-namespace {
-
-/// The k-th smallest value and the next one, by selection (O(n), no full sort). `values` is
-/// reordered.
-std::pair<double, double> order_statistics(std::vector<double>& values, std::size_t k) {
-  const auto kth = values.begin() + static_cast<std::ptrdiff_t>(k);
-  std::nth_element(values.begin(), kth, values.end());
-  const double next = k + 1 < values.size() ? *std::min_element(kth + 1, values.end()) : *kth;
-  return {*kth, next};
-}
-
-/// numpy.percentile's default ("linear"): the value at fractional rank q (n - 1) of the sorted series.
-double percentile(std::vector<double>& values, double q) {
-  const double rank = q * static_cast<double>(values.size() - 1);
-  const auto below = static_cast<std::size_t>(std::floor(rank));
-  const auto [low, high] = order_statistics(values, below);
-  return low + (rank - static_cast<double>(below)) * (high - low);
-}
-
-/// numpy.median: the middle value, or the mean of the two middle values.
-double median(std::vector<double>& values) {
-  const std::size_t n = values.size();
-  if (n % 2 == 1) return order_statistics(values, n / 2).first;
-  const auto [low, high] = order_statistics(values, n / 2 - 1);
-  return 0.5 * (low + high);
-}
-
-}  // namespace
-
-double percentile(std::span<const double> values, double q) {
-  if (values.empty()) throw Error("percentile: empty series");
-  if (!(q >= 0.0 && q <= 1.0)) throw Error("percentile: q must be in [0, 1]");
-  std::vector<double> scratch(values.begin(), values.end());
-  return percentile(scratch, q);
-}
 
 ErrorStatistics compute_statistics(std::span<const double> errors) {
   if (errors.empty()) throw Error("error statistics: no errors to summarise (empty series)");
@@ -65,9 +31,8 @@ ErrorStatistics compute_statistics(std::span<const double> errors) {
   const auto [min, max] = std::minmax_element(errors.begin(), errors.end());
   s.min = *min;
   s.max = *max;
-  std::vector<double> scratch(errors.begin(), errors.end());
-  s.median = median(scratch);
-  s.p95 = percentile(scratch, 0.95);
+  s.median = median(errors);
+  s.p95 = percentile(errors, 0.95);
   return s;
 }
 

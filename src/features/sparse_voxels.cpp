@@ -69,9 +69,13 @@ std::int64_t SparseVoxels::find_block(const Eigen::Vector3i& b) const {
   return in_range(b) ? block_index.find(pack(b)) : -1;
 }
 
-SparseVoxels build_sparse_voxels(const cloud::PointCloud& cloud, double voxel_size, std::size_t max_voxels) {
-  SparseVoxels g;
-  g.voxel_size = voxel_size;
+namespace {
+
+constexpr std::uint32_t kNoGroup = std::numeric_limits<std::uint32_t>::max();
+
+/// The grid's origin: the finite points' lower corner less one block, so that neighbour
+/// coordinates stay ≥ 0. False when there is no finite point.
+bool place_origin(const cloud::PointCloud& cloud, SparseVoxels& g) {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = -lo;
   for (const auto& p : cloud.points) {
@@ -79,17 +83,34 @@ SparseVoxels build_sparse_voxels(const cloud::PointCloud& cloud, double voxel_si
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  if (!(lo.x() <= hi.x())) return g;  // no finite point
-  const Eigen::Vector3d extent = (hi - lo) / voxel_size;
+  if (!(lo.x() <= hi.x())) return false;
+  const Eigen::Vector3d extent = (hi - lo) / g.voxel_size;
   if (extent.maxCoeff() >= static_cast<double>(max_axis_voxels)) {
     throw Error("voxel grid: the cloud spans " + std::to_string((hi - lo).maxCoeff()) + " m, more than " +
-                std::to_string(max_axis_voxels) + " voxels of " + std::to_string(voxel_size) +
+                std::to_string(max_axis_voxels) + " voxels of " + std::to_string(g.voxel_size) +
                 " m on one axis (crop it or use a larger voxel)");
   }
-  // Keep a margin of one block below the data so that neighbour coordinates stay ≥ 0.
-  g.origin = lo - Eigen::Vector3d::Constant(block_size * voxel_size);
-  const double inv = 1.0 / voxel_size;
-  std::vector<std::uint32_t> voxel_of_point(cloud.size(), std::numeric_limits<std::uint32_t>::max());
+  g.origin = lo - Eigen::Vector3d::Constant(block_size * g.voxel_size);
+  return true;
+}
+
+/// CSR grouping: begin[k]..begin[k + 1] index the members of group k in input order, from each
+/// member's group (kNoGroup: none) and the group sizes.
+void group_members(const std::vector<std::uint32_t>& group_of, const std::vector<std::uint32_t>& counts,
+                   std::vector<std::uint32_t>& begin, std::vector<std::uint32_t>& members) {
+  begin.assign(counts.size() + 1, 0);
+  for (std::size_t k = 0; k < counts.size(); ++k) begin[k + 1] = begin[k] + counts[k];
+  members.resize(begin.back());
+  std::vector<std::uint32_t> fill(begin.begin(), begin.end() - 1);
+  for (std::size_t i = 0; i < group_of.size(); ++i) {
+    if (group_of[i] != kNoGroup) members[fill[group_of[i]]++] = static_cast<std::uint32_t>(i);
+  }
+}
+
+/// The occupied voxels of the finite points (coords, in scan order) and the points in each.
+void occupy_voxels(const cloud::PointCloud& cloud, std::size_t max_voxels, SparseVoxels& g) {
+  const double inv = 1.0 / g.voxel_size;
+  std::vector<std::uint32_t> voxel_of_point(cloud.size(), kNoGroup);
   std::vector<std::uint32_t> counts;
   g.voxel_index.reserve(cloud.size() / 4 + 16);
   // Consecutive points of a scan mostly share a voxel: the last key found skips most hash probes.
@@ -112,7 +133,7 @@ SparseVoxels build_sparse_voxels(const cloud::PointCloud& cloud, double voxel_si
     if (v == id) {
       if (g.coords.size() >= max_voxels) {
         throw Error("voxel grid: more than " + std::to_string(max_voxels) + " occupied voxels of " +
-                    std::to_string(voxel_size) + " m (raise the limit or use a larger voxel)");
+                    std::to_string(g.voxel_size) + " m (raise the limit or use a larger voxel)");
       }
       g.coords.push_back(c);
       counts.push_back(0);
@@ -120,16 +141,11 @@ SparseVoxels build_sparse_voxels(const cloud::PointCloud& cloud, double voxel_si
     ++counts[v];
     voxel_of_point[i] = v;
   }
-  g.point_begin.assign(g.coords.size() + 1, 0);
-  for (std::size_t v = 0; v < counts.size(); ++v) g.point_begin[v + 1] = g.point_begin[v] + counts[v];
-  g.point_index.resize(g.point_begin.back());
-  std::vector<std::uint32_t> fill(g.point_begin.begin(), g.point_begin.end() - 1);
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (voxel_of_point[i] != std::numeric_limits<std::uint32_t>::max()) {
-      g.point_index[fill[voxel_of_point[i]]++] = static_cast<std::uint32_t>(i);
-    }
-  }
-  // Blocks.
+  group_members(voxel_of_point, counts, g.point_begin, g.point_index);
+}
+
+/// The occupied blocks of the voxels and the voxels in each.
+void occupy_blocks(SparseVoxels& g) {
   std::vector<std::uint32_t> block_of_voxel(g.coords.size());
   std::vector<std::uint32_t> block_counts;
   g.block_index.reserve(g.coords.size() / 8 + 16);
@@ -155,12 +171,17 @@ SparseVoxels build_sparse_voxels(const cloud::PointCloud& cloud, double voxel_si
     ++block_counts[k];
     block_of_voxel[v] = k;
   }
-  g.block_begin.assign(g.block_coords.size() + 1, 0);
-  for (std::size_t b = 0; b < block_counts.size(); ++b) g.block_begin[b + 1] = g.block_begin[b] + block_counts[b];
-  g.block_voxels.resize(g.coords.size());
-  std::vector<std::uint32_t> bfill(g.block_begin.begin(), g.block_begin.end() - 1);
-  for (std::size_t v = 0; v < g.coords.size(); ++v)
-    g.block_voxels[bfill[block_of_voxel[v]]++] = static_cast<std::uint32_t>(v);
+  group_members(block_of_voxel, block_counts, g.block_begin, g.block_voxels);
+}
+
+}  // namespace
+
+SparseVoxels build_sparse_voxels(const cloud::PointCloud& cloud, double voxel_size, std::size_t max_voxels) {
+  SparseVoxels g;
+  g.voxel_size = voxel_size;
+  if (!place_origin(cloud, g)) return g;  // no finite point
+  occupy_voxels(cloud, max_voxels, g);
+  occupy_blocks(g);
   return g;
 }
 

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <string>
 
 #if defined(__SSE2__)
@@ -283,34 +284,91 @@ QuadraticFit fit_quadratic(const std::vector<Eigen::Vector3d>& x, const std::vec
   return f;
 }
 
-/// Keypoints of a cloud already in the grid's frame.
-Keypoints detect_in_grid_frame(const cloud::PointCloud& cloud, const VoxelSiftConfig& config) {
-  Keypoints out;
-  if (config.describe) out.descriptors.resize(0, voxel_sift_descriptor_size(config));
-  const SparseVoxels g = detail::build_sparse_voxels(cloud, config.voxel_size, config.max_voxels);
-  if (g.size() == 0) return out;
-  const int K = config.levels;
-  const GaussianTable table = make_table(config);
-  const std::vector<Eigen::Vector3f> c = centroids(cloud, g);
-  const std::vector<std::int32_t> neighbours = detail::neighbours27(g);
-  const std::vector<float> mass = config.mass == VoxelMass::density  ? density_mass(g, c, neighbours)
-                                  : config.mass == VoxelMass::points ? point_mass(g)
-                                                                     : std::vector<float>(g.size(), 1.f);
-  const std::vector<float> m = scale_space(g, c, mass, table);
-  // Eq. 7, scale-normalised: DoG_j = (M_{j+1} − M_j) (σ_mid/δ)^p. p = 1 gives Lindeberg's σ²∇²;
-  // p = 2 also undoes the 1/σ fall-off of a blurred surface (LiDAR points sample surfaces).
-  std::vector<float> norm(static_cast<std::size_t>(K - 1));
-  for (int j = 0; j + 1 < K; ++j)
-    norm[static_cast<std::size_t>(j)] = static_cast<float>(std::pow(j + 1.5, config.scale_exponent));
-  const auto dog = [&](std::size_t v, int j) {
-    const float* row = &m[v * static_cast<std::size_t>(K)];
-    return (row[j + 1] - row[j]) * norm[static_cast<std::size_t>(j)];
-  };
+/// The scale-normalised difference of Gaussians of eq. 7 over the scale space `m` (K values per
+/// voxel): DoG_j = (M_{j+1} − M_j) (σ_mid/δ)^p. p = 1 gives Lindeberg's σ²∇²; p = 2 also undoes the
+/// 1/σ fall-off of a blurred surface (LiDAR points sample surfaces).
+class DogSpace {
+ public:
+  DogSpace(const std::vector<float>& m, const VoxelSiftConfig& config)
+      : m_(m), K_(config.levels), norm_(static_cast<std::size_t>(config.levels - 1)) {
+    for (int j = 0; j + 1 < K_; ++j)
+      norm_[static_cast<std::size_t>(j)] = static_cast<float>(std::pow(j + 1.5, config.scale_exponent));
+  }
+  [[nodiscard]] float operator()(std::size_t v, int j) const {
+    const float* row = &m_[v * static_cast<std::size_t>(K_)];
+    return (row[j + 1] - row[j]) * norm_[static_cast<std::size_t>(j)];
+  }
+  [[nodiscard]] int levels() const { return K_; }
 
+ private:
+  const std::vector<float>& m_;
+  int K_;
+  std::vector<float> norm_;
+};
+
+/// Whether DoG value d of voxel v at scale j is a strict extremum over the 3x3x3 voxels `nbr` of
+/// its own and both adjacent scales (the occupied ones: the scale space is sampled on the surface,
+/// where keypoints must lie).
+bool is_extremum(const DogSpace& dog, const std::int32_t* nbr, std::size_t v, int j, float d) {
+  for (int q = 0; q < 27; ++q) {
+    if (nbr[q] < 0) continue;
+    const auto u = static_cast<std::size_t>(nbr[q]);
+    for (int l = j - 1; l <= j + 1; ++l) {
+      if (u == v && l == j) continue;
+      const float o = dog(u, l);
+      if (d > 0 ? o >= d : o <= d) return false;
+    }
+  }
+  return true;
+}
+
+/// Sub-voxel refinement and edge test of the extremum d of voxel v at scale j, from a quadratic fit
+/// over its neighbourhood; no value when the edge or offset test rejects it. `fit_x`, `fit_d` are
+/// scratch.
+std::optional<Candidate> refine_extremum(const DogSpace& dog, const std::vector<Eigen::Vector3f>& c,
+                                         const std::int32_t* nbr, std::size_t v, int j, float d,
+                                         const VoxelSiftConfig& config, std::vector<Eigen::Vector3d>& fit_x,
+                                         std::vector<double>& fit_d) {
+  fit_x.clear();
+  fit_d.clear();
+  for (int q = 0; q < 27; ++q) {
+    if (nbr[q] < 0) continue;
+    const auto u = static_cast<std::size_t>(nbr[q]);
+    fit_x.push_back((c[u] - c[v]).cast<double>());
+    fit_d.push_back(dog(u, j));
+  }
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+  double response = std::fabs(d);
+  const QuadraticFit f = fit_quadratic(fit_x, fit_d);
+  if (f.ok) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+    es.computeDirect(f.hessian);
+    // Curvatures signed so that an extremum has positive ones; the two strongest must both be
+    // positive and of similar size (SIFT's edge test), the third may be flat (a surface).
+    Eigen::Vector3d e = d > 0 ? Eigen::Vector3d(-es.eigenvalues()) : Eigen::Vector3d(es.eigenvalues());
+    std::sort(e.data(), e.data() + 3, [](double a, double b) { return std::fabs(a) > std::fabs(b); });
+    if (!(e[0] > 0.0 && e[1] > 0.0) || e[0] > config.edge_ratio * e[1]) return std::nullopt;
+    // Newton step in the well-curved directions only (the flat one is undetermined).
+    const Eigen::Matrix3d V = es.eigenvectors();
+    for (int a = 0; a < 3; ++a) {
+      const double lambda = es.eigenvalues()[a];
+      if (std::fabs(lambda) > 1e-3 * std::fabs(e[0])) offset -= V.col(a) * (V.col(a).dot(f.gradient) / lambda);
+    }
+    if (!offset.allFinite() || offset.cwiseAbs().maxCoeff() > config.max_offset) return std::nullopt;
+    response = std::fabs(d + 0.5 * f.gradient.dot(offset));
+    if (response < config.contrast_threshold) return std::nullopt;
+  }
+  return Candidate{static_cast<std::uint32_t>(v), c[v].cast<double>() + offset, response};
+}
+
+/// The refined DoG extrema of every voxel and inner scale, in voxel order.
+std::vector<Candidate> find_extrema(const DogSpace& dog, const std::vector<Eigen::Vector3f>& c,
+                                    const std::vector<std::int32_t>& neighbours, const VoxelSiftConfig& config) {
+  const int K = dog.levels();
   std::vector<Candidate> found;
   std::vector<Eigen::Vector3d> fit_x;
   std::vector<double> fit_d;
-  for (std::size_t v = 0; v < g.size(); ++v) {
+  for (std::size_t v = 0; v < c.size(); ++v) {
     for (int j = 1; j + 1 < K - 1; ++j) {
       const float d = dog(v, j);
       if (std::fabs(d) < config.contrast_threshold) continue;
@@ -318,65 +376,27 @@ Keypoints detect_in_grid_frame(const cloud::PointCloud& cloud, const VoxelSiftCo
       const float below = dog(v, j - 1), above = dog(v, j + 1);
       if (d > 0 ? (below >= d || above >= d) : (below <= d || above <= d)) continue;
       const std::int32_t* nbr = &neighbours[27 * v];
-      // Extremum over the 3x3x3 voxels of its own and both adjacent scales (the occupied ones:
-      // the scale space is sampled on the surface, where keypoints must lie).
-      bool extremum = true;
-      for (int q = 0; q < 27 && extremum; ++q) {
-        if (nbr[q] < 0) continue;
-        const auto u = static_cast<std::size_t>(nbr[q]);
-        for (int l = j - 1; l <= j + 1; ++l) {
-          if (u == v && l == j) continue;
-          const float o = dog(u, l);
-          if (d > 0 ? o >= d : o <= d) {
-            extremum = false;
-            break;
-          }
-        }
-      }
-      if (!extremum) continue;
-      // Sub-voxel refinement and edge test from a quadratic fit over the neighbourhood.
-      fit_x.clear();
-      fit_d.clear();
-      for (int q = 0; q < 27; ++q) {
-        if (nbr[q] < 0) continue;
-        const auto u = static_cast<std::size_t>(nbr[q]);
-        fit_x.push_back((c[u] - c[v]).cast<double>());
-        fit_d.push_back(dog(u, j));
-      }
-      Eigen::Vector3d offset = Eigen::Vector3d::Zero();
-      double response = std::fabs(d);
-      const QuadraticFit f = fit_quadratic(fit_x, fit_d);
-      if (f.ok) {
-        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-        es.computeDirect(f.hessian);
-        // Curvatures signed so that an extremum has positive ones; the two strongest must both be
-        // positive and of similar size (SIFT's edge test), the third may be flat (a surface).
-        Eigen::Vector3d e = d > 0 ? Eigen::Vector3d(-es.eigenvalues()) : Eigen::Vector3d(es.eigenvalues());
-        std::sort(e.data(), e.data() + 3, [](double a, double b) { return std::fabs(a) > std::fabs(b); });
-        if (!(e[0] > 0.0 && e[1] > 0.0) || e[0] > config.edge_ratio * e[1]) continue;
-        // Newton step in the well-curved directions only (the flat one is undetermined).
-        const Eigen::Matrix3d V = es.eigenvectors();
-        for (int a = 0; a < 3; ++a) {
-          const double lambda = es.eigenvalues()[a];
-          if (std::fabs(lambda) > 1e-3 * std::fabs(e[0])) offset -= V.col(a) * (V.col(a).dot(f.gradient) / lambda);
-        }
-        if (!offset.allFinite() || offset.cwiseAbs().maxCoeff() > config.max_offset) continue;
-        response = std::fabs(d + 0.5 * f.gradient.dot(offset));
-        if (response < config.contrast_threshold) continue;
-      }
-      found.push_back({static_cast<std::uint32_t>(v), c[v].cast<double>() + offset, response});
+      if (!is_extremum(dog, nbr, v, j, d)) continue;
+      if (auto e = refine_extremum(dog, c, nbr, v, j, d, config, fit_x, fit_d)) found.push_back(*e);
     }
   }
-  // One keypoint per voxel (its strongest scale).
+  return found;
+}
+
+/// One candidate per voxel (its strongest scale), in voxel order.
+void keep_strongest_per_voxel(std::vector<Candidate>& found) {
   std::sort(found.begin(), found.end(), [](const Candidate& a, const Candidate& b) {
     return a.voxel != b.voxel ? a.voxel < b.voxel : a.response > b.response;
   });
   found.erase(std::unique(found.begin(), found.end(),
                           [](const Candidate& a, const Candidate& b) { return a.voxel == b.voxel; }),
               found.end());
+}
 
-  // Back to the cloud: the input point nearest the refined extremum, within its 3x3x3 voxels.
-  std::vector<std::uint8_t> taken;
+/// Back to the cloud: for each candidate the input point nearest the refined extremum, within its
+/// 3x3x3 voxels (a point taken twice is kept once).
+void snap_to_cloud(const cloud::PointCloud& cloud, const SparseVoxels& g, const std::vector<Candidate>& found,
+                   Keypoints& out) {
   for (const Candidate& e : found) {
     const Eigen::Vector3d target = g.origin + e.position * g.voxel_size;
     double best = std::numeric_limits<double>::infinity();
@@ -396,6 +416,24 @@ Keypoints detect_in_grid_frame(const cloud::PointCloud& cloud, const VoxelSiftCo
     out.source_index.push_back(best_index);
     out.response.push_back(static_cast<float>(e.response));
   }
+}
+
+/// Keypoints of a cloud already in the grid's frame.
+Keypoints detect_in_grid_frame(const cloud::PointCloud& cloud, const VoxelSiftConfig& config) {
+  Keypoints out;
+  if (config.describe) out.descriptors.resize(0, voxel_sift_descriptor_size(config));
+  const SparseVoxels g = detail::build_sparse_voxels(cloud, config.voxel_size, config.max_voxels);
+  if (g.size() == 0) return out;
+  const GaussianTable table = make_table(config);
+  const std::vector<Eigen::Vector3f> c = centroids(cloud, g);
+  const std::vector<std::int32_t> neighbours = detail::neighbours27(g);
+  const std::vector<float> mass = config.mass == VoxelMass::density  ? density_mass(g, c, neighbours)
+                                  : config.mass == VoxelMass::points ? point_mass(g)
+                                                                     : std::vector<float>(g.size(), 1.f);
+  const std::vector<float> m = scale_space(g, c, mass, table);
+  std::vector<Candidate> found = find_extrema(DogSpace(m, config), c, neighbours, config);
+  keep_strongest_per_voxel(found);
+  snap_to_cloud(cloud, g, found, out);
   if (config.describe) out.descriptors = detail::describe_keypoints(cloud, g, out.points, config, &neighbours);
   return out;
 }

@@ -53,76 +53,78 @@ void Strapdown::reset(const InsState& state) {
   }
 }
 
-StepStatus Strapdown::propagate(const ImuSample& sample) {
-  StepStatus status;
+bool Strapdown::settle_non_step(const ImuSample& sample, double dt, StepStatus& status) {
   if (!finite(sample)) {
     status.outcome = StepOutcome::kRefusedNonFinite;
     ++stats_.refused_non_finite;
-    return status;
+    return true;
   }
-  const double dt = sample.time - state_.time;
   if (dt < 0.0) {
     status.outcome = StepOutcome::kRefusedOutOfOrder;
     ++stats_.refused_out_of_order;
-    return status;
+    return true;
   }
-  if (dt == 0.0) {
-    if (previous_) {
-      status.outcome = StepOutcome::kRefusedDuplicate;
-      ++stats_.refused_duplicate;
-      return status;
-    }
-    status.outcome = StepOutcome::kStarted;
-    status.saturated = saturated(sample, config_);
-    if (status.saturated) ++stats_.saturated;
-    previous_ = sample;
-    return status;
+  if (dt != 0.0) return false;
+  if (previous_) {
+    status.outcome = StepOutcome::kRefusedDuplicate;
+    ++stats_.refused_duplicate;
+    return true;
   }
+  status.outcome = StepOutcome::kStarted;
+  status.saturated = saturated(sample, config_);
+  if (status.saturated) ++stats_.saturated;
+  previous_ = sample;
+  return true;
+}
 
+void Strapdown::bridge_gap(const Endpoints& e, double dt) {
+  const int steps = static_cast<int>(std::ceil(dt / config_.nominal_period));
+  const double h = dt / steps;
+  for (int i = 0; i < steps; ++i) {
+    const double a = static_cast<double>(i) / steps;
+    const Polynomial model{e.w0 + a * (e.w1 - e.w0), (e.w1 - e.w0) / dt, Eigen::Vector3d::Zero(),
+                           e.f0 + a * (e.f1 - e.f0), (e.f1 - e.f0) / dt, Eigen::Vector3d::Zero()};
+    integrate(model, h);
+  }
+}
+
+Strapdown::Polynomial Strapdown::step_model(const Endpoints& e, const ImuSample& start, double dt) const {
+  Polynomial model{e.w0, (e.w1 - e.w0) / dt, Eigen::Vector3d::Zero(),
+                   e.f0, (e.f1 - e.f0) / dt, Eigen::Vector3d::Zero()};
+  if (!previous2_) return model;
+  // Quadratic through τ = −h, 0, T: x(τ) = x0 + b τ + c τ², c = (d1 h + dm T) / (T h (T + h)).
+  const double h = start.time - previous2_->time;
+  const Eigen::Vector3d dw1 = e.w1 - e.w0;
+  const Eigen::Vector3d dwm = (previous2_->angular_velocity - state_.gyro_bias) - e.w0;
+  const Eigen::Vector3d df1 = e.f1 - e.f0;
+  const Eigen::Vector3d dfm = (previous2_->specific_force - state_.accel_bias) - e.f0;
+  const double denom = dt * h * (dt + h);
+  model.w2 = (dw1 * h + dwm * dt) / denom;
+  model.w1 = (dw1 - model.w2 * dt * dt) / dt;
+  model.f2 = (df1 * h + dfm * dt) / denom;
+  model.f1 = (df1 - model.f2 * dt * dt) / dt;
+  return model;
+}
+
+StepStatus Strapdown::propagate(const ImuSample& sample) {
+  StepStatus status;
+  const double dt = sample.time - state_.time;
+  if (settle_non_step(sample, dt, status)) return status;
   status.saturated = saturated(sample, config_);
   if (status.saturated) ++stats_.saturated;
   status.dt = dt;
-
   // Bias-compensated samples k−1 (or k itself when there is none: the rate is held) and k.
   const ImuSample& start = previous_ ? *previous_ : sample;
-  const Eigen::Vector3d gyro_bias = state_.gyro_bias;
-  const Eigen::Vector3d accel_bias = state_.accel_bias;
-  const Eigen::Vector3d w0 = start.angular_velocity - gyro_bias;
-  const Eigen::Vector3d f0 = start.specific_force - accel_bias;
-  const Eigen::Vector3d w1 = sample.angular_velocity - gyro_bias;
-  const Eigen::Vector3d f1 = sample.specific_force - accel_bias;
-  const double gap = config_.gap_factor * config_.nominal_period;
-
-  if (dt > gap) {
-    // Gap: bridge it on the linear model in sub-steps of about one nominal period.
+  const Endpoints e{start.angular_velocity - state_.gyro_bias, start.specific_force - state_.accel_bias,
+                    sample.angular_velocity - state_.gyro_bias, sample.specific_force - state_.accel_bias};
+  if (dt > config_.gap_factor * config_.nominal_period) {
     status.gap_bridged = true;
     ++stats_.gaps_bridged;
     stats_.bridged_time += dt;
-    const int steps = static_cast<int>(std::ceil(dt / config_.nominal_period));
-    const double h = dt / steps;
-    for (int i = 0; i < steps; ++i) {
-      const double a = static_cast<double>(i) / steps;
-      const Polynomial model{w0 + a * (w1 - w0), (w1 - w0) / dt, Eigen::Vector3d::Zero(),
-                             f0 + a * (f1 - f0), (f1 - f0) / dt, Eigen::Vector3d::Zero()};
-      integrate(model, h);
-    }
+    bridge_gap(e, dt);
     previous2_.reset();
   } else {
-    Polynomial model{w0, (w1 - w0) / dt, Eigen::Vector3d::Zero(), f0, (f1 - f0) / dt, Eigen::Vector3d::Zero()};
-    if (previous2_) {
-      // Quadratic through τ = −h, 0, T: x(τ) = x0 + b τ + c τ², c = (d1 h + dm T) / (T h (T + h)).
-      const double h = start.time - previous2_->time;
-      const Eigen::Vector3d dw1 = w1 - w0;
-      const Eigen::Vector3d dwm = (previous2_->angular_velocity - gyro_bias) - w0;
-      const Eigen::Vector3d df1 = f1 - f0;
-      const Eigen::Vector3d dfm = (previous2_->specific_force - accel_bias) - f0;
-      const double denom = dt * h * (dt + h);
-      model.w2 = (dw1 * h + dwm * dt) / denom;
-      model.w1 = (dw1 - model.w2 * dt * dt) / dt;
-      model.f2 = (df1 * h + dfm * dt) / denom;
-      model.f1 = (df1 - model.f2 * dt * dt) / dt;
-    }
-    integrate(model, dt);
+    integrate(step_model(e, start, dt), dt);
     previous2_ = previous_;
   }
   state_.time = sample.time;

@@ -210,6 +210,173 @@ struct PointSink {
   }
 };
 
+/// The bytes of a PLY file and the read position: lines for the header and ASCII records, raw
+/// bytes for binary ones.
+struct PlyReader {
+  const std::string& bytes;
+  const std::string& source;
+  std::size_t pos = 0;
+  std::size_t data_line = 0;  ///< ASCII records read so far (for messages)
+
+  bool next_line(std::string& line) {
+    if (pos >= bytes.size()) return false;
+    std::size_t end = bytes.find('\n', pos);
+    if (end == std::string::npos) end = bytes.size();
+    line = bytes.substr(pos, end - pos);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    pos = end + 1;
+    return true;
+  }
+  [[nodiscard]] std::size_t left() const { return bytes.size() - std::min(pos, bytes.size()); }
+};
+
+struct PlyHeader {
+  std::string format;
+  std::vector<PlyElement> elements;
+};
+
+/// A "property TYPE NAME" or "property list COUNT_TYPE ITEM_TYPE NAME" line, after the key.
+PlyProperty read_property(std::istringstream& ls, const std::string& line, const std::string& source) {
+  PlyProperty p;
+  std::string type;
+  ls >> type;
+  if (type == "list") {
+    std::string count_type, item_type;
+    ls >> count_type >> item_type >> p.name;
+    p.is_list = true;
+    if (!ply_type(count_type, p.count_type) || !ply_type(item_type, p.type)) {
+      throw FileError(source, "bad PLY list property '" + line + "'");
+    }
+  } else {
+    ls >> p.name;
+    if (!ply_type(type, p.type)) throw FileError(source, "unknown PLY property type '" + type + "'");
+  }
+  return p;
+}
+
+/// The header from "ply" to end_header: the format and the elements with their properties.
+PlyHeader read_ply_header(PlyReader& r) {
+  std::string line;
+  if (!r.next_line(line) || line != "ply") throw FileError(r.source, "not a PLY file (first line is not 'ply')");
+  PlyHeader h;
+  bool ended = false;
+  while (!ended && r.next_line(line)) {
+    std::istringstream ls(line);
+    std::string key;
+    ls >> key;
+    if (key == "format") {
+      ls >> h.format;
+    } else if (key == "element") {
+      PlyElement e;
+      long long count = -1;
+      ls >> e.name >> count;
+      if (!ls || count < 0) throw FileError(r.source, "bad PLY element line '" + line + "'");
+      e.count = static_cast<std::size_t>(count);
+      h.elements.push_back(e);
+    } else if (key == "property") {
+      if (h.elements.empty()) throw FileError(r.source, "PLY property before any element");
+      h.elements.back().properties.push_back(read_property(ls, line, r.source));
+    } else if (key == "end_header") {
+      ended = true;
+    } else if (key != "comment" && key != "obj_info" && !key.empty()) {
+      throw FileError(r.source, "unknown PLY header line '" + line + "'");
+    }
+  }
+  if (!ended) throw FileError(r.source, "PLY header has no end_header (truncated?)");
+  return h;
+}
+
+/// What each property of an element is (Attribute::none for all but the vertex's scalars), and
+/// which attributes occur.
+struct ElementRoles {
+  std::vector<Attribute> roles;
+  bool has[7] = {};
+};
+
+ElementRoles roles_of(const PlyElement& e, bool is_vertex) {
+  ElementRoles out;
+  for (const PlyProperty& p : e.properties) {
+    const Attribute a = is_vertex && !p.is_list ? attribute_of(p.name) : Attribute::none;
+    out.roles.push_back(a);
+    out.has[static_cast<int>(a)] = true;
+  }
+  return out;
+}
+
+/// One ASCII record into `values` (by role); records of other elements are skipped.
+void read_ascii_record(PlyReader& r, const PlyElement& e, const std::vector<Attribute>& roles, bool is_vertex,
+                       double (&values)[7]) {
+  std::string line;
+  if (!r.next_line(line)) throw FileError(r.source, "PLY data truncated in element '" + e.name + "'");
+  ++r.data_line;
+  if (!is_vertex) return;
+  const char* p = line.data();
+  const char* end = line.data() + line.size();
+  for (std::size_t k = 0; k < e.properties.size(); ++k) {
+    while (p < end && (*p == ' ' || *p == '\t')) ++p;
+    double v = 0.0;
+    const auto [next, ec] = std::from_chars(p, end, v);
+    if (ec != std::errc()) {
+      throw ParseError(r.source, r.data_line, "expected " + std::to_string(e.properties.size()) + " numbers");
+    }
+    p = next;
+    if (e.properties[k].is_list) throw FileError(r.source, "PLY list properties in vertex are not supported");
+    values[static_cast<int>(roles[k])] = v;
+  }
+}
+
+/// Record i of a binary element into `values` (by role; list properties are skipped over).
+void read_binary_record(PlyReader& r, const PlyElement& e, const std::vector<Attribute>& roles, bool swap,
+                        std::size_t i, double (&values)[7]) {
+  for (std::size_t k = 0; k < e.properties.size(); ++k) {
+    const PlyProperty& prop = e.properties[k];
+    std::size_t n = 1;
+    if (prop.is_list) {
+      const std::size_t cs = ply_size(prop.count_type);
+      if (r.left() < cs) throw FileError(r.source, "PLY data truncated");
+      const double c = ply_value(r.bytes.data() + r.pos, prop.count_type, swap);
+      if (!(c >= 0.0 && c <= 1e6)) throw FileError(r.source, "PLY list length " + std::to_string(c) + " out of range");
+      n = static_cast<std::size_t>(c);
+      r.pos += cs;
+    }
+    const std::size_t need = n * ply_size(prop.type);
+    if (r.left() < need) {
+      throw FileError(r.source, "PLY data truncated in element '" + e.name + "' (" + std::to_string(i) + " of " +
+                                    std::to_string(e.count) + " read)");
+    }
+    if (!prop.is_list) values[static_cast<int>(roles[k])] = ply_value(r.bytes.data() + r.pos, prop.type, swap);
+    r.pos += need;
+  }
+}
+
+/// Reads (vertex) or skips (any other element) the records of `e`; vertices go to `cloud`.
+void read_element(PlyReader& r, const PlyElement& e, bool ascii, bool swap, cloud::PointCloud& cloud) {
+  const bool is_vertex = e.name == "vertex";
+  const ElementRoles roles = roles_of(e, is_vertex);
+  if (is_vertex && (!roles.has[1] || !roles.has[2] || !roles.has[3])) {
+    throw FileError(r.source, "PLY vertex element lacks x, y or z");
+  }
+  // A binary record without properties takes no bytes: nothing to read, however many there are.
+  if (!ascii && e.properties.empty()) return;
+  // Every other record takes at least one byte (a value, a list length, or an ASCII line), so a
+  // count larger than the bytes left is a lie, refused before looping over it.
+  if (e.count > r.left()) {
+    throw FileError(r.source,
+                    "PLY declares " + std::to_string(e.count) + " '" + e.name + "' records, more than the file holds");
+  }
+  if (is_vertex) cloud.points.reserve(e.count);
+  PointSink sink{cloud, roles.has[4], roles.has[5], roles.has[6], r.source};
+  for (std::size_t i = 0; i < e.count; ++i) {
+    double values[7] = {};
+    if (ascii) {
+      read_ascii_record(r, e, roles.roles, is_vertex, values);
+    } else {
+      read_binary_record(r, e, roles.roles, swap, i, values);
+    }
+    if (is_vertex) sink.add(values);
+  }
+}
+
 }  // namespace
 
 const char* to_string(CloudFormat format) {
@@ -229,138 +396,18 @@ const char* to_string(CloudFormat format) {
 }
 
 cloud::PointCloud parse_ply(const std::string& bytes, const std::string& source) {
-  std::size_t pos = 0;
-  const auto next_line = [&](std::string& line) {
-    if (pos >= bytes.size()) return false;
-    std::size_t end = bytes.find('\n', pos);
-    if (end == std::string::npos) end = bytes.size();
-    line = bytes.substr(pos, end - pos);
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    pos = end + 1;
-    return true;
-  };
-  std::string line;
-  if (!next_line(line) || line != "ply") throw FileError(source, "not a PLY file (first line is not 'ply')");
-  std::string format;
-  std::vector<PlyElement> elements;
-  bool ended = false;
-  while (!ended && next_line(line)) {
-    std::istringstream ls(line);
-    std::string key;
-    ls >> key;
-    if (key == "format") {
-      ls >> format;
-    } else if (key == "element") {
-      PlyElement e;
-      long long count = -1;
-      ls >> e.name >> count;
-      if (!ls || count < 0) throw FileError(source, "bad PLY element line '" + line + "'");
-      e.count = static_cast<std::size_t>(count);
-      elements.push_back(e);
-    } else if (key == "property") {
-      if (elements.empty()) throw FileError(source, "PLY property before any element");
-      PlyProperty p;
-      std::string type;
-      ls >> type;
-      if (type == "list") {
-        std::string count_type, item_type;
-        ls >> count_type >> item_type >> p.name;
-        p.is_list = true;
-        if (!ply_type(count_type, p.count_type) || !ply_type(item_type, p.type)) {
-          throw FileError(source, "bad PLY list property '" + line + "'");
-        }
-      } else {
-        ls >> p.name;
-        if (!ply_type(type, p.type)) throw FileError(source, "unknown PLY property type '" + type + "'");
-      }
-      elements.back().properties.push_back(p);
-    } else if (key == "end_header") {
-      ended = true;
-    } else if (key != "comment" && key != "obj_info" && !key.empty()) {
-      throw FileError(source, "unknown PLY header line '" + line + "'");
-    }
-  }
-  if (!ended) throw FileError(source, "PLY header has no end_header (truncated?)");
-  const bool ascii = format == "ascii";
-  const bool swap = format == "binary_big_endian";
-  if (!ascii && !swap && format != "binary_little_endian")
-    throw FileError(source, "unknown PLY format '" + format + "'");
-
+  PlyReader r{bytes, source};
+  const PlyHeader header = read_ply_header(r);
+  const bool ascii = header.format == "ascii";
+  const bool swap = header.format == "binary_big_endian";
+  if (!ascii && !swap && header.format != "binary_little_endian")
+    throw FileError(source, "unknown PLY format '" + header.format + "'");
   cloud::PointCloud cloud;
-  bool found_vertex = false;
-  std::size_t line_number = 0;
-  for (const PlyElement& e : elements) {
-    const bool is_vertex = e.name == "vertex";
-    if (is_vertex && found_vertex) throw FileError(source, "PLY has two vertex elements");
-    std::vector<Attribute> roles;
-    bool has[7] = {};
-    for (const PlyProperty& p : e.properties) {
-      const Attribute a = is_vertex && !p.is_list ? attribute_of(p.name) : Attribute::none;
-      roles.push_back(a);
-      has[static_cast<int>(a)] = true;
-    }
-    if (is_vertex && (!has[1] || !has[2] || !has[3])) throw FileError(source, "PLY vertex element lacks x, y or z");
-    // A binary record without properties takes no bytes: nothing to read, however many there are.
-    if (!ascii && e.properties.empty()) continue;
-    // Every other record takes at least one byte (a value, a list length, or an ASCII line), so a
-    // count larger than the bytes left is a lie, refused before looping over it.
-    if (e.count > bytes.size() - std::min(pos, bytes.size())) {
-      throw FileError(
-          source, "PLY declares " + std::to_string(e.count) + " '" + e.name + "' records, more than the file holds");
-    }
-    if (is_vertex) cloud.points.reserve(e.count);
-    PointSink sink{cloud, has[4], has[5], has[6], source};
-    for (std::size_t i = 0; i < e.count; ++i) {
-      double values[7] = {};
-      if (ascii) {
-        if (!next_line(line)) throw FileError(source, "PLY data truncated in element '" + e.name + "'");
-        ++line_number;
-        if (!is_vertex) continue;
-        const char* p = line.data();
-        const char* end = line.data() + line.size();
-        for (std::size_t k = 0; k < e.properties.size(); ++k) {
-          while (p < end && (*p == ' ' || *p == '\t')) ++p;
-          double v = 0.0;
-          const auto [next, ec] = std::from_chars(p, end, v);
-          if (ec != std::errc()) {
-            throw ParseError(source, line_number, "expected " + std::to_string(e.properties.size()) + " numbers");
-          }
-          p = next;
-          if (e.properties[k].is_list) throw FileError(source, "PLY list properties in vertex are not supported");
-          values[static_cast<int>(roles[k])] = v;
-        }
-        sink.add(values);
-        continue;
-      }
-      for (std::size_t k = 0; k < e.properties.size(); ++k) {
-        const PlyProperty& prop = e.properties[k];
-        std::size_t n = 1;
-        if (prop.is_list) {
-          const std::size_t cs = ply_size(prop.count_type);
-          if (bytes.size() - std::min(pos, bytes.size()) < cs) throw FileError(source, "PLY data truncated");
-          const double c = ply_value(bytes.data() + pos, prop.count_type, swap);
-          if (!(c >= 0.0 && c <= 1e6))
-            throw FileError(source, "PLY list length " + std::to_string(c) + " out of range");
-          n = static_cast<std::size_t>(c);
-          pos += cs;
-        }
-        const std::size_t need = n * ply_size(prop.type);
-        if (bytes.size() - std::min(pos, bytes.size()) < need) {
-          throw FileError(source, "PLY data truncated in element '" + e.name + "' (" + std::to_string(i) + " of " +
-                                      std::to_string(e.count) + " read)");
-        }
-        if (!prop.is_list) values[static_cast<int>(roles[k])] = ply_value(bytes.data() + pos, prop.type, swap);
-        pos += need;
-      }
-      if (is_vertex) sink.add(values);
-    }
-    if (is_vertex) {
-      found_vertex = true;
-      break;  // elements after the vertices are not needed
-    }
+  for (const PlyElement& e : header.elements) {
+    read_element(r, e, ascii, swap, cloud);
+    if (e.name == "vertex") return cloud;  // elements after the vertices are not needed
   }
-  if (!found_vertex) throw FileError(source, "PLY has no vertex element");
-  return cloud;
+  throw FileError(source, "PLY has no vertex element");
 }
 
 std::string format_ply(const cloud::PointCloud& cloud) {

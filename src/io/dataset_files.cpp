@@ -1,6 +1,7 @@
 // Helpers shared by the layout readers: listing numbered files, pairing them with a times file,
 // PNG sizes, ground truth from poses, rates.
 #include <fednav/core/error.hpp>
+#include <fednav/core/order_statistics.hpp>
 
 #include "io/dataset_readers.hpp"
 
@@ -134,8 +135,7 @@ double median_rate_hz(const std::vector<Time>& times, double fallback) {
   if (times.size() < 2) return fallback;
   std::vector<double> dt(times.size() - 1);
   for (std::size_t k = 1; k < times.size(); ++k) dt[k - 1] = times[k] - times[k - 1];
-  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
-  const double median = dt[dt.size() / 2];
+  const double median = upper_median(std::move(dt), 0.0);
   return median > 0.0 ? 1.0 / median : fallback;
 }
 

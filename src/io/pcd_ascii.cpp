@@ -55,16 +55,66 @@ double parse_value(std::string_view token, const Field& f, const std::string& pa
   return static_cast<double>(v);
 }
 
+/// Where the cloud's attributes sit in a record (-1: absent), and the field of every value.
+struct RecordLayout {
+  std::vector<const Field*> field_of;
+  long long ix = -1, iy = -1, iz = -1, ii = -1, ir = -1, it = -1;
+};
+
+RecordLayout record_layout(const Header& h) {
+  RecordLayout l;
+  l.field_of.reserve(h.values_per_record);
+  for (const Field& f : h.fields) l.field_of.insert(l.field_of.end(), f.count, &f);
+  l.ix = value_index(h, {"x"});
+  l.iy = value_index(h, {"y"});
+  l.iz = value_index(h, {"z"});
+  l.ii = value_index(h, {"intensity"});
+  l.ir = value_index(h, {"ring"});
+  l.it = value_index(h, {"t", "time"});
+  return l;
+}
+
+/// The values of one record line into `values`; returns how many (0: a blank line).
+std::size_t read_record(std::string_view line, const RecordLayout& l, const std::string& path, std::size_t line_number,
+                        std::vector<double>& values) {
+  std::size_t n = 0, i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+    std::size_t j = i;
+    while (j < line.size() && line[j] != ' ' && line[j] != '\t' && line[j] != '\r') ++j;
+    if (j == i) break;
+    if (n >= values.size()) {
+      throw ParseError(
+          path, line_number,
+          "ASCII PCD record has more than the " + std::to_string(values.size()) + " values the header declares");
+    }
+    values[n] = parse_value(line.substr(i, j - i), *l.field_of[n], path, line_number);
+    ++n;
+    i = j;
+  }
+  return n;
+}
+
+/// Appends the point of one complete record to `out`.
+void add_point(const std::vector<double>& values, const RecordLayout& l, const std::string& path,
+               std::size_t line_number, cloud::PointCloud& out) {
+  const auto at = [&](long long k) { return values[static_cast<std::size_t>(k)]; };
+  out.points.emplace_back(at(l.ix), at(l.iy), at(l.iz));
+  if (l.ii >= 0) out.intensities.push_back(to_float(at(l.ii)));
+  if (l.it >= 0) out.times.push_back(to_float(at(l.it)));
+  if (l.ir >= 0) {
+    const double r = at(l.ir);
+    if (!(r >= 0.0 && r <= 65535.0) || r != std::floor(r)) {
+      throw ParseError(path, line_number, "ring value " + std::to_string(r) + " is not an integer in [0, 65535]");
+    }
+    out.rings.push_back(static_cast<std::uint16_t>(r));
+  }
+}
+
 }  // namespace
 
 cloud::PointCloud parse_ascii(std::string_view data, const Header& h, const std::string& path) {
-  // Field of every value position in a record.
-  std::vector<const Field*> field_of;
-  field_of.reserve(h.values_per_record);
-  for (const Field& f : h.fields) field_of.insert(field_of.end(), f.count, &f);
-  const long long ix = value_index(h, {"x"}), iy = value_index(h, {"y"}), iz = value_index(h, {"z"});
-  const long long ii = value_index(h, {"intensity"}), ir = value_index(h, {"ring"}), it = value_index(h, {"t", "time"});
-
+  const RecordLayout layout = record_layout(h);
   cloud::PointCloud out;
   out.points.reserve(h.points);
   std::vector<double> values(h.values_per_record);
@@ -75,21 +125,7 @@ cloud::PointCloud parse_ascii(std::string_view data, const Header& h, const std:
     const std::string_view line = data.substr(pos, end - pos);
     pos = end + 1;
     ++line_number;
-    std::size_t n = 0, i = 0;
-    while (i < line.size()) {
-      while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-      std::size_t j = i;
-      while (j < line.size() && line[j] != ' ' && line[j] != '\t' && line[j] != '\r') ++j;
-      if (j == i) break;
-      if (n >= values.size()) {
-        throw ParseError(
-            path, line_number,
-            "ASCII PCD record has more than the " + std::to_string(values.size()) + " values the header declares");
-      }
-      values[n] = parse_value(line.substr(i, j - i), *field_of[n], path, line_number);
-      ++n;
-      i = j;
-    }
+    const std::size_t n = read_record(line, layout, path, line_number, values);
     if (n == 0) continue;  // blank line
     if (n != values.size()) {
       throw ParseError(path, line_number,
@@ -100,17 +136,7 @@ cloud::PointCloud parse_ascii(std::string_view data, const Header& h, const std:
       throw ParseError(path, line_number,
                        "more ASCII PCD records than the " + std::to_string(h.points) + " POINTS declared");
     }
-    out.points.emplace_back(values[static_cast<std::size_t>(ix)], values[static_cast<std::size_t>(iy)],
-                            values[static_cast<std::size_t>(iz)]);
-    if (ii >= 0) out.intensities.push_back(to_float(values[static_cast<std::size_t>(ii)]));
-    if (it >= 0) out.times.push_back(to_float(values[static_cast<std::size_t>(it)]));
-    if (ir >= 0) {
-      const double r = values[static_cast<std::size_t>(ir)];
-      if (!(r >= 0.0 && r <= 65535.0) || r != std::floor(r)) {
-        throw ParseError(path, line_number, "ring value " + std::to_string(r) + " is not an integer in [0, 65535]");
-      }
-      out.rings.push_back(static_cast<std::uint16_t>(r));
-    }
+    add_point(values, layout, path, line_number, out);
   }
   if (out.points.size() < h.points) {
     throw FileError(path, "truncated PCD: " + std::to_string(out.points.size()) +

@@ -63,84 +63,88 @@ std::string pose_text(const SE3& T) {
 // Shortest text that reads back to the same double.
 std::string num(double v) { return fmt::format("{}", v); }
 
+/// The rate and mounting every sensor section starts with.
+template <typename Info>
+void read_rate_and_mounting(ConfigMap& m, Info& info) {
+  m.require("rate_hz", info.rate_hz);
+  positive(m, "rate_hz", info.rate_hz);
+  info.T_body_sensor = read_pose(m, "T_body_sensor");
+}
+
+ImuInfo read_imu(ConfigMap m) {
+  ImuInfo i;
+  read_rate_and_mounting(m, i);
+  m.read("model", i.model);
+  m.read("gravity", i.gravity);
+  m.read("gyroscope_noise_density", i.gyroscope_noise_density);
+  m.read("gyroscope_random_walk", i.gyroscope_random_walk);
+  m.read("gyroscope_bias_instability", i.gyroscope_bias_instability);
+  m.read("accelerometer_noise_density", i.accelerometer_noise_density);
+  m.read("accelerometer_random_walk", i.accelerometer_random_walk);
+  m.read("accelerometer_bias_instability", i.accelerometer_bias_instability);
+  m.reject_unknown_keys();
+  return i;
+}
+
+MagInfo read_mag(ConfigMap m) {
+  MagInfo i;
+  read_rate_and_mounting(m, i);
+  m.read("noise_sigma", i.noise_sigma);
+  m.reject_unknown_keys();
+  return i;
+}
+
+CameraInfo read_camera(ConfigMap m) {
+  CameraInfo c;
+  read_rate_and_mounting(m, c);
+  std::vector<double> v;
+  m.require("resolution", v);
+  if (v.size() != 2 || v[0] < 1 || v[1] < 1) m.fail("resolution", "expected [width, height] in pixels");
+  c.width = static_cast<int>(v[0]);
+  c.height = static_cast<int>(v[1]);
+  m.require("intrinsics", v);
+  if (v.size() != 4 || v[0] <= 0 || v[1] <= 0) m.fail("intrinsics", "expected [fx, fy, cx, cy] with fx, fy > 0");
+  c.fx = v[0], c.fy = v[1], c.cx = v[2], c.cy = v[3];
+  std::string model = "radial-tangential";
+  m.read("distortion_model", model);
+  if (model != "radial-tangential")
+    m.fail("distortion_model", "only radial-tangential is supported, got '" + model + "'");
+  if (m.has("distortion_coefficients")) {
+    m.read("distortion_coefficients", v);
+    if (v.size() != 4) m.fail("distortion_coefficients", "expected [k1, k2, p1, p2]");
+    for (std::size_t k = 0; k < 4; ++k) c.distortion[k] = v[k];
+  }
+  m.read("line_delay", c.line_delay);
+  m.reject_unknown_keys();
+  return c;
+}
+
+LidarInfo read_lidar(ConfigMap m) {
+  LidarInfo l;
+  read_rate_and_mounting(m, l);
+  m.read("beams", l.beams);
+  if (l.beams < 1) m.fail("beams", "must be at least 1");
+  m.read("elevation_min_deg", l.elevation_min_deg);
+  m.read("elevation_max_deg", l.elevation_max_deg);
+  m.read("azimuth_step_deg", l.azimuth_step_deg);
+  positive(m, "azimuth_step_deg", l.azimuth_step_deg);
+  m.read("min_range", l.min_range);
+  m.read("max_range", l.max_range);
+  positive(m, "max_range", l.max_range);
+  m.read("range_noise_sigma", l.range_noise_sigma);
+  m.reject_unknown_keys();
+  return l;
+}
+
 }  // namespace
 
 SensorsInfo read_sensors_yaml(const std::string& path) {
   ConfigMap top = ConfigMap::load_file(path);
   SensorsInfo s;
-  if (top.has("imu0")) {
-    ConfigMap m = top.child("imu0");
-    ImuInfo i;
-    m.require("rate_hz", i.rate_hz);
-    positive(m, "rate_hz", i.rate_hz);
-    i.T_body_sensor = read_pose(m, "T_body_sensor");
-    m.read("model", i.model);
-    m.read("gravity", i.gravity);
-    m.read("gyroscope_noise_density", i.gyroscope_noise_density);
-    m.read("gyroscope_random_walk", i.gyroscope_random_walk);
-    m.read("gyroscope_bias_instability", i.gyroscope_bias_instability);
-    m.read("accelerometer_noise_density", i.accelerometer_noise_density);
-    m.read("accelerometer_random_walk", i.accelerometer_random_walk);
-    m.read("accelerometer_bias_instability", i.accelerometer_bias_instability);
-    m.reject_unknown_keys();
-    s.imu = i;
-  }
-  if (top.has("mag0")) {
-    ConfigMap m = top.child("mag0");
-    MagInfo i;
-    m.require("rate_hz", i.rate_hz);
-    positive(m, "rate_hz", i.rate_hz);
-    i.T_body_sensor = read_pose(m, "T_body_sensor");
-    m.read("noise_sigma", i.noise_sigma);
-    m.reject_unknown_keys();
-    s.mag = i;
-  }
-  if (top.has("cam0")) {
-    ConfigMap m = top.child("cam0");
-    CameraInfo c;
-    m.require("rate_hz", c.rate_hz);
-    positive(m, "rate_hz", c.rate_hz);
-    c.T_body_sensor = read_pose(m, "T_body_sensor");
-    std::vector<double> v;
-    m.require("resolution", v);
-    if (v.size() != 2 || v[0] < 1 || v[1] < 1) m.fail("resolution", "expected [width, height] in pixels");
-    c.width = static_cast<int>(v[0]);
-    c.height = static_cast<int>(v[1]);
-    m.require("intrinsics", v);
-    if (v.size() != 4 || v[0] <= 0 || v[1] <= 0) m.fail("intrinsics", "expected [fx, fy, cx, cy] with fx, fy > 0");
-    c.fx = v[0], c.fy = v[1], c.cx = v[2], c.cy = v[3];
-    std::string model = "radial-tangential";
-    m.read("distortion_model", model);
-    if (model != "radial-tangential")
-      m.fail("distortion_model", "only radial-tangential is supported, got '" + model + "'");
-    if (m.has("distortion_coefficients")) {
-      m.read("distortion_coefficients", v);
-      if (v.size() != 4) m.fail("distortion_coefficients", "expected [k1, k2, p1, p2]");
-      for (std::size_t k = 0; k < 4; ++k) c.distortion[k] = v[k];
-    }
-    m.read("line_delay", c.line_delay);
-    m.reject_unknown_keys();
-    s.camera = c;
-  }
-  if (top.has("lidar0")) {
-    ConfigMap m = top.child("lidar0");
-    LidarInfo l;
-    m.require("rate_hz", l.rate_hz);
-    positive(m, "rate_hz", l.rate_hz);
-    l.T_body_sensor = read_pose(m, "T_body_sensor");
-    m.read("beams", l.beams);
-    if (l.beams < 1) m.fail("beams", "must be at least 1");
-    m.read("elevation_min_deg", l.elevation_min_deg);
-    m.read("elevation_max_deg", l.elevation_max_deg);
-    m.read("azimuth_step_deg", l.azimuth_step_deg);
-    positive(m, "azimuth_step_deg", l.azimuth_step_deg);
-    m.read("min_range", l.min_range);
-    m.read("max_range", l.max_range);
-    positive(m, "max_range", l.max_range);
-    m.read("range_noise_sigma", l.range_noise_sigma);
-    m.reject_unknown_keys();
-    s.lidar = l;
-  }
+  if (top.has("imu0")) s.imu = read_imu(top.child("imu0"));
+  if (top.has("mag0")) s.mag = read_mag(top.child("mag0"));
+  if (top.has("cam0")) s.camera = read_camera(top.child("cam0"));
+  if (top.has("lidar0")) s.lidar = read_lidar(top.child("lidar0"));
   top.reject_unknown_keys();
   return s;
 }

@@ -1,7 +1,5 @@
 #include <fednav/lidar/scan_points.hpp>
 
-#include "lidar/voxel_index.hpp"
-
 #include <fednav/core/error.hpp>
 
 #include <cmath>
@@ -25,23 +23,6 @@ TimedPoints scan_points(const LidarScan& scan, double min_range, double max_rang
     if (!std::isfinite(r2) || !std::isfinite(q.time_offset) || r2 < min_sq || r2 > max_sq) continue;
     out.points.push_back(p);
     out.times.push_back(q.time_offset);
-  }
-  return out;
-}
-
-std::vector<Eigen::Vector3d> voxel_subsample(const std::vector<Eigen::Vector3d>& points, double voxel_size) {
-  if (!(voxel_size > 0.0) || !std::isfinite(voxel_size)) {
-    throw Error("voxel_subsample: voxel_size must be a positive finite number, got " + std::to_string(voxel_size));
-  }
-  const double inv = 1.0 / voxel_size;
-  detail::VoxelIndex index;
-  index.reserve(points.size());
-  std::vector<Eigen::Vector3d> out;
-  out.reserve(points.size());
-  for (const Eigen::Vector3d& p : points) {
-    if (!p.allFinite()) continue;
-    const auto next = static_cast<std::uint32_t>(out.size());
-    if (index.insert(detail::voxel_key(p, inv), next) == next) out.push_back(p);
   }
   return out;
 }

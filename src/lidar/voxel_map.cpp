@@ -1,8 +1,8 @@
 #include <fednav/lidar/voxel_map.hpp>
 
-#include "lidar/voxel_index.hpp"
-
 #include <fednav/cloud/normals.hpp>
+#include <fednav/cloud/voxel_grid.hpp>
+#include <fednav/cloud/voxel_index.hpp>
 #include <fednav/core/error.hpp>
 
 #include <algorithm>
@@ -14,7 +14,7 @@ namespace fednav::lidar {
 namespace {
 
 struct Voxel {
-  detail::VoxelKey key;
+  Eigen::Vector3i key = Eigen::Vector3i::Zero();
   int count = 0;
   bool planar = false;
   bool dirty = false;
@@ -27,15 +27,16 @@ struct Voxel {
 constexpr int kOffsets[3] = {0, -1, 1};
 constexpr int kMaxNeighbors = 16;
 
+struct NearestSet;
+
 }  // namespace
 
 struct VoxelMap::Impl {
   VoxelMapConfig config;
-  double inv_size = 1.0;
   std::size_t max_points = 1;
   std::vector<Voxel> voxels;
   std::vector<Eigen::Vector3d> points;  // voxel v owns points[v·max_points, v·max_points + count)
-  detail::VoxelIndex index;
+  cloud::VoxelIndex index;
   std::size_t num_points = 0;
 
   void refit(Voxel& v) const {
@@ -51,6 +52,10 @@ struct VoxelMap::Impl {
     v.planar = true;
     v.normal = fit.normal;
   }
+
+  // Offers the points of the 3x3x3 voxels around `query` to `nearest`, skipping the voxels that
+  // cannot hold a point nearer than its current worst.
+  void search(const Eigen::Vector3d& query, NearestSet& nearest) const;
 
   void rebuild_index() {
     index.clear();
@@ -76,7 +81,6 @@ VoxelMap::VoxelMap(const VoxelMapConfig& config) : impl_(std::make_unique<Impl>(
     throw Error("VoxelMap: max_distance must be positive, got " + std::to_string(config.max_distance));
   }
   impl_->config = config;
-  impl_->inv_size = 1.0 / config.voxel_size;
   impl_->max_points = static_cast<std::size_t>(config.max_points_per_voxel);
 }
 
@@ -89,7 +93,7 @@ void VoxelMap::add(const std::vector<Eigen::Vector3d>& points_world) {
   m.index.reserve(m.voxels.size() + points_world.size());
   for (const Eigen::Vector3d& p : points_world) {
     if (!p.allFinite()) continue;
-    const detail::VoxelKey key = detail::voxel_key(p, m.inv_size);
+    const Eigen::Vector3i key = cloud::voxel_of(p, m.config.voxel_size);
     const auto next = static_cast<std::uint32_t>(m.voxels.size());
     const std::uint32_t v = m.index.insert(key, next);
     if (v == next) {
@@ -140,75 +144,102 @@ void VoxelMap::clear() {
   impl_->num_points = 0;
 }
 
-std::optional<MapNeighbor> VoxelMap::nearest(const Eigen::Vector3d& query, double max_distance) const {
-  const Impl& m = *impl_;
-  if (m.voxels.empty() || !query.allFinite()) return std::nullopt;
-  const double s = m.config.voxel_size;
-  const detail::VoxelKey c = detail::voxel_key(query, m.inv_size);
+namespace {
+
+// The k map points nearest a query found so far, ascending, within a squared-distance bound.
+struct NearestSet {
+  int k = 1;
+  double bound = 0.0;
+  std::array<double, kMaxNeighbors> dist{};
+  std::array<const Eigen::Vector3d*, kMaxNeighbors> near{};
+  int found = 0;
+  std::uint32_t best_voxel = 0;  // the voxel of near[0]
+
+  [[nodiscard]] double worst() const { return found < k ? bound : dist[static_cast<std::size_t>(k - 1)]; }
+
+  // Inserts point p of voxel v at squared distance d2 < worst() into the sorted list.
+  void insert(const Eigen::Vector3d* p, double d2, std::uint32_t v) {
+    int j = std::min(found, k - 1);
+    while (j > 0 && dist[static_cast<std::size_t>(j - 1)] > d2) {
+      dist[static_cast<std::size_t>(j)] = dist[static_cast<std::size_t>(j - 1)];
+      near[static_cast<std::size_t>(j)] = near[static_cast<std::size_t>(j - 1)];
+      --j;
+    }
+    dist[static_cast<std::size_t>(j)] = d2;
+    near[static_cast<std::size_t>(j)] = p;
+    if (j == 0) best_voxel = v;
+    found = std::min(found + 1, k);
+  }
+};
+
+// The plane fitted to the k nearest points, when it passes the map's plane tests.
+void fit_neighbor_plane(const NearestSet& nearest, const VoxelMapConfig& config, MapNeighbor& out) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < nearest.found; ++i) {
+    const Eigen::Vector3d& p = *nearest.near[static_cast<std::size_t>(i)];
+    sum += p;
+    outer += p * p.transpose();
+  }
+  const cloud::PlaneFit fit = cloud::fit_plane(outer, sum, static_cast<std::size_t>(nearest.found));
+  if (!fit.normal.isZero() && fit.curvature <= config.max_plane_curvature &&
+      fit.planarity >= config.min_plane_planarity) {
+    out.planar = true;
+    out.normal = fit.normal;
+  }
+}
+
+}  // namespace
+
+void VoxelMap::Impl::search(const Eigen::Vector3d& query, NearestSet& nearest) const {
+  const double s = config.voxel_size;
+  const Eigen::Vector3i c = cloud::voxel_of(query, s);
   // Distance from the query to the faces of its voxel: the least distance to a neighbouring voxel.
-  const Eigen::Vector3d low(query.x() - c.x * s, query.y() - c.y * s, query.z() - c.z * s);
+  const Eigen::Vector3d low(query.x() - c.x() * s, query.y() - c.y() * s, query.z() - c.z() * s);
   const Eigen::Vector3d high = Eigen::Vector3d::Constant(s) - low;
   auto gap = [&](int axis, int offset) {
     const double g = offset < 0 ? low[axis] : (offset > 0 ? high[axis] : 0.0);
     return g * g;
   };
-  // The k nearest within the bound, ascending (k = 1 when neighbour planes are off).
-  const int k = std::clamp(m.config.neighbor_plane_points, 1, kMaxNeighbors);
-  std::array<double, kMaxNeighbors> dist{};
-  std::array<const Eigen::Vector3d*, kMaxNeighbors> near{};
-  int found = 0;
-  std::uint32_t best_voxel = 0;
-  // The correspondence must lie within max_distance, but a neighbour plane's support is a property
-  // of the map, not of the gate: its points are searched up to a voxel away (the reach of the
-  // 3x3x3 search). Else a gate smaller than the map's point spacing (0.1 m against a young map
-  // subsampled at 0.25 m) finds too few neighbours for any plane.
-  const double bound = k > 1 ? std::pow(std::max(max_distance, s), 2) : max_distance * max_distance;
-  auto worst = [&] { return found < k ? bound : dist[static_cast<std::size_t>(k - 1)]; };
   for (int dx : kOffsets) {
     const double gx = gap(0, dx);
-    if (gx >= worst()) continue;
+    if (gx >= nearest.worst()) continue;
     for (int dy : kOffsets) {
       const double gxy = gx + gap(1, dy);
-      if (gxy >= worst()) continue;
+      if (gxy >= nearest.worst()) continue;
       for (int dz : kOffsets) {
-        if (gxy + gap(2, dz) >= worst()) continue;
-        const std::uint32_t v = m.index.find({c.x + dx, c.y + dy, c.z + dz});
-        if (v == detail::VoxelIndex::kNone) continue;
-        const Eigen::Vector3d* p = m.points.data() + static_cast<std::size_t>(v) * m.max_points;
-        const Eigen::Vector3d* end = p + m.voxels[v].count;
+        if (gxy + gap(2, dz) >= nearest.worst()) continue;
+        const std::uint32_t v = index.find(Eigen::Vector3i(c.x() + dx, c.y() + dy, c.z() + dz));
+        if (v == cloud::VoxelIndex::kNone) continue;
+        const Eigen::Vector3d* p = points.data() + static_cast<std::size_t>(v) * max_points;
+        const Eigen::Vector3d* end = p + voxels[v].count;
         for (; p != end; ++p) {
           const double d2 = (*p - query).squaredNorm();
-          if (d2 >= worst()) continue;
-          int j = std::min(found, k - 1);  // insertion into the sorted list
-          while (j > 0 && dist[static_cast<std::size_t>(j - 1)] > d2) {
-            dist[static_cast<std::size_t>(j)] = dist[static_cast<std::size_t>(j - 1)];
-            near[static_cast<std::size_t>(j)] = near[static_cast<std::size_t>(j - 1)];
-            --j;
-          }
-          dist[static_cast<std::size_t>(j)] = d2;
-          near[static_cast<std::size_t>(j)] = p;
-          if (j == 0) best_voxel = v;
-          found = std::min(found + 1, k);
+          if (d2 < nearest.worst()) nearest.insert(p, d2, v);
         }
       }
     }
   }
-  if (found == 0 || dist[0] > max_distance * max_distance) return std::nullopt;
-  const Voxel& voxel = m.voxels[best_voxel];
-  MapNeighbor out{*near[0], voxel.normal, voxel.planar, voxel.planar, dist[0]};
-  if (!out.planar && m.config.neighbor_plane_points >= 3 && found == k) {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
-    for (int i = 0; i < found; ++i) {
-      sum += *near[static_cast<std::size_t>(i)];
-      outer += *near[static_cast<std::size_t>(i)] * near[static_cast<std::size_t>(i)]->transpose();
-    }
-    const cloud::PlaneFit fit = cloud::fit_plane(outer, sum, static_cast<std::size_t>(found));
-    if (!fit.normal.isZero() && fit.curvature <= m.config.max_plane_curvature &&
-        fit.planarity >= m.config.min_plane_planarity) {
-      out.planar = true;
-      out.normal = fit.normal;
-    }
+}
+
+std::optional<MapNeighbor> VoxelMap::nearest(const Eigen::Vector3d& query, double max_distance) const {
+  const Impl& m = *impl_;
+  if (m.voxels.empty() || !query.allFinite()) return std::nullopt;
+  const double s = m.config.voxel_size;
+  NearestSet nearest;
+  // The k nearest within the bound (k = 1 when neighbour planes are off).
+  nearest.k = std::clamp(m.config.neighbor_plane_points, 1, kMaxNeighbors);
+  // The correspondence must lie within max_distance, but a neighbour plane's support is a property
+  // of the map, not of the gate: its points are searched up to a voxel away (the reach of the
+  // 3x3x3 search). Else a gate smaller than the map's point spacing (0.1 m against a young map
+  // subsampled at 0.25 m) finds too few neighbours for any plane.
+  nearest.bound = nearest.k > 1 ? std::pow(std::max(max_distance, s), 2) : max_distance * max_distance;
+  m.search(query, nearest);
+  if (nearest.found == 0 || nearest.dist[0] > max_distance * max_distance) return std::nullopt;
+  const Voxel& voxel = m.voxels[nearest.best_voxel];
+  MapNeighbor out{*nearest.near[0], voxel.normal, voxel.planar, voxel.planar, nearest.dist[0]};
+  if (!out.planar && m.config.neighbor_plane_points >= 3 && nearest.found == nearest.k) {
+    fit_neighbor_plane(nearest, m.config, out);
   }
   return out;
 }

@@ -4,13 +4,15 @@
 #include <fednav/sim/path_yaml.hpp>
 #include <fednav/sim/world_yaml.hpp>
 
+#include <array>
+#include <string_view>
+
 namespace fednav::sim {
 
-std::vector<std::string> builtin_world_names() { return {"office", "box_room"}; }
+namespace {
 
-std::string builtin_world_yaml(const std::string& name) {
-  if (name == "office")
-    return R"yaml(# The built-in 'office' world of fednav (also compiled into the program: `--world office`).
+constexpr std::string_view kOfficeWorld =
+    R"yaml(# The built-in 'office' world of fednav (also compiled into the program: `--world office`).
 # 36 m x 22 m floor, 3 m ceiling. South half: open-plan office (desks along the south wall,
 # shelves on the brick west wall, pillars, posters). Middle: a 32 m corridor whose stretch
 # x = 10..24.5 m is deliberately featureless (plain white walls, plain vinyl floor, no doors).
@@ -105,8 +107,9 @@ objects:
   - {type: box, center: [16, 0.21, 1.7], size: [1.2, 0.02, 0.9], material: poster}
   - {type: box, center: [22, 0.21, 1.7], size: [1.2, 0.02, 0.9], material: poster}
 )yaml";
-  if (name == "box_room")
-    return R"yaml(# A 6 m x 4 m x 3 m empty box room, used by the tests (known planes x = 0, 6; y = 0, 4; z = 0, 3).
+
+constexpr std::string_view kBoxRoomWorld =
+    R"yaml(# A 6 m x 4 m x 3 m empty box room, used by the tests (known planes x = 0, 6; y = 0, 4; z = 0, 3).
 name: box_room
 materials:
   - {name: white, texture: plain, albedo: 0.85, reflectivity: 0.8}
@@ -120,12 +123,9 @@ objects:
   - {type: wall, from: [-0.5, 0], to: [-0.5, 4], thickness: 1.0, material: poster}
   - {type: wall, from: [6.5, 0], to: [6.5, 4], thickness: 1.0, material: poster}
 )yaml";
-  return "";
-}
 
-std::string builtin_path_yaml(const std::string& name) {
-  if (name == "zigzag")
-    return R"yaml(# The paper's zigzag path (Table 2), in the open-plan area of the built-in office world
+constexpr std::string_view kZigzagPath =
+    R"yaml(# The paper's zigzag path (Table 2), in the open-plan area of the built-in office world
 # (also compiled into the program: `--path zigzag`). Start at the first waypoint, end at the last.
 # Six zigzag legs across the open-plan area, then north through the east opening into the corridor
 # and west into its featureless stretch (x = 10..24.5 m: plain walls, plain floor), where it ends:
@@ -150,8 +150,9 @@ standstill: 6
 body_height: 0.1
 unevenness_deg: 0.3
 )yaml";
-  if (name == "circle")
-    return R"yaml(# The paper's circle path (Table 3): one counter-clockwise lap that closes on itself, in the east
+
+constexpr std::string_view kCirclePath =
+    R"yaml(# The paper's circle path (Table 3): one counter-clockwise lap that closes on itself, in the east
 # part of the open-plan area of the built-in office world (also compiled in: `--path circle`).
 name: circle
 circle: {center: [32, 5], radius: 2.5, start_angle_deg: -90, laps: 1}
@@ -162,7 +163,33 @@ standstill: 6
 body_height: 0.1
 unevenness_deg: 0.3
 )yaml";
+
+struct Builtin {
+  std::string_view name;
+  std::string_view yaml;
+};
+
+constexpr std::array<Builtin, 2> kWorlds = {{{"office", kOfficeWorld}, {"box_room", kBoxRoomWorld}}};
+constexpr std::array<Builtin, 2> kPaths = {{{"zigzag", kZigzagPath}, {"circle", kCirclePath}}};
+
+/// The text of the entry called `name`, or "" when there is none.
+std::string find_builtin(const std::array<Builtin, 2>& table, const std::string& name) {
+  for (const Builtin& b : table) {
+    if (b.name == name) return std::string(b.yaml);
+  }
   return "";
 }
+
+}  // namespace
+
+std::vector<std::string> builtin_world_names() {
+  std::vector<std::string> out;
+  for (const Builtin& b : kWorlds) out.emplace_back(b.name);
+  return out;
+}
+
+std::string builtin_world_yaml(const std::string& name) { return find_builtin(kWorlds, name); }
+
+std::string builtin_path_yaml(const std::string& name) { return find_builtin(kPaths, name); }
 
 }  // namespace fednav::sim

@@ -45,70 +45,71 @@ float CameraRenderer::shade(int face, const Eigen::Vector3d& p, double distance,
   return textures_.reflectance(face, f.uv(p), footprint) * face_light_[static_cast<std::size_t>(face)];
 }
 
+const CameraRenderer::RowPose& CameraRenderer::row_pose(const std::vector<RowPose>& rows, int v) {
+  return rows[std::min<std::size_t>(rows.size() - 1, static_cast<std::size_t>(v))];
+}
+
+Eigen::Vector3d CameraRenderer::world_ray(const std::vector<RowPose>& rows, int u, int v) const {
+  return row_pose(rows, v).R * rays_camera_[static_cast<std::size_t>(v) * grid_w_ + u].cast<double>();
+}
+
+int CameraRenderer::face_at(const std::vector<RowPose>& rows, int u, int v) {
+  int& f = face_cache_[static_cast<std::size_t>(v) * grid_w_ + u];
+  if (f == -2) {
+    ++rays_;
+    const auto hit = caster_.intersect(row_pose(rows, v).o, world_ray(rows, u, v), 1e3);
+    f = hit ? hit->face : -1;
+  }
+  return f;
+}
+
+void CameraRenderer::fill_pixel(const std::vector<RowPose>& rows, int u, int v, int face,
+                                std::vector<float>& radiance) const {
+  float value = 0.0F;
+  if (face >= 0) {
+    const Face& f = world_.faces[static_cast<std::size_t>(face)];
+    const Eigen::Vector3d o = row_pose(rows, v).o, d = world_ray(rows, u, v);
+    const double denominator = f.normal.dot(d);
+    const double s = std::abs(denominator) > 1e-9 ? (f.offset - f.normal.dot(o)) / denominator : -1.0;
+    value = s > 0.0 ? shade(face, o + s * d, s, d) : 0.0F;
+  }
+  radiance[static_cast<std::size_t>(v) * model_.info().width + u] = value;
+}
+
+void CameraRenderer::render_block(const std::vector<RowPose>& rows, int u0, int v0, int size,
+                                  std::vector<float>& radiance) {
+  const int w = model_.info().width, h = model_.info().height;
+  if (u0 >= w || v0 >= h) return;
+  const int f = face_at(rows, u0, v0);
+  if (size == 1) {
+    fill_pixel(rows, u0, v0, f, radiance);
+    return;
+  }
+  if (f == face_at(rows, u0 + size, v0) && f == face_at(rows, u0, v0 + size) &&
+      f == face_at(rows, u0 + size, v0 + size)) {
+    for (int v = v0; v < std::min(v0 + size, h); ++v)
+      for (int u = u0; u < std::min(u0 + size, w); ++u) fill_pixel(rows, u, v, f, radiance);
+    return;
+  }
+  const int half = size / 2, rest = size - half;
+  render_block(rows, u0, v0, half, radiance);
+  render_block(rows, u0 + half, v0, rest, radiance);
+  render_block(rows, u0, v0 + half, half, radiance);
+  render_block(rows, u0 + half, v0 + half, rest, radiance);
+}
+
 void CameraRenderer::render_radiance(Time t, const std::function<SE3(Time)>& T_world_camera, std::vector<float>& out) {
   const io::CameraInfo& c = model_.info();
   const int w = c.width, h = c.height, b = std::max(1, config_.block);
-  // Pose of each row (one pose for a global shutter).
-  struct RowPose {
-    Eigen::Matrix3d R;
-    Eigen::Vector3d o;
-  };
   std::vector<RowPose> rows;
   for (int v = 0; v < (c.line_delay > 0.0 ? h : 1); ++v) {
     const SE3 T = T_world_camera(t + v * c.line_delay);
     rows.push_back({T.rotation().matrix(), T.translation()});
   }
-  const auto pose = [&](int v) -> const RowPose& {
-    return rows[std::min<std::size_t>(rows.size() - 1, static_cast<std::size_t>(v))];
-  };
-  const auto ray = [&](int u, int v) -> Eigen::Vector3d {
-    return pose(v).R * rays_camera_[static_cast<std::size_t>(v) * grid_w_ + u].cast<double>();
-  };
   // Face seen through each grid point, cast on demand (−2: not cast yet, −1: nothing).
   face_cache_.assign(rays_camera_.size(), -2);
-  const auto face_at = [&](int u, int v) {
-    int& f = face_cache_[static_cast<std::size_t>(v) * grid_w_ + u];
-    if (f == -2) {
-      ++rays_;
-      const auto hit = caster_.intersect(pose(v).o, ray(u, v), 1e3);
-      f = hit ? hit->face : -1;
-    }
-    return f;
-  };
-  // Radiance of a pixel known to see `face`: intersect its plane.
-  const auto fill = [&](int u, int v, int face) {
-    float value = 0.0F;
-    if (face >= 0) {
-      const Face& f = world_.faces[static_cast<std::size_t>(face)];
-      const Eigen::Vector3d o = pose(v).o, d = ray(u, v);
-      const double denominator = f.normal.dot(d);
-      const double s = std::abs(denominator) > 1e-9 ? (f.offset - f.normal.dot(o)) / denominator : -1.0;
-      value = s > 0.0 ? shade(face, o + s * d, s, d) : 0.0F;
-    }
-    out[static_cast<std::size_t>(v) * w + u] = value;
-  };
-  // Quadtree over each block: a block whose four corners see one face is filled from that face's
-  // plane; otherwise it is split, down to single pixels (whose own ray was cast).
-  const auto block = [&](auto&& self, int u0, int v0, int size) -> void {
-    if (u0 >= w || v0 >= h) return;
-    const int f = face_at(u0, v0);
-    if (size == 1) {
-      fill(u0, v0, f);
-      return;
-    }
-    if (f == face_at(u0 + size, v0) && f == face_at(u0, v0 + size) && f == face_at(u0 + size, v0 + size)) {
-      for (int v = v0; v < std::min(v0 + size, h); ++v)
-        for (int u = u0; u < std::min(u0 + size, w); ++u) fill(u, v, f);
-      return;
-    }
-    const int half = size / 2, rest = size - half;
-    self(self, u0, v0, half);
-    self(self, u0 + half, v0, rest);
-    self(self, u0, v0 + half, half);
-    self(self, u0 + half, v0 + half, rest);
-  };
   for (int v0 = 0; v0 < h; v0 += b)
-    for (int u0 = 0; u0 < w; u0 += b) block(block, u0, v0, b);
+    for (int u0 = 0; u0 < w; u0 += b) render_block(rows, u0, v0, b, out);
 }
 
 CameraFrame CameraRenderer::render(Time t, const std::function<SE3(Time)>& T_world_camera) {

@@ -166,6 +166,58 @@ struct Header {
   bool binary = false;
 };
 
+// "format ascii|binary_little_endian VERSION", after the key: whether the body is binary.
+bool read_format(std::istringstream& words, const std::string& path, std::size_t line) {
+  std::string format, version;
+  words >> format >> version;
+  if (format == "ascii") return false;
+  if (format == "binary_little_endian") return true;
+  if (format == "binary_big_endian")
+    throw ParseError(path, line, "big-endian PLY is not supported (convert it to little-endian or ASCII)");
+  throw ParseError(path, line, "unknown PLY format '" + format + "'");
+}
+
+// "element NAME COUNT", after the key; `file_size` bounds the count.
+Element read_element(std::istringstream& words, const std::string& text, const std::string& path, std::size_t line,
+                     std::size_t file_size) {
+  Element e;
+  std::string count;
+  words >> e.name >> count;
+  std::uint64_t n = 0;
+  const auto [ptr, ec] = std::from_chars(count.data(), count.data() + count.size(), n);
+  if (e.name.empty() || ec != std::errc() || ptr != count.data() + count.size()) {
+    throw ParseError(path, line, "malformed element line '" + text + "'");
+  }
+  // Every element takes at least one byte (or character), so a larger count is a truncated file.
+  if (n > file_size)
+    throw ParseError(path, line, fmt::format("element '{}' claims {} items, more than the file can hold", e.name, n));
+  e.count = static_cast<std::size_t>(n);
+  return e;
+}
+
+// "property TYPE NAME" or "property list COUNT_TYPE ITEM_TYPE NAME", after the key.
+Property read_property(std::istringstream& words, const std::string& text, const std::string& path, std::size_t line) {
+  Property p;
+  std::string type;
+  words >> type;
+  if (type == "list") {
+    std::string count_type, item_type;
+    words >> count_type >> item_type >> p.name;
+    const auto c = scalar_type(count_type), t = scalar_type(item_type);
+    if (!c || !t || !is_integer(*c)) throw ParseError(path, line, "malformed list property '" + text + "'");
+    p.is_list = true;
+    p.count_type = *c;
+    p.type = *t;
+  } else {
+    const auto t = scalar_type(type);
+    words >> p.name;
+    if (!t) throw ParseError(path, line, "unknown property type '" + type + "'");
+    p.type = *t;
+  }
+  if (p.name.empty()) throw ParseError(path, line, "property without a name");
+  return p;
+}
+
 Header parse_header(const std::string& path, const std::string& data) {
   Header h;
   std::size_t pos = 0, line = 0;
@@ -187,53 +239,13 @@ Header parse_header(const std::string& path, const std::string& data) {
     if (word == "end_header") break;
     if (word.empty() || word == "comment" || word == "obj_info") continue;
     if (word == "format") {
-      std::string format, version;
-      words >> format >> version;
-      if (format == "ascii")
-        h.binary = false;
-      else if (format == "binary_little_endian")
-        h.binary = true;
-      else if (format == "binary_big_endian")
-        throw ParseError(path, line, "big-endian PLY is not supported (convert it to little-endian or ASCII)");
-      else
-        throw ParseError(path, line, "unknown PLY format '" + format + "'");
+      h.binary = read_format(words, path, line);
       has_format = true;
     } else if (word == "element") {
-      Element e;
-      std::string count;
-      words >> e.name >> count;
-      std::uint64_t n = 0;
-      const auto [ptr, ec] = std::from_chars(count.data(), count.data() + count.size(), n);
-      if (e.name.empty() || ec != std::errc() || ptr != count.data() + count.size()) {
-        throw ParseError(path, line, "malformed element line '" + text + "'");
-      }
-      // Every element takes at least one byte (or character), so a larger count is a truncated file.
-      if (n > data.size())
-        throw ParseError(path, line,
-                         fmt::format("element '{}' claims {} items, more than the file can hold", e.name, n));
-      e.count = static_cast<std::size_t>(n);
-      h.elements.push_back(e);
+      h.elements.push_back(read_element(words, text, path, line, data.size()));
     } else if (word == "property") {
       if (h.elements.empty()) throw ParseError(path, line, "property before any element");
-      Property p;
-      std::string type;
-      words >> type;
-      if (type == "list") {
-        std::string count_type, item_type;
-        words >> count_type >> item_type >> p.name;
-        const auto c = scalar_type(count_type), t = scalar_type(item_type);
-        if (!c || !t || !is_integer(*c)) throw ParseError(path, line, "malformed list property '" + text + "'");
-        p.is_list = true;
-        p.count_type = *c;
-        p.type = *t;
-      } else {
-        const auto t = scalar_type(type);
-        words >> p.name;
-        if (!t) throw ParseError(path, line, "unknown property type '" + type + "'");
-        p.type = *t;
-      }
-      if (p.name.empty()) throw ParseError(path, line, "property without a name");
-      h.elements.back().properties.push_back(p);
+      h.elements.back().properties.push_back(read_property(words, text, path, line));
     } else {
       throw ParseError(path, line, "unknown PLY header line '" + text + "'");
     }
@@ -244,71 +256,78 @@ Header parse_header(const std::string& path, const std::string& data) {
   return h;
 }
 
-}  // namespace
+// Which properties of an element the mesh keeps: a vertex's x, y, z, a face's index list (-1: none).
+struct Roles {
+  bool is_vertex = false, is_face = false;
+  int ix = -1, iy = -1, iz = -1, iindices = -1;
+};
 
-TriangleMesh read_ply(const std::string& path) {
-  const std::string data = read_all(path);
-  const Header h = parse_header(path, data);
-  Body body(path, data, h.body, h.body_line, h.binary);
-  TriangleMesh mesh;
-  bool has_vertices = false, has_faces = false;
-  for (const Element& e : h.elements) {
-    const bool is_vertex = e.name == "vertex", is_face = e.name == "face";
-    int ix = -1, iy = -1, iz = -1, iindices = -1;
-    for (std::size_t k = 0; k < e.properties.size(); ++k) {
-      const Property& p = e.properties[k];
-      const int i = static_cast<int>(k);
-      if (is_vertex && !p.is_list && p.name == "x") ix = i;
-      if (is_vertex && !p.is_list && p.name == "y") iy = i;
-      if (is_vertex && !p.is_list && p.name == "z") iz = i;
-      if (is_face && p.is_list && (p.name == "vertex_indices" || p.name == "vertex_index")) iindices = i;
-    }
-    if (is_vertex && (ix < 0 || iy < 0 || iz < 0))
-      throw FileError(path, "element 'vertex' lacks an x, y or z property");
-    if (is_face && iindices < 0) throw FileError(path, "element 'face' lacks a 'vertex_indices' list");
-    has_vertices |= is_vertex;
-    has_faces |= is_face;
-    std::vector<std::uint32_t> corners;
-    for (std::size_t item = 0; item < e.count; ++item) {
-      const std::string what = fmt::format("{} {}", e.name, item);
-      Eigen::Vector3d p = Eigen::Vector3d::Zero();
-      for (std::size_t k = 0; k < e.properties.size(); ++k) {
-        const Property& prop = e.properties[k];
-        const int i = static_cast<int>(k);
-        if (!prop.is_list) {
-          const double v = body.next(prop.type, what);
-          if (i == ix) p.x() = v;
-          if (i == iy) p.y() = v;
-          if (i == iz) p.z() = v;
-          continue;
-        }
-        const double count = body.next(prop.count_type, what);
-        if (count < 0) throw FileError(path, what + ": negative list length");
-        corners.clear();
-        for (std::size_t c = 0; c < static_cast<std::size_t>(count); ++c) {
-          const double index = body.next(prop.type, what);
-          if (i != iindices) continue;
-          if (index < 0 || index > 4294967295.0)
-            throw FileError(path, fmt::format("{}: vertex index {} out of range", what, index));
-          corners.push_back(static_cast<std::uint32_t>(index));
-        }
-        if (i != iindices) continue;
-        if (corners.size() < 3)
-          throw FileError(path, fmt::format("{} has {} corners (at least 3 needed)", what, corners.size()));
-        for (std::size_t c = 1; c + 1 < corners.size(); ++c) {
-          mesh.triangles.push_back({corners[0], corners[c], corners[c + 1]});
-          mesh.triangle_polygon.push_back(static_cast<std::uint32_t>(item));
-        }
-      }
-      if (is_vertex) {
-        if (!p.allFinite()) throw FileError(path, what + " has a non-finite coordinate");
-        mesh.vertices.push_back(p);
-      }
-    }
+Roles roles_of(const Element& e, const std::string& path) {
+  Roles r;
+  r.is_vertex = e.name == "vertex";
+  r.is_face = e.name == "face";
+  for (std::size_t k = 0; k < e.properties.size(); ++k) {
+    const Property& p = e.properties[k];
+    const int i = static_cast<int>(k);
+    if (r.is_vertex && !p.is_list && p.name == "x") r.ix = i;
+    if (r.is_vertex && !p.is_list && p.name == "y") r.iy = i;
+    if (r.is_vertex && !p.is_list && p.name == "z") r.iz = i;
+    if (r.is_face && p.is_list && (p.name == "vertex_indices" || p.name == "vertex_index")) r.iindices = i;
   }
-  body.expect_end();
-  if (!has_vertices) throw FileError(path, "no 'vertex' element");
-  if (!has_faces || mesh.triangles.empty()) throw FileError(path, "the mesh has no faces");
+  if (r.is_vertex && (r.ix < 0 || r.iy < 0 || r.iz < 0))
+    throw FileError(path, "element 'vertex' lacks an x, y or z property");
+  if (r.is_face && r.iindices < 0) throw FileError(path, "element 'face' lacks a 'vertex_indices' list");
+  return r;
+}
+
+// One list property of item `what`; when it is the face's index list, its polygon is added to the
+// mesh as a triangle fan (of polygon `item`). `corners` is scratch.
+void read_list(Body& body, const Property& prop, bool is_indices, const std::string& what, std::size_t item,
+               const std::string& path, std::vector<std::uint32_t>& corners, TriangleMesh& mesh) {
+  const double count = body.next(prop.count_type, what);
+  if (count < 0) throw FileError(path, what + ": negative list length");
+  corners.clear();
+  for (std::size_t c = 0; c < static_cast<std::size_t>(count); ++c) {
+    const double index = body.next(prop.type, what);
+    if (!is_indices) continue;
+    if (index < 0 || index > 4294967295.0)
+      throw FileError(path, fmt::format("{}: vertex index {} out of range", what, index));
+    corners.push_back(static_cast<std::uint32_t>(index));
+  }
+  if (!is_indices) return;
+  if (corners.size() < 3)
+    throw FileError(path, fmt::format("{} has {} corners (at least 3 needed)", what, corners.size()));
+  for (std::size_t c = 1; c + 1 < corners.size(); ++c) {
+    mesh.triangles.push_back({corners[0], corners[c], corners[c + 1]});
+    mesh.triangle_polygon.push_back(static_cast<std::uint32_t>(item));
+  }
+}
+
+// Item `item` of element `e`: a vertex is added to the mesh, a face's polygon too.
+void read_item(Body& body, const Element& e, const Roles& r, std::size_t item, const std::string& path,
+               std::vector<std::uint32_t>& corners, TriangleMesh& mesh) {
+  const std::string what = fmt::format("{} {}", e.name, item);
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < e.properties.size(); ++k) {
+    const Property& prop = e.properties[k];
+    const int i = static_cast<int>(k);
+    if (prop.is_list) {
+      read_list(body, prop, i == r.iindices, what, item, path, corners, mesh);
+      continue;
+    }
+    const double v = body.next(prop.type, what);
+    if (i == r.ix) p.x() = v;
+    if (i == r.iy) p.y() = v;
+    if (i == r.iz) p.z() = v;
+  }
+  if (r.is_vertex) {
+    if (!p.allFinite()) throw FileError(path, what + " has a non-finite coordinate");
+    mesh.vertices.push_back(p);
+  }
+}
+
+// Every triangle's corners index a vertex of the file.
+void check_indices(const TriangleMesh& mesh, const std::string& path) {
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     for (std::uint32_t index : mesh.triangles[t]) {
       if (index >= mesh.vertices.size()) {
@@ -317,6 +336,27 @@ TriangleMesh read_ply(const std::string& path) {
       }
     }
   }
+}
+
+}  // namespace
+
+TriangleMesh read_ply(const std::string& path) {
+  const std::string data = read_all(path);
+  const Header h = parse_header(path, data);
+  Body body(path, data, h.body, h.body_line, h.binary);
+  TriangleMesh mesh;
+  bool has_vertices = false, has_faces = false;
+  std::vector<std::uint32_t> corners;
+  for (const Element& e : h.elements) {
+    const Roles r = roles_of(e, path);
+    has_vertices |= r.is_vertex;
+    has_faces |= r.is_face;
+    for (std::size_t item = 0; item < e.count; ++item) read_item(body, e, r, item, path, corners, mesh);
+  }
+  body.expect_end();
+  if (!has_vertices) throw FileError(path, "no 'vertex' element");
+  if (!has_faces || mesh.triangles.empty()) throw FileError(path, "the mesh has no faces");
+  check_indices(mesh, path);
   return mesh;
 }
 

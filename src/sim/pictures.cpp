@@ -48,6 +48,70 @@ Rgb ring_colour(int ring, int rings) {
   }
 }
 
+// Pixels of the floor map: x east from floor_min, y south from floor_max, `mpp` metres per pixel.
+struct MapFrame {
+  const World& world;
+  double mpp;
+  [[nodiscard]] Eigen::Vector2d to_pixel(const Eigen::Vector2d& p) const {
+    return Eigen::Vector2d((p.x() - world.floor_min.x()) / mpp, (world.floor_max.y() - p.y()) / mpp);
+  }
+  [[nodiscard]] Eigen::Vector2d to_world(int x, int y) const {
+    return Eigen::Vector2d(world.floor_min.x() + (x + 0.5) * mpp, world.floor_max.y() - (y + 0.5) * mpp);
+  }
+};
+
+// Floor: light grey, with the 1 m / 5 m grid.
+void draw_floor(io::Image8& im, const MapFrame& frame) {
+  const double mpp = frame.mpp;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) {
+      const Eigen::Vector2d w = frame.to_world(x, y);
+      const auto on = [&](double period) {
+        return std::fmod(std::abs(w.x()) + mpp / 2, period) < mpp || std::fmod(std::abs(w.y()) + mpp / 2, period) < mpp;
+      };
+      put(im, x, y, on(5.0) ? Rgb{170, 190, 220} : on(1.0) ? Rgb{212, 220, 232} : Rgb{238, 238, 238});
+    }
+}
+
+// Floor patches tinted, furniture brown-grey by height, walls and pillars that reach the ceiling black.
+Rgb footprint_colour(const Footprint& f, double ceiling_height) {
+  if (f.z_max < 0.02) return {222, 228, 212};
+  if (f.z_max < ceiling_height - 0.01) {
+    const auto g = static_cast<std::uint8_t>(std::clamp(200.0 - 40.0 * f.z_max, 60.0, 200.0));
+    return {static_cast<std::uint8_t>(g * 0.85), static_cast<std::uint8_t>(g * 0.78),
+            static_cast<std::uint8_t>(g * 0.66)};
+  }
+  return {30, 30, 30};
+}
+
+// The pixels inside the footprint's (counter-clockwise, convex) polygon.
+void draw_footprint(io::Image8& im, const MapFrame& frame, const Footprint& f, const Rgb& colour) {
+  Eigen::Vector2d lo = f.corners.front(), hi = lo;
+  for (const auto& c : f.corners) lo = lo.cwiseMin(c), hi = hi.cwiseMax(c);
+  const Eigen::Vector2d p0 = frame.to_pixel({lo.x(), hi.y()}), p1 = frame.to_pixel({hi.x(), lo.y()});
+  for (int y = static_cast<int>(p0.y()); y <= static_cast<int>(p1.y()) + 1; ++y)
+    for (int x = static_cast<int>(p0.x()); x <= static_cast<int>(p1.x()) + 1; ++x) {
+      const Eigen::Vector2d w = frame.to_world(x, y);
+      bool inside = true;
+      for (std::size_t i = 0; i < f.corners.size() && inside; ++i) {
+        const Eigen::Vector2d a = f.corners[i], b = f.corners[(i + 1) % f.corners.size()];
+        inside = (b - a).x() * (w - a).y() - (b - a).y() * (w - a).x() >= 0.0;
+      }
+      if (inside) put(im, x, y, colour);
+    }
+}
+
+// The path in red, its start a green disc, its end a blue square.
+void draw_path(io::Image8& im, const MapFrame& frame, const std::vector<Eigen::Vector2d>& path) {
+  for (std::size_t i = 1; i < path.size(); ++i)
+    line(im, frame.to_pixel(path[i - 1]), frame.to_pixel(path[i]), 3.0, {220, 20, 20});
+  if (path.empty()) return;
+  const Eigen::Vector2d s = frame.to_pixel(path.front()), e = frame.to_pixel(path.back());
+  disc(im, s.x(), s.y(), 9, {0, 160, 0});
+  for (int dy = -6; dy <= 6; ++dy)
+    for (int dx = -6; dx <= 6; ++dx) put(im, static_cast<int>(e.x()) + dx, static_cast<int>(e.y()) + dy, {20, 60, 220});
+}
+
 }  // namespace
 
 io::Image8 render_map(const World& world, const std::vector<Eigen::Vector2d>& path, double mpp) {
@@ -57,58 +121,15 @@ io::Image8 render_map(const World& world, const std::vector<Eigen::Vector2d>& pa
   im.height = static_cast<int>(std::ceil(extent.y() / mpp));
   im.channels = 3;
   im.pixels.assign(static_cast<std::size_t>(im.width) * im.height * 3, 255);
-  const auto to_pixel = [&](const Eigen::Vector2d& p) {
-    return Eigen::Vector2d((p.x() - world.floor_min.x()) / mpp, (world.floor_max.y() - p.y()) / mpp);
-  };
-  const auto to_world = [&](int x, int y) {
-    return Eigen::Vector2d(world.floor_min.x() + (x + 0.5) * mpp, world.floor_max.y() - (y + 0.5) * mpp);
-  };
-  // Floor: light grey, with the 1 m / 5 m grid.
-  for (int y = 0; y < im.height; ++y)
-    for (int x = 0; x < im.width; ++x) {
-      const Eigen::Vector2d w = to_world(x, y);
-      const auto on = [&](double period) {
-        return std::fmod(std::abs(w.x()) + mpp / 2, period) < mpp || std::fmod(std::abs(w.y()) + mpp / 2, period) < mpp;
-      };
-      put(im, x, y, on(5.0) ? Rgb{170, 190, 220} : on(1.0) ? Rgb{212, 220, 232} : Rgb{238, 238, 238});
-    }
-  // Obstacles from their footprints, lowest first: floor patches tinted, furniture brown-grey by
-  // height, walls and pillars that reach the ceiling black.
+  const MapFrame frame{world, mpp};
+  draw_floor(im, frame);
+  // Obstacles from their footprints, lowest first.
   std::vector<const Footprint*> order;
   for (const Footprint& f : world.footprints) order.push_back(&f);
   std::stable_sort(order.begin(), order.end(),
                    [](const Footprint* a, const Footprint* b) { return a->z_max < b->z_max; });
-  for (const Footprint* f : order) {
-    Eigen::Vector2d lo = f->corners.front(), hi = lo;
-    for (const auto& c : f->corners) lo = lo.cwiseMin(c), hi = hi.cwiseMax(c);
-    const Eigen::Vector2d p0 = to_pixel({lo.x(), hi.y()}), p1 = to_pixel({hi.x(), lo.y()});
-    Rgb colour{30, 30, 30};
-    if (f->z_max < 0.02) {
-      colour = {222, 228, 212};
-    } else if (f->z_max < world.ceiling_height - 0.01) {
-      const auto g = static_cast<std::uint8_t>(std::clamp(200.0 - 40.0 * f->z_max, 60.0, 200.0));
-      colour = {static_cast<std::uint8_t>(g * 0.85), static_cast<std::uint8_t>(g * 0.78),
-                static_cast<std::uint8_t>(g * 0.66)};
-    }
-    for (int y = static_cast<int>(p0.y()); y <= static_cast<int>(p1.y()) + 1; ++y)
-      for (int x = static_cast<int>(p0.x()); x <= static_cast<int>(p1.x()) + 1; ++x) {
-        const Eigen::Vector2d w = to_world(x, y);
-        bool inside = true;
-        for (std::size_t i = 0; i < f->corners.size() && inside; ++i) {
-          const Eigen::Vector2d a = f->corners[i], b = f->corners[(i + 1) % f->corners.size()];
-          inside = (b - a).x() * (w - a).y() - (b - a).y() * (w - a).x() >= 0.0;
-        }
-        if (inside) put(im, x, y, colour);
-      }
-  }
-  for (std::size_t i = 1; i < path.size(); ++i) line(im, to_pixel(path[i - 1]), to_pixel(path[i]), 3.0, {220, 20, 20});
-  if (!path.empty()) {
-    const Eigen::Vector2d s = to_pixel(path.front()), e = to_pixel(path.back());
-    disc(im, s.x(), s.y(), 9, {0, 160, 0});
-    for (int dy = -6; dy <= 6; ++dy)
-      for (int dx = -6; dx <= 6; ++dx)
-        put(im, static_cast<int>(e.x()) + dx, static_cast<int>(e.y()) + dy, {20, 60, 220});
-  }
+  for (const Footprint* f : order) draw_footprint(im, frame, *f, footprint_colour(*f, world.ceiling_height));
+  draw_path(im, frame, path);
   return im;
 }
 

@@ -3,9 +3,12 @@
 // immature, then Gauss–Newton on its photometric error; each measurement is fused with the prior.
 #include "vision/photometric.hpp"
 
+#include <fednav/core/order_statistics.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace fednav::vision::detail {
 
@@ -57,8 +60,7 @@ DepthUpdate update_depths(Keyframe& kf, const PyramidLevel& cur, const SE3& T_cu
   for (const KeyframePoint& p : kf.points) {
     depths.push_back(p.idepth);
   }
-  std::nth_element(depths.begin(), depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2), depths.end());
-  const float median = depths.empty() ? 1.0f : depths[depths.size() / 2];
+  const float median = upper_median(std::move(depths), 1.0f);
   const float max_idepth = 20.0f * median;
 
   // This frame's measurement of each point (information 0: none).
@@ -166,8 +168,7 @@ DepthUpdate update_depths(Keyframe& kf, const PyramidLevel& cur, const SE3& T_cu
   }
   DepthUpdate out;
   if (ratios.size() >= kMinAnchors) {
-    std::nth_element(ratios.begin(), ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2), ratios.end());
-    out.scale = ratios[ratios.size() / 2];
+    out.scale = upper_median(std::move(ratios), 1.0f);
   }
   // Fusion of the rescaled measurements (d → d/s, information · s²).
   const auto gauge = static_cast<float>(out.scale);

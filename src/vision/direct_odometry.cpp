@@ -2,12 +2,14 @@
 #include "vision/photometric.hpp"
 
 #include <fednav/core/cpu_time.hpp>
+#include <fednav/core/order_statistics.hpp>
 #include <fednav/vision/camera.hpp>
 #include <fednav/vision/direct_odometry.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 namespace fednav::vision {
 
@@ -34,11 +36,81 @@ float median_idepth(const std::vector<KeyframePoint>& points) {
   for (const KeyframePoint& p : points) {
     d.push_back(p.idepth);
   }
-  if (d.empty()) {
-    return 1.0f;
+  return upper_median(std::move(d), 1.0f);
+}
+
+// The old keyframe's points in the new keyframe: a sparse inverse-depth image holding the
+// best-informed point per pixel, and the median of the carried inverse depths.
+struct PropagatedDepths {
+  std::vector<float> depth, info;
+  float median = 1.0f;
+};
+
+PropagatedDepths propagate_depths(const std::vector<KeyframePoint>& old_points, const PyramidLevel& L,
+                                  const SE3& T_new_old, float info_factor) {
+  const Eigen::Matrix3f R = T_new_old.rotation().matrix().cast<float>();
+  const Eigen::Vector3f t = T_new_old.translation().cast<float>();
+  PropagatedDepths out;
+  out.depth.assign(static_cast<std::size_t>(L.width) * L.height, -1.0f);
+  out.info.assign(out.depth.size(), 0.0f);
+  std::vector<float> propagated;
+  for (const KeyframePoint& p : old_points) {
+    if (p.info <= 0) {
+      continue;
+    }
+    const Eigen::Vector3f pc = (R * p.ray + t * p.idepth) / p.idepth;  // metric point in the new frame
+    if (pc.z() <= 1e-3f) {
+      continue;
+    }
+    const int u = static_cast<int>(std::lround(L.fx * pc.x() / pc.z() + L.cx));
+    const int v = static_cast<int>(std::lround(L.fy * pc.y() / pc.z() + L.cy));
+    if (u < 0 || v < 0 || u >= L.width || v >= L.height) {
+      continue;
+    }
+    const float d_new = 1.0f / pc.z();
+    // σ scales with the inverse depth: info_new = info_old · (d_old / d_new)².
+    const float i_new = p.info * (p.idepth / d_new) * (p.idepth / d_new) * info_factor;
+    const std::size_t k = static_cast<std::size_t>(v) * L.width + u;
+    if (i_new > out.info[k]) {
+      out.info[k] = i_new;
+      out.depth[k] = d_new;
+    }
+    propagated.push_back(d_new);
   }
-  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
-  return d[d.size() / 2];
+  out.median = upper_median(std::move(propagated), 1.0f);
+  return out;
+}
+
+// Each new keyframe point takes the nearest carried depth within 3 px (its information falling
+// with the distance), or the median carried depth with no information.
+void seed_depths(std::vector<KeyframePoint>& points, const PropagatedDepths& carried, const PyramidLevel& L,
+                 const DirectDepthConfig& config) {
+  constexpr int kRadius = 3;
+  for (KeyframePoint& p : points) {
+    const int u0 = static_cast<int>(p.pixel.x()), v0 = static_cast<int>(p.pixel.y());
+    float best_info = 0, best_depth = carried.median;
+    int best_dist = 1 << 20;
+    for (int dv = -kRadius; dv <= kRadius; ++dv) {
+      for (int du = -kRadius; du <= kRadius; ++du) {
+        const int u = u0 + du, v = v0 + dv;
+        if (u < 0 || v < 0 || u >= L.width || v >= L.height) {
+          continue;
+        }
+        const std::size_t k = static_cast<std::size_t>(v) * L.width + u;
+        const int dist = du * du + dv * dv;
+        if (carried.info[k] > 0 && dist < best_dist) {
+          best_dist = dist;
+          best_info = carried.info[k] / (1.0f + static_cast<float>(dist));  // farther neighbours say less
+          best_depth = carried.depth[k];
+        }
+      }
+    }
+    p.idepth = best_depth;
+    p.info = best_info;
+    // Only depths carried over from the previous keyframe hold the scale; the others are measured
+    // in this keyframe against poses that take their scale from these.
+    p.anchor = detail::is_mature(p, config);
+  }
 }
 
 class DirectOdometry final : public VisualOdometry {
@@ -194,67 +266,9 @@ void DirectOdometry::switch_keyframe(ImagePyramid pyramid, const SE3& T_world_cu
     return;
   }
   const PyramidLevel& L = kf_.pyramid.levels[0];
-  // The old points in the new frame: a sparse depth image holding the best-informed point per pixel.
-  const SE3 T_new_old = T_world_cur.inverse() * old.T_world_kf;
-  const Eigen::Matrix3f R = T_new_old.rotation().matrix().cast<float>();
-  const Eigen::Vector3f t = T_new_old.translation().cast<float>();
-  std::vector<float> depth(static_cast<std::size_t>(L.width) * L.height, -1.0f), info(depth.size(), 0.0f);
-  std::vector<float> propagated;
-  for (const KeyframePoint& p : old.points) {
-    if (p.info <= 0) {
-      continue;
-    }
-    const Eigen::Vector3f pc = (R * p.ray + t * p.idepth) / p.idepth;  // metric point in the new frame
-    if (pc.z() <= 1e-3f) {
-      continue;
-    }
-    const int u = static_cast<int>(std::lround(L.fx * pc.x() / pc.z() + L.cx));
-    const int v = static_cast<int>(std::lround(L.fy * pc.y() / pc.z() + L.cy));
-    if (u < 0 || v < 0 || u >= L.width || v >= L.height) {
-      continue;
-    }
-    const float d_new = 1.0f / pc.z();
-    // σ scales with the inverse depth: info_new = info_old · (d_old / d_new)².
-    const float i_new = p.info * (p.idepth / d_new) * (p.idepth / d_new) * config_.depth.propagated_info_factor;
-    const std::size_t k = static_cast<std::size_t>(v) * L.width + u;
-    if (i_new > info[k]) {
-      info[k] = i_new;
-      depth[k] = d_new;
-    }
-    propagated.push_back(d_new);
-  }
-  float fallback = 1.0f;
-  if (!propagated.empty()) {
-    std::nth_element(propagated.begin(), propagated.begin() + static_cast<std::ptrdiff_t>(propagated.size() / 2),
-                     propagated.end());
-    fallback = propagated[propagated.size() / 2];
-  }
-  constexpr int kRadius = 3;
-  for (KeyframePoint& p : kf_.points) {
-    const int u0 = static_cast<int>(p.pixel.x()), v0 = static_cast<int>(p.pixel.y());
-    float best_info = 0, best_depth = fallback;
-    int best_dist = 1 << 20;
-    for (int dv = -kRadius; dv <= kRadius; ++dv) {
-      for (int du = -kRadius; du <= kRadius; ++du) {
-        const int u = u0 + du, v = v0 + dv;
-        if (u < 0 || v < 0 || u >= L.width || v >= L.height) {
-          continue;
-        }
-        const std::size_t k = static_cast<std::size_t>(v) * L.width + u;
-        const int dist = du * du + dv * dv;
-        if (info[k] > 0 && dist < best_dist) {
-          best_dist = dist;
-          best_info = info[k] / (1.0f + static_cast<float>(dist));  // farther neighbours say less
-          best_depth = depth[k];
-        }
-      }
-    }
-    p.idepth = best_depth;
-    p.info = best_info;
-    // Only depths carried over from the previous keyframe hold the scale; the others are measured
-    // in this keyframe against poses that take their scale from these.
-    p.anchor = detail::is_mature(p, config_.depth);
-  }
+  const PropagatedDepths carried =
+      propagate_depths(old.points, L, T_world_cur.inverse() * old.T_world_kf, config_.depth.propagated_info_factor);
+  seed_depths(kf_.points, carried, L, config_.depth);
   T_cur_kf_ = SE3();
   affine_ = Affine{};
 }

@@ -4,8 +4,11 @@
 // eliminates: H_s = H_pp − Σ_i h_pi h_piᵀ / h_ii, g_s = g_p − Σ_i h_pi g_i / h_ii.
 #include "vision/photometric.hpp"
 
+#include <fednav/core/order_statistics.hpp>
+
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace fednav::vision::detail {
 
@@ -114,15 +117,6 @@ JointSystem evaluate(const Keyframe& kf, const std::vector<std::array<float, kPa
   return sys;
 }
 
-double median_of(std::vector<float> v) {
-  if (v.empty()) {
-    return 1.0;
-  }
-  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
 }  // namespace
 
 InitStep initialise_step(Keyframe& kf, const ImagePyramid& cur, const SE3& T_cur_kf_guess, const Affine& affine_guess,
@@ -137,7 +131,7 @@ InitStep initialise_step(Keyframe& kf, const ImagePyramid& cur, const SE3& T_cur
   const int levels =
       std::min<int>({3, static_cast<int>(cur.levels.size()), static_cast<int>(kf.pyramid.levels.size())});
   // Before the baseline is large enough the depths are held near 1; afterwards only lightly.
-  const double parallax_before = T.translation().norm() * median_of(idepth);
+  const double parallax_before = T.translation().norm() * upper_median(idepth, 1.0f);
   const double alpha = parallax_before < init.min_parallax ? init.depth_prior_weight : 1e-2 * init.depth_prior_weight;
   JointSystem sys;
   for (int l = levels - 1; l >= 0; --l) {
@@ -199,7 +193,7 @@ InitStep initialise_step(Keyframe& kf, const ImagePyramid& cur, const SE3& T_cur
     }
   }
   step.rms = kept > 0 ? std::sqrt(sq / kept) : 0.0;
-  step.parallax = T.translation().norm() * median_of(idepth);
+  step.parallax = T.translation().norm() * upper_median(idepth, 1.0f);
   return step;
 }
 

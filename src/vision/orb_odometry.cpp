@@ -1,6 +1,7 @@
 // The ORB feature-based baseline (OpenCV stays inside this file).
 
 #include <fednav/core/cpu_time.hpp>
+#include <fednav/core/order_statistics.hpp>
 #include <fednav/vision/camera.hpp>
 #include <fednav/vision/orb_odometry.hpp>
 
@@ -45,6 +46,78 @@ void to_cv(const SE3& T, cv::Mat& rvec, cv::Mat& tvec) {
   tvec = (cv::Mat_<double>(3, 1) << T.translation().x(), T.translation().y(), T.translation().z());
 }
 
+// Two-view geometry of matched pixels: the relative pose [R | t] (|t| = 1) of the second view
+// and the RANSAC inlier mask; ok is false when no essential matrix was found.
+struct TwoView {
+  cv::Mat R, t, mask;
+  int inliers = 0;
+  bool ok = false;
+};
+
+TwoView two_view_pose(const std::vector<cv::Point2d>& p_kf, const std::vector<cv::Point2d>& p_cur, const cv::Mat& K) {
+  TwoView v;
+  const cv::Mat E = cv::findEssentialMat(p_kf, p_cur, K, cv::RANSAC, 0.999, 1.0, v.mask);
+  if (E.rows != 3 || E.cols != 3) {
+    return v;
+  }
+  v.inliers = cv::recoverPose(E, p_kf, p_cur, K, v.R, v.t, v.mask);
+  v.ok = true;
+  return v;
+}
+
+// The inliers of a two-view pose triangulated in the first view's frame and in front of both
+// cameras: (match index, point), with each point's parallax angle (deg) and depth.
+struct InitialPoints {
+  std::vector<std::pair<std::size_t, Eigen::Vector3d>> good;
+  std::vector<double> angles, depths;
+};
+
+InitialPoints triangulate_inliers(const TwoView& view, const std::vector<cv::Point2d>& p_kf,
+                                  const std::vector<cv::Point2d>& p_cur, const cv::Mat& K) {
+  // First keyframe = identity, current = [R | t].
+  const SE3 T_cur_kf = to_se3(view.R, view.t);
+  cv::Mat P0 = cv::Mat::eye(3, 4, CV_64F), P1(3, 4, CV_64F);
+  view.R.copyTo(P1(cv::Rect(0, 0, 3, 3)));
+  view.t.copyTo(P1(cv::Rect(3, 0, 1, 3)));
+  P0 = K * P0;
+  P1 = K * P1;
+  std::vector<cv::Point2d> a, b;
+  std::vector<std::size_t> which;
+  for (std::size_t i = 0; i < p_kf.size(); ++i) {
+    if (view.mask.at<std::uint8_t>(static_cast<int>(i))) {
+      a.push_back(p_kf[i]);
+      b.push_back(p_cur[i]);
+      which.push_back(i);
+    }
+  }
+  cv::Mat X;
+  cv::triangulatePoints(P0, P1, a, b, X);
+  InitialPoints out;
+  const Eigen::Vector3d centre_cur = T_cur_kf.inverse().translation();
+  for (int i = 0; i < X.cols; ++i) {
+    const double w = X.at<double>(3, i);
+    if (std::abs(w) < 1e-12) {
+      continue;
+    }
+    const Eigen::Vector3d p(X.at<double>(0, i) / w, X.at<double>(1, i) / w, X.at<double>(2, i) / w);
+    const Eigen::Vector3d q = T_cur_kf * p;
+    if (p.z() <= 0 || q.z() <= 0) {
+      continue;
+    }
+    const double angle = std::acos(std::clamp(p.normalized().dot((p - centre_cur).normalized()), -1.0, 1.0));
+    out.angles.push_back(angle * kRadToDeg);
+    out.depths.push_back(p.z());
+    out.good.push_back({which[static_cast<std::size_t>(i)], p});
+  }
+  return out;
+}
+
+// Landmark positions and their pixels in a frame, for PnP.
+struct Correspondences {
+  std::vector<cv::Point3d> object;
+  std::vector<cv::Point2d> image;
+};
+
 class OrbOdometry final : public VisualOdometry {
  public:
   OrbOdometry(const PinholeCamera& camera, const OrbConfig& config)
@@ -65,7 +138,21 @@ class OrbOdometry final : public VisualOdometry {
   [[nodiscard]] std::vector<cv::DMatch> match(const cv::Mat& query, const cv::Mat& train) const;
   void start(Features f, FrameResult& result);
   void initialise(Features f, FrameResult& result);
+  // Makes the triangulated points the map (scaled so that their median depth is 1) and `f` the
+  // keyframe, tracking from there.
+  void accept_initial_map(Features f, const std::vector<cv::DMatch>& matches, const InitialPoints& points,
+                          const SE3& T_cur_kf, FrameResult& result);
   void track_pose(Features f, const std::optional<SO3>& rotation_prior, FrameResult& result);
+  // Landmark–feature pairs near where `guess` projects the map's landmarks, searched in a wider
+  // window when the first search finds few.
+  [[nodiscard]] std::vector<std::pair<int, int>> landmark_pairs(const Features& f, const SE3& guess) const;
+  // Links the features that the refined pose (rvec, tvec) reprojects within pnp_reprojection_px to
+  // their landmarks, renewing the landmarks' descriptors; returns their count and squared error sum.
+  std::pair<int, double> keep_inliers(Features& f, const std::vector<std::pair<int, int>>& pairs,
+                                      const Correspondences& c, const cv::Mat& rvec, const cv::Mat& tvec);
+  // A new keyframe when the tracked landmarks thin out and the baseline allows triangulation: the
+  // features of both frames without landmarks are matched and triangulated.
+  void maybe_add_keyframe(Features f, int tracked, FrameResult& result);
   // Triangulates matched features without landmarks between the keyframe and `f` (pose known).
   void add_landmarks(Features& f, const std::vector<cv::DMatch>& matches);
   void add_landmark(const Eigen::Vector3d& p, const cv::Mat& descriptor) {
@@ -150,8 +237,9 @@ void OrbOdometry::initialise(Features f, FrameResult& result) {
   const std::vector<cv::DMatch> matches = match(f.descriptors, keyframe_.descriptors);
   result.status = "initializing";
   result.tracked_points = static_cast<int>(matches.size());
+  const bool restart_allowed = init_frames_ > config_.init_max_frames;
   if (static_cast<int>(matches.size()) < config_.init_min_inliers) {
-    if (init_frames_ > config_.init_max_frames || matches.size() < 20) {
+    if (restart_allowed || matches.size() < 20) {
       start(std::move(f), result);
     }
     return;
@@ -161,70 +249,34 @@ void OrbOdometry::initialise(Features f, FrameResult& result) {
     p_kf.push_back(pixel(keyframe_, m.trainIdx));
     p_cur.push_back(pixel(f, m.queryIdx));
   }
-  cv::Mat mask;
-  const cv::Mat E = cv::findEssentialMat(p_kf, p_cur, K_, cv::RANSAC, 0.999, 1.0, mask);
-  if (E.rows != 3 || E.cols != 3) {
+  const TwoView view = two_view_pose(p_kf, p_cur, K_);
+  if (!view.ok) {
     return;
   }
-  cv::Mat R, t;
-  const int inliers = cv::recoverPose(E, p_kf, p_cur, K_, R, t, mask);
-  if (inliers < config_.init_min_inliers) {
-    if (init_frames_ > config_.init_max_frames) {
+  if (view.inliers < config_.init_min_inliers) {
+    if (restart_allowed) {
       start(std::move(f), result);
     }
     return;
   }
-  // Triangulate the inliers (first keyframe = identity, current = [R | t] with |t| = 1).
-  const SE3 T_cur_kf = to_se3(R, t);
-  cv::Mat P0 = cv::Mat::eye(3, 4, CV_64F), P1(3, 4, CV_64F);
-  R.copyTo(P1(cv::Rect(0, 0, 3, 3)));
-  t.copyTo(P1(cv::Rect(3, 0, 1, 3)));
-  P0 = K_ * P0;
-  P1 = K_ * P1;
-  std::vector<cv::Point2d> a, b;
-  std::vector<std::size_t> which;
-  for (std::size_t i = 0; i < matches.size(); ++i) {
-    if (mask.at<std::uint8_t>(static_cast<int>(i))) {
-      a.push_back(p_kf[i]);
-      b.push_back(p_cur[i]);
-      which.push_back(i);
-    }
-  }
-  cv::Mat X;
-  cv::triangulatePoints(P0, P1, a, b, X);
-  std::vector<double> angles, depths;
-  std::vector<std::pair<std::size_t, Eigen::Vector3d>> good;
-  const Eigen::Vector3d centre_cur = T_cur_kf.inverse().translation();
-  for (int i = 0; i < X.cols; ++i) {
-    const double w = X.at<double>(3, i);
-    if (std::abs(w) < 1e-12) {
-      continue;
-    }
-    const Eigen::Vector3d p(X.at<double>(0, i) / w, X.at<double>(1, i) / w, X.at<double>(2, i) / w);
-    const Eigen::Vector3d q = T_cur_kf * p;
-    if (p.z() <= 0 || q.z() <= 0) {
-      continue;
-    }
-    const double angle = std::acos(std::clamp(p.normalized().dot((p - centre_cur).normalized()), -1.0, 1.0));
-    angles.push_back(angle * kRadToDeg);
-    depths.push_back(p.z());
-    good.push_back({which[static_cast<std::size_t>(i)], p});
-  }
-  if (static_cast<int>(good.size()) < config_.init_min_inliers) {
+  InitialPoints points = triangulate_inliers(view, p_kf, p_cur, K_);
+  if (static_cast<int>(points.good.size()) < config_.init_min_inliers) {
     return;
   }
-  std::nth_element(angles.begin(), angles.begin() + static_cast<std::ptrdiff_t>(angles.size() / 2), angles.end());
-  if (angles[angles.size() / 2] < config_.init_min_parallax_deg) {
-    if (init_frames_ > config_.init_max_frames) {
+  if (upper_median(points.angles, 0.0) < config_.init_min_parallax_deg) {
+    if (restart_allowed) {
       start(std::move(f), result);
     }
     return;
   }
-  // Accepted: scale so that the median depth is 1.
-  std::nth_element(depths.begin(), depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2), depths.end());
-  const double s = 1.0 / depths[depths.size() / 2];
+  accept_initial_map(std::move(f), matches, points, to_se3(view.R, view.t), result);
+}
+
+void OrbOdometry::accept_initial_map(Features f, const std::vector<cv::DMatch>& matches, const InitialPoints& points,
+                                     const SE3& T_cur_kf, FrameResult& result) {
+  const double s = 1.0 / upper_median(points.depths, 1.0);
   f.landmark.assign(f.keypoints.size(), -1);
-  for (const auto& [i, p] : good) {
+  for (const auto& [i, p] : points.good) {
     const cv::DMatch& m = matches[i];
     keyframe_.landmark[static_cast<std::size_t>(m.trainIdx)] = static_cast<int>(landmarks_.size());
     f.landmark[static_cast<std::size_t>(m.queryIdx)] = static_cast<int>(landmarks_.size());
@@ -240,7 +292,7 @@ void OrbOdometry::initialise(Features f, FrameResult& result) {
   result.tracking_ok = true;
   result.keyframe = true;
   result.status = "ok";
-  result.tracked_points = static_cast<int>(good.size());
+  result.tracked_points = static_cast<int>(points.good.size());
   result.T_world_cam = T_world_map_ * T_cam_world_.inverse();
 }
 
@@ -364,14 +416,7 @@ std::vector<std::pair<int, int>> OrbOdometry::search_by_projection(const Feature
   return pairs;
 }
 
-void OrbOdometry::track_pose(Features f, const std::optional<SO3>& rotation_prior, FrameResult& result) {
-  f.landmark.assign(f.keypoints.size(), -1);
-  // Constant-motion guess (rotation from the prior when given).
-  SE3 T_cur_prev = T_cam_world_ * T_cam_world_prev_.inverse();
-  if (rotation_prior) {
-    T_cur_prev.rotation() = rotation_prior->inverse();
-  }
-  const SE3 guess = T_cur_prev * T_cam_world_;
+std::vector<std::pair<int, int>> OrbOdometry::landmark_pairs(const Features& f, const SE3& guess) const {
   // Every landmark of the map, not only those of the latest keyframe, is searched near where the
   // guess projects it: landmarks that a keyframe did not re-observe stay in use while they are in
   // view, so the tracked set does not thin out from keyframe to keyframe. A wider window when the
@@ -380,44 +425,18 @@ void OrbOdometry::track_pose(Features f, const std::optional<SO3>& rotation_prio
   if (static_cast<int>(pairs.size()) < 2 * config_.min_tracked) {
     pairs = search_by_projection(f, guess, 4.0 * config_.search_radius_px);
   }
-  if (static_cast<int>(pairs.size()) < config_.min_tracked) {
-    result.status = "lost: too few landmark matches (" + std::to_string(pairs.size()) + ")";
-    state_ = State::empty;
-    return;
-  }
-  std::vector<cv::Point3d> object;
-  std::vector<cv::Point2d> image;
-  for (const auto& [id, i] : pairs) {
-    const Eigen::Vector3d& p = landmarks_[static_cast<std::size_t>(id)];
-    object.emplace_back(p.x(), p.y(), p.z());
-    image.push_back(pixel(f, i));
-  }
-  cv::Mat rvec, tvec, inliers;
-  to_cv(guess, rvec, tvec);
-  const bool ok =
-      cv::solvePnPRansac(object, image, K_, cv::noArray(), rvec, tvec, true, 200,
-                         static_cast<float>(config_.pnp_reprojection_px), 0.99, inliers, cv::SOLVEPNP_ITERATIVE);
-  if (!ok || inliers.rows < config_.min_tracked) {
-    result.status = "lost: PnP found " + std::to_string(ok ? inliers.rows : 0) + " inliers";
-    state_ = State::empty;
-    return;
-  }
-  // RANSAC's pose comes from a minimal set: refine it on all inliers (Levenberg–Marquardt).
-  std::vector<cv::Point3d> object_in;
-  std::vector<cv::Point2d> image_in;
-  for (int k = 0; k < inliers.rows; ++k) {
-    object_in.push_back(object[static_cast<std::size_t>(inliers.at<int>(k))]);
-    image_in.push_back(image[static_cast<std::size_t>(inliers.at<int>(k))]);
-  }
-  cv::solvePnPRefineLM(object_in, image_in, K_, cv::noArray(), rvec, tvec);
-  // Inliers of the refined pose; they keep their landmark links and renew its descriptor.
+  return pairs;
+}
+
+std::pair<int, double> OrbOdometry::keep_inliers(Features& f, const std::vector<std::pair<int, int>>& pairs,
+                                                 const Correspondences& c, const cv::Mat& rvec, const cv::Mat& tvec) {
   std::vector<cv::Point2d> projected;
-  cv::projectPoints(object, rvec, tvec, K_, cv::noArray(), projected);
+  cv::projectPoints(c.object, rvec, tvec, K_, cv::noArray(), projected);
   double sq = 0;
   int count = 0;
   const double max_sq = config_.pnp_reprojection_px * config_.pnp_reprojection_px;
   for (std::size_t k = 0; k < pairs.size(); ++k) {
-    const cv::Point2d d = projected[k] - image[k];
+    const cv::Point2d d = projected[k] - c.image[k];
     if (d.dot(d) > max_sq) {
       continue;
     }
@@ -427,6 +446,60 @@ void OrbOdometry::track_pose(Features f, const std::optional<SO3>& rotation_prio
     f.landmark[static_cast<std::size_t>(i)] = id;
     f.descriptors.row(i).copyTo(landmark_descriptors_.row(id));
   }
+  return {count, sq};
+}
+
+void OrbOdometry::maybe_add_keyframe(Features f, int tracked, FrameResult& result) {
+  if (tracked >= config_.keyframe_below) {
+    return;
+  }
+  const double baseline = (T_cam_world_.inverse().translation() - keyframe_.T_cam_world.inverse().translation()).norm();
+  if (baseline > 0.02) {  // 2 % of the median depth of the initial map
+    add_landmarks(f, match(f.descriptors, keyframe_.descriptors));
+    keyframe_ = std::move(f);
+    result.keyframe = true;
+  }
+}
+
+void OrbOdometry::track_pose(Features f, const std::optional<SO3>& rotation_prior, FrameResult& result) {
+  f.landmark.assign(f.keypoints.size(), -1);
+  // Constant-motion guess (rotation from the prior when given).
+  SE3 T_cur_prev = T_cam_world_ * T_cam_world_prev_.inverse();
+  if (rotation_prior) {
+    T_cur_prev.rotation() = rotation_prior->inverse();
+  }
+  const SE3 guess = T_cur_prev * T_cam_world_;
+  const std::vector<std::pair<int, int>> pairs = landmark_pairs(f, guess);
+  if (static_cast<int>(pairs.size()) < config_.min_tracked) {
+    result.status = "lost: too few landmark matches (" + std::to_string(pairs.size()) + ")";
+    state_ = State::empty;
+    return;
+  }
+  Correspondences c;
+  for (const auto& [id, i] : pairs) {
+    const Eigen::Vector3d& p = landmarks_[static_cast<std::size_t>(id)];
+    c.object.emplace_back(p.x(), p.y(), p.z());
+    c.image.push_back(pixel(f, i));
+  }
+  cv::Mat rvec, tvec, inliers;
+  to_cv(guess, rvec, tvec);
+  const bool ok =
+      cv::solvePnPRansac(c.object, c.image, K_, cv::noArray(), rvec, tvec, true, 200,
+                         static_cast<float>(config_.pnp_reprojection_px), 0.99, inliers, cv::SOLVEPNP_ITERATIVE);
+  if (!ok || inliers.rows < config_.min_tracked) {
+    result.status = "lost: PnP found " + std::to_string(ok ? inliers.rows : 0) + " inliers";
+    state_ = State::empty;
+    return;
+  }
+  // RANSAC's pose comes from a minimal set: refine it on all inliers (Levenberg–Marquardt).
+  Correspondences in;
+  for (int k = 0; k < inliers.rows; ++k) {
+    in.object.push_back(c.object[static_cast<std::size_t>(inliers.at<int>(k))]);
+    in.image.push_back(c.image[static_cast<std::size_t>(inliers.at<int>(k))]);
+  }
+  cv::solvePnPRefineLM(in.object, in.image, K_, cv::noArray(), rvec, tvec);
+  // Inliers of the refined pose; they keep their landmark links and renew its descriptor.
+  const auto [count, sq] = keep_inliers(f, pairs, c, rvec, tvec);
   if (count < config_.min_tracked) {
     result.status = "lost: " + std::to_string(count) + " inliers after refinement";
     state_ = State::empty;
@@ -443,17 +516,7 @@ void OrbOdometry::track_pose(Features f, const std::optional<SO3>& rotation_prio
   result.initialized = true;
   result.status = "ok";
   result.T_world_cam = T_world_map_ * T_cam_world_.inverse();
-  // New keyframe when the tracked landmarks thin out and the baseline allows triangulation: the
-  // features of both frames without landmarks are matched and triangulated.
-  if (count < config_.keyframe_below) {
-    const double baseline =
-        (T_cam_world_.inverse().translation() - keyframe_.T_cam_world.inverse().translation()).norm();
-    if (baseline > 0.02) {  // 2 % of the median depth of the initial map
-      add_landmarks(f, match(f.descriptors, keyframe_.descriptors));
-      keyframe_ = std::move(f);
-      result.keyframe = true;
-    }
-  }
+  maybe_add_keyframe(std::move(f), count, result);
 }
 
 FrameResult OrbOdometry::track(const CameraFrame& frame, const std::optional<SO3>& rotation_prior) {

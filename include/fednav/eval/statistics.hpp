@@ -3,6 +3,8 @@
 /// Summary statistics of an error series, as evo reports them (`Result.stats`), plus the 95th
 /// percentile the paper's tables quote.
 
+#include <fednav/core/order_statistics.hpp>
+
 #include <cstddef>
 #include <span>
 
@@ -24,8 +26,7 @@ struct ErrorStatistics {
 /// value. O(n) (selection on a copy, no sort).
 [[nodiscard]] ErrorStatistics compute_statistics(std::span<const double> errors);
 
-/// The q-quantile (q in [0, 1]) as numpy.percentile computes it by default (linear interpolation
-/// between order statistics); throws fednav::Error for an empty series or q outside [0, 1].
-[[nodiscard]] double percentile(std::span<const double> values, double q);
+/// numpy.percentile (core/order_statistics.hpp), beside the statistics it belongs with.
+using fednav::percentile;
 
 }  // namespace fednav::eval

@@ -114,7 +114,19 @@ class Strapdown {
   struct Polynomial {
     Eigen::Vector3d w0, w1, w2, f0, f1, f2;
   };
+  /// Bias-compensated rates at the start (sample k−1) and the end (sample k) of a step.
+  struct Endpoints {
+    Eigen::Vector3d w0, f0, w1, f1;
+  };
   void integrate(const Polynomial& model, double T);
+  /// Settles the samples that do not advance the state (non-finite, out of order, a duplicate, the
+  /// first one) in `status`; true when `sample` was one of them.
+  bool settle_non_step(const ImuSample& sample, double dt, StepStatus& status);
+  /// A gap: the linear model between the endpoints, integrated in sub-steps of about one nominal period.
+  void bridge_gap(const Endpoints& e, double dt);
+  /// The model over one regular step: linear between the endpoints, quadratic through sample k−2
+  /// when it is kept.
+  [[nodiscard]] Polynomial step_model(const Endpoints& e, const ImuSample& start, double dt) const;
 
   StrapdownConfig config_;
   InsState state_;

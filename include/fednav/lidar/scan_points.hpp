@@ -4,6 +4,7 @@
 /// with their time offsets, and voxel subsampling that keeps one original point per voxel (the
 /// first met; KISS-ICP's choice: no averaging across surfaces, and cheap).
 
+#include <fednav/cloud/voxel_grid.hpp>
 #include <fednav/core/sensor_data.hpp>
 
 #include <Eigen/Core>
@@ -22,9 +23,8 @@ struct TimedPoints {
 /// Throws fednav::Error when min_range > max_range.
 [[nodiscard]] TimedPoints scan_points(const LidarScan& scan, double min_range, double max_range);
 
-/// The first point of every occupied voxel of edge `voxel_size` (m), in input order.
-/// Throws fednav::Error when voxel_size is not a positive finite number.
-[[nodiscard]] std::vector<Eigen::Vector3d> voxel_subsample(const std::vector<Eigen::Vector3d>& points,
-                                                           double voxel_size);
+/// The first point of every occupied voxel (cloud/voxel_grid.hpp), the subsampling the odometry
+/// applies to its point sets.
+using cloud::voxel_subsample;
 
 }  // namespace fednav::lidar

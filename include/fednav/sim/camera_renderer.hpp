@@ -55,8 +55,24 @@ class CameraRenderer {
   [[nodiscard]] std::size_t rays_cast() const { return rays_; }
 
  private:
+  /// The camera pose of each image row (one pose for a global shutter), in the world frame.
+  struct RowPose {
+    Eigen::Matrix3d R;
+    Eigen::Vector3d o;
+  };
   void render_radiance(Time t, const std::function<SE3(Time)>& T_world_camera, std::vector<float>& radiance);
   [[nodiscard]] float shade(int face, const Eigen::Vector3d& p, double distance, const Eigen::Vector3d& dir) const;
+  /// The pose of row v (the last one for rows beyond the list).
+  [[nodiscard]] static const RowPose& row_pose(const std::vector<RowPose>& rows, int v);
+  /// The world ray through grid point (u, v).
+  [[nodiscard]] Eigen::Vector3d world_ray(const std::vector<RowPose>& rows, int u, int v) const;
+  /// The face seen through grid point (u, v), cast on demand into face_cache_ (−1: nothing).
+  int face_at(const std::vector<RowPose>& rows, int u, int v);
+  /// Radiance of pixel (u, v), known to see `face`, from the intersection with its plane.
+  void fill_pixel(const std::vector<RowPose>& rows, int u, int v, int face, std::vector<float>& radiance) const;
+  /// Quadtree over a block: a block whose four corners see one face is filled from that face's
+  /// plane; otherwise it is split, down to single pixels (whose own ray was cast).
+  void render_block(const std::vector<RowPose>& rows, int u0, int v0, int size, std::vector<float>& radiance);
 
   const World& world_;
   const RayCaster& caster_;

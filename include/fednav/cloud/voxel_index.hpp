@@ -1,31 +1,18 @@
 #pragma once
-// Open-addressing hash from integer voxel coordinates to a 32-bit slot: the one lookup the local
-// map and the voxel subsampling do per point, kept flat (linear probing, power-of-two capacity)
-// because a node-based map costs a cache miss per lookup.
+/// @file
+/// Open-addressing hash from integer voxel coordinates (cloud::voxel_of) to a 32-bit slot: the one
+/// lookup the voxel filters and the LiDAR odometry's local map do per point, kept flat (linear
+/// probing, power-of-two capacity) because a node-based map costs a cache miss per lookup.
 
 #include <Eigen/Core>
 
-#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
-namespace fednav::lidar::detail {
+namespace fednav::cloud {
 
-/// Integer voxel coordinates.
-struct VoxelKey {
-  std::int32_t x = 0, y = 0, z = 0;
-  friend bool operator==(const VoxelKey&, const VoxelKey&) = default;
-};
-
-/// The voxel of p for voxels of edge 1 / inv_size (floor per axis). The caller keeps p within
-/// ±2·10⁹ voxels (points are range-filtered before they get here).
-[[nodiscard]] inline VoxelKey voxel_key(const Eigen::Vector3d& p, double inv_size) {
-  return {static_cast<std::int32_t>(std::floor(p.x() * inv_size)),
-          static_cast<std::int32_t>(std::floor(p.y() * inv_size)),
-          static_cast<std::int32_t>(std::floor(p.z() * inv_size))};
-}
-
+/// Slots of the occupied voxels, in the order the caller numbers them.
 class VoxelIndex {
  public:
   static constexpr std::uint32_t kNone = 0xffffffffu;
@@ -45,7 +32,7 @@ class VoxelIndex {
   [[nodiscard]] std::size_t size() const { return size_; }
 
   /// The value stored for `key`, or kNone.
-  [[nodiscard]] std::uint32_t find(const VoxelKey& key) const {
+  [[nodiscard]] std::uint32_t find(const Eigen::Vector3i& key) const {
     if (size_ == 0) return kNone;
     for (std::size_t i = slot(key);; i = (i + 1) & mask_) {
       if (values_[i] == kNone) return kNone;
@@ -54,7 +41,7 @@ class VoxelIndex {
   }
 
   /// Stores `value` for `key` unless the key is present; returns the stored value either way.
-  std::uint32_t insert(const VoxelKey& key, std::uint32_t value) {
+  std::uint32_t insert(const Eigen::Vector3i& key, std::uint32_t value) {
     if (2 * (size_ + 1) > keys_.size()) rehash(keys_.empty() ? 16 : 2 * keys_.size());
     for (std::size_t i = slot(key);; i = (i + 1) & mask_) {
       if (values_[i] == kNone) {
@@ -68,15 +55,15 @@ class VoxelIndex {
   }
 
  private:
-  [[nodiscard]] std::size_t slot(const VoxelKey& k) const {
+  [[nodiscard]] std::size_t slot(const Eigen::Vector3i& k) const {
     // Spatial hash of Teschner et al. 2003, spread by a Fibonacci multiplication.
-    const std::uint64_t h = (static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.x)) * 73856093u) ^
-                            (static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.y)) * 19349669u) ^
-                            (static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.z)) * 83492791u);
+    const std::uint64_t h = (static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.x())) * 73856093u) ^
+                            (static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.y())) * 19349669u) ^
+                            (static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.z())) * 83492791u);
     return static_cast<std::size_t>((h * 0x9E3779B97F4A7C15ull) >> 20) & mask_;
   }
   void rehash(std::size_t capacity) {
-    std::vector<VoxelKey> old_keys(capacity);
+    std::vector<Eigen::Vector3i> old_keys(capacity);
     std::vector<std::uint32_t> old_values(capacity, kNone);
     old_keys.swap(keys_);
     old_values.swap(values_);
@@ -87,10 +74,10 @@ class VoxelIndex {
     }
   }
 
-  std::vector<VoxelKey> keys_;
+  std::vector<Eigen::Vector3i> keys_;
   std::vector<std::uint32_t> values_;
   std::size_t mask_ = 0;
   std::size_t size_ = 0;
 };
 
-}  // namespace fednav::lidar::detail
+}  // namespace fednav::cloud
