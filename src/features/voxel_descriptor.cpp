@@ -88,6 +88,66 @@ struct Sample {
   std::uint32_t voxel;
 };
 
+// The region around keypoint kp: the occupied cells of g whose centroids lie within `radius`
+// (the sphere inscribed in the 8x8x8-cell cube: rotation-invariant support), and the frame's z
+// axis, the least-spread PCA axis of the region turned towards the viewpoint (no value when the
+// region is too small). Only z is used: an in-plane axis (largest PCA axis) flips on
+// near-isotropic regions, and the FPFH angles are invariant to rotations about z anyway.
+std::optional<Eigen::Vector3d> region_samples(const SparseVoxels& g, const std::vector<Moment>& moments,
+                                              const Eigen::Vector3d& kp, double cell, double radius,
+                                              const Eigen::Vector3d& viewpoint, std::vector<Sample>& samples) {
+  const int reach = static_cast<int>(std::ceil(region_half_cells)) + 1;
+  const Eigen::Vector3i c = ((kp - g.origin) / cell).array().floor().cast<int>();
+  samples.clear();
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  double weight_sum = 0.0;
+  g.for_each_in_box(c - Eigen::Vector3i::Constant(reach), c + Eigen::Vector3i::Constant(reach), [&](std::uint32_t v) {
+    const Eigen::Vector3d centroid = moments[v].segment<3>(1) / moments[v][0] + g.origin;
+    const Eigen::Vector3d d = centroid - kp;
+    const double r = d.norm();
+    if (r >= radius) return;
+    samples.push_back({d, v});
+    const double w = radius - r;  // nearer samples weigh more in the frame (as in SHOT)
+    scatter.noalias() += w * d * d.transpose();
+    weight_sum += w;
+  });
+  if (samples.size() < 3 || !(weight_sum > 0.0)) return std::nullopt;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(scatter / weight_sum);
+  Eigen::Vector3d z = es.eigenvectors().col(0).normalized();
+  if (!z.allFinite()) return std::nullopt;
+  if (z.dot(viewpoint - kp) < 0.0) z = -z;
+  return z;
+}
+
+// The descriptor histograms of one keypoint into `row`: per sample, the FPFH angles (α, φ, θ) of
+// its cell's normal in the Darboux frame at the keypoint (u = z), soft-binned into its sub-region.
+void fill_histograms(const std::vector<Sample>& samples, const Eigen::Vector3d& z, double radius, int bins,
+                     VoxelNormals& normal_of, float* row) {
+  const Eigen::Vector3d& u = z;
+  for (const Sample& s : samples) {
+    const double r = s.d.norm();
+    if (r < 1e-9) continue;
+    const std::optional<Eigen::Vector3d>& n_opt = normal_of(s.voxel);
+    if (!n_opt) continue;
+    Eigen::Vector3d n = *n_opt;
+    if (n.dot(u) < 0.0) n = -n;  // normal signs are arbitrary in a voxel: fold them onto u
+    const Eigen::Vector3d dc = s.d.cross(u);
+    if (dc.norm() < 1e-9 * r) continue;
+    const Eigen::Vector3d v = dc.normalized();
+    const Eigen::Vector3d w = u.cross(v);
+    const double alpha = v.dot(n);
+    const double phi = u.dot(s.d) / r;
+    const double theta = std::atan2(w.dot(n), u.dot(n));
+    // Sub-region: the half-space above or below the frame's x-y plane, times four radial shells.
+    const int region = std::min(static_cast<int>(4.0 * r / radius), 3) + (s.d.dot(z) >= 0.0 ? 4 : 0);
+    float* h = row + region * 3 * bins;
+    add_soft(h, bins, alpha, -1.0, 1.0, 1.0);
+    add_soft(h + bins, bins, phi, -1.0, 1.0, 1.0);
+    add_soft(h + 2 * bins, bins, theta, -std::numbers::pi / 2, std::numbers::pi / 2, 1.0);
+  }
+}
+
 }  // namespace
 
 Descriptors describe_keypoints(const cloud::PointCloud& cloud, const SparseVoxels& detection_grid,
@@ -105,60 +165,13 @@ Descriptors describe_keypoints(const cloud::PointCloud& cloud, const SparseVoxel
   const bool reuse = !own && grid_neighbours != nullptr;
   const std::vector<std::int32_t> own_neighbours = reuse ? std::vector<std::int32_t>{} : neighbours27(g);
   VoxelNormals normal_of(moments, reuse ? *grid_neighbours : own_neighbours);
-
-  // The region: the sphere inscribed in the 8x8x8-cell cube (rotation-invariant support).
   const double radius = region_half_cells * cell;
-  const int reach = static_cast<int>(std::ceil(region_half_cells)) + 1;
   std::vector<Sample> samples;
   for (std::size_t i = 0; i < keypoints.size(); ++i) {
-    const Eigen::Vector3d& kp = keypoints[i];
-    const Eigen::Vector3i c = ((kp - g.origin) / cell).array().floor().cast<int>();
-    samples.clear();
-    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-    double weight_sum = 0.0;
-    g.for_each_in_box(c - Eigen::Vector3i::Constant(reach), c + Eigen::Vector3i::Constant(reach), [&](std::uint32_t v) {
-      const Eigen::Vector3d centroid = moments[v].segment<3>(1) / moments[v][0] + g.origin;
-      const Eigen::Vector3d d = centroid - kp;
-      const double r = d.norm();
-      if (r >= radius) return;
-      samples.push_back({d, v});
-      const double w = radius - r;  // nearer samples weigh more in the frame (as in SHOT)
-      scatter.noalias() += w * d * d.transpose();
-      weight_sum += w;
-    });
-    if (samples.size() < 3 || !(weight_sum > 0.0)) continue;
-    // The frame's z axis: the least-spread PCA axis of the region, turned towards the viewpoint.
-    // Only z is used: an in-plane axis (largest PCA axis) flips on near-isotropic regions, and
-    // the FPFH angles are invariant to rotations about z anyway.
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-    es.computeDirect(scatter / weight_sum);
-    Eigen::Vector3d z = es.eigenvectors().col(0).normalized();
-    if (!z.allFinite()) continue;
-    if (z.dot(config.viewpoint - kp) < 0.0) z = -z;
-
-    float* row = out.row(static_cast<Eigen::Index>(i)).data();
-    const Eigen::Vector3d& u = z;  // Darboux frame at the keypoint (FPFH), u = the frame normal
-    for (const Sample& s : samples) {
-      const double r = s.d.norm();
-      if (r < 1e-9) continue;
-      const std::optional<Eigen::Vector3d>& n_opt = normal_of(s.voxel);
-      if (!n_opt) continue;
-      Eigen::Vector3d n = *n_opt;
-      if (n.dot(u) < 0.0) n = -n;  // normal signs are arbitrary in a voxel: fold them onto u
-      const Eigen::Vector3d dc = s.d.cross(u);
-      if (dc.norm() < 1e-9 * r) continue;
-      const Eigen::Vector3d v = dc.normalized();
-      const Eigen::Vector3d w = u.cross(v);
-      const double alpha = v.dot(n);
-      const double phi = u.dot(s.d) / r;
-      const double theta = std::atan2(w.dot(n), u.dot(n));
-      // Sub-region: the half-space above or below the frame's x-y plane, times four radial shells.
-      const int region = std::min(static_cast<int>(4.0 * r / radius), 3) + (s.d.dot(z) >= 0.0 ? 4 : 0);
-      float* h = row + region * 3 * bins;
-      add_soft(h, bins, alpha, -1.0, 1.0, 1.0);
-      add_soft(h + bins, bins, phi, -1.0, 1.0, 1.0);
-      add_soft(h + 2 * bins, bins, theta, -std::numbers::pi / 2, std::numbers::pi / 2, 1.0);
-    }
+    const std::optional<Eigen::Vector3d> z =
+        region_samples(g, moments, keypoints[i], cell, radius, config.viewpoint, samples);
+    if (!z) continue;
+    fill_histograms(samples, *z, radius, bins, normal_of, out.row(static_cast<Eigen::Index>(i)).data());
     const float norm = out.row(static_cast<Eigen::Index>(i)).norm();
     if (norm > 0.f) out.row(static_cast<Eigen::Index>(i)) /= norm;
   }

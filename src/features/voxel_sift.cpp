@@ -152,6 +152,77 @@ constexpr std::array<Lanes, 16> make_compact_lanes() {
 constexpr std::array<Lanes, 16> compact_lanes = make_compact_lanes();
 #endif
 
+/// The occupied voxels around one block as kernel sources: centroids and masses in structure of
+/// arrays, sorted into shells of one voxel's width by their distance to the block's centre
+/// (shell_end[s]: the sources in shells below s).
+struct BlockSources {
+  std::vector<std::uint32_t> box, shell, shell_end, fill;
+  std::vector<float> sx, sy, sz, sw;
+};
+
+void gather_block_sources(const SparseVoxels& g, const std::vector<Eigen::Vector3f>& c, const std::vector<float>& mass,
+                          std::size_t b, int reach, int shells, const Eigen::Vector3f& centre, BlockSources& s) {
+  const Eigen::Vector3i lo = g.block_coords[b] * detail::block_size - Eigen::Vector3i::Constant(reach);
+  const Eigen::Vector3i hi = lo + Eigen::Vector3i::Constant(detail::block_size - 1 + 2 * reach);
+  s.box.clear();
+  g.for_each_in_box(lo, hi, [&](std::uint32_t v) { s.box.push_back(v); });
+  const std::size_t n = s.box.size();
+  // Counting sort of the sources by shell.
+  s.shell_end.assign(static_cast<std::size_t>(shells) + 1, 0u);
+  s.shell.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    s.shell[i] = static_cast<std::uint32_t>(std::min((c[s.box[i]] - centre).norm(), static_cast<float>(shells - 1)));
+    ++s.shell_end[s.shell[i] + 1];
+  }
+  for (std::size_t k = 1; k < s.shell_end.size(); ++k) s.shell_end[k] += s.shell_end[k - 1];
+  s.fill.assign(s.shell_end.begin(), s.shell_end.end() - 1);
+  s.sx.resize(n);
+  s.sy.resize(n);
+  s.sz.resize(n);
+  s.sw.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t j = s.fill[s.shell[i]]++;
+    const std::uint32_t u = s.box[i];
+    s.sx[j] = c[u].x();
+    s.sy[j] = c[u].y();
+    s.sz[j] = c[u].z();
+    s.sw[j] = mass[u];
+  }
+}
+
+/// Squared distances r2[i] from a = (ax, ay, az) to the first `reachable` sources, and the
+/// indices of those within max_r2 compacted into `inside_index` (branch-free, fused); returns
+/// their count. Four at a time where SSE2 is there (the scalar compaction's one store and carried
+/// add per source costs a third of the scale space's time). The scalar loop's arithmetic, in its
+/// order: same results. `inside_index` holds 3 entries more than `reachable`.
+std::size_t sources_within(const BlockSources& s, std::size_t reachable, float ax, float ay, float az, float max_r2,
+                           std::vector<float>& r2, std::vector<std::uint32_t>& inside_index) {
+  std::size_t inside = 0;
+  std::size_t i = 0;
+#if defined(__SSE2__)
+  const __m128 vx = _mm_set1_ps(ax), vy = _mm_set1_ps(ay), vz = _mm_set1_ps(az), vmax = _mm_set1_ps(max_r2);
+  for (; i + 4 <= reachable; i += 4) {
+    const __m128 dx = _mm_sub_ps(_mm_loadu_ps(&s.sx[i]), vx);
+    const __m128 dy = _mm_sub_ps(_mm_loadu_ps(&s.sy[i]), vy);
+    const __m128 dz = _mm_sub_ps(_mm_loadu_ps(&s.sz[i]), vz);
+    const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+    _mm_storeu_ps(&r2[i], d2);
+    const int mask = _mm_movemask_ps(_mm_cmple_ps(d2, vmax));
+    const __m128i picked = _mm_add_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(compact_lanes[mask].data())),
+                                         _mm_set1_epi32(static_cast<int>(i)));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(&inside_index[inside]), picked);
+    inside += static_cast<std::size_t>(compact_lanes[mask].count);
+  }
+#endif
+  for (; i < reachable; ++i) {
+    const float dx = s.sx[i] - ax, dy = s.sy[i] - ay, dz = s.sz[i] - az;
+    r2[i] = dx * dx + dy * dy + dz * dz;
+    inside_index[inside] = static_cast<std::uint32_t>(i);
+    inside += r2[i] <= max_r2 ? 1 : 0;
+  }
+  return inside;
+}
+
 /// Eq. 5: M_k = M ⊗ G_k at every occupied voxel (M: the voxel masses above, each at its voxel's
 /// centroid). Blockwise: each 8x8x8 block gathers the occupied voxels within the kernel radius once
 /// (structure of arrays, so the distance pass vectorises), sorted into shells by their distance to
@@ -169,77 +240,28 @@ std::vector<float> scale_space(const SparseVoxels& g, const std::vector<Eigen::V
   // Shells of one voxel's width around the block centre, out to the box's corners.
   const int shells = static_cast<int>(std::ceil(std::sqrt(3.0) * (0.5 * detail::block_size + reach))) + 1;
   std::vector<float> m(g.size() * static_cast<std::size_t>(K), 0.f);
-  std::vector<std::uint32_t> box, shell, shell_end(static_cast<std::size_t>(shells) + 1), fill, inside_index;
-  std::vector<float> sx, sy, sz, sw, r2;
+  BlockSources sources;
+  std::vector<std::uint32_t> inside_index;
+  std::vector<float> r2;
   for (std::size_t b = 0; b < g.block_coords.size(); ++b) {
-    const Eigen::Vector3i lo = g.block_coords[b] * detail::block_size - Eigen::Vector3i::Constant(reach);
-    const Eigen::Vector3i hi = lo + Eigen::Vector3i::Constant(detail::block_size - 1 + 2 * reach);
     const Eigen::Vector3f centre =
         (g.block_coords[b] * detail::block_size).cast<float>() + Eigen::Vector3f::Constant(0.5f * detail::block_size);
-    box.clear();
-    g.for_each_in_box(lo, hi, [&](std::uint32_t v) { box.push_back(v); });
-    const std::size_t n = box.size();
-    // Counting sort of the sources by shell.
-    std::fill(shell_end.begin(), shell_end.end(), 0u);
-    shell.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      shell[i] = static_cast<std::uint32_t>(std::min((c[box[i]] - centre).norm(), static_cast<float>(shells - 1)));
-      ++shell_end[shell[i] + 1];
-    }
-    for (std::size_t s = 1; s < shell_end.size(); ++s) shell_end[s] += shell_end[s - 1];
-    fill.assign(shell_end.begin(), shell_end.end() - 1);
-    sx.resize(n);
-    sy.resize(n);
-    sz.resize(n);
-    sw.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t j = fill[shell[i]]++;
-      const std::uint32_t u = box[i];
-      sx[j] = c[u].x();
-      sy[j] = c[u].y();
-      sz[j] = c[u].z();
-      sw[j] = mass[u];
-    }
+    gather_block_sources(g, c, mass, b, reach, shells, centre, sources);
+    const std::size_t n = sources.box.size();
     r2.resize(n);
     inside_index.resize(n + 4);  // the 4-wide compaction stores up to 3 lanes past the count
     for (std::uint32_t k = g.block_begin[b]; k < g.block_begin[b + 1]; ++k) {
       const std::uint32_t v = g.block_voxels[k];
-      const float ax = c[v].x(), ay = c[v].y(), az = c[v].z();
       // Sources in shells beyond radius + |voxel − centre| cannot lie within the radius.
       const auto last_shell = std::min(static_cast<int>(radius + (c[v] - centre).norm()) + 1, shells);
-      const std::size_t reachable = shell_end[static_cast<std::size_t>(last_shell)];
-      // Distances and the branch-free compaction of the sources within the radius, fused; four at
-      // a time where SSE2 is there (the scalar compaction's one store and carried add per source
-      // costs a third of the scale space's time). The scalar loop's arithmetic, in its order: same results.
-      std::size_t inside = 0;
-      std::size_t i = 0;
-#if defined(__SSE2__)
-      const __m128 vx = _mm_set1_ps(ax), vy = _mm_set1_ps(ay), vz = _mm_set1_ps(az), vmax = _mm_set1_ps(max_r2);
-      for (; i + 4 <= reachable; i += 4) {
-        const __m128 dx = _mm_sub_ps(_mm_loadu_ps(&sx[i]), vx);
-        const __m128 dy = _mm_sub_ps(_mm_loadu_ps(&sy[i]), vy);
-        const __m128 dz = _mm_sub_ps(_mm_loadu_ps(&sz[i]), vz);
-        const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
-        _mm_storeu_ps(&r2[i], d2);
-        const int mask = _mm_movemask_ps(_mm_cmple_ps(d2, vmax));
-        const __m128i picked =
-            _mm_add_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(compact_lanes[mask].data())),
-                          _mm_set1_epi32(static_cast<int>(i)));
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(&inside_index[inside]), picked);
-        inside += static_cast<std::size_t>(compact_lanes[mask].count);
-      }
-#endif
-      for (; i < reachable; ++i) {
-        const float dx = sx[i] - ax, dy = sy[i] - ay, dz = sz[i] - az;
-        r2[i] = dx * dx + dy * dy + dz * dz;
-        inside_index[inside] = static_cast<std::uint32_t>(i);
-        inside += r2[i] <= max_r2 ? 1 : 0;
-      }
+      const std::size_t reachable = sources.shell_end[static_cast<std::size_t>(last_shell)];
+      const std::size_t inside =
+          sources_within(sources, reachable, c[v].x(), c[v].y(), c[v].z(), max_r2, r2, inside_index);
       float row[stride] = {};  // fixed size: the compiler keeps it in registers
       for (std::size_t q = 0; q < inside; ++q) {
         const std::uint32_t i = inside_index[q];
         const float* w = &t.table[static_cast<std::size_t>(r2[i] * table_steps + 0.5f) * stride];
-        const float a = sw[i];
+        const float a = sources.sw[i];
         for (int l = 0; l < stride; ++l) row[l] += a * w[l];
       }
       std::copy(row, row + K, m.begin() + static_cast<std::ptrdiff_t>(v * static_cast<std::size_t>(K)));

@@ -237,6 +237,172 @@ Accumulator accumulate_all(const std::vector<Eigen::Vector3d>& source, const Icp
   return acc;
 }
 
+// The state of the ICP loop: the estimate, the correspondence distance and the search phase.
+struct IcpLoop {
+  SE3 T;
+  double distance = 0.0;
+  bool coarse = false;           // every coarse_stride-th source point only
+  bool local = false;            // the first iteration, and every confirmation, searches exactly
+  bool confirming = false;       // an exact search checking a convergence found on local partners
+  int failed_confirmations = 0;  // after two, the local search stays off (it is missing partners)
+  bool converged = false;
+};
+
+// What a Gauss–Newton step δ says about convergence: whether it is small (within the noise floor
+// or the epsilons), and whether the next iteration is likely the last.
+struct StepVerdict {
+  bool small = false;
+  bool nearly_done = false;
+};
+
+StepVerdict judge_step(const Vector6d& delta, const Accumulator& last, const IcpConfig& config) {
+  // The noise floor: δᵀHδ is twice the cost decrease the step predicts; below σ² (the variance of
+  // one residual) the step lies inside the estimate's own uncertainty ellipsoid (covariance
+  // σ² H⁻¹), and further steps change the estimate by less than its noise.
+  const double residuals = static_cast<double>(last.count) * (config.method == IcpMethod::point_to_plane ? 1.0 : 3.0);
+  const double variance = last.squared_residual / std::max(1.0, residuals - 6.0);
+  const double step_noise = delta.dot(last.H * delta);  // δᵀHδ
+  const bool within_noise = config.noise_floor_step > 0.0 && step_noise < config.noise_floor_step * variance;
+  StepVerdict v;
+  // A step within a few noise levels makes the next iteration likely the last; a last iteration on
+  // local partners would need an exact confirmation after it, so search exactly right away.
+  v.nearly_done = config.noise_floor_step > 0.0 && step_noise < 10.0 * config.noise_floor_step * variance;
+  v.small = within_noise ||
+            (delta.head<3>().norm() < config.translation_epsilon && delta.tail<3>().norm() < config.rotation_epsilon);
+  return v;
+}
+
+// Moves the loop to its next phase after a step (`converging`: small, at a settled distance);
+// false when ICP has converged. `allow_local`: the step was small enough for a local search.
+bool next_phase(IcpLoop& s, bool converging, double next_distance, bool allow_local) {
+  if (converging) {
+    if (s.coarse) {
+      // The subset has converged: continue on every point, exact neighbours for all (the others
+      // have no partner yet; a neighbour's partner would be a poor start for a local search:
+      // consecutive points of a scan need not be neighbours); the full cloud's own
+      // tests decide convergence.
+      s.coarse = false;
+      s.local = false;
+      s.confirming = false;
+      s.distance = next_distance;
+      return true;
+    }
+    if (!s.local) {
+      s.converged = true;
+      return false;
+    }
+    s.local = false;  // confirm with exact nearest neighbours at the new estimate
+    s.confirming = true;
+    s.distance = next_distance;
+    return true;
+  }
+  if (s.confirming) ++s.failed_confirmations;
+  s.confirming = false;
+  s.distance = next_distance;
+  s.local = allow_local && s.failed_confirmations < 2;
+  return true;
+}
+
+// The result's fit and information from the last iteration's pairs (its degeneracy from
+// `H_degeneracy`), and its failure when ICP did not converge, paired too few points, or (when
+// configured) is degenerate.
+void judge_result(const Accumulator& last, const Matrix6d& H_degeneracy, std::size_t source_size, double final_distance,
+                  bool converged, const IcpConfig& config, RegistrationResult& result) {
+  result.num_inliers = last.count;
+  result.fitness = static_cast<double>(last.count) / static_cast<double>(source_size);
+  result.rmse = std::sqrt(last.squared_distance / static_cast<double>(last.count));
+  result.information = last.H;
+  result.degeneracy = analyse_degeneracy(H_degeneracy, last.count);
+  if (!converged) {
+    result.failure = Failure::not_converged;
+    result.failure_reason =
+        "not_converged: update still above epsilon after " + std::to_string(config.max_iterations) + " iterations";
+    return;
+  }
+  if (result.fitness < config.min_fitness) {
+    result.failure = Failure::no_overlap;
+    result.failure_reason = "no_overlap: only " + std::to_string(last.count) + " of " + std::to_string(source_size) +
+                            " source points paired (fitness " + std::to_string(result.fitness) + " < " +
+                            std::to_string(config.min_fitness) + ")";
+    return;
+  }
+  // A wrong basin (a road or corridor matched a few metres off) still pairs most points within the
+  // wide distance it never shrank from; few lie within the final distance.
+  const double close_fitness = static_cast<double>(last.close_count) / static_cast<double>(source_size);
+  if (close_fitness < config.min_close_fitness) {
+    result.failure = Failure::no_overlap;
+    result.failure_reason = "no_overlap: converged, but only " + std::to_string(last.close_count) + " of " +
+                            std::to_string(source_size) + " source points lie within " +
+                            std::to_string(final_distance) + " m of the target (fraction " +
+                            std::to_string(close_fitness) + " < " + std::to_string(config.min_close_fitness) +
+                            "): a wrong basin or too little overlap";
+    return;
+  }
+  if (config.fail_on_degenerate) {
+    const std::string reason = degeneracy_reason(result.degeneracy, config.degeneracy);
+    if (!reason.empty()) {
+      result.failure = Failure::degenerate;
+      result.failure_reason = reason;
+      return;
+    }
+  }
+  result.converged = true;
+}
+
+// Gauss–Newton iterations from s.T until ICP converges or max_iterations; `last` holds the last
+// iteration's pairs. False, with the failure in `result`, when the pairs run out or the normal
+// equations cannot be solved.
+bool iterate(const std::vector<Eigen::Vector3d>& source, const IcpTarget& target, const IcpConfig& config,
+             double final_distance, IcpLoop& s, Accumulator& last, Timers& timers, RegistrationResult& result) {
+  std::vector<std::size_t> partner(source.size(), kNone);
+  // Squared pair distances of the last iteration (infinite: no pair, or not visited).
+  std::vector<float> pair_d2(source.size(), std::numeric_limits<float>::infinity());
+  double source_radius = 0.0;  // bounds how far a rotation moves a point
+  for (const Eigen::Vector3d& p : source) source_radius = std::max(source_radius, p.norm());
+  // Point-to-point slides slowly along planes: its local and exact partners keep disagreeing.
+  const bool can_search_locally =
+      config.local_search && config.method == IcpMethod::point_to_plane && target.has_neighbor_graph();
+  for (int iteration = 1; iteration <= config.max_iterations; ++iteration) {
+    // The coarse phase gets at most half of the iterations, so that a slow start still ends on the
+    // full cloud (and its fitness and information describe every point).
+    if (s.coarse && 2 * iteration > config.max_iterations) {
+      s.coarse = false;
+      s.local = false;
+    }
+    const std::size_t stride = s.coarse ? static_cast<std::size_t>(config.coarse_stride) : 1;
+    last = accumulate_all(source, target, s.T, s.distance, final_distance, s.local, stride, config, partner, pair_d2,
+                          timers);
+    result.iterations = iteration;
+    if (last.count < config.min_correspondences) {
+      result.failure = Failure::no_overlap;
+      result.failure_reason = "no_overlap: " + std::to_string(last.count) + " of " + std::to_string(source.size()) +
+                              " source points have a target point within " + std::to_string(s.distance) + " m";
+      result.T_target_source = s.T;
+      return false;
+    }
+    // Gauss–Newton step H δ = −b. A tiny Levenberg term keeps unobserved directions (a plane's
+    // in-plane motion) at zero instead of letting them blow up.
+    const double damping = 1e-9 * std::max(1.0, last.H.trace());
+    const Vector6d delta = (last.H + damping * Matrix6d::Identity()).ldlt().solve(-last.b);
+    if (!delta.allFinite()) {
+      result.failure = Failure::degenerate;
+      result.failure_reason = "degenerate: the ICP normal equations could not be solved";
+      result.T_target_source = s.T;
+      return false;
+    }
+    s.T = SE3::exp(delta) * s.T;
+    // The step moved every point by at most ‖δρ‖ + ‖δφ‖ r (r bounds ‖x‖): small → the partners'
+    // graph neighbourhoods hold the new nearest points.
+    const double motion = delta.head<3>().norm() + delta.tail<3>().norm() * (source_radius + s.T.translation().norm());
+    const double next_distance = settle_distance(pair_d2, s.distance, final_distance, config);
+    const bool settled = next_distance <= final_distance || next_distance > 0.99 * s.distance;
+    const StepVerdict v = judge_step(delta, last, config);
+    const bool allow_local = can_search_locally && motion < config.local_search_motion && !v.nearly_done;
+    if (!next_phase(s, settled && v.small, next_distance, allow_local)) break;
+  }
+  return true;
+}
+
 }  // namespace
 
 RegistrationResult icp(const std::vector<Eigen::Vector3d>& source, const IcpTarget& target, const SE3& initial_guess,
@@ -263,139 +429,19 @@ RegistrationResult icp(const std::vector<Eigen::Vector3d>& source, const IcpTarg
   if (config.method == IcpMethod::point_to_plane && !target.has_normals()) {
     throw Error("icp: point-to-plane needs target normals");
   }
-
   const double final_distance = config.final_correspondence_distance > 0.0
                                     ? std::min(config.final_correspondence_distance, config.max_correspondence_distance)
                                     : config.max_correspondence_distance;
-  double distance = config.max_correspondence_distance;
-  SE3 T = initial_guess;
+  IcpLoop s;
+  s.T = initial_guess;
+  s.distance = config.max_correspondence_distance;
+  s.coarse = config.coarse_stride > 1 &&
+             source.size() / static_cast<std::size_t>(config.coarse_stride) >= config.coarse_min_points;
   Accumulator last;
-  std::vector<std::size_t> partner(source.size(), kNone);
-  // Squared pair distances of the last iteration (infinite: no pair, or not visited).
-  std::vector<float> pair_d2(source.size(), std::numeric_limits<float>::infinity());
-  // Coarse phase: every coarse_stride-th source point only, until it converges; then all points.
-  bool coarse = config.coarse_stride > 1 &&
-                source.size() / static_cast<std::size_t>(config.coarse_stride) >= config.coarse_min_points;
-  double source_radius = 0.0;  // bounds how far a rotation moves a point
-  for (const Eigen::Vector3d& p : source) source_radius = std::max(source_radius, p.norm());
-  // Point-to-point slides slowly along planes: its local and exact partners keep disagreeing.
-  const bool can_search_locally =
-      config.local_search && config.method == IcpMethod::point_to_plane && target.has_neighbor_graph();
-  bool local = false;  // the first iteration, and every confirmation, searches exactly
-  bool confirming = false;
-  int failed_confirmations = 0;  // after two, the local search stays off (it is missing partners)
-  bool converged = false;
-  for (int iteration = 1; iteration <= config.max_iterations; ++iteration) {
-    // The coarse phase gets at most half of the iterations, so that a slow start still ends on the
-    // full cloud (and its fitness and information describe every point).
-    if (coarse && 2 * iteration > config.max_iterations) {
-      coarse = false;
-      local = false;
-    }
-    const std::size_t stride = coarse ? static_cast<std::size_t>(config.coarse_stride) : 1;
-    last = accumulate_all(source, target, T, distance, final_distance, local, stride, config, partner, pair_d2, timers);
-    result.iterations = iteration;
-    if (last.count < config.min_correspondences) {
-      result.failure = Failure::no_overlap;
-      result.failure_reason = "no_overlap: " + std::to_string(last.count) + " of " + std::to_string(source.size()) +
-                              " source points have a target point within " + std::to_string(distance) + " m";
-      result.T_target_source = T;
-      return finish(result);
-    }
-    // Gauss–Newton step H δ = −b. A tiny Levenberg term keeps unobserved directions (a plane's
-    // in-plane motion) at zero instead of letting them blow up.
-    const double damping = 1e-9 * std::max(1.0, last.H.trace());
-    const Vector6d delta = (last.H + damping * Matrix6d::Identity()).ldlt().solve(-last.b);
-    if (!delta.allFinite()) {
-      result.failure = Failure::degenerate;
-      result.failure_reason = "degenerate: the ICP normal equations could not be solved";
-      result.T_target_source = T;
-      return finish(result);
-    }
-    T = SE3::exp(delta) * T;
-    // The step moved every point by at most ‖δρ‖ + ‖δφ‖ r (r bounds ‖x‖): small → the partners'
-    // graph neighbourhoods hold the new nearest points.
-    const double motion = delta.head<3>().norm() + delta.tail<3>().norm() * (source_radius + T.translation().norm());
-    const double next_distance = settle_distance(pair_d2, distance, final_distance, config);
-    const bool settled = next_distance <= final_distance || next_distance > 0.99 * distance;
-    // The noise floor: δᵀHδ is twice the cost decrease the step predicts; below σ² (the variance of
-    // one residual) the step lies inside the estimate's own uncertainty ellipsoid (covariance
-    // σ² H⁻¹), and further steps change the estimate by less than its noise.
-    const double residuals = static_cast<double>(last.count) * (config.method == IcpMethod::point_to_plane ? 1.0 : 3.0);
-    const double variance = last.squared_residual / std::max(1.0, residuals - 6.0);
-    const double step_noise = delta.dot(last.H * delta);  // δᵀHδ
-    const bool within_noise = config.noise_floor_step > 0.0 && step_noise < config.noise_floor_step * variance;
-    // A step within a few noise levels makes the next iteration likely the last; a last iteration on
-    // local partners would need an exact confirmation after it, so search exactly right away.
-    const bool nearly_done = config.noise_floor_step > 0.0 && step_noise < 10.0 * config.noise_floor_step * variance;
-    if (settled && (within_noise || (delta.head<3>().norm() < config.translation_epsilon &&
-                                     delta.tail<3>().norm() < config.rotation_epsilon))) {
-      if (coarse) {
-        // The subset has converged: continue on every point, exact neighbours for all (the others
-        // have no partner yet; a neighbour's partner would be a poor start for a local search:
-        // consecutive points of a scan need not be neighbours); the full cloud's own
-        // tests decide convergence.
-        coarse = false;
-        local = false;
-        confirming = false;
-        distance = next_distance;
-        continue;
-      }
-      if (!local) {
-        converged = true;
-        break;
-      }
-      local = false;  // confirm with exact nearest neighbours at the new estimate
-      confirming = true;
-      distance = next_distance;
-      continue;
-    }
-    if (confirming) ++failed_confirmations;
-    confirming = false;
-    distance = next_distance;
-    local = can_search_locally && failed_confirmations < 2 && motion < config.local_search_motion && !nearly_done;
-  }
-
-  result.T_target_source = T;
-  result.num_inliers = last.count;
-  result.fitness = static_cast<double>(last.count) / static_cast<double>(source.size());
-  result.rmse = std::sqrt(last.squared_distance / static_cast<double>(last.count));
-  result.information = last.H;
-  result.degeneracy = analyse_degeneracy(target.has_normals() ? last.H_plane : last.H, last.count);
-  if (!converged) {
-    result.failure = Failure::not_converged;
-    result.failure_reason =
-        "not_converged: update still above epsilon after " + std::to_string(config.max_iterations) + " iterations";
-    return finish(result);
-  }
-  if (result.fitness < config.min_fitness) {
-    result.failure = Failure::no_overlap;
-    result.failure_reason = "no_overlap: only " + std::to_string(last.count) + " of " + std::to_string(source.size()) +
-                            " source points paired (fitness " + std::to_string(result.fitness) + " < " +
-                            std::to_string(config.min_fitness) + ")";
-    return finish(result);
-  }
-  // A wrong basin (a road or corridor matched a few metres off) still pairs most points within the
-  // wide distance it never shrank from; few lie within the final distance.
-  const double close_fitness = static_cast<double>(last.close_count) / static_cast<double>(source.size());
-  if (close_fitness < config.min_close_fitness) {
-    result.failure = Failure::no_overlap;
-    result.failure_reason = "no_overlap: converged, but only " + std::to_string(last.close_count) + " of " +
-                            std::to_string(source.size()) + " source points lie within " +
-                            std::to_string(final_distance) + " m of the target (fraction " +
-                            std::to_string(close_fitness) + " < " + std::to_string(config.min_close_fitness) +
-                            "): a wrong basin or too little overlap";
-    return finish(result);
-  }
-  if (config.fail_on_degenerate) {
-    const std::string reason = degeneracy_reason(result.degeneracy, config.degeneracy);
-    if (!reason.empty()) {
-      result.failure = Failure::degenerate;
-      result.failure_reason = reason;
-      return finish(result);
-    }
-  }
-  result.converged = true;
+  if (!iterate(source, target, config, final_distance, s, last, timers, result)) return finish(result);
+  result.T_target_source = s.T;
+  judge_result(last, target.has_normals() ? last.H_plane : last.H, source.size(), final_distance, s.converged, config,
+               result);
   return finish(result);
 }
 

@@ -163,10 +163,9 @@ IcpConfig default_fine_icp_config() {
   return c;
 }
 
-RegistrationResult register_keypoints(const features::Keypoints& source_keypoints,
-                                      const features::Keypoints& target_keypoints,
-                                      const std::vector<Eigen::Vector3d>& source_points, const IcpTarget& target,
-                                      const PipelineConfig& config) {
+namespace {
+
+void check_keypoint_config(const PipelineConfig& config) {
   if (config.min_keypoints < 3) throw Error("register_keypoints: min_keypoints must be >= 3");
   if (config.small_consensus_min_inliers != 0 && config.small_consensus_min_inliers < 3) {
     throw Error("register_keypoints: small_consensus_min_inliers must be 0 or >= 3");
@@ -174,23 +173,17 @@ RegistrationResult register_keypoints(const features::Keypoints& source_keypoint
   if (!(config.small_consensus_min_close_fitness >= 0.0 && config.small_consensus_min_close_fitness <= 1.0)) {
     throw Error("register_keypoints: small_consensus_min_close_fitness must be in [0, 1]");
   }
-  RegistrationResult result;
-  StageTimings timings;
-  if (source_keypoints.size() < config.min_keypoints || target_keypoints.size() < config.min_keypoints) {
-    result.failure = Failure::too_few_keypoints;
-    result.failure_reason = "too_few_keypoints: " + std::to_string(source_keypoints.size()) + " source and " +
-                            std::to_string(target_keypoints.size()) + " target keypoints, at least " +
-                            std::to_string(config.min_keypoints) + " needed in each";
-    return result;
-  }
+}
 
-  // Fig. 2: descriptor matching.
+// Fig. 2: descriptor matching, then RANSAC, which rejects wrong matches and gives the initial
+// transform; with the fallback matching when the first consensus fails.
+RegistrationResult match_and_ransac(const features::Keypoints& source_keypoints,
+                                    const features::Keypoints& target_keypoints, const PipelineConfig& config,
+                                    StageTimings& timings) {
   auto start = Clock::now();
   const std::vector<Correspondence> matches =
       match_descriptors(source_keypoints.descriptors, target_keypoints.descriptors, config.matching);
   timings.matching = seconds_since(start);
-
-  // Fig. 2: RANSAC rejects wrong matches and gives the initial transform.
   start = Clock::now();
   RegistrationResult ransac = ransac_rigid(source_keypoints.points, target_keypoints.points, matches, config.ransac);
   timings.ransac = seconds_since(start);
@@ -208,6 +201,36 @@ RegistrationResult register_keypoints(const features::Keypoints& source_keypoint
       if (retry.converged || retry.num_inliers > ransac.num_inliers) ransac = std::move(retry);
     }
   }
+  return ransac;
+}
+
+// Fig. 2: ICP on the keypoint clouds refines T (kept only if it succeeds).
+SE3 refine_on_keypoints(const features::Keypoints& source_keypoints, const features::Keypoints& target_keypoints,
+                        const SE3& T, const PipelineConfig& config, StageTimings& timings) {
+  const auto start = Clock::now();
+  const IcpTarget keypoint_target(target_keypoints.points);
+  const RegistrationResult refined = icp(source_keypoints.points, keypoint_target, T, config.keypoint_icp);
+  timings.keypoint_icp = seconds_since(start);
+  return refined.converged ? refined.T_target_source : T;
+}
+
+}  // namespace
+
+RegistrationResult register_keypoints(const features::Keypoints& source_keypoints,
+                                      const features::Keypoints& target_keypoints,
+                                      const std::vector<Eigen::Vector3d>& source_points, const IcpTarget& target,
+                                      const PipelineConfig& config) {
+  check_keypoint_config(config);
+  RegistrationResult result;
+  StageTimings timings;
+  if (source_keypoints.size() < config.min_keypoints || target_keypoints.size() < config.min_keypoints) {
+    result.failure = Failure::too_few_keypoints;
+    result.failure_reason = "too_few_keypoints: " + std::to_string(source_keypoints.size()) + " source and " +
+                            std::to_string(target_keypoints.size()) + " target keypoints, at least " +
+                            std::to_string(config.min_keypoints) + " needed in each";
+    return result;
+  }
+  RegistrationResult ransac = match_and_ransac(source_keypoints, target_keypoints, config, timings);
   // Below the consensus minimum, a small consensus is tried but must pass the stricter overlap
   // check of the fine ICP (a wrong motion leaves most of the source far from the target).
   const bool small_consensus = !ransac.converged && ransac.failure == Failure::no_consensus &&
@@ -217,17 +240,7 @@ RegistrationResult register_keypoints(const features::Keypoints& source_keypoint
     ransac.timings = timings;
     return ransac;
   }
-
-  // Fig. 2: ICP on the keypoint clouds refines it (kept only if it succeeds).
-  start = Clock::now();
-  SE3 T = ransac.T_target_source;
-  {
-    const IcpTarget keypoint_target(target_keypoints.points);
-    const RegistrationResult refined = icp(source_keypoints.points, keypoint_target, T, config.keypoint_icp);
-    if (refined.converged) T = refined.T_target_source;
-  }
-  timings.keypoint_icp = seconds_since(start);
-
+  const SE3 T = refine_on_keypoints(source_keypoints, target_keypoints, ransac.T_target_source, config, timings);
   // Fig. 2: transform P to P', ICP on the full clouds.
   IcpConfig fine = config.fine_icp;
   if (small_consensus)

@@ -70,9 +70,10 @@ std::vector<std::size_t> ransac_inliers(const std::vector<Eigen::Vector3d>& src,
   return out;
 }
 
-RegistrationResult ransac_rigid(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& tgt,
-                                const std::vector<Correspondence>& matches, const RansacConfig& config) {
-  check_config(config);
+namespace {
+
+void check_matches(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& tgt,
+                   const std::vector<Correspondence>& matches) {
   for (const Correspondence& m : matches) {
     if (m.source >= src.size() || m.target >= tgt.size()) {
       throw Error("ransac_rigid: match (" + std::to_string(m.source) + ", " + std::to_string(m.target) +
@@ -80,39 +81,46 @@ RegistrationResult ransac_rigid(const std::vector<Eigen::Vector3d>& src, const s
                   " target keypoints");
     }
   }
-  RegistrationResult result;
-  const std::size_t n = matches.size();
-  if (n < 3 || n < config.min_inliers) {
-    result.failure = Failure::too_few_matches;
-    result.failure_reason = "too_few_matches: " + std::to_string(n) + " descriptor matches, RANSAC needs at least " +
-                            std::to_string(std::max<std::size_t>(3, config.min_inliers));
-    return result;
-  }
+}
 
+// Pre-rejection: a rigid motion preserves the three edge lengths of the sample's triangle (each at
+// least min_edge_length, source and target lengths within edge_similarity).
+bool edges_consistent(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& tgt,
+                      const std::vector<Correspondence>& matches, const std::array<std::size_t, 3>& s, double min_edge2,
+                      double similarity2) {
+  for (int a = 0; a < 3; ++a) {
+    const int b = (a + 1) % 3;
+    const double ls = (src[matches[s[a]].source] - src[matches[s[b]].source]).squaredNorm();
+    const double lt = (tgt[matches[s[a]].target] - tgt[matches[s[b]].target]).squaredNorm();
+    if (!(ls >= min_edge2 && std::min(ls, lt) >= similarity2 * std::max(ls, lt))) return false;
+  }
+  return true;
+}
+
+// The best-scoring motion fitted to random 3-match samples, drawn until the adaptive count for
+// the configured confidence (or max_iterations) is reached.
+struct Hypothesis {
+  Score score;
+  SE3 T;
+  int drawn = 0;
+};
+
+Hypothesis best_hypothesis(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& tgt,
+                           const std::vector<Correspondence>& matches, const RansacConfig& config) {
+  const std::size_t n = matches.size();
   std::mt19937_64 rng(config.seed);
   std::uniform_int_distribution<std::size_t> pick(0, n - 1);
   const double min_edge2 = config.min_edge_length * config.min_edge_length;
   const double similarity2 = config.edge_similarity * config.edge_similarity;
-
-  Score best;
-  best.inliers = 0;
-  SE3 best_T;
+  Hypothesis best;
+  best.score.inliers = 0;
   double needed = static_cast<double>(config.max_iterations);
-  int drawn = 0;
   std::vector<Eigen::Vector3d> sample_src(3), sample_tgt(3);
-  while (drawn < config.max_iterations && static_cast<double>(drawn) < needed) {
-    ++drawn;
+  while (best.drawn < config.max_iterations && static_cast<double>(best.drawn) < needed) {
+    ++best.drawn;
     std::array<std::size_t, 3> s{pick(rng), pick(rng), pick(rng)};
     if (s[0] == s[1] || s[0] == s[2] || s[1] == s[2]) continue;
-    // Pre-rejection: a rigid motion preserves the three edge lengths of the triangle.
-    bool consistent = true;
-    for (int a = 0; a < 3 && consistent; ++a) {
-      const int b = (a + 1) % 3;
-      const double ls = (src[matches[s[a]].source] - src[matches[s[b]].source]).squaredNorm();
-      const double lt = (tgt[matches[s[a]].target] - tgt[matches[s[b]].target]).squaredNorm();
-      consistent = ls >= min_edge2 && std::min(ls, lt) >= similarity2 * std::max(ls, lt);
-    }
-    if (!consistent) continue;
+    if (!edges_consistent(src, tgt, matches, s, min_edge2, similarity2)) continue;
     for (int a = 0; a < 3; ++a) {
       sample_src[a] = src[matches[s[a]].source];
       sample_tgt[a] = tgt[matches[s[a]].target];
@@ -120,19 +128,21 @@ RegistrationResult ransac_rigid(const std::vector<Eigen::Vector3d>& src, const s
     const std::optional<SE3> T = fit_rigid(sample_src, sample_tgt);
     if (!T) continue;
     const Score sc = score(src, tgt, matches, *T, config.inlier_threshold);
-    if (sc.better_than(best)) {
-      best = sc;
-      best_T = *T;
+    if (sc.better_than(best.score)) {
+      best.score = sc;
+      best.T = *T;
       needed = std::min(
           needed, adaptive_iterations(static_cast<double>(sc.inliers) / static_cast<double>(n), config.confidence));
     }
   }
-  result.iterations = drawn;
+  return best;
+}
 
-  // Least-squares refit on the inliers, repeated while the inlier set grows (at most a few times).
-  SE3 T = best_T;
-  std::vector<std::size_t> inliers =
-      best.inliers >= 3 ? ransac_inliers(src, tgt, matches, T, config.inlier_threshold) : std::vector<std::size_t>{};
+// Least-squares refit of T on its inliers, repeated while the inlier set grows (at most a few
+// times); `inliers` holds the final set.
+SE3 refit_on_inliers(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& tgt,
+                     const std::vector<Correspondence>& matches, SE3 T, double threshold,
+                     std::vector<std::size_t>& inliers) {
   for (int round = 0; round < 3 && inliers.size() >= 3; ++round) {
     std::vector<Eigen::Vector3d> ps, qs;
     for (std::size_t i : inliers) {
@@ -141,14 +151,36 @@ RegistrationResult ransac_rigid(const std::vector<Eigen::Vector3d>& src, const s
     }
     const std::optional<SE3> refit = fit_rigid(ps, qs);
     if (!refit) break;
-    std::vector<std::size_t> next = ransac_inliers(src, tgt, matches, *refit, config.inlier_threshold);
+    std::vector<std::size_t> next = ransac_inliers(src, tgt, matches, *refit, threshold);
     if (next.size() < inliers.size()) break;
     const bool same = next == inliers;
     T = *refit;
     inliers = std::move(next);
     if (same) break;
   }
+  return T;
+}
 
+}  // namespace
+
+RegistrationResult ransac_rigid(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& tgt,
+                                const std::vector<Correspondence>& matches, const RansacConfig& config) {
+  check_config(config);
+  check_matches(src, tgt, matches);
+  RegistrationResult result;
+  const std::size_t n = matches.size();
+  if (n < 3 || n < config.min_inliers) {
+    result.failure = Failure::too_few_matches;
+    result.failure_reason = "too_few_matches: " + std::to_string(n) + " descriptor matches, RANSAC needs at least " +
+                            std::to_string(std::max<std::size_t>(3, config.min_inliers));
+    return result;
+  }
+  const Hypothesis best = best_hypothesis(src, tgt, matches, config);
+  result.iterations = best.drawn;
+  std::vector<std::size_t> inliers = best.score.inliers >= 3
+                                         ? ransac_inliers(src, tgt, matches, best.T, config.inlier_threshold)
+                                         : std::vector<std::size_t>{};
+  const SE3 T = refit_on_inliers(src, tgt, matches, best.T, config.inlier_threshold, inliers);
   result.T_target_source = T;
   result.num_inliers = inliers.size();
   result.fitness = static_cast<double>(inliers.size()) / static_cast<double>(n);

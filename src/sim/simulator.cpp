@@ -37,38 +37,37 @@ std::size_t samples(double rate, double duration) {
   return duration < 0.0 ? 0 : static_cast<std::size_t>(std::floor(duration * rate + 1e-9)) + 1;
 }
 
-}  // namespace
-
-SimulationResult simulate(const SimulationConfig& config, const std::string& out_dir,
-                          const std::function<void(double)>& progress) {
-  const auto t_start = Clock::now();
-  const World world = load_world(config.world);
-  const auto caster = make_ray_caster(world);
-  const PathSpec path = load_path(config.path);
-  const GroundTruth truth(path.route(), path.motion);
-  check_path_in_world(path, truth, world, *caster);
-  double duration = truth.duration();
-  if (config.duration) {
-    if (!(*config.duration > 0.0)) throw Error(fmt::format("--duration: must be positive, got {}", *config.duration));
-    if (*config.duration > truth.duration() + 1e-9) {
-      throw Error(fmt::format("--duration {:.1f} s: path '{}' lasts only {:.1f} s", *config.duration, path.name,
-                              truth.duration()));
-    }
-    duration = *config.duration;
+// The simulated span: the whole path, or the requested part of it.
+double simulated_duration(const SimulationConfig& config, const PathSpec& path, const GroundTruth& truth) {
+  if (!config.duration) return truth.duration();
+  if (!(*config.duration > 0.0)) throw Error(fmt::format("--duration: must be positive, got {}", *config.duration));
+  if (*config.duration > truth.duration() + 1e-9) {
+    throw Error(fmt::format("--duration {:.1f} s: path '{}' lasts only {:.1f} s", *config.duration, path.name,
+                            truth.duration()));
   }
-  prepare_output(out_dir);
+  return *config.duration;
+}
+
+// The world pose of a sensor mounted at T_body_sensor.
+std::function<SE3(Time)> sensor_pose(const GroundTruth& truth, const SE3& T_body_sensor) {
+  return [&truth, T_body_sensor](Time t) { return truth.at(t).T_world_body * T_body_sensor; };
+}
+
+// Reports the share of the sensor work done: a LiDAR scan counts 1, a camera frame 3.
+struct Progress {
+  const std::function<void(double)>& report;
+  double work = 1.0;
+  double done = 0.0;
+  void step(double amount) {
+    if (report) report((done += amount) / work);
+  }
+};
+
+// IMU, magnetometer and ground truth at the IMU rate; returns the path's trace (every 10th pose)
+// for the preview map.
+std::vector<Eigen::Vector2d> write_inertial(const SimulationConfig& config, const GroundTruth& truth, double duration,
+                                            io::DatasetWriter& writer) {
   const SensorSuite& s = config.sensors;
-  io::DatasetWriter writer(out_dir, describe(s));
-  SimulationResult result;
-  result.out = out_dir;
-  result.duration = duration;
-
-  const auto pose_of = [&](const SE3& T_body_sensor) {
-    return [&truth, T_body_sensor](Time t) { return truth.at(t).T_world_body * T_body_sensor; };
-  };
-
-  // IMU, magnetometer and ground truth at the IMU rate.
-  auto t0 = Clock::now();
   ImuSimulator imu(s.imu, config.seed);
   MagSimulator mag(s.mag, config.seed);
   const std::size_t n_imu = samples(s.imu.rate_hz, duration);
@@ -86,70 +85,109 @@ SimulationResult simulate(const SimulationConfig& config, const std::string& out
       if (!fault_active(config.faults, FaultKind::imu_gap, m.time)) writer.add_magnetometer(m);
     }
   }
-  result.seconds_imu = since(t0);
+  return trace;
+}
 
+// `n` LiDAR scans (those in a dropout are not written); returns the middle one for the preview.
+LidarScan write_lidar(const SimulationConfig& config, const World& world, const RayCaster& caster,
+                      const GroundTruth& truth, std::size_t n, io::DatasetWriter& writer, Progress& progress) {
+  const SensorSuite& s = config.sensors;
+  LidarSimulator lidar(world, caster, s.lidar, s.lidar_model, config.seed);
+  const auto pose = sensor_pose(truth, s.lidar.T_body_sensor);
+  LidarScan preview;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Time t = static_cast<double>(k) / s.lidar.rate_hz;
+    progress.step(1.0);
+    if (fault_active(config.faults, FaultKind::lidar_dropout, t)) continue;
+    LidarScan scan = lidar.scan(t, pose);
+    writer.add_lidar_scan(scan);
+    if (k == n / 2) preview = std::move(scan);
+  }
+  return preview;
+}
+
+// `n` camera frames, black in a blackout and repeated in a freeze; returns the middle one.
+CameraFrame write_camera(const SimulationConfig& config, const World& world, const RayCaster& caster,
+                         const GroundTruth& truth, std::size_t n, io::DatasetWriter& writer, Progress& progress) {
+  const SensorSuite& s = config.sensors;
+  const TextureBank textures(world, config.seed);
+  CameraRenderer renderer(world, caster, textures, s.camera, s.render, config.seed);
+  const auto pose = sensor_pose(truth, s.camera.T_body_sensor);
+  CameraFrame last_good, preview;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Time t = static_cast<double>(k) / s.camera.rate_hz;
+    progress.step(3.0);
+    CameraFrame frame;
+    if (fault_active(config.faults, FaultKind::camera_blackout, t)) {
+      frame = CameraFrame{t, s.camera.width, s.camera.height,
+                          std::vector<std::uint8_t>(static_cast<std::size_t>(s.camera.width) * s.camera.height, 0)};
+    } else if (fault_active(config.faults, FaultKind::camera_freeze, t) && !last_good.pixels.empty()) {
+      frame = last_good;
+      frame.time = t;
+    } else {
+      frame = renderer.render(t, pose);
+      last_good = frame;
+    }
+    writer.add_camera_frame(frame);
+    if (k == n / 2) preview = frame;
+  }
+  return preview;
+}
+
+// OUT/preview/: the map with the path, the middle camera frame and LiDAR scan (bird's eye view).
+void write_previews(const std::string& out_dir, const World& world, const std::vector<Eigen::Vector2d>& trace,
+                    const CameraFrame& frame, const LidarScan& scan) {
+  const fs::path preview = fs::path(out_dir) / "preview";
+  fs::create_directories(preview);
+  io::write_png((preview / "map.png").string(), render_map(world, trace), false);
+  if (!frame.pixels.empty()) {
+    io::write_png((preview / "camera.png").string(), io::Image8{frame.width, frame.height, 1, frame.pixels}, false);
+  }
+  if (!scan.points.empty()) io::write_png((preview / "lidar_bev.png").string(), render_scan_bev(scan), false);
+}
+
+}  // namespace
+
+SimulationResult simulate(const SimulationConfig& config, const std::string& out_dir,
+                          const std::function<void(double)>& progress) {
+  const auto t_start = Clock::now();
+  const World world = load_world(config.world);
+  const auto caster = make_ray_caster(world);
+  const PathSpec path = load_path(config.path);
+  const GroundTruth truth(path.route(), path.motion);
+  check_path_in_world(path, truth, world, *caster);
+  const double duration = simulated_duration(config, path, truth);
+  prepare_output(out_dir);
+  const SensorSuite& s = config.sensors;
+  io::DatasetWriter writer(out_dir, describe(s));
+  SimulationResult result;
+  result.out = out_dir;
+  result.duration = duration;
+  auto t0 = Clock::now();
+  const std::vector<Eigen::Vector2d> trace = write_inertial(config, truth, duration, writer);
+  result.seconds_imu = since(t0);
   const std::size_t n_lidar = s.use_lidar ? samples(s.lidar.rate_hz, duration - 1.0 / s.lidar.rate_hz) : 0;
   const std::size_t n_camera = s.use_camera ? samples(s.camera.rate_hz, duration) : 0;
-  const double work = static_cast<double>(n_lidar) + 3.0 * static_cast<double>(n_camera) + 1.0;
-  double done = 0.0;
+  Progress steps{progress, static_cast<double>(n_lidar) + 3.0 * static_cast<double>(n_camera) + 1.0};
   LidarScan preview_scan;
   if (n_lidar > 0) {
     t0 = Clock::now();
-    LidarSimulator lidar(world, *caster, s.lidar, s.lidar_model, config.seed);
-    const auto pose = pose_of(s.lidar.T_body_sensor);
-    for (std::size_t k = 0; k < n_lidar; ++k) {
-      const Time t = static_cast<double>(k) / s.lidar.rate_hz;
-      if (progress) progress((done += 1.0) / work);
-      if (fault_active(config.faults, FaultKind::lidar_dropout, t)) continue;
-      LidarScan scan = lidar.scan(t, pose);
-      writer.add_lidar_scan(scan);
-      if (k == n_lidar / 2) preview_scan = std::move(scan);
-    }
+    preview_scan = write_lidar(config, world, *caster, truth, n_lidar, writer, steps);
     result.seconds_lidar = since(t0);
   }
   CameraFrame preview_frame;
   if (n_camera > 0) {
     t0 = Clock::now();
-    const TextureBank textures(world, config.seed);
-    CameraRenderer renderer(world, *caster, textures, s.camera, s.render, config.seed);
-    const auto pose = pose_of(s.camera.T_body_sensor);
-    CameraFrame last_good;
-    for (std::size_t k = 0; k < n_camera; ++k) {
-      const Time t = static_cast<double>(k) / s.camera.rate_hz;
-      if (progress) progress((done += 3.0) / work);
-      CameraFrame frame;
-      if (fault_active(config.faults, FaultKind::camera_blackout, t)) {
-        frame = CameraFrame{t, s.camera.width, s.camera.height,
-                            std::vector<std::uint8_t>(static_cast<std::size_t>(s.camera.width) * s.camera.height, 0)};
-      } else if (fault_active(config.faults, FaultKind::camera_freeze, t) && !last_good.pixels.empty()) {
-        frame = last_good;
-        frame.time = t;
-      } else {
-        frame = renderer.render(t, pose);
-        last_good = frame;
-      }
-      writer.add_camera_frame(frame);
-      if (k == n_camera / 2) preview_frame = frame;
-    }
+    preview_frame = write_camera(config, world, *caster, truth, n_camera, writer, steps);
     result.seconds_camera = since(t0);
   }
   writer.finish();
-  if (config.pictures) {
-    const fs::path preview = fs::path(out_dir) / "preview";
-    fs::create_directories(preview);
-    io::write_png((preview / "map.png").string(), render_map(world, trace), false);
-    if (!preview_frame.pixels.empty()) {
-      io::write_png((preview / "camera.png").string(),
-                    io::Image8{preview_frame.width, preview_frame.height, 1, preview_frame.pixels}, false);
-    }
-    if (!preview_scan.points.empty())
-      io::write_png((preview / "lidar_bev.png").string(), render_scan_bev(preview_scan), false);
-  }
+  if (config.pictures) write_previews(out_dir, world, trace, preview_frame, preview_scan);
   result.imu = writer.imu_count();
   result.mag = writer.magnetometer_count();
   result.lidar = writer.lidar_count();
   result.camera = writer.camera_count();
-  result.groundtruth = n_imu;
+  result.groundtruth = samples(s.imu.rate_hz, duration);
   result.seconds_total = since(t_start);
   if (progress) progress(1.0);
   return result;

@@ -113,6 +113,23 @@ void seed_depths(std::vector<KeyframePoint>& points, const PropagatedDepths& car
   }
 }
 
+// Why a tracking result is not accepted, or "" when it is.
+std::string tracking_failure(const detail::TrackResult& r, const DirectTrackingConfig& c) {
+  if (r.points < c.min_points) {
+    return "too few points (" + std::to_string(r.points) + ")";
+  }
+  if (r.inlier_ratio < c.min_inlier_ratio) {
+    return "too many outliers (" + std::to_string(static_cast<int>(100 * r.inlier_ratio)) + " % kept)";
+  }
+  if (std::abs(r.affine.a) > c.max_gain_change) {
+    return "brightness jump (gain " + std::to_string(std::exp(r.affine.a)) + ")";
+  }
+  if (r.rms > c.max_rms) {
+    return "residual too high (" + std::to_string(r.rms) + " grey levels)";
+  }
+  return {};
+}
+
 class DirectOdometry final : public VisualOdometry {
  public:
   DirectOdometry(const PinholeCamera& camera, const DirectConfig& config) : undistorter_(camera), config_(config) {}
@@ -280,21 +297,7 @@ void DirectOdometry::step_tracking(const ImagePyramid& pyramid, const SE3& T_pre
   for (int l = 0; l < levels; ++l) {
     points[static_cast<std::size_t>(l)] = detail::level_points(kf_, l, config_.depth, config_.tracking.min_points * 4);
   }
-  const auto failure = [&](const detail::TrackResult& r) -> std::string {
-    if (r.points < config_.tracking.min_points) {
-      return "too few points (" + std::to_string(r.points) + ")";
-    }
-    if (r.inlier_ratio < config_.tracking.min_inlier_ratio) {
-      return "too many outliers (" + std::to_string(static_cast<int>(100 * r.inlier_ratio)) + " % kept)";
-    }
-    if (std::abs(r.affine.a) > config_.tracking.max_gain_change) {
-      return "brightness jump (gain " + std::to_string(std::exp(r.affine.a)) + ")";
-    }
-    if (r.rms > config_.tracking.max_rms) {
-      return "residual too high (" + std::to_string(r.rms) + " grey levels)";
-    }
-    return {};
-  };
+  const auto failure = [&](const detail::TrackResult& r) { return tracking_failure(r, config_.tracking); };
   const SE3 T_cur_kf_guess = (T_world_prev_ * T_prev_cur_guess).inverse() * kf_.T_world_kf;
   const std::optional<SO3> R_prior = rotation_known ? std::optional<SO3>(T_cur_kf_guess.rotation()) : std::nullopt;
   detail::TrackResult r = detail::track_frame(points, pyramid, T_cur_kf_guess, affine_, config_.tracking, R_prior);

@@ -100,6 +100,89 @@ inline void huber(float r, float k, float& energy, float& weight) {
   }
 }
 
+// Per-point sums over the pattern: M = Σ w g gᵀ (2x2), ma = Σ w g J_a, mb = Σ w g J_b, and the
+// affine block and gradient terms.
+struct PatternSums {
+  float m00 = 0, m01 = 0, m11 = 0, ma0 = 0, ma1 = 0, mb0 = 0, mb1 = 0, haa = 0, hab = 0, hbb = 0;
+  float gr0 = 0, gr1 = 0, ga = 0, gb = 0;
+};
+
+// The pattern residuals of point p projected at (u, v): their energy and counts into `e`, and,
+// when `jacobians`, their weighted sums.
+PatternSums add_pattern(const LevelPoint& p, const PyramidLevel& cur, float u, float v, float ea, float b,
+                        float huber_k, float cutoff, float cutoff_energy, bool jacobians, Evaluation& e) {
+  PatternSums m;
+  for (int k = 0; k < kPatternSize; ++k) {
+    const float pu = u + static_cast<float>(kPattern[k][0]), pv = v + static_cast<float>(kPattern[k][1]);
+    ++e.projected;
+    const IntensityGradient s = cur.sample(pu, pv);
+    const float r = s[0] - (ea * p.reference[k] + b);
+    if (std::abs(r) > cutoff) {
+      e.energy += cutoff_energy;
+      continue;
+    }
+    float rho = 0, w = 0;
+    huber(r, huber_k, rho, w);
+    e.energy += rho;
+    e.kept_sq += r * r;
+    ++e.kept;
+    if (!jacobians) {
+      continue;
+    }
+    const float gx = s[1], gy = s[2], ja = -ea * p.reference[k];
+    m.m00 += w * gx * gx;
+    m.m01 += w * gx * gy;
+    m.m11 += w * gy * gy;
+    m.ma0 += w * gx * ja;
+    m.ma1 += w * gy * ja;
+    m.mb0 -= w * gx;
+    m.mb1 -= w * gy;
+    m.haa += w * ja * ja;
+    m.hab -= w * ja;
+    m.hbb += w;
+    m.gr0 += w * gx * r;
+    m.gr1 += w * gy * r;
+    m.ga += w * ja * r;
+    m.gb -= w * r;
+  }
+  return m;
+}
+
+// A point's share of the normal equations, H += [A M Aᵀ, A ma, A mb; ...], from its pattern sums
+// and A = [du/dξ, dv/dξ] (6x2) at its centre (normalised xs, ys; iz = idepth / z), for the left
+// perturbation exp(ξ)·T, ξ = [ρ; φ]. Only the upper blocks of the affine columns are filled.
+void add_point_equations(const PatternSums& m, float fx, float fy, float xs, float ys, float iz, Evaluation& e) {
+  Eigen::Matrix<double, 6, 2> A;
+  A.col(0) << fx * iz, 0, -fx * xs * iz, -fx * xs * ys, fx * (1 + xs * xs), -fx * ys;
+  A.col(1) << 0, fy * iz, -fy * ys * iz, -fy * (1 + ys * ys), fy * xs * ys, fy * xs;
+  Eigen::Matrix2d M;
+  M << m.m00, m.m01, m.m01, m.m11;
+  e.H.topLeftCorner<6, 6>().noalias() += A * M * A.transpose();
+  e.H.block<6, 1>(0, 6).noalias() += A * Eigen::Vector2d(m.ma0, m.ma1);
+  e.H.block<6, 1>(0, 7).noalias() += A * Eigen::Vector2d(m.mb0, m.mb1);
+  e.H(6, 6) += m.haa;
+  e.H(6, 7) += m.hab;
+  e.H(7, 7) += m.hbb;
+  e.g.head<6>().noalias() += A * Eigen::Vector2d(m.gr0, m.gr1);
+  e.g(6) += m.ga;
+  e.g(7) += m.gb;
+}
+
+// Affine prior towards the keyframe's brightness (a = b = 0): weak, scaled with the residuals;
+// completes the symmetric H when `jacobians`.
+void add_affine_prior(const Affine& affine, const DirectTrackingConfig& config, bool jacobians, Evaluation& e) {
+  const double wa = config.affine_prior * std::max(e.kept, 1) * 1e-2;
+  e.energy += wa * (affine.a * affine.a + 1e-4 * affine.b * affine.b);
+  if (jacobians) {
+    e.H.block<2, 6>(6, 0) = e.H.block<6, 2>(0, 6).transpose();
+    e.H(7, 6) = e.H(6, 7);
+    e.H(6, 6) += wa;
+    e.H(7, 7) += wa * 1e-4;
+    e.g(6) += wa * affine.a;
+    e.g(7) += wa * 1e-4 * affine.b;
+  }
+}
+
 // Energy (and, when asked, the normal equations) of the pattern residuals of all points.
 // The geometric Jacobian d(u,v)/dξ is evaluated once per point at its centre and shared by the
 // pattern (DSO's approximation), so H = A (Σ_p w g_p g_pᵀ) Aᵀ per point.
@@ -124,73 +207,10 @@ Evaluation evaluate(const std::vector<LevelPoint>& points, const PyramidLevel& c
       continue;
     }
     ++e.points;
-    // Per-point sums over the pattern: M = Σ w g gᵀ (2x2), ma = Σ w g J_a, mb = Σ w g J_b, and the
-    // affine block and gradient terms.
-    float m00 = 0, m01 = 0, m11 = 0, ma0 = 0, ma1 = 0, mb0 = 0, mb1 = 0, haa = 0, hab = 0, hbb = 0;
-    float gr0 = 0, gr1 = 0, ga = 0, gb = 0;
-    for (int k = 0; k < kPatternSize; ++k) {
-      const float pu = u + static_cast<float>(kPattern[k][0]), pv = v + static_cast<float>(kPattern[k][1]);
-      ++e.projected;
-      const IntensityGradient s = cur.sample(pu, pv);
-      const float r = s[0] - (ea * p.reference[k] + b);
-      if (std::abs(r) > cutoff) {
-        e.energy += cutoff_energy;
-        continue;
-      }
-      float rho = 0, w = 0;
-      huber(r, huber_k, rho, w);
-      e.energy += rho;
-      e.kept_sq += r * r;
-      ++e.kept;
-      if (!jacobians) {
-        continue;
-      }
-      const float gx = s[1], gy = s[2], ja = -ea * p.reference[k];
-      m00 += w * gx * gx;
-      m01 += w * gx * gy;
-      m11 += w * gy * gy;
-      ma0 += w * gx * ja;
-      ma1 += w * gy * ja;
-      mb0 -= w * gx;
-      mb1 -= w * gy;
-      haa += w * ja * ja;
-      hab -= w * ja;
-      hbb += w;
-      gr0 += w * gx * r;
-      gr1 += w * gy * r;
-      ga += w * ja * r;
-      gb -= w * r;
-    }
-    if (!jacobians) {
-      continue;
-    }
-    // A = [du/dξ, dv/dξ] (6x2), left perturbation exp(ξ)·T, ξ = [ρ; φ].
-    Eigen::Matrix<double, 6, 2> A;
-    A.col(0) << fx * iz, 0, -fx * xs * iz, -fx * xs * ys, fx * (1 + xs * xs), -fx * ys;
-    A.col(1) << 0, fy * iz, -fy * ys * iz, -fy * (1 + ys * ys), fy * xs * ys, fy * xs;
-    Eigen::Matrix2d M;
-    M << m00, m01, m01, m11;
-    e.H.topLeftCorner<6, 6>().noalias() += A * M * A.transpose();
-    e.H.block<6, 1>(0, 6).noalias() += A * Eigen::Vector2d(ma0, ma1);
-    e.H.block<6, 1>(0, 7).noalias() += A * Eigen::Vector2d(mb0, mb1);
-    e.H(6, 6) += haa;
-    e.H(6, 7) += hab;
-    e.H(7, 7) += hbb;
-    e.g.head<6>().noalias() += A * Eigen::Vector2d(gr0, gr1);
-    e.g(6) += ga;
-    e.g(7) += gb;
+    const PatternSums m = add_pattern(p, cur, u, v, ea, b, huber_k, cutoff, cutoff_energy, jacobians, e);
+    if (jacobians) add_point_equations(m, fx, fy, xs, ys, iz, e);
   }
-  // Affine prior towards the keyframe's brightness (a = b = 0): weak, scaled with the residuals.
-  const double wa = config.affine_prior * std::max(e.kept, 1) * 1e-2;
-  e.energy += wa * (affine.a * affine.a + 1e-4 * affine.b * affine.b);
-  if (jacobians) {
-    e.H.block<2, 6>(6, 0) = e.H.block<6, 2>(0, 6).transpose();
-    e.H(7, 6) = e.H(6, 7);
-    e.H(6, 6) += wa;
-    e.H(7, 7) += wa * 1e-4;
-    e.g(6) += wa * affine.a;
-    e.g(7) += wa * 1e-4 * affine.b;
-  }
+  add_affine_prior(affine, config, jacobians, e);
   return e;
 }
 
@@ -202,6 +222,53 @@ void add_rotation_prior(Evaluation& e, const SE3& T, const SO3& R_prior, double 
   e.energy += w * r.squaredNorm();
   e.H.block<3, 3>(3, 3).diagonal().array() += w;
   e.g.segment<3>(3) += w * r;
+}
+
+// Levenberg–Marquardt on one pyramid level (`l` of `levels`) from (T, affine), updated in place;
+// returns the evaluation at the result.
+Evaluation optimise_level(const std::vector<LevelPoint>& pts, const PyramidLevel& level, int l, int levels,
+                          const DirectTrackingConfig& config, const std::optional<SO3>& R_prior, double prior_weight,
+                          SE3& T, Affine& affine) {
+  const int iterations =
+      levels == 1 ? config.iterations_fine
+                  : config.iterations_fine + (config.iterations_coarse - config.iterations_fine) * l / (levels - 1);
+  float cutoff = config.outlier_threshold * (1.0f + 0.5f * static_cast<float>(l));
+  const auto energy = [&](const SE3& pose, const Affine& a) {
+    Evaluation e = evaluate(pts, level, pose, a, config.huber_threshold, cutoff, config, true);
+    if (R_prior) add_rotation_prior(e, pose, *R_prior, prior_weight);
+    return e;
+  };
+  Evaluation current = energy(T, affine);
+  // As DSO: when most residuals are cut off, the cut-off was too tight for this start; widen it.
+  for (int repeat = 0; repeat < 2 && current.projected > 0 && current.kept < current.projected / 2; ++repeat) {
+    cutoff *= 2.0f;
+    current = energy(T, affine);
+  }
+  double lambda = 1e-3;
+  for (int it = 0; it < iterations; ++it) {
+    Matrix8d H = current.H;
+    H.diagonal() *= (1.0 + lambda);
+    H.diagonal().array() += 1e-9;
+    const Vector8d delta = -H.ldlt().solve(current.g);
+    if (!delta.allFinite()) {
+      break;
+    }
+    const SE3 T_new = SE3::exp(delta.head<6>()) * T;
+    const Affine affine_new{affine.a + delta(6), affine.b + delta(7)};
+    Evaluation next = energy(T_new, affine_new);
+    if (next.energy < current.energy) {
+      T = T_new;
+      affine = affine_new;
+      current = std::move(next);
+      lambda = std::max(lambda * 0.5, 1e-6);
+    } else {
+      lambda *= 4.0;
+    }
+    if (delta.head<6>().norm() < 1e-5 || lambda > 1e4) {
+      break;
+    }
+  }
+  return current;
 }
 
 }  // namespace
@@ -217,49 +284,11 @@ TrackResult track_frame(const std::vector<std::vector<LevelPoint>>& points, cons
       config.rotation_prior_sigma > 0.0 ? std::pow(config.photometric_sigma / config.rotation_prior_sigma, 2) : 0.0;
   for (int l = levels - 1; l >= 0; --l) {
     const auto& pts = points[static_cast<std::size_t>(l)];
-    const PyramidLevel& level = cur.levels[static_cast<std::size_t>(l)];
     if (pts.size() < 8) {
       continue;
     }
-    const int iterations =
-        levels == 1 ? config.iterations_fine
-                    : config.iterations_fine + (config.iterations_coarse - config.iterations_fine) * l / (levels - 1);
-    float cutoff = config.outlier_threshold * (1.0f + 0.5f * static_cast<float>(l));
-    const auto energy = [&](const SE3& pose, const Affine& a) {
-      Evaluation e = evaluate(pts, level, pose, a, config.huber_threshold, cutoff, config, true);
-      if (R_cur_kf_prior) add_rotation_prior(e, pose, *R_cur_kf_prior, prior_weight);
-      return e;
-    };
-    Evaluation current = energy(T, affine);
-    // As DSO: when most residuals are cut off, the cut-off was too tight for this start; widen it.
-    for (int repeat = 0; repeat < 2 && current.projected > 0 && current.kept < current.projected / 2; ++repeat) {
-      cutoff *= 2.0f;
-      current = energy(T, affine);
-    }
-    double lambda = 1e-3;
-    for (int it = 0; it < iterations; ++it) {
-      Matrix8d H = current.H;
-      H.diagonal() *= (1.0 + lambda);
-      H.diagonal().array() += 1e-9;
-      const Vector8d delta = -H.ldlt().solve(current.g);
-      if (!delta.allFinite()) {
-        break;
-      }
-      const SE3 T_new = SE3::exp(delta.head<6>()) * T;
-      const Affine affine_new{affine.a + delta(6), affine.b + delta(7)};
-      Evaluation next = energy(T_new, affine_new);
-      if (next.energy < current.energy) {
-        T = T_new;
-        affine = affine_new;
-        current = std::move(next);
-        lambda = std::max(lambda * 0.5, 1e-6);
-      } else {
-        lambda *= 4.0;
-      }
-      if (delta.head<6>().norm() < 1e-5 || lambda > 1e4) {
-        break;
-      }
-    }
+    const Evaluation current = optimise_level(pts, cur.levels[static_cast<std::size_t>(l)], l, levels, config,
+                                              R_cur_kf_prior, prior_weight, T, affine);
     if (l == 0) {
       result.rms = current.kept > 0 ? std::sqrt(current.kept_sq / current.kept) : 0.0;
       result.points = current.points;

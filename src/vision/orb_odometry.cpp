@@ -112,6 +112,39 @@ InitialPoints triangulate_inliers(const TwoView& view, const std::vector<cv::Poi
   return out;
 }
 
+// The best and second-best Hamming distances from descriptor d to the features of `f` within
+// `radius` px of (u, v), searched in the 3x3 cells of `grid` (cols x rows cells of `radius` px)
+// around it, and the best feature's index (−1: none).
+struct DescriptorMatch {
+  int best = std::numeric_limits<int>::max(), second = std::numeric_limits<int>::max(), best_i = -1;
+};
+
+DescriptorMatch nearest_descriptors(const Features& f, const std::vector<std::vector<int>>& grid, int cols, int rows,
+                                    double u, double v, double radius, const cv::Mat& d) {
+  const int gx = static_cast<int>(std::floor(u / radius)), gy = static_cast<int>(std::floor(v / radius));
+  const double r2 = radius * radius;
+  DescriptorMatch m;
+  for (int y = std::max(gy - 1, 0); y <= std::min(gy + 1, rows - 1); ++y) {
+    for (int x = std::max(gx - 1, 0); x <= std::min(gx + 1, cols - 1); ++x) {
+      for (const int i : grid[static_cast<std::size_t>(y * cols + x)]) {
+        const cv::Point2f& p = f.keypoints[static_cast<std::size_t>(i)].pt;
+        if ((p.x - u) * (p.x - u) + (p.y - v) * (p.y - v) > r2) {
+          continue;
+        }
+        const int h = static_cast<int>(cv::norm(d, f.descriptors.row(i), cv::NORM_HAMMING));
+        if (h < m.best) {
+          m.second = m.best;
+          m.best = h;
+          m.best_i = i;
+        } else if (h < m.second) {
+          m.second = h;
+        }
+      }
+    }
+  }
+  return m;
+}
+
 // Landmark positions and their pixels in a frame, for PnP.
 struct Correspondences {
   std::vector<cv::Point3d> object;
@@ -366,7 +399,6 @@ std::vector<std::pair<int, int>> OrbOdometry::search_by_projection(const Feature
   }
   std::vector<int> best_landmark(f.keypoints.size(), -1);
   std::vector<int> best_distance(f.keypoints.size(), std::numeric_limits<int>::max());
-  const double r2 = radius * radius;
   for (int id = 0; id < static_cast<int>(landmarks_.size()); ++id) {
     const Eigen::Vector3d q = T_cam_world * landmarks_[static_cast<std::size_t>(id)];
     if (q.z() <= 1e-6) {
@@ -376,27 +408,8 @@ std::vector<std::pair<int, int>> OrbOdometry::search_by_projection(const Feature
     if (u < -radius || v < -radius || u > c.width + radius || v > c.height + radius) {
       continue;
     }
-    const int gx = static_cast<int>(std::floor(u / radius)), gy = static_cast<int>(std::floor(v / radius));
-    const cv::Mat d = landmark_descriptors_.row(id);
-    int best = std::numeric_limits<int>::max(), second = std::numeric_limits<int>::max(), best_i = -1;
-    for (int y = std::max(gy - 1, 0); y <= std::min(gy + 1, rows - 1); ++y) {
-      for (int x = std::max(gx - 1, 0); x <= std::min(gx + 1, cols - 1); ++x) {
-        for (const int i : grid[static_cast<std::size_t>(y * cols + x)]) {
-          const cv::Point2f& p = f.keypoints[static_cast<std::size_t>(i)].pt;
-          if ((p.x - u) * (p.x - u) + (p.y - v) * (p.y - v) > r2) {
-            continue;
-          }
-          const int h = static_cast<int>(cv::norm(d, f.descriptors.row(i), cv::NORM_HAMMING));
-          if (h < best) {
-            second = best;
-            best = h;
-            best_i = i;
-          } else if (h < second) {
-            second = h;
-          }
-        }
-      }
-    }
+    const auto [best, second, best_i] =
+        nearest_descriptors(f, grid, cols, rows, u, v, radius, landmark_descriptors_.row(id));
     if (best_i < 0 || best > config_.max_hamming ||
         (second != std::numeric_limits<int>::max() && best > config_.ratio * static_cast<float>(second))) {
       continue;
