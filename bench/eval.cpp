@@ -3,9 +3,14 @@
 // timestamps of the other trajectory: O(n·m)), run in the same process.
 // Data: TUM fr2/desk ground truth (20957 poses) as reference; the estimate is the same poses 3 ms
 // later with a 1 cm / 0.5° perturbation.
+//   build/bench/bench_eval [--data DIR]   (DIR: the shared recordings, ../shared/data by default)
 #include <fednav/core/so3.hpp>
 #include <fednav/eval/evaluate.hpp>
 #include <fednav/io/trajectory_io.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include "bench_common.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -19,11 +24,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
 template <class F>
 double median_ms(int repeats, F&& f) {
   std::vector<double> times;
@@ -32,7 +32,7 @@ double median_ms(int repeats, F&& f) {
     f();
     times.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
   }
-  return median(times);
+  return fednav::upper_median(std::move(times), 0.0);
 }
 
 /// evo's sync.matching_time_indices: argmin over every timestamp for each pose.
@@ -49,16 +49,9 @@ std::size_t brute_force_matches(const std::vector<fednav::eval::TimedPose>& long
   return matches;
 }
 
-}  // namespace
-
-int main() {
+// The estimate: the reference 3 ms later with a 1 cm / 0.5° perturbation.
+std::vector<fednav::eval::TimedPose> perturbed(const std::vector<fednav::eval::TimedPose>& ref) {
   using namespace fednav;
-  const std::string path = std::string(FEDNAV_SHARED_DATA_DIR) + "/trajectories/fr2_desk_groundtruth.txt";
-  if (!std::filesystem::exists(path)) {
-    std::printf("bench_eval: shared data missing: %s\n", path.c_str());
-    return 0;
-  }
-  const auto ref = eval::timed_poses(io::read_tum_poses(path, io::TimeOrder::non_decreasing));
   std::vector<eval::TimedPose> est = ref;
   std::mt19937 rng(1);
   std::normal_distribution<double> noise(0.0, 1.0);
@@ -68,6 +61,13 @@ int main() {
     p.T_world_body.linear() =
         p.T_world_body.linear() * SO3::exp(0.0087 * Eigen::Vector3d(noise(rng), noise(rng), noise(rng))).matrix();
   }
+  return est;
+}
+
+void bench_evaluation(const std::string& path) {
+  using namespace fednav;
+  const auto ref = eval::timed_poses(io::read_tum_poses(path, io::TimeOrder::non_decreasing));
+  const std::vector<eval::TimedPose> est = perturbed(ref);
   eval::EvaluationConfig config;
   config.alignment = eval::Alignment::sim3;
   eval::EvaluationResult result;
@@ -86,5 +86,22 @@ int main() {
               evo_way / association);
   std::printf("ATE rmse %.4f m, RPE trans rmse %.4f m, RPE rot rmse %.3f deg\n", result.ate.translation.rmse,
               result.rpe.translation.rmse, result.rpe.rotation_deg.rmse);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string data = fednav::bench::shared_data_dir();
+  CLI::App app{"Cost of one fednav eval computation on a 20k-pose pair, against evo's association"};
+  app.add_option("--data", data, "the shared recordings (trajectories/...)")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  const std::string path = data + "/trajectories/fr2_desk_groundtruth.txt";
+  if (!fednav::bench::present_or_skip(path, "bench_eval")) return 0;
+  try {
+    bench_evaluation(path);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_eval: %s\n", e.what());
+    return 1;
+  }
   return 0;
 }

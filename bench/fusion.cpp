@@ -4,10 +4,10 @@
 // blackout and with a 10 s LiDAR degeneracy, beside LiDAR-only and VO-only (INS + that sub-filter),
 // and the cost of the fusion per second of data. Every method runs on the same data (same seeds).
 //
-//   build/bench/bench_fusion [seeds=5] [duration_s=120] [method-name filter, "" = all] [first_seed=1]
-//                            [heading_walk rad/sqrt(m)] [position_walk m/sqrt(m)] [lidar_velocity_sigma m/s]
-//                            [--vo-noise m/s] [--vo-scale-error C,M] [--metric-velocity]
-//                            [--map-lidar TAU,SIGMA] [--trade-off]
+//   build/bench/bench_fusion [--seeds 5] [--duration 120] [--only NAME] [--first-seed 1]
+//                            [--heading-walk RAD_PER_SQRT_M] [--position-walk M_PER_SQRT_M]
+//                            [--lidar-velocity-sigma M_PER_S] [--vo-noise M_PER_S] [--vo-scale-error C,M]
+//                            [--metric-velocity] [--map-lidar TAU,SIGMA] [--trade-off]
 // (the walks change the odometry's, e.g. 0 to see what the heading walk costs; lidar_velocity_sigma
 // is the σ the filters give the odometry's velocity rows, e.g. 10 to leave its velocity unused;
 // --vo-noise and --vo-scale-error change the VO's white noise and its scale error, constant C and
@@ -17,8 +17,12 @@
 // mode table, the "half the LiDAR-only error" target against the camera-blackout target for a
 // ladder of VOs and three LiDARs, LiDAR-only, hybrid and centralised only)
 // (the hybrid's one tuned setting, hybrid_consistency_probability, was chosen on seeds 1-3; quote
-// figures from other seeds, e.g. first_seed = 11)
+// figures from other seeds, e.g. --first-seed 11)
 #include "fusion/synthetic_scenario.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include "bench_common.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -53,18 +57,12 @@ struct Figures {
   double window_mean = 0.0;  ///< mean error inside the fault window (median over seeds)
 };
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 struct Timing {
   double imu_seconds = 0.0, fix_seconds = 0.0, data_seconds = 0.0;
   std::size_t imu = 0, fixes = 0;
 };
 
-// What the runs change in the scenario and the filters (the positional walks and the --vo-* options).
+// What the runs change in the scenario and the filters (the walks and the --vo-* options).
 struct Options {
   int first_seed = 1;
   double heading_walk = synthetic::Config{}.odometry_heading_walk;
@@ -149,53 +147,10 @@ Figures run(const Method& m, synthetic::Path path, const Fault& fault, int seeds
       timing->fixes += sc.lidar.size() + sc.visual.size();
     }
     means.push_back(synthetic::mean(err));
-    p95s.push_back(synthetic::percentile(err, 0.95));
+    p95s.push_back(fednav::percentile(err, 0.95));
     window_means.push_back(synthetic::mean(in_window));
   }
-  return {median(means), median(p95s), median(window_means)};
-}
-
-// The positional arguments and the options; false (and a message) when one is bad.
-bool parse(int argc, char** argv, std::vector<std::string>& args, Options& o, bool& trade_off) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if ((a == "--vo-noise" || a == "--vo-scale-error" || a == "--map-lidar") && i + 1 >= argc) {
-      std::fprintf(stderr, "%s wants a value\n", a.c_str());
-      return false;
-    }
-    if (a == "--vo-noise") {
-      char* end = nullptr;
-      o.vo_noise = std::strtod(argv[++i], &end);
-      if (*end != '\0' || !(o.vo_noise > 0.0 && std::isfinite(o.vo_noise))) {
-        std::fprintf(stderr, "--vo-noise wants a positive number of m/s, got %s\n", argv[i]);
-        return false;
-      }
-    } else if (a == "--vo-scale-error") {
-      o.vo_scale_given = std::sscanf(argv[++i], "%lf,%lf", &o.vo_scale_constant, &o.vo_scale_markov) == 2 &&
-                         std::abs(o.vo_scale_constant) < 1.0 && o.vo_scale_markov >= 0.0 && o.vo_scale_markov < 1.0;
-      if (!o.vo_scale_given) {
-        std::fprintf(stderr, "--vo-scale-error wants C,M with |C| < 1, 0 ≤ M < 1 (e.g. 0.1,0.02), got %s\n", argv[i]);
-        return false;
-      }
-    } else if (a == "--map-lidar") {
-      o.map_lidar = std::sscanf(argv[++i], "%lf,%lf", &o.map_tau, &o.map_sigma) == 2 && o.map_tau > 0.0 &&
-                    o.map_sigma > 0.0 && std::isfinite(o.map_tau) && std::isfinite(o.map_sigma);
-      if (!o.map_lidar) {
-        std::fprintf(stderr, "--map-lidar wants TAU,SIGMA (s, m; both > 0, e.g. 5,0.1), got %s\n", argv[i]);
-        return false;
-      }
-    } else if (a == "--metric-velocity") {
-      o.metric_velocity = true;
-    } else if (a == "--trade-off") {
-      trade_off = true;
-    } else if (a.rfind("--", 0) == 0) {
-      std::fprintf(stderr, "unknown option %s (see the comment at the top of bench/fusion.cpp)\n", a.c_str());
-      return false;
-    } else {
-      args.push_back(a);
-    }
-  }
-  return true;
+  return {fednav::median(means), fednav::median(p95s), fednav::median(window_means)};
 }
 
 std::vector<Fault> faults(double duration) {
@@ -206,10 +161,9 @@ std::vector<Fault> faults(double duration) {
   };
 }
 
-// Every main-filter mode with and without faults, the targets' ratios, and the fusion's cost.
-void mode_table(int seeds, double duration, const std::string& only, const Options& o) {
-  synthetic::Config vo;  // the VO as the runs make it, for the header
-  apply_vo_options(o, vo);
+// The methods of the mode table: LiDAR-only and VO-only, then the modes whose name holds `only`
+// (all when empty), the centralised EKF always last.
+std::vector<Method> mode_methods(const std::string& only) {
   std::vector<Method> methods = {
       {"lidar-only (INS+SF1)", MainFilterMode::kClassic, true, false},
       {"vo-only (INS+SF2)", MainFilterMode::kClassic, false, true},
@@ -223,13 +177,17 @@ void mode_table(int seeds, double duration, const std::string& only, const Optio
       {"adaptive", MainFilterMode::kAdaptive},
       {"centralized EKF", MainFilterMode::kCentralized},
   };
-  if (!only.empty()) {
-    std::vector<Method> kept(methods.begin(), methods.begin() + 2);
-    for (std::size_t i = 2; i < methods.size(); ++i) {
-      if (methods[i].name.find(only) != std::string::npos || i + 1 == methods.size()) kept.push_back(methods[i]);
-    }
-    methods = kept;
+  if (only.empty()) return methods;
+  std::vector<Method> kept(methods.begin(), methods.begin() + 2);
+  for (std::size_t i = 2; i < methods.size(); ++i) {
+    if (methods[i].name.find(only) != std::string::npos || i + 1 == methods.size()) kept.push_back(methods[i]);
   }
+  return kept;
+}
+
+void print_mode_header(int seeds, double duration, const Options& o) {
+  synthetic::Config vo;  // the VO as the runs make it
+  apply_vo_options(o, vo);
   std::printf(
       "fusion benchmark: %d seeds (from %d) x %.0f s, 200 Hz IMU (MPU-9250 class), LiDAR odometry 10 Hz (heading walk\n"
       "%g rad/sqrt(m), position walk %g m/sqrt(m), white 2 cm / 5 cm/s / 5 mrad), VO ~28.6 Hz (scale %+g %%,\n"
@@ -244,39 +202,45 @@ void mode_table(int seeds, double duration, const std::string& only, const Optio
         "tau %g s and sigma %g m, white noise on top, every mode told so\n\n",
         o.map_tau, o.map_sigma);
   }
-  for (synthetic::Path path : {synthetic::Path::kZigzag, synthetic::Path::kCircle}) {
-    std::printf("%s path\n", path == synthetic::Path::kZigzag ? "zigzag" : "circle");
-    std::printf("%-22s", "method");
-    for (const Fault& f : faults(duration)) std::printf(" | %-22s", f.name.c_str());
-    std::printf("\n");
-    std::vector<std::vector<Figures>> table;
-    for (const Method& m : methods) {
-      std::vector<Figures> row;
-      std::printf("%-22s", m.name.c_str());
-      for (const Fault& f : faults(duration)) {
-        row.push_back(run(m, path, f, seeds, duration, o, nullptr));
-        std::printf(" | %8.3f / %-11.3f", row.back().mean, row.back().p95);
-      }
-      std::printf("\n");
-      table.push_back(row);
-    }
-    const double lidar_only = table[0][0].mean, central = table.back()[0].mean;
-    std::printf(
-        "targets (no fault): hybrid/lidar-only <= 0.5, hybrid/centralized <= 1.10, fault increase < 10 %%;\n"
-        "  [in-window]: mean error inside the blackout / degeneracy window (lidar-only: %.3f / %.3f m)\n",
-        table[0][1].window_mean, table[0][2].window_mean);
-    for (std::size_t i = 2; i < methods.size(); ++i) {
-      std::printf(
-          "  %-20s vs lidar-only %.2f, vs centralized %.2f, blackout %+.1f %% [%.3f], degeneracy %+.1f %% [%.3f]\n",
-          methods[i].name.c_str(), table[i][0].mean / lidar_only, table[i][0].mean / central,
-          100.0 * (table[i][1].mean / table[i][0].mean - 1.0), table[i][1].window_mean,
-          100.0 * (table[i][2].mean / table[i][0].mean - 1.0), table[i][2].window_mean);
+}
+
+// One path's table: every method with and without faults, then each mode's ratios to the targets.
+void path_table(synthetic::Path path, const std::vector<Method>& methods, int seeds, double duration,
+                const Options& o) {
+  std::printf("%s path\n", path == synthetic::Path::kZigzag ? "zigzag" : "circle");
+  std::printf("%-22s", "method");
+  for (const Fault& f : faults(duration)) std::printf(" | %-22s", f.name.c_str());
+  std::printf("\n");
+  std::vector<std::vector<Figures>> table;
+  for (const Method& m : methods) {
+    std::vector<Figures> row;
+    std::printf("%-22s", m.name.c_str());
+    for (const Fault& f : faults(duration)) {
+      row.push_back(run(m, path, f, seeds, duration, o, nullptr));
+      std::printf(" | %8.3f / %-11.3f", row.back().mean, row.back().p95);
     }
     std::printf("\n");
+    table.push_back(row);
   }
-  if (!only.empty()) return;
+  const double lidar_only = table[0][0].mean, central = table.back()[0].mean;
+  std::printf(
+      "targets (no fault): hybrid/lidar-only <= 0.5, hybrid/centralized <= 1.10, fault increase < 10 %%;\n"
+      "  [in-window]: mean error inside the blackout / degeneracy window (lidar-only: %.3f / %.3f m)\n",
+      table[0][1].window_mean, table[0][2].window_mean);
+  for (std::size_t i = 2; i < methods.size(); ++i) {
+    std::printf(
+        "  %-20s vs lidar-only %.2f, vs centralized %.2f, blackout %+.1f %% [%.3f], degeneracy %+.1f %% [%.3f]\n",
+        methods[i].name.c_str(), table[i][0].mean / lidar_only, table[i][0].mean / central,
+        100.0 * (table[i][1].mean / table[i][0].mean - 1.0), table[i][1].window_mean,
+        100.0 * (table[i][2].mean / table[i][0].mean - 1.0), table[i][2].window_mean);
+  }
+  std::printf("\n");
+}
+
+// The fusion's cost per IMU sample, per fix and per second of data (zigzag, no fault).
+void cost_table(const std::vector<Method>& chosen, int seeds, double duration, const Options& o) {
   std::printf("cost (zigzag, no fault, %d seeds):\n", seeds);
-  for (const Method& m : {methods[2], methods[6], methods.back()}) {
+  for (const Method& m : chosen) {
     Timing t;
     (void)run(m, synthetic::Path::kZigzag, faults(duration)[0], seeds, duration, o, &t);
     std::printf(
@@ -286,6 +250,15 @@ void mode_table(int seeds, double duration, const std::string& only, const Optio
         1e3 * (t.imu_seconds + t.fix_seconds) / t.data_seconds,
         100.0 * (t.imu_seconds + t.fix_seconds) / t.data_seconds);
   }
+}
+
+// Every main-filter mode with and without faults, the targets' ratios, and the fusion's cost.
+void mode_table(int seeds, double duration, const std::string& only, const Options& o) {
+  const std::vector<Method> methods = mode_methods(only);
+  print_mode_header(seeds, duration, o);
+  for (synthetic::Path path : {synthetic::Path::kZigzag, synthetic::Path::kCircle})
+    path_table(path, methods, seeds, duration, o);
+  if (only.empty()) cost_table({methods[2], methods[6], methods.back()}, seeds, duration, o);
 }
 
 // What a camera blackout costs when the VO gives the fused error a ratio ρ to the LiDAR-only one
@@ -382,21 +355,60 @@ void trade_off(int seeds, double duration, const Options& base) {
   }
 }
 
+// "A,B" into two numbers; false when it is not two numbers.
+bool parse_pair(const std::string& text, double& a, double& b) {
+  return std::sscanf(text.c_str(), "%lf,%lf", &a, &b) == 2;
+}
+
+// The --vo-scale-error and --map-lidar values into the options; a message and false when one is bad.
+bool apply_pairs(const std::string& scale_error, const std::string& map_lidar, Options& o) {
+  if (!scale_error.empty()) {
+    o.vo_scale_given = parse_pair(scale_error, o.vo_scale_constant, o.vo_scale_markov) &&
+                       std::abs(o.vo_scale_constant) < 1.0 && o.vo_scale_markov >= 0.0 && o.vo_scale_markov < 1.0;
+    if (!o.vo_scale_given) {
+      std::fprintf(stderr, "--vo-scale-error wants C,M with |C| < 1, 0 ≤ M < 1 (e.g. 0.1,0.02), got %s\n",
+                   scale_error.c_str());
+      return false;
+    }
+  }
+  if (!map_lidar.empty()) {
+    o.map_lidar = parse_pair(map_lidar, o.map_tau, o.map_sigma) && o.map_tau > 0.0 && o.map_sigma > 0.0 &&
+                  std::isfinite(o.map_tau) && std::isfinite(o.map_sigma);
+    if (!o.map_lidar) {
+      std::fprintf(stderr, "--map-lidar wants TAU,SIGMA (s, m; both > 0, e.g. 5,0.1), got %s\n", map_lidar.c_str());
+      return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> args;  // the positional ones
   Options o;
+  int seeds = 5;
+  double duration = 120.0;
+  std::string only, scale_error, map_lidar;
   bool trade = false;
-  if (!parse(argc, argv, args, o, trade)) return 2;
-  const auto arg = [&](std::size_t k) { return k < args.size() ? args[k].c_str() : nullptr; };
-  const int seeds = arg(0) ? std::atoi(arg(0)) : 5;
-  const double duration = arg(1) ? std::atof(arg(1)) : 120.0;
-  const std::string only = arg(2) ? arg(2) : "";
-  o.first_seed = arg(3) ? std::atoi(arg(3)) : 1;
-  if (arg(4)) o.heading_walk = std::atof(arg(4));
-  if (arg(5)) o.position_walk = std::atof(arg(5));
-  if (arg(6)) o.lidar_velocity_sigma = std::atof(arg(6));
+  CLI::App app{"The main-filter modes on the synthetic zigzag and circle paths of the fusion tests"};
+  app.add_option("--seeds", seeds, "runs per figure (seeds from --first-seed)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--duration", duration, "seconds per run")->capture_default_str();
+  app.add_option("--only", only, "only the modes whose name holds this (beside LiDAR-only, VO-only, centralised)");
+  app.add_option("--first-seed", o.first_seed, "first seed")->capture_default_str();
+  app.add_option("--heading-walk", o.heading_walk, "the odometry's heading walk, rad/sqrt(m)")->capture_default_str();
+  app.add_option("--position-walk", o.position_walk, "the odometry's position walk, m/sqrt(m)")->capture_default_str();
+  app.add_option("--lidar-velocity-sigma", o.lidar_velocity_sigma,
+                 "the sigma the filters give the odometry's velocity rows, m/s (0: the filters' own)");
+  app.add_option("--vo-noise", o.vo_noise, "the VO's white noise, m/s (default: the scenario's)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--vo-scale-error", scale_error, "C,M: the VO's constant scale error and Markov sigma");
+  app.add_flag("--metric-velocity", o.metric_velocity, "the VO as a metric velocity sensor, the filters told so");
+  app.add_option("--map-lidar", map_lidar, "TAU,SIGMA: a LiDAR of bounded error (Gauss-Markov, s, m)");
+  app.add_flag("--trade-off", trade, "the two targets against each other instead of the mode table");
+  CLI11_PARSE(app, argc, argv);
+  if (!apply_pairs(scale_error, map_lidar, o)) return 2;
   if (trade) {
     trade_off(seeds, duration, o);
   } else {

@@ -16,6 +16,8 @@
 // than the robot: no heading, no bias walk, a metric VO.
 //
 //   build/bench/bench_fusion_targets
+#include <CLI/CLI.hpp>
+
 #include <Eigen/Core>
 
 #include <algorithm>
@@ -108,9 +110,8 @@ void summarise(const char* name, const std::vector<Outcome>& outcomes, bool (*me
   if (both > 0) std::printf("  those meeting both: LiDAR tau <= %g s, sigma >= %.3f m\n", longest_tau, smallest_sigma);
 }
 
-}  // namespace
-
-int main() {
+// Every configuration of the grid: IMU noise, metric VO noise, LiDAR memory and σ.
+std::vector<Outcome> sweep() {
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<Outcome> outcomes;
   for (double imu : {0.0005, 0.001, 0.002, 0.003, 0.005, 0.01, 0.02, 0.05}) {
@@ -126,6 +127,15 @@ int main() {
       }
     }
   }
+  return outcomes;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"The fusion targets against each other, by the exact linear-Gaussian filter over a grid of sensors"};
+  CLI11_PARSE(app, argc, argv);
+  const std::vector<Outcome> outcomes = sweep();
   std::printf(
       "issue 6's targets, exact linear-Gaussian check (optimal filter, 1-D along track, %zu configurations:\n"
       "IMU 0.0005-0.05 m/s^2/sqrt(Hz), metric VO 0.002-0.5 m/s, LiDAR tau 0.3 s to a random walk, sigma 0.01-1)\n\n",

@@ -26,11 +26,15 @@
 // counters of ours: target k-d tree, target normals, source voxel filter, correspondence search,
 // normal equations + solve.
 //
-// Usage: bench_icp_speed [--runs N] [--data DIR] [--only NAME,NAME...]  (--only: those rows; the
-// first named is the "x ours" base)
+//   build/bench/bench_icp_speed [--runs N] [--data DIR] [--only NAME,NAME...]  (--only: those rows;
+// the first named is the "x ours" base)
+#include "bench_common.hpp"
+
 #include <fednav/cloud/voxel_grid.hpp>
 #include <fednav/io/cloud_io.hpp>
 #include <fednav/registration/pipeline.hpp>
+
+#include <CLI/CLI.hpp>
 
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -71,12 +75,7 @@ double cpu_now() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+double median(const std::vector<double>& v) { return fednav::bench::median_or_nan(v); }
 
 struct Run {
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
@@ -146,51 +145,28 @@ PclCloud::Ptr to_pcl(const PointCloud& c) {
   return out;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) try {
-  int runs = 11;
-  std::string data = FEDNAV_SHARED_DATA_DIR;
-  std::string only;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--runs" && i + 1 < argc) {
-      runs = std::max(1, std::stoi(argv[++i]));
-    } else if (a == "--data" && i + 1 < argc) {
-      data = argv[++i];
-    } else if (a == "--only" && i + 1 < argc) {
-      only = "," + std::string(argv[++i]) + ",";
-    } else {
-      std::cerr << "usage: bench_icp_speed [--runs N] [--data DIR] [--only NAME,NAME...]\n";
-      return 1;
-    }
-  }
-  const std::string dir = data + "/lidar/sad_16line_ring/";
-  if (!std::filesystem::exists(dir + "first.pcd") || !std::filesystem::exists(dir + "second.pcd")) {
-    std::cerr << "bench_icp_speed: missing " << dir << "first.pcd / second.pcd\n";
-    return 1;
-  }
-  const PointCloud target = fednav::io::read_cloud(dir + "first.pcd");
-  const PointCloud source = fednav::io::read_cloud(dir + "second.pcd");
-
+// The start of every method: the pipeline's result moved by (3, −3, 2) cm and 0.5° of yaw.
+SE3 close_guess(const PointCloud& source, const PointCloud& target) {
   const reg::RegistrationResult global = reg::register_clouds(source, target);
   Eigen::Matrix<double, 6, 1> xi;
   xi << 0.03, -0.03, 0.02, 0.0, 0.0, 0.5 * M_PI / 180.0;
-  const SE3 guess = SE3::exp(xi) * global.T_target_source;
-  const reg::IcpTarget prepared(target, 10);
+  return SE3::exp(xi) * global.T_target_source;
+}
+
+// The reference: ours from the guess to ε 1e-8, epsilons only (no noise-floor stop), on the full
+// cloud from the first iteration, ≤ 200 iterations.
+reg::RegistrationResult reference_run(const PointCloud& source, const reg::IcpTarget& prepared, const SE3& guess) {
   reg::IcpConfig tight = ours_config();
   tight.translation_epsilon = tight.rotation_epsilon = 1e-8;
-  tight.noise_floor_step = 0.0;  // epsilons only: the reference runs to the fixed point
-  tight.coarse_stride = 1;       // of the full cloud from the first iteration
+  tight.noise_floor_step = 0.0;
+  tight.coarse_stride = 1;
   tight.max_iterations = 200;
-  const reg::RegistrationResult reference = reg::icp(source.points, prepared, guess, tight);
-  std::cout << fmt::format(
-      "icp_speed: {} source -> {} target points (sad_16line_ring second -> first), guess 5 cm / 0.5° off the "
-      "pipeline's result; reference: ours to eps 1e-8 ({} iterations, {}, fitness {:.3f}, rmse {:.4f} m); {} runs "
-      "each, medians\n",
-      source.size(), target.size(), reference.iterations, reference.converged ? "converged" : reference.failure_reason,
-      reference.fitness, reference.rmse, runs);
+  return reg::icp(source.points, prepared, guess, tight);
+}
 
+// Our variants (the clouds and the prepared target must outlive them).
+std::vector<Variant> our_variants(const PointCloud& source, const PointCloud& target, const reg::IcpTarget& prepared,
+                                  const SE3& guess) {
   std::vector<Variant> variants;
   variants.push_back({"ours", "ICP alone, target prepared once (IcpTarget reuse)", [&] {
                         const reg::RegistrationResult r = reg::icp(source.points, prepared, guess, ours_config());
@@ -221,11 +197,27 @@ int main(int argc, char** argv) try {
            return from_result(r, 0.0, 0.0, down);
          }});
   }
-  const PclCloud::Ptr pcl_source = to_pcl(source), pcl_target = to_pcl(target);
-  variants.push_back({"pcl-icp", "pcl::IterativeClosestPoint, k-d tree of the target included", [&] {
+  return variants;
+}
+
+// The peers' copies of the clouds (kept for their variants).
+struct PeerClouds {
+  PclCloud::Ptr pcl_source, pcl_target;
+#ifdef FEDNAV_HAVE_OPEN3D
+  open3d::geometry::PointCloud o3d_source, o3d_target;
+#endif
+};
+
+// The peers' variants: PCL's ICP and, when built, Open3D's point-to-plane ICP (its target normals
+// estimated here, timed apart).
+void add_peer_variants(const PointCloud& source, const PointCloud& target, const SE3& guess, PeerClouds& peers,
+                       std::vector<Variant>& variants) {
+  peers.pcl_source = to_pcl(source);
+  peers.pcl_target = to_pcl(target);
+  variants.push_back({"pcl-icp", "pcl::IterativeClosestPoint, k-d tree of the target included", [&peers, guess] {
                         pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
-                        icp.setInputSource(pcl_source);
-                        icp.setInputTarget(pcl_target);
+                        icp.setInputSource(peers.pcl_source);
+                        icp.setInputTarget(peers.pcl_target);
                         icp.setMaxCorrespondenceDistance(1.0);
                         icp.setMaximumIterations(50);
                         icp.setTransformationEpsilon(1e-8);
@@ -240,35 +232,31 @@ int main(int argc, char** argv) try {
 #ifdef FEDNAV_HAVE_OPEN3D
   namespace o3g = open3d::geometry;
   namespace o3r = open3d::pipelines::registration;
-  o3g::PointCloud o3d_source, o3d_target;
-  o3d_source.points_ = source.points;
-  o3d_target.points_ = target.points;
-  {
-    const auto t0 = Clock::now();
-    o3d_target.EstimateNormals(o3g::KDTreeSearchParamKNN(10));
-    std::cout << fmt::format("open3d target normals (10 nearest): {:.1f} ms (once, not in its ICP time)\n",
-                             since(t0) * 1e3);
-  }
-  variants.push_back({"o3d-icp-plane", "open3d RegistrationICP point-to-plane, normals given, k-d tree included", [&] {
-                        const auto r = o3r::RegistrationICP(o3d_source, o3d_target, 1.0, guess.matrix(),
-                                                            o3r::TransformationEstimationPointToPlane(),
-                                                            o3r::ICPConvergenceCriteria(1e-6, 1e-6, 50));
-                        Run run;
-                        run.T = r.transformation_;
-                        run.converged = r.fitness_ > 0.0;
-                        run.iterations = -1;
-                        return run;
-                      }});
+  peers.o3d_source.points_ = source.points;
+  peers.o3d_target.points_ = target.points;
+  const auto t0 = Clock::now();
+  peers.o3d_target.EstimateNormals(o3g::KDTreeSearchParamKNN(10));
+  std::cout << fmt::format("open3d target normals (10 nearest): {:.1f} ms (once, not in its ICP time)\n",
+                           since(t0) * 1e3);
+  variants.push_back(
+      {"o3d-icp-plane", "open3d RegistrationICP point-to-plane, normals given, k-d tree included", [&peers, guess] {
+         const auto r = o3r::RegistrationICP(peers.o3d_source, peers.o3d_target, 1.0, guess.matrix(),
+                                             o3r::TransformationEstimationPointToPlane(),
+                                             o3r::ICPConvergenceCriteria(1e-6, 1e-6, 50));
+         Run run;
+         run.T = r.transformation_;
+         run.converged = r.fitness_ > 0.0;
+         run.iterations = -1;
+         return run;
+       }});
 #else
   std::cout << "open3d: not built (libopen3d-dev not found), its row is skipped\n";
 #endif
+}
 
-  if (!only.empty()) {
-    std::erase_if(variants, [&](const Variant& v) { return only.find("," + v.name + ",") == std::string::npos; });
-    if (variants.empty()) throw std::runtime_error("--only names no row");
-  }
-  std::vector<Summary> summaries;
-  for (const Variant& v : variants) summaries.push_back(measure(v, runs));
+// The table: times, the ratio to the first row, iterations and the deviation from the reference.
+void print_table(const std::vector<Variant>& variants, const std::vector<Summary>& summaries,
+                 const reg::RegistrationResult& reference) {
   const double ours_cpu = summaries.front().cpu;
   std::cout << fmt::format("{:<18} {:>9} {:>9} {:>6} {:>6} {:>10} {:>10}  {}\n", "method", "wall ms", "cpu ms",
                            "x ours", "iter", "d rot deg", "d trans m", "stages (median ms) / what");
@@ -284,6 +272,46 @@ int main(int argc, char** argv) try {
                              s.last.iterations < 0 ? std::string("-") : std::to_string(s.last.iterations), drot, dtrans,
                              stages, variants[i].note, s.last.converged ? "" : " [not converged]");
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  int runs = 11;
+  std::string data = fednav::bench::shared_data_dir();
+  std::string only;
+  CLI::App app{"Full-cloud ICP speed against PCL's and Open3D's ICP on two 24k-point 16-line scans"};
+  app.add_option("--runs", runs, "timed runs per method (medians)")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--data", data, "the shared recordings (lidar/sad_16line_ring/...)")->capture_default_str();
+  app.add_option("--only", only, "comma-separated rows (the first named is the \"x ours\" base)");
+  CLI11_PARSE(app, argc, argv);
+  const std::string dir = data + "/lidar/sad_16line_ring/";
+  if (!fednav::bench::present_or_skip(dir + "first.pcd", "bench_icp_speed") ||
+      !fednav::bench::present_or_skip(dir + "second.pcd", "bench_icp_speed")) {
+    return 0;
+  }
+  const PointCloud target = fednav::io::read_cloud(dir + "first.pcd");
+  const PointCloud source = fednav::io::read_cloud(dir + "second.pcd");
+  const SE3 guess = close_guess(source, target);
+  const reg::IcpTarget prepared(target, 10);
+  const reg::RegistrationResult reference = reference_run(source, prepared, guess);
+  std::cout << fmt::format(
+      "icp_speed: {} source -> {} target points (sad_16line_ring second -> first), guess 5 cm / 0.5° off the "
+      "pipeline's result; reference: ours to eps 1e-8 ({} iterations, {}, fitness {:.3f}, rmse {:.4f} m); {} runs "
+      "each, medians\n",
+      source.size(), target.size(), reference.iterations, reference.converged ? "converged" : reference.failure_reason,
+      reference.fitness, reference.rmse, runs);
+  std::vector<Variant> variants = our_variants(source, target, prepared, guess);
+  PeerClouds peers;
+  add_peer_variants(source, target, guess, peers, variants);
+  if (!only.empty()) {
+    const std::string names = "," + only + ",";
+    std::erase_if(variants, [&](const Variant& v) { return names.find("," + v.name + ",") == std::string::npos; });
+    if (variants.empty()) throw std::runtime_error("--only names no row");
+  }
+  std::vector<Summary> summaries;
+  for (const Variant& v : variants) summaries.push_back(measure(v, runs));
+  print_table(variants, summaries, reference);
   return 0;
 } catch (const std::exception& e) {
   std::cerr << "bench_icp_speed: " << e.what() << "\n";

@@ -5,7 +5,7 @@
 //  2. Error model + discretisation cost (µs/call, median): 12- and 15-state, Van Loan and first order.
 //  3. Real IMUs (../shared/data/imu): EuRoC V1_01 levelling and 10 s free-inertial drift, BROAD
 //     orientation RMSE beside the Madgwick figures that dlaidig/broad publishes.
-// Usage: bench_ins [--data DIR]   (DIR defaults to the shared data folder)
+//   build/bench/bench_ins [--data DIR]   (DIR: the shared recordings, ../shared/data by default)
 #include <fednav/core/euler.hpp>
 #include <fednav/ins/alignment.hpp>
 #include <fednav/ins/error_model.hpp>
@@ -17,6 +17,10 @@
 #include <fednav/io/imu_csv.hpp>
 #include <fednav/io/text_table.hpp>
 
+#include <CLI/CLI.hpp>
+
+#include "bench_common.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -25,6 +29,7 @@
 #include <functional>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 using namespace fednav;
@@ -41,8 +46,7 @@ double median_seconds(int repeats, const std::function<void()>& fn) {
     fn();
     t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
   }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
+  return upper_median(std::move(t), 0.0);
 }
 
 // Analytic motion (as tests/ins/analytic_motion.hpp): sines in position and Z-Y-X angles.
@@ -146,6 +150,46 @@ const NavState& state_at(const std::vector<NavState>& gt, Time t) {
   return gt[i];
 }
 
+// Free-inertial 10 s from state s on EuRoC's IMU: position and attitude error against vicon2gt, and
+// the noise-only 1σ of the 15-state error model with the sensor.yaml figures and with imu_utils'
+// Allan figures (allan_variance_imu_utils/16448_imu_param.yaml, avg-axis).
+void euroc_drift(const std::vector<ImuSample>& imu, const std::vector<NavState>& gt, const StrapdownConfig& config,
+                 const InsState& s, const char* label) {
+  Strapdown ins(config, s);
+  std::size_t k = 0;
+  while (imu[k].time < s.time) ++k;
+  ImuSample first = imu[k];
+  first.time = s.time;
+  ins.propagate(first);
+  if (imu[k].time <= s.time) ++k;
+  const NavState& end = state_at(gt, s.time + 10.0);
+  ImuNoise allan;
+  allan.gyro_noise_density = 1.8582e-4;
+  allan.gyro_bias_random_walk = 7.2452e-5;
+  allan.accel_noise_density = 1.9862e-3;
+  allan.accel_bias_random_walk = 1.2148e-3;
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(15, 15);
+  Eigen::MatrixXd P_allan = P;
+  for (; imu[k].time <= end.time; ++k) {
+    const double dt = imu[k].time - ins.state().time;
+    const auto d = discretize_van_loan(
+        make_error_model(ErrorModelKind::k15, ins.state(), *ins.last_sample(), euroc_adis16448_noise(), config.frame),
+        dt);
+    const auto da = discretize_van_loan(
+        make_error_model(ErrorModelKind::k15, ins.state(), *ins.last_sample(), allan, config.frame), dt);
+    P = d.Phi * P * d.Phi.transpose() + d.Qd;
+    P_allan = da.Phi * P_allan * da.Phi.transpose() + da.Qd;
+    ins.propagate(imu[k]);
+  }
+  std::printf(
+      "  %-34s 10 s: position error %.2f m, attitude error %.2f deg; noise-only 1-sigma %.2f m, %.3f deg"
+      " (Allan figures: %.2f m, %.3f deg)\n",
+      label, (ins.state().p_nav - end.T_world_body.translation()).norm(),
+      (ins.state().R_nav_body * end.T_world_body.rotation().inverse()).angle() * kDeg,
+      std::sqrt(P.block<3, 3>(0, 0).trace()), std::sqrt(P.block<3, 3>(6, 6).trace()) * kDeg,
+      std::sqrt(P_allan.block<3, 3>(0, 0).trace()), std::sqrt(P_allan.block<3, 3>(6, 6).trace()) * kDeg);
+}
+
 void bench_euroc(const std::string& data) {
   const std::string dir = data + "/imu/euroc_V1_01_easy/";
   if (!std::filesystem::exists(dir + "imu0_data.csv")) {
@@ -172,55 +216,17 @@ void bench_euroc(const std::string& data) {
       "  levelling vs vicon2gt: tilt %.2f deg, roll %.2f deg, pitch %.2f deg; gyro bias diff %.2e rad/s (|b| %.3f)\n",
       tilt * kDeg, wrap_angle(lv.roll - e.roll) * kDeg, wrap_angle(lv.pitch - e.pitch) * kDeg,
       (lv.mean_angular_velocity - bias_gt).norm(), bias_gt.norm());
-
   StrapdownConfig config;
   config.frame.gravity_constant = 9.81;
   // Free-inertial 10 s: (a) from our alignment at the end of the still window, (b) from the vicon2gt
   // state and biases at later starts, in flight.
-  auto drift = [&](InsState s, const char* label) {
-    Strapdown ins(config, s);
-    std::size_t k = 0;
-    while (imu[k].time < s.time) ++k;
-    ImuSample first = imu[k];
-    first.time = s.time;
-    ins.propagate(first);
-    if (imu[k].time <= s.time) ++k;
-    const NavState& end = state_at(gt, s.time + 10.0);
-    // Noise-only covariance with the sensor.yaml figures and with imu_utils' Allan figures
-    // (allan_variance_imu_utils/16448_imu_param.yaml, avg-axis).
-    ImuNoise allan;
-    allan.gyro_noise_density = 1.8582e-4;
-    allan.gyro_bias_random_walk = 7.2452e-5;
-    allan.accel_noise_density = 1.9862e-3;
-    allan.accel_bias_random_walk = 1.2148e-3;
-    Eigen::MatrixXd P = Eigen::MatrixXd::Zero(15, 15);
-    Eigen::MatrixXd P_allan = P;
-    for (; imu[k].time <= end.time; ++k) {
-      const double dt = imu[k].time - ins.state().time;
-      const auto d = discretize_van_loan(
-          make_error_model(ErrorModelKind::k15, ins.state(), *ins.last_sample(), euroc_adis16448_noise(), config.frame),
-          dt);
-      const auto da = discretize_van_loan(
-          make_error_model(ErrorModelKind::k15, ins.state(), *ins.last_sample(), allan, config.frame), dt);
-      P = d.Phi * P * d.Phi.transpose() + d.Qd;
-      P_allan = da.Phi * P_allan * da.Phi.transpose() + da.Qd;
-      ins.propagate(imu[k]);
-    }
-    std::printf(
-        "  %-34s 10 s: position error %.2f m, attitude error %.2f deg; noise-only 1-sigma %.2f m, %.3f deg"
-        " (Allan figures: %.2f m, %.3f deg)\n",
-        label, (ins.state().p_nav - end.T_world_body.translation()).norm(),
-        (ins.state().R_nav_body * end.T_world_body.rotation().inverse()).angle() * kDeg,
-        std::sqrt(P.block<3, 3>(0, 0).trace()), std::sqrt(P.block<3, 3>(6, 6).trace()) * kDeg,
-        std::sqrt(P_allan.block<3, 3>(0, 0).trace()), std::sqrt(P_allan.block<3, 3>(6, 6).trace()) * kDeg);
-  };
   const NavState& start = state_at(gt, w.end);
   InsState aligned;
   aligned.time = start.time;
   aligned.p_nav = start.T_world_body.translation();
   aligned.R_nav_body = from_euler_zyx({to_euler_zyx(start.T_world_body.rotation()).yaw, lv.pitch, lv.roll});
   aligned.gyro_bias = lv.mean_angular_velocity;
-  drift(aligned, "aligned at the still end (v = 0)");
+  euroc_drift(imu, gt, config, aligned, "aligned at the still end (v = 0)");
   std::printf("    (the levelling tilt alone predicts 1/2 g tilt t^2 = %.2f m)\n", 0.5 * 9.81 * tilt * 100.0);
   for (double offset : {20.0, 40.0, 60.0, 80.0, 100.0, 120.0}) {
     std::size_t g = 0;
@@ -231,7 +237,7 @@ void bench_euroc(const std::string& data) {
     s.accel_bias = {r[14], r[15], r[16]};
     char label[64];
     std::snprintf(label, sizeof label, "from vicon2gt state at +%.0f s", offset);
-    drift(s, label);
+    euroc_drift(imu, gt, config, s, label);
   }
 }
 
@@ -285,10 +291,10 @@ void bench_broad(const std::string& data) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string data = FEDNAV_SHARED_DATA_DIR;
-  for (int i = 1; i + 1 < argc; ++i) {
-    if (std::string(argv[i]) == "--data") data = argv[i + 1];
-  }
+  std::string data = bench::shared_data_dir();
+  CLI::App app{"The strapdown INS and its error model: cost and accuracy, and the real-IMU figures of docs/ins.md"};
+  app.add_option("--data", data, "the shared recordings (imu/...)")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
   try {
     bench_propagation();
     bench_error_model();

@@ -11,10 +11,14 @@
 // Times: wall clock, median over repeats, one thread, without file I/O, with freed heap kept
 // mapped for every method alike (core/heap.hpp, as the fednav CLI does).
 // Writes docs/features_table.csv and docs/features_table.md and prints the table.
+//
+//   build/bench/bench_keypoints [--repeats N] [--only WORD[,WORD...]] [--set FIELD=VALUE]... [--turn DEG]
+//       [--data DIR]
 #include <fednav/cloud/kdtree.hpp>
 #include <fednav/cloud/resolution.hpp>
 #include <fednav/cloud/voxel_grid.hpp>
 #include <fednav/core/cpu_time.hpp>
+#include <fednav/core/error.hpp>
 #include <fednav/core/heap.hpp>
 #include <fednav/features/iss.hpp>
 #include <fednav/features/quality.hpp>
@@ -31,6 +35,10 @@
 #include <pcl/search/kdtree.h>
 
 #include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+
+#include "bench_common.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -130,11 +138,6 @@ std::vector<Eigen::Vector3d> pcl_harris(const cloud::PointCloud& c, double res) 
   return positions(out);
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
-}
-
 cloud::PointCloud noisy_moved(const cloud::PointCloud& a, const SE3& T, unsigned seed) {
   cloud::PointCloud b = cloud::transformed(a, T);
   std::mt19937 rng(seed);
@@ -153,59 +156,49 @@ cloud::PointCloud from_scan(const LidarScan& s) {
   return c;
 }
 
-/// The pairs; the synthetic ones turn each scan by `turn_deg` in yaw (the table's 30° by default).
-std::vector<Pair> load_pairs(double turn_deg) {
-  std::vector<Pair> pairs;
-  const std::string data = FEDNAV_SHARED_DATA_DIR;
-  const SE3 T(SO3::rot_z(turn_deg * std::numbers::pi / 180.0), Eigen::Vector3d(1.0, 0.0, 0.0));
-  const std::string synthetic_kind = fmt::format("synthetic {:g}°/1 m/1 cm", turn_deg);
-  const auto synthetic = [&](const std::string& label, const std::string& rel, double voxel, double thin = 0.0) {
-    const std::string path = data + "/" + rel;
-    if (!std::filesystem::exists(path)) {
-      std::cerr << "skipped (missing): " << path << "\n";
-      return;
-    }
-    Pair p;
-    p.scan = label;
-    p.kind = synthetic_kind;
-    p.a = io::read_cloud(path);
-    if (thin > 0.0) p.a = cloud::voxel_downsample(p.a, thin);
-    p.b = noisy_moved(p.a, T, 11);
-    p.T_b_a = T;
-    p.viewpoint_b = T * Eigen::Vector3d::Zero();
-    p.voxel = voxel;
-    pairs.push_back(std::move(p));
-  };
-  synthetic("sad_16line_ring/first (16-line, outdoor)", "lidar/sad_16line_ring/first.pcd", 0.25);
-  // The room scan holds many duplicated points and is far denser near the scanner than a LiDAR
-  // sweep: thinned to 5 cm voxels (for every method alike) so that ISS finishes in seconds.
-  synthetic("pcl_room_scan_pair/room_scan1 (indoor, 5 cm thinned)", "lidar/pcl_room_scan_pair/room_scan1.pcd", 0.15,
-            0.05);
-  synthetic("kitti_raw_udacity_data_1/0000000000 (64-line road)", "lidar/kitti_raw_udacity_data_1/0000000000.pcd",
-            0.25);
+/// The synthetic pair of one shared scan (`rel` under `data`; thinned to `thin` m voxels when > 0):
+/// the scan against itself moved by T with 1 cm noise.
+void add_synthetic_pair(const std::string& data, const std::string& label, const std::string& rel, double voxel,
+                        double thin, const SE3& T, const std::string& kind, std::vector<Pair>& pairs) {
+  const std::string path = data + "/" + rel;
+  if (!bench::present_or_skip(path, label)) return;
+  Pair p;
+  p.scan = label;
+  p.kind = kind;
+  p.a = io::read_cloud(path);
+  if (thin > 0.0) p.a = cloud::voxel_downsample(p.a, thin);
+  p.b = noisy_moved(p.a, T, 11);
+  p.T_b_a = T;
+  p.viewpoint_b = T * Eigen::Vector3d::Zero();
+  p.voxel = voxel;
+  pairs.push_back(std::move(p));
+}
 
-  // Real second viewpoint: MulRan keyframes 0 and 1, T_1_0 = T_w_1⁻¹ T_w_0 from the SLAM poses.
+/// Real second viewpoint: MulRan keyframes 0 and 1, T_1_0 = T_w_1⁻¹ T_w_0 from the SLAM poses.
+void add_mulran_pair(const std::string& data, std::vector<Pair>& pairs) {
   const std::string mulran = data + "/lidar/mulran_riverside02_keyframes";
-  if (std::filesystem::exists(mulran + "/optimized_poses.txt")) {
-    std::ifstream in(mulran + "/optimized_poses.txt");
-    SE3 pose[2];
-    for (auto& T_w : pose) {
-      Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 4; ++c) in >> M(r, c);
-      T_w = SE3(M);
-    }
-    Pair p;
-    p.scan = "mulran_riverside02 keyframes 0→1 (64-line)";
-    p.kind = "real viewpoint (SLAM poses)";
-    p.a = io::read_cloud(mulran + "/scans/000000.pcd");
-    p.b = io::read_cloud(mulran + "/scans/000001.pcd");
-    p.T_b_a = pose[1].inverse() * pose[0];
-    p.viewpoint_b = p.T_b_a * Eigen::Vector3d::Zero();
-    pairs.push_back(std::move(p));
+  if (!bench::present_or_skip(mulran + "/optimized_poses.txt", "MulRan keyframes")) return;
+  std::ifstream in(mulran + "/optimized_poses.txt");
+  SE3 pose[2];
+  for (auto& T_w : pose) {
+    Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) in >> M(r, c);
+    T_w = SE3(M);
   }
+  Pair p;
+  p.scan = "mulran_riverside02 keyframes 0→1 (64-line)";
+  p.kind = "real viewpoint (SLAM poses)";
+  p.a = io::read_cloud(mulran + "/scans/000000.pcd");
+  p.b = io::read_cloud(mulran + "/scans/000001.pcd");
+  p.T_b_a = pose[1].inverse() * pose[0];
+  p.viewpoint_b = p.T_b_a * Eigen::Vector3d::Zero();
+  pairs.push_back(std::move(p));
+}
 
-  // Simulated 16-line office corridor (the paper's indoor gallery), two viewpoints, exact transform.
+/// Simulated 16-line office corridor (the paper's indoor gallery): its synthetic pair (moved by T)
+/// and two viewpoints with the exact transform.
+void add_corridor_pairs(const SE3& T, const std::string& synthetic_kind, std::vector<Pair>& pairs) {
   try {
     const sim::World world = sim::load_world("office");
     const auto caster = sim::make_ray_caster(world);
@@ -237,6 +230,24 @@ std::vector<Pair> load_pairs(double turn_deg) {
   } catch (const std::exception& e) {
     std::cerr << "simulated corridor skipped: " << e.what() << "\n";
   }
+}
+
+/// The pairs (shared scans under `data`); the synthetic ones turn each scan by `turn_deg` in yaw
+/// (the table's 30° by default).
+std::vector<Pair> load_pairs(const std::string& data, double turn_deg) {
+  std::vector<Pair> pairs;
+  const SE3 T(SO3::rot_z(turn_deg * std::numbers::pi / 180.0), Eigen::Vector3d(1.0, 0.0, 0.0));
+  const std::string kind = fmt::format("synthetic {:g}°/1 m/1 cm", turn_deg);
+  add_synthetic_pair(data, "sad_16line_ring/first (16-line, outdoor)", "lidar/sad_16line_ring/first.pcd", 0.25, 0.0, T,
+                     kind, pairs);
+  // The room scan holds many duplicated points and is far denser near the scanner than a LiDAR
+  // sweep: thinned to 5 cm voxels (for every method alike) so that ISS finishes in seconds.
+  add_synthetic_pair(data, "pcl_room_scan_pair/room_scan1 (indoor, 5 cm thinned)",
+                     "lidar/pcl_room_scan_pair/room_scan1.pcd", 0.15, 0.05, T, kind, pairs);
+  add_synthetic_pair(data, "kitti_raw_udacity_data_1/0000000000 (64-line road)",
+                     "lidar/kitti_raw_udacity_data_1/0000000000.pcd", 0.25, 0.0, T, kind, pairs);
+  add_mulran_pair(data, pairs);
+  add_corridor_pairs(T, kind, pairs);
   return pairs;
 }
 
@@ -250,162 +261,157 @@ struct Row {
   double speedup_vs_pcl_iss = 0.0;
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  // bench_keypoints [REPEATS] [--only WORD[,WORD...]] [--set FIELD=VALUE]... [--turn DEG]: --only
-  // runs the detectors whose name holds one of the words (e.g. "Voxel,PCL ISS") and prints the rows
-  // without writing docs/; --set changes a Voxel-SIFT field for every scan (a tuning loop without
-  // rebuilding; voxel_scale multiplies each scan's voxel) and also leaves docs/ alone; --turn sets
-  // the synthetic pairs' yaw (30° in the table), also leaving docs/ alone.
-  fednav::keep_freed_heap_mapped();
+struct Options {
   int repeats = 5;
   double turn_deg = 30.0;
-  std::vector<std::string> only;
-  std::vector<std::pair<std::string, double>> overrides;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--only" && i + 1 < argc) {
-      std::stringstream list(argv[++i]);
-      for (std::string word; std::getline(list, word, ',');) only.push_back(word);
-    } else if (arg == "--turn" && i + 1 < argc) {
-      char* end = nullptr;
-      turn_deg = std::strtod(argv[++i], &end);
-      if (end == argv[i] || *end != '\0' || !std::isfinite(turn_deg)) {
-        std::cerr << "--turn wants a yaw in degrees, got " << argv[i] << "\n";
-        return 2;
-      }
-    } else if (arg == "--set" && i + 1 < argc) {
-      const std::string kv = argv[++i];
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos) {
-        std::cerr << "--set wants FIELD=VALUE, got " << kv << "\n";
-        return 2;
-      }
-      overrides.emplace_back(kv.substr(0, eq), std::atof(kv.c_str() + eq + 1));
-    } else {
-      repeats = std::max(1, std::atoi(arg.c_str()));
-    }
+  std::string only;              // comma-separated words: detectors whose name holds one
+  std::vector<std::string> set;  // FIELD=VALUE of Voxel-SIFT
+  std::string data = bench::shared_data_dir();
+  /// Whether the table of docs/ is written: only for the table's own settings.
+  [[nodiscard]] bool writes_docs() const { return only.empty() && set.empty() && turn_deg == 30.0; }
+};
+
+/// Applies the --set overrides to a scan's Voxel-SIFT settings (voxel_scale multiplies its voxel);
+/// throws fednav::Error for a malformed one or an unknown field.
+void apply_overrides(const std::vector<std::string>& set, features::VoxelSiftConfig& vs) {
+  for (const std::string& kv : set) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos) throw Error("--set wants FIELD=VALUE, got " + kv);
+    const std::string field = kv.substr(0, eq);
+    const double value = std::atof(kv.c_str() + eq + 1);
+    if (field == "voxel_scale")
+      vs.voxel_size *= value;
+    else if (field == "base_scale")
+      vs.base_scale = value;
+    else if (field == "levels")
+      vs.levels = static_cast<int>(value);
+    else if (field == "mass")
+      vs.mass = static_cast<features::VoxelMass>(static_cast<int>(value));  // 0, 1, 2: occupancy, density, points
+    else if (field == "kernel_extent")
+      vs.kernel_extent = value;
+    else if (field == "scale_exponent")
+      vs.scale_exponent = value;
+    else if (field == "contrast_threshold")
+      vs.contrast_threshold = value;
+    else if (field == "edge_ratio")
+      vs.edge_ratio = value;
+    else if (field == "max_offset")
+      vs.max_offset = value;
+    else if (field == "descriptor_bins")
+      vs.descriptor_bins = static_cast<int>(value);
+    else if (field == "align_grid")
+      vs.align_grid = value != 0.0;
+    else
+      throw Error("--set: unknown Voxel-SIFT field " + field);
   }
+}
+
+/// The detectors compared on one pair (Voxel-SIFT run with the viewpoint of the side `use_b` names).
+std::vector<Detector> detectors(const Pair& pair, const features::VoxelSiftConfig& vs,
+                                const features::VoxelSiftConfig& vs_b, const bool& use_b, int repeats) {
+  return {
+      {"Voxel-SIFT (ours, + descriptors)",
+       [&](const cloud::PointCloud& c, double) { return features::detect_voxel_sift(c, use_b ? vs_b : vs).points; },
+       repeats},
+      {"ISS (ours, Zhong density weights)",
+       [](const cloud::PointCloud& c, double r) {
+         features::IssConfig ic;
+         ic.salient_radius = 6 * r;
+         ic.non_max_radius = 4 * r;
+         return features::detect_iss(c, ic).points;
+       },
+       std::max(1, repeats / 2)},
+      {"PCL ISSKeypoint3D", pcl_iss, std::max(1, repeats / 2)},
+      {"PCL SIFTKeypoint", pcl_sift, std::max(1, repeats / 2)},
+      {"PCL HarrisKeypoint3D", pcl_harris, std::max(1, repeats / 2)},
+      // Control for the chance correction: no detection at all, one point per occupied voxel
+      // (centroid). Its repeatability is pure coverage; a detector near it in "rep. corrected"
+      // is rewarded for spreading keypoints evenly, not for finding the same structures.
+      {"Control: voxel-grid centroids (no detector)",
+       [&pair](const cloud::PointCloud& c, double) { return cloud::voxel_downsample(c, pair.voxel).points; }, repeats},
+  };
+}
+
+/// One detector on one pair: timed on A (median of its repeats), run once on B, then both sides'
+/// keypoints described with Voxel-SIFT's descriptor and compared.
+Row measure(const Pair& pair, const Detector& d, double res, const features::VoxelSiftConfig& vs,
+            const features::VoxelSiftConfig& vs_b, bool& use_b) {
+  std::vector<double> times, cpu_times;
+  std::vector<Eigen::Vector3d> ka_points;
+  for (int r = 0; r < d.repeats; ++r) {
+    use_b = false;
+    const double cpu_start = thread_cpu_seconds();
+    const auto start = std::chrono::steady_clock::now();
+    ka_points = d.run(pair.a, res);
+    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    cpu_times.push_back(thread_cpu_seconds() - cpu_start);
+  }
+  use_b = true;
+  features::Keypoints ka, kb;
+  ka.points = ka_points;
+  kb.points = d.run(pair.b, res);
+  ka.descriptors = features::describe_voxel_sift(pair.a, ka.points, vs);
+  kb.descriptors = features::describe_voxel_sift(pair.b, kb.points, vs_b);
+  Row row;
+  row.scan = pair.scan;
+  row.kind = pair.kind;
+  row.method = d.name;
+  row.points = pair.a.size();
+  row.keypoints = ka.size();
+  row.seconds = fednav::median(times);
+  row.cpu_seconds = fednav::median(cpu_times);
+  row.rep = features::repeatability(ka, kb, pair.T_b_a, pair.a, pair.b);
+  row.match = features::match_precision(ka, kb, pair.T_b_a);
+  std::cerr << fmt::format("{} | {} | {}: {} keypoints, {:.2f} ms, rep {:.3f}\n", pair.scan, pair.kind, d.name,
+                           row.keypoints, row.seconds * 1e3, row.rep.corrected);
+  return row;
+}
+
+/// The rows of one pair: every selected detector, with its speed relative to PCL's ISS.
+std::vector<Row> pair_rows(const Pair& pair, const Options& o) {
+  const std::vector<std::string> only = bench::split_list(o.only);
   const auto selected = [&](const std::string& name) {
     return only.empty() || std::any_of(only.begin(), only.end(),
                                        [&](const std::string& w) { return name.find(w) != std::string::npos; });
   };
-  // The machine may be shared: its load average goes into the table's header, beside the times.
-  const auto load_average = [] {
-    std::ifstream in("/proc/loadavg");
-    std::string one;
-    return in >> one ? one : std::string("unknown");
-  };
-  const std::string load_before = load_average();
-  std::vector<Pair> pairs = load_pairs(turn_deg);
-  std::vector<Row> rows;
-  for (Pair& pair : pairs) {
-    const double res = cloud::cloud_resolution(cloud::KdTree(pair.a.points), 4);
-    features::VoxelSiftConfig vs;
-    vs.voxel_size = pair.voxel;
-    vs.describe = true;
-    for (const auto& [field, value] : overrides) {
-      if (field == "voxel_scale")
-        vs.voxel_size *= value;
-      else if (field == "base_scale")
-        vs.base_scale = value;
-      else if (field == "levels")
-        vs.levels = static_cast<int>(value);
-      else if (field == "mass")
-        vs.mass = static_cast<features::VoxelMass>(static_cast<int>(value));  // 0, 1, 2: occupancy, density, points
-      else if (field == "kernel_extent")
-        vs.kernel_extent = value;
-      else if (field == "scale_exponent")
-        vs.scale_exponent = value;
-      else if (field == "contrast_threshold")
-        vs.contrast_threshold = value;
-      else if (field == "edge_ratio")
-        vs.edge_ratio = value;
-      else if (field == "max_offset")
-        vs.max_offset = value;
-      else if (field == "descriptor_bins")
-        vs.descriptor_bins = static_cast<int>(value);
-      else if (field == "align_grid")
-        vs.align_grid = value != 0.0;
-      else {
-        std::cerr << "--set: unknown Voxel-SIFT field " << field << "\n";
-        return 2;
-      }
-    }
-    features::VoxelSiftConfig vs_b = vs;
-    vs_b.viewpoint = pair.viewpoint_b;
-    bool use_b = false;  // which viewpoint the Voxel-SIFT detector/descriptor is run with
-    std::vector<Detector> detectors = {
-        {"Voxel-SIFT (ours, + descriptors)",
-         [&](const cloud::PointCloud& c, double) { return features::detect_voxel_sift(c, use_b ? vs_b : vs).points; },
-         repeats},
-        {"ISS (ours, Zhong density weights)",
-         [&](const cloud::PointCloud& c, double r) {
-           features::IssConfig ic;
-           ic.salient_radius = 6 * r;
-           ic.non_max_radius = 4 * r;
-           return features::detect_iss(c, ic).points;
-         },
-         std::max(1, repeats / 2)},
-        {"PCL ISSKeypoint3D", pcl_iss, std::max(1, repeats / 2)},
-        {"PCL SIFTKeypoint", pcl_sift, std::max(1, repeats / 2)},
-        {"PCL HarrisKeypoint3D", pcl_harris, std::max(1, repeats / 2)},
-        // Control for the chance correction: no detection at all, one point per occupied voxel
-        // (centroid). Its repeatability is pure coverage; a detector near it in "rep. corrected"
-        // is rewarded for spreading keypoints evenly, not for finding the same structures.
-        {"Control: voxel-grid centroids (no detector)",
-         [&](const cloud::PointCloud& c, double) { return cloud::voxel_downsample(c, pair.voxel).points; }, repeats},
-    };
-    double pcl_iss_seconds = 0.0;
-    std::vector<Row> block;
-    for (const Detector& d : detectors) {
-      if (!selected(d.name)) continue;
-      std::vector<double> times, cpu_times;
-      std::vector<Eigen::Vector3d> ka_points;
-      for (int r = 0; r < d.repeats; ++r) {
-        use_b = false;
-        const double cpu_start = thread_cpu_seconds();
-        const auto start = std::chrono::steady_clock::now();
-        ka_points = d.run(pair.a, res);
-        times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-        cpu_times.push_back(thread_cpu_seconds() - cpu_start);
-      }
-      use_b = true;
-      const std::vector<Eigen::Vector3d> kb_points = d.run(pair.b, res);
-      features::Keypoints ka, kb;
-      ka.points = ka_points;
-      kb.points = kb_points;
-      ka.descriptors = features::describe_voxel_sift(pair.a, ka.points, vs);
-      kb.descriptors = features::describe_voxel_sift(pair.b, kb.points, vs_b);
-      Row row;
-      row.scan = pair.scan;
-      row.kind = pair.kind;
-      row.method = d.name;
-      row.points = pair.a.size();
-      row.keypoints = ka.size();
-      row.seconds = median(times);
-      row.cpu_seconds = median(cpu_times);
-      row.rep = features::repeatability(ka, kb, pair.T_b_a, pair.a, pair.b);
-      row.match = features::match_precision(ka, kb, pair.T_b_a);
-      if (d.name == "PCL ISSKeypoint3D") pcl_iss_seconds = row.seconds;
-      block.push_back(row);
-      std::cerr << fmt::format("{} | {} | {}: {} keypoints, {:.2f} ms, rep {:.3f}\n", pair.scan, pair.kind, d.name,
-                               row.keypoints, row.seconds * 1e3, row.rep.corrected);
-    }
-    for (Row& r : block) r.speedup_vs_pcl_iss = r.seconds > 0.0 ? pcl_iss_seconds / r.seconds : 0.0;
-    rows.insert(rows.end(), block.begin(), block.end());
+  const double res = cloud::cloud_resolution(cloud::KdTree(pair.a.points), 4);
+  features::VoxelSiftConfig vs;
+  vs.voxel_size = pair.voxel;
+  vs.describe = true;
+  apply_overrides(o.set, vs);
+  features::VoxelSiftConfig vs_b = vs;
+  vs_b.viewpoint = pair.viewpoint_b;
+  bool use_b = false;  // which viewpoint the Voxel-SIFT detector/descriptor is run with
+  double pcl_iss_seconds = 0.0;
+  std::vector<Row> block;
+  for (const Detector& d : detectors(pair, vs, vs_b, use_b, o.repeats)) {
+    if (!selected(d.name)) continue;
+    block.push_back(measure(pair, d, res, vs, vs_b, use_b));
+    if (d.name == "PCL ISSKeypoint3D") pcl_iss_seconds = block.back().seconds;
   }
+  for (Row& r : block) r.speedup_vs_pcl_iss = r.seconds > 0.0 ? pcl_iss_seconds / r.seconds : 0.0;
+  return block;
+}
 
-  if (!only.empty() || !overrides.empty() || turn_deg != 30.0) {
-    for (const Row& r : rows) {
-      std::cout << fmt::format(
-          "{} | {} | {} | {} kp | {:.1f} ms (CPU {:.1f} ms) | rep {:.3f} (raw {:.3f}, chance {:.3f}) | match {:.3f}\n",
-          r.scan, r.kind, r.method, r.keypoints, r.seconds * 1e3, r.cpu_seconds * 1e3, r.rep.corrected, r.rep.raw,
-          r.rep.chance, r.match.precision);
-    }
-    return 0;
+/// The machine may be shared: its load average goes into the table's header, beside the times.
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  std::string one;
+  return in >> one ? one : std::string("unknown");
+}
+
+/// One line per row, for runs that leave docs/ alone.
+void print_rows(const std::vector<Row>& rows) {
+  for (const Row& r : rows) {
+    std::cout << fmt::format(
+        "{} | {} | {} | {} kp | {:.1f} ms (CPU {:.1f} ms) | rep {:.3f} (raw {:.3f}, chance {:.3f}) | match {:.3f}\n",
+        r.scan, r.kind, r.method, r.keypoints, r.seconds * 1e3, r.cpu_seconds * 1e3, r.rep.corrected, r.rep.raw,
+        r.rep.chance, r.match.precision);
   }
+}
+
+/// docs/features_table.csv and docs/features_table.md, and the table on stdout.
+void write_docs_table(const std::vector<Row>& rows, int repeats, const std::string& load_before) {
   const std::string docs = std::string(FEDNAV_SOURCE_DIR) + "/docs";
   std::filesystem::create_directories(docs);
   std::ofstream csv(docs + "/features_table.csv");
@@ -428,7 +434,7 @@ int main(int argc, char** argv) {
   }
   std::ofstream(docs + "/features_table.md")
       << "# Table 1 reproduced: keypoint detectors on real and simulated scans\n\n"
-         "Generated by `build/bench/bench_keypoints "
+         "Generated by `build/bench/bench_keypoints --repeats "
       << repeats
       << "` (bench/keypoints.cpp). Times: wall clock and CPU "
          "time of the thread, medians of "
@@ -443,5 +449,43 @@ int main(int argc, char** argv) {
          "the wall times are inflated, the CPU times less so; compare times within one run).\n\n"
       << md;
   std::cout << md;
-  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"Table 1 of the paper: keypoint detectors on real and simulated scans (writes docs/features_table.*)"};
+  app.add_option("--repeats", o.repeats, "timed runs per detector (our ISS and PCL: half)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--only", o.only,
+                 "comma-separated words: only the detectors whose name holds one (e.g. \"Voxel,PCL ISS\"); prints the "
+                 "rows, leaves docs/ alone");
+  app.add_option("--set", o.set,
+                 "FIELD=VALUE: a Voxel-SIFT setting for every scan (voxel_scale multiplies each scan's voxel); "
+                 "repeatable, leaves docs/ alone");
+  app.add_option("--turn", o.turn_deg,
+                 "yaw of the synthetic pairs, degrees (the table's 30; else docs/ are left alone)")
+      ->capture_default_str();
+  app.add_option("--data", o.data, "the shared recordings (lidar/...)")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    fednav::keep_freed_heap_mapped();
+    const std::string load_before = load_average();
+    std::vector<Row> rows;
+    for (const Pair& pair : load_pairs(o.data, o.turn_deg)) {
+      const std::vector<Row> block = pair_rows(pair, o);
+      rows.insert(rows.end(), block.begin(), block.end());
+    }
+    if (o.writes_docs()) {
+      write_docs_table(rows, o.repeats, load_before);
+    } else {
+      print_rows(rows);
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "bench_keypoints: " << e.what() << "\n";
+    return 1;
+  }
 }

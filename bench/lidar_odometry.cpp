@@ -5,8 +5,9 @@
 // Figures per method: horizontal position error mean / p95 (m), relative translation error (% of
 // 10 m segments, KITTI style), final horizontal error, ms per scan (median, wall clock), failures.
 //
-// Usage: bench_lidar_odometry [DATASET_DIR ...] [--scans N]
-//        default datasets: /work/simdata/office_zigzag /work/simdata/office_circle
+//   build/bench/bench_lidar_odometry [--dataset DIR]... [--scans N] [--seed S] [--cache DIR]
+// Without --dataset: the built-in office simulated on the zigzag and circle paths, full length
+// (seed --seed), kept under --cache.
 #include <fednav/cloud/voxel_grid.hpp>
 #include <fednav/core/trajectory.hpp>
 #include <fednav/io/dataset.hpp>
@@ -17,10 +18,15 @@
 #include <kiss_icp/pipeline/KissICP.hpp>
 #endif
 
+#include <CLI/CLI.hpp>
+
+#include "bench_common.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <numeric>
 #include <string>
@@ -29,17 +35,6 @@
 namespace {
 
 using namespace fednav;
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
-}
 
 struct Run {
   std::string method;
@@ -64,7 +59,7 @@ Metrics evaluate(const Run& run, const Trajectory& gt) {
     err.push_back((run.poses[i].translation() - ref.back().translation()).head<2>().norm());
   }
   m.mean = err.empty() ? 0 : std::accumulate(err.begin(), err.end(), 0.0) / static_cast<double>(err.size());
-  m.p95 = percentile(err, 0.95);
+  m.p95 = err.empty() ? 0.0 : fednav::percentile(err, 0.95);
   m.final = err.empty() ? 0 : err.back();
   // Relative translation error over 10 m of ground-truth path, from every scan.
   std::vector<double> dist(ref.size(), 0.0);
@@ -81,7 +76,7 @@ Metrics evaluate(const Run& run, const Trajectory& gt) {
     ++n;
   }
   m.rte = n > 0 ? 100.0 * sum / n : 0.0;
-  m.ms = median(run.ms);
+  m.ms = fednav::upper_median(run.ms, 0.0);
   return m;
 }
 
@@ -179,51 +174,66 @@ Run run_kiss(const io::Dataset& data, std::size_t scans, const SE3& T_bl, const 
 }
 #endif
 
+struct Options {
+  std::vector<std::string> datasets;
+  std::size_t scans = 0;  // 0: all
+  int seed = 1;
+  std::string cache = bench::default_cache_dir();
+};
+
+// The table's rows for one dataset: every method over its first `max_scans` scans (0: all).
+void bench_dataset(const std::string& dir, std::size_t max_scans) {
+  const io::Dataset data = io::Dataset::open(dir);
+  if (!data.sensors().lidar || data.groundtruth().empty()) {
+    std::fprintf(stderr, "%s: no lidar0 or no ground truth, skipped\n", dir.c_str());
+    return;
+  }
+  Trajectory gt;
+  for (const NavState& s : data.groundtruth()) gt.push_back(s.time, s.T_world_body);
+  const SE3 T_bl = data.sensors().lidar->T_body_sensor;
+  std::size_t scans = data.lidar_index().size();
+  if (max_scans > 0) scans = std::min(scans, max_scans);
+  const double t0 = data.lidar_index().front().time;
+  const SE3 T0 = gt.interpolate(t0).value_or(gt.poses().front());
+  std::vector<Run> runs;
+  runs.push_back(run_fednav(data, scans, T_bl, T0));
+  runs.push_back(run_frame_to_frame(data, scans, T_bl, T0));
+#ifdef FEDNAV_HAVE_KISS_ICP
+  runs.push_back(run_kiss(data, scans, T_bl, T0));
+#endif
+  const std::string name = std::filesystem::path(dir).filename().string();
+  for (const Run& run : runs) {
+    const Metrics m = evaluate(run, gt);
+    std::printf("| %s | %s | %zu | %.3f | %.3f | %.3f | %.2f | %.1f | %d | %d |\n", name.c_str(), run.method.c_str(),
+                run.poses.size(), m.mean, m.p95, m.final, m.rte, m.ms, run.failures, run.degenerate);
+  }
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> dirs;
-  std::size_t max_scans = 0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--scans" && i + 1 < argc) {
-      max_scans = std::stoul(argv[++i]);
-    } else {
-      dirs.push_back(a);
+  Options o;
+  CLI::App app{"Scan-to-map LiDAR odometry against frame-to-frame ICP (and KISS-ICP when built) on datasets"};
+  app.add_option("--dataset", o.datasets,
+                 "dataset folder (repeatable; default: the office simulated on zigzag and circle)");
+  app.add_option("--scans", o.scans, "scans per dataset (0: all)")->capture_default_str();
+  app.add_option("--seed", o.seed, "seed of the default simulated datasets")->capture_default_str();
+  app.add_option("--cache", o.cache, "folder of the simulated datasets")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (o.datasets.empty()) {
+      for (const char* path : {"zigzag", "circle"})
+        o.datasets.push_back(bench::simulated_dataset(o.cache, path, 0.0, o.seed));
     }
+    std::printf(
+        "| dataset | method | scans | horiz. err mean (m) | p95 (m) | final (m) | RTE %% / 10 m | ms/scan median | "
+        "failed | degenerate |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+    for (const std::string& dir : o.datasets) bench_dataset(dir, o.scans);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_lidar_odometry: %s\n", e.what());
+    return 1;
   }
-  if (dirs.empty()) dirs = {"/work/simdata/office_zigzag", "/work/simdata/office_circle"};
-
-  std::printf(
-      "| dataset | method | scans | horiz. err mean (m) | p95 (m) | final (m) | RTE %% / 10 m | ms/scan median | "
-      "failed | degenerate |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const std::string& dir : dirs) {
-    const io::Dataset data = io::Dataset::open(dir);
-    if (!data.sensors().lidar || data.groundtruth().empty()) {
-      std::fprintf(stderr, "%s: no lidar0 or no ground truth, skipped\n", dir.c_str());
-      continue;
-    }
-    Trajectory gt;
-    for (const NavState& s : data.groundtruth()) gt.push_back(s.time, s.T_world_body);
-    const SE3 T_bl = data.sensors().lidar->T_body_sensor;
-    std::size_t scans = data.lidar_index().size();
-    if (max_scans > 0) scans = std::min(scans, max_scans);
-    const double t0 = data.lidar_index().front().time;
-    const SE3 T0 = gt.interpolate(t0).value_or(gt.poses().front());
-    std::vector<Run> runs;
-    runs.push_back(run_fednav(data, scans, T_bl, T0));
-    runs.push_back(run_frame_to_frame(data, scans, T_bl, T0));
-#ifdef FEDNAV_HAVE_KISS_ICP
-    runs.push_back(run_kiss(data, scans, T_bl, T0));
-#endif
-    std::string name = dir.substr(dir.find_last_of('/') + 1);
-    for (const Run& run : runs) {
-      const Metrics m = evaluate(run, gt);
-      std::printf("| %s | %s | %zu | %.3f | %.3f | %.3f | %.2f | %.1f | %d | %d |\n", name.c_str(), run.method.c_str(),
-                  run.poses.size(), m.mean, m.p95, m.final, m.rte, m.ms, run.failures, run.degenerate);
-    }
-    std::fflush(stdout);
-  }
-  return 0;
 }

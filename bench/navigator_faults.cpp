@@ -21,6 +21,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "bench_common.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -42,37 +44,12 @@ struct Options {
   double duration = 140.0;
   std::string faults = "lidar-dropout:83:10";
   std::string methods = "federated,lidar-ins,lidar,centralized";
-  std::string cache = "/tmp/fednav-faults";
+  std::string cache = bench::default_cache_dir();
 };
-
-std::vector<std::string> split(const std::string& list) {
-  std::vector<std::string> out;
-  std::stringstream s(list);
-  for (std::string item; std::getline(s, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
 
 // The dataset of one seed and fault list, simulated once and kept under the cache folder.
 io::Dataset dataset(const Options& o, int seed, const std::string& faults) {
-  std::string tag = faults.empty() ? "clean" : faults;
-  std::replace(tag.begin(), tag.end(), ':', '_');
-  const std::string dir = o.cache + "/" + o.path + "_" + std::to_string(static_cast<int>(o.duration)) + "_s" +
-                          std::to_string(seed) + "_" + tag;
-  // A simulation that was stopped half-way leaves a folder without the marker: simulated again.
-  const std::string done = dir + "/.complete";
-  if (!std::filesystem::exists(done)) {
-    sim::SimulationConfig config;
-    config.path = o.path;
-    config.seed = static_cast<std::uint64_t>(seed);
-    config.duration = o.duration;
-    config.pictures = false;
-    config.faults = sim::parse_faults(faults);
-    std::filesystem::remove_all(dir);
-    (void)sim::simulate(config, dir);
-    std::ofstream(done) << "simulated\n";
-  }
-  return io::Dataset::open(dir);
+  return io::Dataset::open(bench::simulated_dataset(o.cache, o.path, o.duration, seed, faults));
 }
 
 // The horizontal error at time t (the nearest evaluated instant).
@@ -89,12 +66,7 @@ double worst_in(const std::vector<std::pair<Time, double>>& e, Time begin, Time 
   return worst;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+double median(const std::vector<double>& v) { return bench::median_or_nan(v); }
 
 struct MethodOutcome {
   std::vector<std::pair<Time, double>> errors;
@@ -148,6 +120,54 @@ void print_fault_row(const std::string& fault, const std::string& method, const 
   (void)f;
 }
 
+// What the runs give: per fault and method the targets' rows, and the clean runs' figures per method.
+struct Results {
+  std::map<std::string, std::map<std::string, FaultRow>> rows;
+  std::map<std::string, std::vector<double>> clean_mean, clean_p95, clean_rt;
+};
+
+// One seed: its clean run and a run with each fault, every method.
+void run_seed(const Options& o, int seed, const std::vector<pipeline::Method>& methods,
+              const std::vector<std::string>& faults, Results& res) {
+  const auto clean = run_methods(dataset(o, seed, ""), methods);
+  for (const auto& [name, m] : clean) {
+    res.clean_mean[name].push_back(m.mean);
+    res.clean_p95[name].push_back(m.p95);
+    res.clean_rt[name].push_back(m.realtime);
+  }
+  for (const std::string& fault : faults) {
+    const sim::Fault f = sim::parse_faults(fault).front();
+    const Time end = f.start + f.duration;
+    for (const auto& [name, m] : run_methods(dataset(o, seed, fault), methods)) {
+      const MethodOutcome& c = clean.at(name);
+      FaultRow& r = res.rows[fault][name];
+      r.in_fault.push_back(worst_in(m.errors, f.start, end));
+      r.after5.push_back(error_at(m.errors, end + 5.0));
+      r.after5_bound.push_back(3.0 * error_at(c.errors, end + 5.0) + 0.05);
+      r.final_error.push_back(m.errors.empty() ? NAN : m.errors.back().second);
+      r.final_bound.push_back(2.0 * (c.errors.empty() ? NAN : c.errors.back().second) + 0.05);
+      r.mean.push_back(m.mean);
+      r.clean_mean.push_back(c.mean);
+    }
+  }
+}
+
+void print_tables(const Options& o, const Results& res) {
+  std::printf("\n%s, %.0f s, seeds %d-%d: clean runs (medians)\n\n", o.path.c_str(), o.duration, o.first_seed,
+              o.first_seed + o.seeds - 1);
+  std::printf("| method | mean [m] | p95 [m] | real-time factor |\n|---|---:|---:|---:|\n");
+  for (const auto& [name, v] : res.clean_mean)
+    std::printf("| %s | %.3f | %.3f | %.1f |\n", name.c_str(), median(v), median(res.clean_p95.at(name)),
+                median(res.clean_rt.at(name)));
+  std::printf("\nfaults (medians over seeds; in brackets the seeds that meet the target)\n\n");
+  std::printf(
+      "| fault | method | worst during | 5 s after vs 3x clean + 5 cm | final vs 2x clean + 5 cm | mean vs clean "
+      "|\n");
+  std::printf("|---|---|---:|---:|---:|---:|\n");
+  for (const auto& [fault, per_method] : res.rows)
+    for (const auto& [name, r] : per_method) print_fault_row(fault, name, r, sim::parse_faults(fault).front());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -164,46 +184,13 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     const std::vector<pipeline::Method> methods = pipeline::parse_methods(o.methods);
-    const std::vector<std::string> faults = split(o.faults);
-    std::map<std::string, std::map<std::string, FaultRow>> rows;
-    std::map<std::string, std::vector<double>> clean_mean, clean_p95, clean_rt;
+    const std::vector<std::string> faults = bench::split_list(o.faults);
+    Results res;
     for (int seed = o.first_seed; seed < o.first_seed + o.seeds; ++seed) {
-      const auto clean = run_methods(dataset(o, seed, ""), methods);
-      for (const auto& [name, m] : clean) {
-        clean_mean[name].push_back(m.mean);
-        clean_p95[name].push_back(m.p95);
-        clean_rt[name].push_back(m.realtime);
-      }
-      for (const std::string& fault : faults) {
-        const sim::Fault f = sim::parse_faults(fault).front();
-        const Time end = f.start + f.duration;
-        for (const auto& [name, m] : run_methods(dataset(o, seed, fault), methods)) {
-          const MethodOutcome& c = clean.at(name);
-          FaultRow& r = rows[fault][name];
-          r.in_fault.push_back(worst_in(m.errors, f.start, end));
-          r.after5.push_back(error_at(m.errors, end + 5.0));
-          r.after5_bound.push_back(3.0 * error_at(c.errors, end + 5.0) + 0.05);
-          r.final_error.push_back(m.errors.empty() ? NAN : m.errors.back().second);
-          r.final_bound.push_back(2.0 * (c.errors.empty() ? NAN : c.errors.back().second) + 0.05);
-          r.mean.push_back(m.mean);
-          r.clean_mean.push_back(c.mean);
-        }
-      }
+      run_seed(o, seed, methods, faults, res);
       std::fprintf(stderr, "seed %d done\n", seed);
     }
-    std::printf("\n%s, %.0f s, seeds %d-%d: clean runs (medians)\n\n", o.path.c_str(), o.duration, o.first_seed,
-                o.first_seed + o.seeds - 1);
-    std::printf("| method | mean [m] | p95 [m] | real-time factor |\n|---|---:|---:|---:|\n");
-    for (const auto& [name, v] : clean_mean)
-      std::printf("| %s | %.3f | %.3f | %.1f |\n", name.c_str(), median(v), median(clean_p95[name]),
-                  median(clean_rt[name]));
-    std::printf("\nfaults (medians over seeds; in brackets the seeds that meet the target)\n\n");
-    std::printf(
-        "| fault | method | worst during | 5 s after vs 3x clean + 5 cm | final vs 2x clean + 5 cm | mean vs clean "
-        "|\n");
-    std::printf("|---|---|---:|---:|---:|---:|\n");
-    for (const auto& [fault, per_method] : rows)
-      for (const auto& [name, r] : per_method) print_fault_row(fault, name, r, sim::parse_faults(fault).front());
+    print_tables(o, res);
     return 0;
   } catch (const Error& e) {
     std::fprintf(stderr, "bench_navigator_faults: %s\n", e.what());

@@ -23,9 +23,9 @@
 //   o3d-icp-plane Open3D point-to-plane ICP from identity, ≤ 50 it, 1 m
 // Success: rotation error < 0.5° and translation error < 5 cm.
 //
-// Usage: bench_registration_sweep [--quick] [--out DIR] [--data DIR] [--sim-scan FILE]
-//                                 [--methods a,b,...] [--step DEG] [--only sweep|pairs|icp-timing]
-//                                 [--scans sad_16line_first,pcl_room_scan1,kitti_hdl64_0000,sim_office]
+//   build/bench/bench_registration_sweep [--quick] [--out DIR] [--data DIR] [--sim-scan FILE]
+//                                        [--methods a,b,...] [--step DEG] [--only sweep|pairs|icp-timing]
+//                                        [--scans sad_16line_first,pcl_room_scan1,kitti_hdl64_0000,sim_office]
 //
 // icp-timing: full-cloud point-to-plane ICP of the two 16-line scans sad_16line_ring/first.pcd and
 // second.pcd (24k points each, no downsampling) from a close guess (the pipeline's result moved by
@@ -34,6 +34,10 @@
 #include <fednav/core/error.hpp>
 #include <fednav/io/cloud_io.hpp>
 #include <fednav/registration/pipeline.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include "bench_common.hpp"
 
 #include <pcl/features/fpfh.h>
 #include <pcl/features/normal_3d.h>
@@ -353,12 +357,7 @@ Row evaluate(const Method& m, const PointCloud& s, const PointCloud& t, const SE
   return row;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+double median(const std::vector<double>& v) { return fednav::bench::median_or_nan(v); }
 
 std::vector<SE3> read_kitti_poses(const std::string& path) {
   std::ifstream in(path);
@@ -379,74 +378,48 @@ std::vector<SE3> read_kitti_poses(const std::string& path) {
 struct Options {
   bool quick = false;
   std::string out = ".";
-  std::string data = FEDNAV_SHARED_DATA_DIR;
+  std::string data = fednav::bench::shared_data_dir();
   std::string sim_scan;
   std::set<std::string> methods, scans;
   double step = 5.0;
   bool sweep = true, pairs = true, icp_timing = true;
 };
 
-Options parse(int argc, char** argv) {
-  Options o;
-  bool step_given = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw fednav::Error(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--quick") {
-      o.quick = true;
-    } else if (a == "--out") {
-      o.out = value();
-    } else if (a == "--data") {
-      o.data = value();
-    } else if (a == "--sim-scan") {
-      o.sim_scan = value();
-    } else if (a == "--step") {
-      o.step = std::stod(value());
-      step_given = true;
-    } else if (a == "--only") {
-      const std::string part = value();
-      if (part != "sweep" && part != "pairs" && part != "icp-timing") {
-        throw fednav::Error("--only takes sweep, pairs or icp-timing");
-      }
-      o.sweep = part == "sweep";
-      o.pairs = part == "pairs";
-      o.icp_timing = part == "icp-timing";
-    } else if (a == "--scans") {
-      std::stringstream ss(value());
-      std::string name;
-      while (std::getline(ss, name, ',')) o.scans.insert(name);
-    } else if (a == "--methods") {
-      std::stringstream ss(value());
-      std::string name;
-      while (std::getline(ss, name, ',')) o.methods.insert(name);
-    } else {
-      throw fednav::Error("unknown option " + a +
-                          " (usage: [--quick] [--out DIR] [--data DIR] [--sim-scan FILE] [--methods a,b] [--step DEG]"
-                          " [--only sweep|pairs|icp-timing] [--scans a,b])");
-    }
+// The command line into Options; 0 to go on, −1 after --help, else the exit code of a bad option.
+int parse(int argc, char** argv, Options& o) {
+  CLI::App app{"The paper's registration experiment (Figs. 7-9) against PCL's and Open3D's methods"};
+  std::string only, methods, scans;
+  app.add_flag("--quick", o.quick, "one scan, 30° steps (unless --step), 3 MulRan pairs");
+  app.add_option("--out", o.out, "folder of registration_sweep.csv")->capture_default_str();
+  app.add_option("--data", o.data, "the shared recordings (lidar/...)")->capture_default_str();
+  app.add_option("--sim-scan", o.sim_scan, "a simulated office scan for the sweep (else skipped)");
+  CLI::Option* step = app.add_option("--step", o.step, "yaw step of the sweep, degrees")->capture_default_str();
+  app.add_option("--only", only, "one part only")->check(CLI::IsMember({"sweep", "pairs", "icp-timing"}));
+  app.add_option("--scans", scans, "comma-separated: sad_16line_first, pcl_room_scan1, kitti_hdl64_0000, sim_office");
+  app.add_option("--methods", methods, "comma-separated method names (default: all)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints the help or the error
+    return code == 0 ? -1 : code;
   }
-  if (o.quick && !step_given) o.step = 30.0;
-  return o;
+  if (!only.empty()) {
+    o.sweep = only == "sweep";
+    o.pairs = only == "pairs";
+    o.icp_timing = only == "icp-timing";
+  }
+  for (const std::string& m : fednav::bench::split_list(methods)) o.methods.insert(m);
+  for (const std::string& m : fednav::bench::split_list(scans)) o.scans.insert(m);
+  if (o.quick && step->count() == 0) o.step = 30.0;
+  return 0;
 }
 
-}  // namespace
+struct Scan {
+  std::string name, path;
+};
 
-int main(int argc, char** argv) try {
-  const Options o = parse(argc, argv);
-  std::vector<Method> methods;
-  for (Method& m : all_methods()) {
-    if (o.methods.empty() || o.methods.count(m.name) != 0) methods.push_back(std::move(m));
-  }
-#ifndef FEDNAV_HAVE_OPEN3D
-  std::cerr << "note: built without Open3D: the o3d-* rows are skipped\n";
-#endif
-
-  struct Scan {
-    std::string name, path;
-  };
+// The sweep's scans: the shared ones and the simulated one when given, as --quick and --scans keep.
+std::vector<Scan> sweep_scans(const Options& o) {
   const std::string lidar = o.data + "/lidar/";
   std::vector<Scan> scans = {{"sad_16line_first", lidar + "sad_16line_ring/first.pcd"},
                              {"pcl_room_scan1", lidar + "pcl_room_scan_pair/room_scan1.pcd"},
@@ -460,117 +433,154 @@ int main(int argc, char** argv) try {
   if (!o.scans.empty()) {
     std::erase_if(scans, [&](const Scan& s) { return o.scans.count(s.name) == 0; });
   }
+  return scans;
+}
 
-  std::filesystem::create_directories(o.out);
-  const std::string csv_path = o.out + "/registration_sweep.csv";
-  std::ofstream csv(csv_path);
-  csv << "dataset,kind,angle_deg,method,trans_err_m,rot_err_deg,success,reported_converged,seconds,cpu_seconds,"
-         "source_points,target_points\n";
-  std::vector<Row> rows;
-  auto record = [&](Row r) {
-    csv << fmt::format("{},{},{},{},{:.6g},{:.6g},{},{},{:.6g},{:.6g},{},{}\n", r.dataset, r.kind, r.angle_deg,
-                       r.method, r.trans_err, r.rot_err_deg, r.success ? 1 : 0, r.reported_converged ? 1 : 0, r.seconds,
-                       r.cpu_seconds, r.source_points, r.target_points);
-    csv.flush();
-    rows.push_back(std::move(r));
-  };
-
-  for (const Scan& scan : o.sweep ? scans : std::vector<Scan>{}) {
-    if (!std::filesystem::exists(scan.path)) {
-      std::cerr << "skip " << scan.name << ": missing " << scan.path << "\n";
-      continue;
-    }
-    const PointCloud raw = fednav::io::read_cloud(scan.path);
-    const PointCloud source = fednav::cloud::voxel_downsample(raw, kVoxel);
-    std::cerr << fmt::format("== {}: {} points, {} after the {} m voxel filter\n", scan.name, raw.size(), source.size(),
-                             kVoxel);
-    for (double yaw = 0.0; yaw <= 180.0 + 1e-9; yaw += o.step) {
-      const SE3 T_true(SO3::rot_z(yaw * M_PI / 180.0), {1.0, 1.0, 0.0});
-      // The moved copy with 1 cm sensor noise, downsampled like the source.
-      PointCloud moved = fednav::cloud::transformed(raw, T_true);
-      std::mt19937 rng(static_cast<unsigned>(yaw * 10.0) + 1);
-      std::normal_distribution<double> noise(0.0, 0.01);
-      for (auto& p : moved.points) p += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
-      const PointCloud target = fednav::cloud::voxel_downsample(moved, kVoxel);
-      std::string line = fmt::format("  yaw {:5.1f}:", yaw);
-      for (const Method& m : methods) {
-        Row r = evaluate(m, source, target, T_true);
-        r.dataset = scan.name;
-        r.kind = "sweep";
-        r.angle_deg = yaw;
-        line += fmt::format(" {} {}{:.0f}/{:.0f}ms", m.name, r.success ? "ok " : "FAIL ", r.seconds * 1e3,
-                            r.cpu_seconds * 1e3);
-        record(std::move(r));
-      }
-      std::cerr << line << "\n";
-    }
+// The rows, each also written to the CSV as it comes.
+class Recorder {
+ public:
+  explicit Recorder(const std::string& path) : csv_(path) {
+    csv_ << "dataset,kind,angle_deg,method,trans_err_m,rot_err_deg,success,reported_converged,seconds,cpu_seconds,"
+            "source_points,target_points\n";
   }
+  void add(Row r) {
+    csv_ << fmt::format("{},{},{},{},{:.6g},{:.6g},{},{},{:.6g},{:.6g},{},{}\n", r.dataset, r.kind, r.angle_deg,
+                        r.method, r.trans_err, r.rot_err_deg, r.success ? 1 : 0, r.reported_converged ? 1 : 0,
+                        r.seconds, r.cpu_seconds, r.source_points, r.target_points);
+    csv_.flush();
+    rows_.push_back(std::move(r));
+  }
+  [[nodiscard]] const std::vector<Row>& rows() const { return rows_; }
 
-  // Real keyframe pairs with an approximate (SLAM) reference.
+ private:
+  std::ofstream csv_;
+  std::vector<Row> rows_;
+};
+
+// The yaw sweep of one scan: the scan against its copy moved 1 m, 1 m and turned, with 1 cm noise.
+void sweep_scan(const Scan& scan, const std::vector<Method>& methods, double step, Recorder& rec) {
+  if (!std::filesystem::exists(scan.path)) {
+    std::cerr << "skip " << scan.name << ": missing " << scan.path << "\n";
+    return;
+  }
+  const PointCloud raw = fednav::io::read_cloud(scan.path);
+  const PointCloud source = fednav::cloud::voxel_downsample(raw, kVoxel);
+  std::cerr << fmt::format("== {}: {} points, {} after the {} m voxel filter\n", scan.name, raw.size(), source.size(),
+                           kVoxel);
+  for (double yaw = 0.0; yaw <= 180.0 + 1e-9; yaw += step) {
+    const SE3 T_true(SO3::rot_z(yaw * M_PI / 180.0), {1.0, 1.0, 0.0});
+    // The moved copy with 1 cm sensor noise, downsampled like the source.
+    PointCloud moved = fednav::cloud::transformed(raw, T_true);
+    std::mt19937 rng(static_cast<unsigned>(yaw * 10.0) + 1);
+    std::normal_distribution<double> noise(0.0, 0.01);
+    for (auto& p : moved.points) p += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    const PointCloud target = fednav::cloud::voxel_downsample(moved, kVoxel);
+    std::string line = fmt::format("  yaw {:5.1f}:", yaw);
+    for (const Method& m : methods) {
+      Row r = evaluate(m, source, target, T_true);
+      r.dataset = scan.name;
+      r.kind = "sweep";
+      r.angle_deg = yaw;
+      line += fmt::format(" {} {}{:.0f}/{:.0f}ms", m.name, r.success ? "ok " : "FAIL ", r.seconds * 1e3,
+                          r.cpu_seconds * 1e3);
+      rec.add(std::move(r));
+    }
+    std::cerr << line << "\n";
+  }
+}
+
+// Real keyframe pairs with an approximate (SLAM) reference: MulRan Riverside02 keyframes 9k+1 → 9k.
+void mulran_pairs(const std::string& lidar, int pairs, const std::vector<Method>& methods, Recorder& rec) {
   const std::string mulran = lidar + "mulran_riverside02_keyframes/";
-  if (!o.pairs) {
-    std::cerr << "mulran pairs not run (--only sweep)\n";
-  } else if (std::filesystem::exists(mulran + "optimized_poses.txt")) {
-    const std::vector<SE3> poses = read_kitti_poses(mulran + "optimized_poses.txt");
-    const int pairs = o.quick ? 3 : 10;
-    for (int k = 0; k < pairs; ++k) {
-      const std::size_t i = static_cast<std::size_t>(k) * 9, j = i + 1;  // target i, source j
-      if (j >= poses.size()) break;
-      const SE3 T_true = poses[i].inverse() * poses[j];
-      const PointCloud target =
-          fednav::cloud::voxel_downsample(fednav::io::read_cloud(mulran + fmt::format("scans/{:06d}.pcd", i)), kVoxel);
-      const PointCloud source =
-          fednav::cloud::voxel_downsample(fednav::io::read_cloud(mulran + fmt::format("scans/{:06d}.pcd", j)), kVoxel);
-      std::string line = fmt::format("  mulran {:02d}->{:02d} ({:.1f} m, {:.1f}°):", j, i, T_true.translation().norm(),
-                                     T_true.rotation().angle() * 180.0 / M_PI);
-      for (const Method& m : methods) {
-        Row r = evaluate(m, source, target, T_true);
-        r.dataset = "mulran_riverside02";
-        r.kind = "pair";
-        r.angle_deg = static_cast<double>(j);
-        line += fmt::format(" {} {:.2f}°/{:.2f}m", m.name, r.rot_err_deg, r.trans_err);
-        record(std::move(r));
-      }
-      std::cerr << line << "\n";
-    }
-  } else {
+  if (!std::filesystem::exists(mulran + "optimized_poses.txt")) {
     std::cerr << "skip mulran pairs: missing " << mulran << "optimized_poses.txt\n";
+    return;
   }
+  const std::vector<SE3> poses = read_kitti_poses(mulran + "optimized_poses.txt");
+  for (int k = 0; k < pairs; ++k) {
+    const std::size_t i = static_cast<std::size_t>(k) * 9, j = i + 1;  // target i, source j
+    if (j >= poses.size()) break;
+    const SE3 T_true = poses[i].inverse() * poses[j];
+    const PointCloud target =
+        fednav::cloud::voxel_downsample(fednav::io::read_cloud(mulran + fmt::format("scans/{:06d}.pcd", i)), kVoxel);
+    const PointCloud source =
+        fednav::cloud::voxel_downsample(fednav::io::read_cloud(mulran + fmt::format("scans/{:06d}.pcd", j)), kVoxel);
+    std::string line = fmt::format("  mulran {:02d}->{:02d} ({:.1f} m, {:.1f}°):", j, i, T_true.translation().norm(),
+                                   T_true.rotation().angle() * 180.0 / M_PI);
+    for (const Method& m : methods) {
+      Row r = evaluate(m, source, target, T_true);
+      r.dataset = "mulran_riverside02";
+      r.kind = "pair";
+      r.angle_deg = static_cast<double>(j);
+      line += fmt::format(" {} {:.2f}°/{:.2f}m", m.name, r.rot_err_deg, r.trans_err);
+      rec.add(std::move(r));
+    }
+    std::cerr << line << "\n";
+  }
+}
 
-  if (o.icp_timing) {
-    const std::string a = lidar + "sad_16line_ring/first.pcd", b = lidar + "sad_16line_ring/second.pcd";
-    if (std::filesystem::exists(a) && std::filesystem::exists(b)) {
-      const PointCloud target = fednav::io::read_cloud(a), source = fednav::io::read_cloud(b);
-      const reg::RegistrationResult global = reg::register_clouds(source, target);
-      Eigen::Matrix<double, 6, 1> xi;
-      xi << 0.03, -0.03, 0.02, 0.0, 0.0, 0.5 * M_PI / 180.0;
-      const SE3 guess = SE3::exp(xi) * global.T_target_source;
-      auto t0 = Clock::now();
-      double c0 = process_cpu_seconds();
-      const reg::IcpTarget prepared(target, 10);
-      const double prepare_wall = since(t0), prepare_cpu = process_cpu_seconds() - c0;
-      std::vector<double> wall, cpu;
-      reg::RegistrationResult r;
-      for (int k = 0; k < 7; ++k) {
-        t0 = Clock::now();
-        c0 = process_cpu_seconds();
-        r = reg::icp(source.points, prepared, guess, reg::default_fine_icp_config());
-        wall.push_back(since(t0));
-        cpu.push_back(process_cpu_seconds() - c0);
-      }
-      std::cout << fmt::format(
-          "icp-timing: {} -> {} points, point-to-plane ICP from a 5 cm / 0.5° guess: {} iterations, {}, fitness "
-          "{:.3f}, rmse {:.4f} m, median {:.1f} ms wall / {:.1f} ms CPU (k-d tree + normals of the target: {:.1f} ms "
-          "wall / {:.1f} ms CPU); change from the pipeline's result {:.3f}° / {:.4f} m\n",
-          source.size(), target.size(), r.iterations, r.converged ? "converged" : r.failure_reason, r.fitness, r.rmse,
-          median(wall) * 1e3, median(cpu) * 1e3, prepare_wall * 1e3, prepare_cpu * 1e3,
-          (global.T_target_source.rotation().inverse() * r.T_target_source.rotation()).angle() * 180.0 / M_PI,
-          (global.T_target_source.translation() - r.T_target_source.translation()).norm());
+// Full-cloud point-to-plane ICP of the two 16-line scans from a close guess, median of 7 runs.
+void icp_timing(const std::string& lidar) {
+  const std::string a = lidar + "sad_16line_ring/first.pcd", b = lidar + "sad_16line_ring/second.pcd";
+  if (!std::filesystem::exists(a) || !std::filesystem::exists(b)) return;
+  const PointCloud target = fednav::io::read_cloud(a), source = fednav::io::read_cloud(b);
+  const reg::RegistrationResult global = reg::register_clouds(source, target);
+  Eigen::Matrix<double, 6, 1> xi;
+  xi << 0.03, -0.03, 0.02, 0.0, 0.0, 0.5 * M_PI / 180.0;
+  const SE3 guess = SE3::exp(xi) * global.T_target_source;
+  auto t0 = Clock::now();
+  double c0 = process_cpu_seconds();
+  const reg::IcpTarget prepared(target, 10);
+  const double prepare_wall = since(t0), prepare_cpu = process_cpu_seconds() - c0;
+  std::vector<double> wall, cpu;
+  reg::RegistrationResult r;
+  for (int k = 0; k < 7; ++k) {
+    t0 = Clock::now();
+    c0 = process_cpu_seconds();
+    r = reg::icp(source.points, prepared, guess, reg::default_fine_icp_config());
+    wall.push_back(since(t0));
+    cpu.push_back(process_cpu_seconds() - c0);
+  }
+  std::cout << fmt::format(
+      "icp-timing: {} -> {} points, point-to-plane ICP from a 5 cm / 0.5° guess: {} iterations, {}, fitness "
+      "{:.3f}, rmse {:.4f} m, median {:.1f} ms wall / {:.1f} ms CPU (k-d tree + normals of the target: {:.1f} ms "
+      "wall / {:.1f} ms CPU); change from the pipeline's result {:.3f}° / {:.4f} m\n",
+      source.size(), target.size(), r.iterations, r.converged ? "converged" : r.failure_reason, r.fitness, r.rmse,
+      median(wall) * 1e3, median(cpu) * 1e3, prepare_wall * 1e3, prepare_cpu * 1e3,
+      (global.T_target_source.rotation().inverse() * r.T_target_source.rotation()).angle() * 180.0 / M_PI,
+      (global.T_target_source.translation() - r.T_target_source.translation()).norm());
+}
+
+// One method's rows of one data set: successes, the largest yaw reached without a failure from 0°
+// (sweeps), and the medians of the times and errors.
+struct MethodSummary {
+  std::vector<double> times, cpu, rot, trans;
+  int ok = 0, total = 0;
+  double reached = -1.0;
+};
+
+MethodSummary summarise(const std::vector<Row>& rows, const std::string& dataset, const std::string& method) {
+  MethodSummary s;
+  bool broken = false;
+  for (const Row& r : rows) {
+    if (r.dataset != dataset || r.method != method) continue;
+    ++s.total;
+    s.ok += r.success ? 1 : 0;
+    s.times.push_back(r.seconds);
+    s.cpu.push_back(r.cpu_seconds);
+    s.rot.push_back(r.rot_err_deg);
+    s.trans.push_back(r.trans_err);
+    if (r.kind == "sweep") {
+      if (r.success && !broken) s.reached = r.angle_deg;
+      if (!r.success) broken = true;
     }
   }
+  return s;
+}
 
-  // Summary: per data set and method, successes, largest yaw reached without a failure from 0°,
-  // median time, and the time ratio against ours.
+// Summary: per data set and method, successes, largest yaw reached without a failure from 0°,
+// median time, and the time ratio against ours.
+void print_summary(const std::vector<Row>& rows, const std::vector<Method>& methods) {
   std::map<std::string, double> ours_median;
   std::cout << fmt::format("{:<20} {:<15} {:>9} {:>8} {:>10} {:>10} {:>10} {:>11} {:>7} {:>7}\n", "dataset", "method",
                            "success", "max yaw", "wall ms", "cpu ms", "med rot°", "med trans m", "wall/us", "cpu/us");
@@ -580,25 +590,9 @@ int main(int argc, char** argv) try {
   }
   for (const std::string& d : datasets) {
     for (const Method& m : methods) {
-      std::vector<double> times, cpu, rot, trans;
-      int ok = 0, total = 0;
-      double reached = -1.0;
-      bool broken = false;
-      for (const Row& r : rows) {
-        if (r.dataset != d || r.method != m.name) continue;
-        ++total;
-        ok += r.success ? 1 : 0;
-        times.push_back(r.seconds);
-        cpu.push_back(r.cpu_seconds);
-        rot.push_back(r.rot_err_deg);
-        trans.push_back(r.trans_err);
-        if (r.kind == "sweep") {
-          if (r.success && !broken) reached = r.angle_deg;
-          if (!r.success) broken = true;
-        }
-      }
-      if (total == 0) continue;
-      const double med = median(times), med_cpu = median(cpu);
+      const MethodSummary s = summarise(rows, d, m.name);
+      if (s.total == 0) continue;
+      const double med = median(s.times), med_cpu = median(s.cpu);
       if (m.name == "ours") {
         ours_median[d] = med;
         ours_median[d + "/cpu"] = med_cpu;
@@ -606,11 +600,38 @@ int main(int argc, char** argv) try {
       const double ratio = ours_median.count(d) != 0 ? med / ours_median[d] : NAN;
       const double ratio_cpu = ours_median.count(d + "/cpu") != 0 ? med_cpu / ours_median[d + "/cpu"] : NAN;
       std::cout << fmt::format(
-          "{:<20} {:<15} {:>4}/{:<4} {:>8} {:>10.1f} {:>10.1f} {:>10.3f} {:>11.4f} {:>7.1f} {:>7.1f}\n", d, m.name, ok,
-          total, reached < 0 ? std::string("-") : fmt::format("{:.0f}", reached), med * 1e3, med_cpu * 1e3, median(rot),
-          median(trans), ratio, ratio_cpu);
+          "{:<20} {:<15} {:>4}/{:<4} {:>8} {:>10.1f} {:>10.1f} {:>10.3f} {:>11.4f} {:>7.1f} {:>7.1f}\n", d, m.name,
+          s.ok, s.total, s.reached < 0 ? std::string("-") : fmt::format("{:.0f}", s.reached), med * 1e3, med_cpu * 1e3,
+          median(s.rot), median(s.trans), ratio, ratio_cpu);
     }
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  Options o;
+  if (const int code = parse(argc, argv, o); code != 0) return code < 0 ? 0 : code;
+  std::vector<Method> methods;
+  for (Method& m : all_methods()) {
+    if (o.methods.empty() || o.methods.count(m.name) != 0) methods.push_back(std::move(m));
+  }
+#ifndef FEDNAV_HAVE_OPEN3D
+  std::cerr << "note: built without Open3D: the o3d-* rows are skipped\n";
+#endif
+  std::filesystem::create_directories(o.out);
+  const std::string csv_path = o.out + "/registration_sweep.csv";
+  Recorder rec(csv_path);
+  if (o.sweep) {
+    for (const Scan& scan : sweep_scans(o)) sweep_scan(scan, methods, o.step, rec);
+  }
+  if (o.pairs) {
+    mulran_pairs(o.data + "/lidar/", o.quick ? 3 : 10, methods, rec);
+  } else {
+    std::cerr << "mulran pairs not run (--only sweep)\n";
+  }
+  if (o.icp_timing) icp_timing(o.data + "/lidar/");
+  print_summary(rec.rows(), methods);
   std::cout << "CSV: " << csv_path << "\n";
   return 0;
 } catch (const std::exception& e) {

@@ -1,6 +1,7 @@
 // bench_sim: simulate 60 s of the office (zigzag path) with every sensor and report the rates
 // against real time; then the camera renderer's block speed-up against one ray per pixel.
-// Usage: bench_sim [OUT_DIR] [SECONDS]   (default: a temporary folder, 60 s)
+//   build/bench/bench_sim [--out DIR] [--seconds S]   (default: a folder under the system temp, 60 s)
+#include <fednav/core/order_statistics.hpp>
 #include <fednav/sim/camera_renderer.hpp>
 #include <fednav/sim/ground_truth.hpp>
 #include <fednav/sim/path_yaml.hpp>
@@ -8,8 +9,8 @@
 #include <fednav/sim/world_yaml.hpp>
 
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
-#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <filesystem>
@@ -18,21 +19,13 @@
 
 namespace {
 
+using namespace fednav;
+
 double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
-}  // namespace
-
-int main(int argc, char** argv) {
-  using namespace fednav;
-  const std::string out = argc > 1 ? argv[1] : (std::filesystem::temp_directory_path() / "fednav_bench_sim").string();
-  const double seconds = argc > 2 ? std::stod(argv[2]) : 60.0;
+// The whole simulator: `seconds` of the office on the zigzag path into `out`, rates per sensor.
+void bench_simulation(const std::string& out, double seconds) {
   std::filesystem::remove_all(out);
-
   sim::SimulationConfig config;
   config.world = "office";
   config.path = "zigzag";
@@ -53,8 +46,10 @@ int main(int argc, char** argv) {
       "  camera         {:7.2f} s wall  {:10.1f} frames/s  (30 Hz sensor: {:.1f}x real time), incl. PNG writing\n",
       r.seconds_camera, static_cast<double>(r.camera) / r.seconds_camera,
       static_cast<double>(r.camera) / r.seconds_camera / 30.0);
+}
 
-  // Camera rendering alone: block quadtree (default) against one ray per pixel, median per frame.
+// Camera rendering alone: block quadtree (default) against one ray per pixel, median per frame.
+void bench_rendering() {
   const sim::World world = sim::load_world("office");
   const auto caster = sim::make_ray_caster(world);
   const sim::TextureBank textures(world, 1);
@@ -74,8 +69,27 @@ int main(int argc, char** argv) {
       times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       rays += renderer.rays_cast();
     }
+    const double median = upper_median(times, 0.0);
     fmt::print("  render only, block {}: median {:6.2f} ms/frame ({:.0f} frames/s), {:.0f} rays/frame\n", block,
-               1e3 * median(times), 1.0 / median(times), static_cast<double>(rays) / 15.0);
+               1e3 * median, 1.0 / median, static_cast<double>(rays) / 15.0);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string out = (std::filesystem::temp_directory_path() / "fednav_bench_sim").string();
+  double seconds = 60.0;
+  CLI::App app{"Simulator speed against real time, and the camera renderer's block speed-up"};
+  app.add_option("--out", out, "dataset folder written (replaced)")->capture_default_str();
+  app.add_option("--seconds", seconds, "simulated seconds")->capture_default_str()->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+  try {
+    bench_simulation(out, seconds);
+    bench_rendering();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_sim: %s\n", e.what());
+    return 1;
   }
   return 0;
 }

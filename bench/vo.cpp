@@ -3,13 +3,15 @@
 // Figures per sequence and method: ATE RMSE after Sim(3) alignment (the scale is unobservable),
 // share of frames tracked, CPU ms per frame (median and 95th percentile), keyframes, losses.
 //
-//   bench_vo [--seconds S] [--methods direct,orb] [--csv-dir DIR] [--gyro] [sequence ...]
+//   build/bench/bench_vo [--seconds S] [--methods direct,orb] [--csv-dir DIR] [--gyro] [--dataset DIR]...
+//       [--seed S] [--cache DIR] [--data DIR]
 //
 // --gyro: each frame gets the camera's rotation since the previous frame from the dataset's gyro
 // (imu0, integrated without bias correction) as its rotation prior, as `fednav run` does.
 // A sequence is a fednav dataset folder (cam0/ + sensors.yaml + groundtruth/) or the TUM RGB-D
 // folder tum_fr3_teddy_first200 (frames.txt, groundtruth.txt; colour PNGs read as grey). Default:
-// /work/simdata/office_zigzag, /work/simdata/office_circle, shared/data/vision/tum_fr3_teddy_first200.
+// the built-in office simulated on the zigzag and circle paths (full length, kept under --cache)
+// and DATA/vision/tum_fr3_teddy_first200 of the shared recordings (skipped when absent).
 #include <fednav/core/error.hpp>
 #include <fednav/eval/alignment.hpp>
 #include <fednav/eval/association.hpp>
@@ -20,6 +22,10 @@
 #include <fednav/io/trajectory_io.hpp>
 #include <fednav/vision/direct_odometry.hpp>
 #include <fednav/vision/orb_odometry.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include "bench_common.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -117,15 +123,10 @@ struct Run {
   std::ofstream csv;
 };
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) {
-    return 0;
-  }
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
-}
+// The CPU time per frame at quantile q (numpy.percentile), 0 without frames.
+double ms_quantile(const std::vector<double>& ms, double q) { return ms.empty() ? 0.0 : fednav::percentile(ms, q); }
 
-void run_sequence(const Sequence& seq, const std::vector<std::string>& methods, const std::string& csv_dir) {
+std::vector<Run> make_runs(const Sequence& seq, const std::vector<std::string>& methods, const std::string& csv_dir) {
   std::vector<Run> runs;
   for (const std::string& m : methods) {
     Run r;
@@ -136,6 +137,11 @@ void run_sequence(const Sequence& seq, const std::vector<std::string>& methods, 
     }
     runs.push_back(std::move(r));
   }
+  return runs;
+}
+
+// Every frame of the sequence through every method.
+void track_all(const Sequence& seq, std::vector<Run>& runs) {
   for (std::size_t i = 0; i < seq.times.size(); ++i) {
     const CameraFrame frame = seq.load(i);
     for (Run& r : runs) {
@@ -157,77 +163,87 @@ void run_sequence(const Sequence& seq, const std::vector<std::string>& methods, 
       }
     }
   }
+}
+
+// One row: ATE RMSE after Sim(3) alignment over the tracked frames (−1: too few), path length.
+void print_row(const Sequence& seq, const std::string& method, const Run& r) {
   const auto ref = eval::timed_poses(std::span<const StampedPose>(seq.groundtruth));
-  for (std::size_t k = 0; k < runs.size(); ++k) {
-    Run& r = runs[k];
-    double ate = -1, scale = 0, length = 0;
-    std::size_t pairs = 0;
-    if (r.estimate.size() >= 3) {
-      try {
-        const auto est = eval::timed_poses(std::span<const StampedPose>(r.estimate));
-        eval::PosePairs pp = eval::associate_by_time(ref, est, {0.02});
-        for (std::size_t j = 1; j < pp.size(); ++j) {
-          length += (pp.ref[j].translation() - pp.ref[j - 1].translation()).norm();
-        }
-        const eval::AlignmentResult a = eval::align(pp, eval::Alignment::sim3);
-        ate = eval::compute_ate(pp).translation.rmse;
-        scale = a.scale;
-        pairs = pp.size();
-      } catch (const Error& e) {
-        std::fprintf(stderr, "  %s: evaluation failed: %s\n", methods[k].c_str(), e.what());
+  double ate = -1, length = 0;
+  if (r.estimate.size() >= 3) {
+    try {
+      const auto est = eval::timed_poses(std::span<const StampedPose>(r.estimate));
+      eval::PosePairs pp = eval::associate_by_time(ref, est, {0.02});
+      for (std::size_t j = 1; j < pp.size(); ++j) {
+        length += (pp.ref[j].translation() - pp.ref[j - 1].translation()).norm();
       }
+      (void)eval::align(pp, eval::Alignment::sim3);
+      ate = eval::compute_ate(pp).translation.rmse;
+    } catch (const Error& e) {
+      std::fprintf(stderr, "  %s: evaluation failed: %s\n", method.c_str(), e.what());
     }
-    std::printf("| %-24s | %-6s | %5zu | %5.1f %% | %8.3f | %6.2f | %6.1f | %6.1f | %4d | %3d |\n", seq.name.c_str(),
-                methods[k].c_str(), seq.times.size(), 100.0 * r.tracked / static_cast<double>(seq.times.size()), ate,
-                length, percentile(r.ms, 0.5), percentile(r.ms, 0.95), r.keyframes, r.losses);
-    std::fflush(stdout);
-    (void)scale;
-    (void)pairs;
   }
+  std::printf("| %-24s | %-6s | %5zu | %5.1f %% | %8.3f | %6.2f | %6.1f | %6.1f | %4d | %3d |\n", seq.name.c_str(),
+              method.c_str(), seq.times.size(), 100.0 * r.tracked / static_cast<double>(seq.times.size()), ate, length,
+              ms_quantile(r.ms, 0.5), ms_quantile(r.ms, 0.95), r.keyframes, r.losses);
+  std::fflush(stdout);
+}
+
+void run_sequence(const Sequence& seq, const std::vector<std::string>& methods, const std::string& csv_dir) {
+  std::vector<Run> runs = make_runs(seq, methods, csv_dir);
+  track_all(seq, runs);
+  for (std::size_t k = 0; k < runs.size(); ++k) print_row(seq, methods[k], runs[k]);
+}
+
+struct Options {
+  double seconds = 60.0;
+  std::string methods = "direct,orb";
+  std::string csv_dir;
+  bool gyro = false;
+  std::vector<std::string> datasets;
+  int seed = 1;
+  std::string cache = bench::default_cache_dir();
+  std::string data = bench::shared_data_dir();
+};
+
+// The sequences: those given, else the simulated office on both paths and the TUM sequence.
+std::vector<std::string> sequences(const Options& o) {
+  if (!o.datasets.empty()) return o.datasets;
+  std::vector<std::string> out;
+  for (const char* path : {"zigzag", "circle"}) out.push_back(bench::simulated_dataset(o.cache, path, 0.0, o.seed));
+  const std::string tum = o.data + "/vision/tum_fr3_teddy_first200";
+  if (bench::present_or_skip(tum, "TUM fr3/teddy")) out.push_back(tum);
+  return out;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  double seconds = 60.0;
-  std::vector<std::string> methods{"direct", "orb"};
-  std::vector<std::string> sequences;
-  std::string csv_dir;
-  bool gyro = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--seconds" && i + 1 < argc) {
-      seconds = std::stod(argv[++i]);
-    } else if (a == "--methods" && i + 1 < argc) {
-      methods.clear();
-      std::stringstream ss(argv[++i]);
-      for (std::string m; std::getline(ss, m, ',');) {
-        methods.push_back(m);
-      }
-    } else if (a == "--csv-dir" && i + 1 < argc) {
-      csv_dir = argv[++i];
-      std::filesystem::create_directories(csv_dir);
-    } else if (a == "--gyro") {
-      gyro = true;
-    } else {
-      sequences.push_back(a);
-    }
-  }
-  if (sequences.empty()) {
-    sequences = {"/work/simdata/office_zigzag", "/work/simdata/office_circle",
-                 std::string(FEDNAV_SHARED_DATA_DIR) + "/vision/tum_fr3_teddy_first200"};
-  }
+  Options o;
+  CLI::App app{"Direct sparse monocular VO against the ORB baseline on the same frames"};
+  app.add_option("--seconds", o.seconds, "first seconds of each sequence")->capture_default_str();
+  app.add_option("--methods", o.methods, "comma-separated: direct, orb")->capture_default_str();
+  app.add_option("--csv-dir", o.csv_dir, "write one CSV of frame results per sequence and method here");
+  app.add_flag("--gyro", o.gyro, "rotation prior from the dataset's gyro (imu0), as fednav run does");
+  app.add_option("--dataset", o.datasets,
+                 "sequence folder, fednav layout or TUM RGB-D (repeatable; default: the simulated office on zigzag and "
+                 "circle, and the shared TUM fr3/teddy)");
+  app.add_option("--seed", o.seed, "seed of the default simulated datasets")->capture_default_str();
+  app.add_option("--cache", o.cache, "folder of the simulated datasets")->capture_default_str();
+  app.add_option("--data", o.data, "the shared recordings (vision/...)")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  const std::vector<std::string> methods = bench::split_list(o.methods);
+  if (!o.csv_dir.empty()) std::filesystem::create_directories(o.csv_dir);
   std::printf("bench_vo: first %.0f s of each sequence; ATE RMSE after Sim(3) alignment over the tracked frames\n\n",
-              seconds);
+              o.seconds);
   std::printf(
       "| sequence                 | method | frames | tracked | ATE m    | path m | ms med | ms p95 | KFs  | lost |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const std::string& dir : sequences) {
+  for (const std::string& dir : sequences(o)) {
     try {
       std::shared_ptr<io::Dataset> keep;
-      const Sequence seq =
-          std::filesystem::exists(dir + "/frames.txt") ? open_tum(dir, seconds) : open_fednav(dir, seconds, gyro, keep);
-      run_sequence(seq, methods, csv_dir);
+      const Sequence seq = std::filesystem::exists(dir + "/frames.txt") ? open_tum(dir, o.seconds)
+                                                                        : open_fednav(dir, o.seconds, o.gyro, keep);
+      run_sequence(seq, methods, o.csv_dir);
     } catch (const std::exception& e) {
       std::printf("| %s | skipped: %s |\n", dir.c_str(), e.what());
     }
