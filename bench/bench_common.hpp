@@ -31,8 +31,8 @@ inline std::string simulated_dataset(const std::string& cache, const std::string
                                      const std::string& faults = "") {
   std::string tag = faults.empty() ? "clean" : faults;
   std::replace(tag.begin(), tag.end(), ':', '_');
-  const std::string dir =
-      cache + "/" + path + "_" + std::to_string(static_cast<int>(duration)) + "_s" + std::to_string(seed) + "_" + tag;
+  const std::string span = duration > 0.0 ? std::to_string(static_cast<int>(duration)) : "full";
+  const std::string dir = cache + "/" + path + "_" + span + "_s" + std::to_string(seed) + "_" + tag;
   const std::string done = dir + "/.complete";
   if (!std::filesystem::exists(done)) {
     std::fprintf(stderr, "simulating %s ...\n", dir.c_str());
