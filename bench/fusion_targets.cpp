@@ -137,7 +137,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   const std::vector<Outcome> outcomes = sweep();
   std::printf(
-      "The fusion targets (the half-LiDAR-error target against the <10 %% blackout target), exact linear-Gaussian check "
+      "The fusion targets (the half-LiDAR-error target against the <10 %% blackout target), exact linear-Gaussian "
+      "check "
       "(optimal filter, 1-D along track, %zu configurations:\n"
       "IMU 0.0005-0.05 m/s^2/sqrt(Hz), metric VO 0.002-0.5 m/s, LiDAR tau 0.3 s to a random walk, sigma 0.01-1)\n\n",
       outcomes.size());

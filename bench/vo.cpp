@@ -148,18 +148,18 @@ void track_all(const Sequence& seq, std::vector<Run>& runs) {
       const std::optional<SO3> prior = seq.rotation_prior && i > 0 ? seq.rotation_prior(i) : std::nullopt;
       const vision::FrameResult res = r.vo->track(frame, prior);
       r.ms.push_back(1e3 * res.seconds);
-      if (res.tracking_ok) {
+      if (res.tracking_ok()) {
         ++r.tracked;
         r.estimate.push_back({res.time, res.T_world_cam});
       } else if (r.was_ok) {
         ++r.losses;
       }
-      r.was_ok = res.tracking_ok;
+      r.was_ok = res.tracking_ok();
       r.keyframes += res.keyframe ? 1 : 0;
       if (r.csv.is_open()) {
-        r.csv << std::fixed << res.time << ' ' << res.tracking_ok << ' ' << res.keyframe << ' ' << res.tracked_points
+        r.csv << std::fixed << res.time << ' ' << res.tracking_ok() << ' ' << res.keyframe << ' ' << res.tracked_points
               << ' ' << res.residual << ' ' << 1e3 * res.seconds << ' ' << res.T_world_cam.translation().transpose()
-              << " \"" << res.status << "\"\n";
+              << " \"" << res.status() << "\"\n";
       }
     }
   }

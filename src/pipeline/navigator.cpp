@@ -311,10 +311,10 @@ void Navigator::Impl::process_frame(const CameraFrame& frame) {
   const std::optional<SO3> rotation = camera_rotation(frame.time);
   const VisualStep step = visual->process(frame, rotation, metric_reference(frame.time), body_rate());
   const vision::FrameResult& f = step.frame;
-  h.message = f.status;
-  lost[2] = !f.tracking_ok;
+  h.message = f.status();
+  lost[2] = !f.tracking_ok();
   ++stats.visual_frames;
-  if (f.tracking_ok) ++stats.visual_tracked;
+  if (f.tracking_ok()) ++stats.visual_tracked;
   if (step.new_segment) ++stats.visual_segments;
   if (filter && step.fix) {
     if (step.fix->tracking_ok) ++stats.visual_fixes;

@@ -92,7 +92,7 @@ VisualStep VisualFrontEnd::process(const CameraFrame& frame, const std::optional
     start_segment(f);
     step.new_segment = true;
   }
-  if (!f.tracking_ok) {
+  if (!f.tracking_ok()) {
     span_start_.reset();
     fusion::VisualFix lost;
     lost.time = f.time;

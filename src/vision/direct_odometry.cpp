@@ -189,7 +189,8 @@ void DirectOdometry::begin_initialisation(ImagePyramid pyramid, FrameResult& res
   std::string why;
   if (!start_keyframe(std::move(pyramid), T_world_last_good_, why)) {
     state_ = State::empty;
-    result.status = "lost: " + why;
+    result.state = TrackingState::kLost;
+    result.message = why;
     return;
   }
   state_ = State::initializing;
@@ -197,7 +198,7 @@ void DirectOdometry::begin_initialisation(ImagePyramid pyramid, FrameResult& res
   T_cur_kf_ = SE3();
   affine_ = Affine{};
   T_world_prev_ = T_world_prevprev_ = T_world_last_good_;
-  result.status = "initializing";
+  result.state = TrackingState::kInitialising;
   result.tracked_points = static_cast<int>(kf_.points.size());
 }
 
@@ -219,7 +220,7 @@ void DirectOdometry::step_initialisation(const ImagePyramid& pyramid, const SE3&
   affine_ = step.affine;
   remember_pose(kf_.T_world_kf * T_cur_kf_.inverse());
   if (init_frames_ < config_.init.min_frames || step.parallax < config_.init.min_parallax) {
-    result.status = "initializing";
+    result.state = TrackingState::kInitialising;
     return;
   }
   // Accepted. Fix the scale: median inverse depth 1 (depths and the baseline scale together).
@@ -235,9 +236,8 @@ void DirectOdometry::step_initialisation(const ImagePyramid& pyramid, const SE3&
   T_world_prevprev_ = T_world_cur;  // the motion during initialisation was at another scale
   state_ = State::tracking;
   result.initialized = true;
-  result.tracking_ok = true;
   result.T_world_cam = T_world_cur;
-  result.status = "ok";
+  result.state = TrackingState::kTracking;
   T_world_last_good_ = T_world_cur;
   switch_keyframe(pyramid, T_world_cur);
   result.keyframe = true;
@@ -317,7 +317,8 @@ void DirectOdometry::step_tracking(const ImagePyramid& pyramid, const SE3& T_pre
   result.tracked_points = r.points;
   result.residual = r.rms;
   if (!why.empty()) {
-    result.status = "lost: " + why;
+    result.state = TrackingState::kLost;
+    result.message = why;
     state_ = State::empty;
     return;
   }
@@ -327,10 +328,9 @@ void DirectOdometry::step_tracking(const ImagePyramid& pyramid, const SE3& T_pre
   const detail::DepthUpdate depths = detail::update_depths(kf_, pyramid.levels[0], T_cur_kf_, affine_, config_.depth);
   T_cur_kf_.translation() *= depths.scale;
   const SE3 T_world_cur = kf_.T_world_kf * T_cur_kf_.inverse();
-  result.tracking_ok = true;
   result.initialized = true;
   result.T_world_cam = T_world_cur;
-  result.status = "ok";
+  result.state = TrackingState::kTracking;
   T_world_last_good_ = T_world_cur;
   remember_pose(T_world_cur);
   if (need_keyframe(T_cur_kf_, affine_)) {
@@ -355,7 +355,8 @@ FrameResult DirectOdometry::track(const CameraFrame& frame, const std::optional<
   const double frame_contrast = contrast(pyramid.levels.back());
   if (frame_contrast < config_.tracking.min_contrast) {
     // A blank (black, saturated, covered) frame: nothing to track; start again afterwards.
-    result.status = "lost: blank frame (contrast " + std::to_string(frame_contrast) + ")";
+    result.state = TrackingState::kLost;
+    result.message = "blank frame (contrast " + std::to_string(frame_contrast) + ")";
     state_ = State::empty;
     result.seconds = thread_cpu_seconds() - t0;
     return result;
@@ -370,13 +371,13 @@ FrameResult DirectOdometry::track(const CameraFrame& frame, const std::optional<
     case State::tracking:
       step_tracking(pyramid, T_prev_cur, rotation_prior.has_value(), result);
       if (state_ == State::empty) {
-        // Lost: this frame may already start a new initialisation (it keeps the "lost" status).
+        // Lost: this frame may already start a new initialisation (it keeps the lost state).
         FrameResult restart;
         begin_initialisation(std::move(pyramid), restart);
       }
       break;
   }
-  if (!result.tracking_ok) {
+  if (!result.tracking_ok()) {
     result.T_world_cam = T_world_last_good_;
   }
   result.seconds = thread_cpu_seconds() - t0;

@@ -253,7 +253,8 @@ std::vector<cv::DMatch> OrbOdometry::match(const cv::Mat& query, const cv::Mat& 
 void OrbOdometry::start(Features f, FrameResult& result) {
   if (static_cast<int>(f.keypoints.size()) < config_.init_min_inliers) {
     state_ = State::empty;
-    result.status = "lost: too few features (" + std::to_string(f.keypoints.size()) + ")";
+    result.state = TrackingState::kLost;
+    result.message = "too few features (" + std::to_string(f.keypoints.size()) + ")";
     return;
   }
   f.landmark.assign(f.keypoints.size(), -1);
@@ -262,13 +263,13 @@ void OrbOdometry::start(Features f, FrameResult& result) {
   landmark_descriptors_.release();
   state_ = State::initializing;
   init_frames_ = 0;
-  result.status = "initializing";
+  result.state = TrackingState::kInitialising;
 }
 
 void OrbOdometry::initialise(Features f, FrameResult& result) {
   ++init_frames_;
   const std::vector<cv::DMatch> matches = match(f.descriptors, keyframe_.descriptors);
-  result.status = "initializing";
+  result.state = TrackingState::kInitialising;
   result.tracked_points = static_cast<int>(matches.size());
   const bool restart_allowed = init_frames_ > config_.init_max_frames;
   if (static_cast<int>(matches.size()) < config_.init_min_inliers) {
@@ -322,9 +323,8 @@ void OrbOdometry::accept_initial_map(Features f, const std::vector<cv::DMatch>& 
   keyframe_ = std::move(f);
   state_ = State::tracking;
   result.initialized = true;
-  result.tracking_ok = true;
   result.keyframe = true;
-  result.status = "ok";
+  result.state = TrackingState::kTracking;
   result.tracked_points = static_cast<int>(points.good.size());
   result.T_world_cam = T_world_map_ * T_cam_world_.inverse();
 }
@@ -484,7 +484,8 @@ void OrbOdometry::track_pose(Features f, const std::optional<SO3>& rotation_prio
   const SE3 guess = T_cur_prev * T_cam_world_;
   const std::vector<std::pair<int, int>> pairs = landmark_pairs(f, guess);
   if (static_cast<int>(pairs.size()) < config_.min_tracked) {
-    result.status = "lost: too few landmark matches (" + std::to_string(pairs.size()) + ")";
+    result.state = TrackingState::kLost;
+    result.message = "too few landmark matches (" + std::to_string(pairs.size()) + ")";
     state_ = State::empty;
     return;
   }
@@ -500,7 +501,8 @@ void OrbOdometry::track_pose(Features f, const std::optional<SO3>& rotation_prio
       cv::solvePnPRansac(c.object, c.image, K_, cv::noArray(), rvec, tvec, true, 200,
                          static_cast<float>(config_.pnp_reprojection_px), 0.99, inliers, cv::SOLVEPNP_ITERATIVE);
   if (!ok || inliers.rows < config_.min_tracked) {
-    result.status = "lost: PnP found " + std::to_string(ok ? inliers.rows : 0) + " inliers";
+    result.state = TrackingState::kLost;
+    result.message = "PnP found " + std::to_string(ok ? inliers.rows : 0) + " inliers";
     state_ = State::empty;
     return;
   }
@@ -514,7 +516,8 @@ void OrbOdometry::track_pose(Features f, const std::optional<SO3>& rotation_prio
   // Inliers of the refined pose; they keep their landmark links and renew its descriptor.
   const auto [count, sq] = keep_inliers(f, pairs, c, rvec, tvec);
   if (count < config_.min_tracked) {
-    result.status = "lost: " + std::to_string(count) + " inliers after refinement";
+    result.state = TrackingState::kLost;
+    result.message = std::to_string(count) + " inliers after refinement";
     state_ = State::empty;
     return;
   }
@@ -525,9 +528,8 @@ void OrbOdometry::track_pose(Features f, const std::optional<SO3>& rotation_prio
   f.T_cam_world = T_cam_world_;
   result.residual = std::sqrt(sq / count);
   result.tracked_points = count;
-  result.tracking_ok = true;
   result.initialized = true;
-  result.status = "ok";
+  result.state = TrackingState::kTracking;
   result.T_world_cam = T_world_map_ * T_cam_world_.inverse();
   maybe_add_keyframe(std::move(f), count, result);
 }
@@ -554,7 +556,7 @@ FrameResult OrbOdometry::track(const CameraFrame& frame, const std::optional<SO3
       track_pose(std::move(f), rotation_prior, result);
       break;
   }
-  if (result.tracking_ok) {
+  if (result.tracking_ok()) {
     T_world_last_good_ = result.T_world_cam;
   } else {
     result.T_world_cam = T_world_last_good_;

@@ -157,7 +157,7 @@ TEST(Odometry, EmptyScansAreRejectedAndPredictionGoesOn) {
     const OdometryResult r = odometry.process(scan);
     if (i >= 6 && i <= 8) {
       EXPECT_FALSE(r.valid);
-      EXPECT_NE(r.status.find("too few points"), std::string::npos) << r.status;
+      EXPECT_EQ(r.outcome, OdometryOutcome::kTooFewPoints) << r.status;
       // Constant velocity carries the pose on: within a few cm of the truth after 0.3 s.
       EXPECT_LT((r.T_world_body.translation() - seq.at(r.time).translation()).norm(), 0.05);
       EXPECT_GT(r.velocity_world.norm(), 0.1);
@@ -169,7 +169,7 @@ TEST(Odometry, EmptyScansAreRejectedAndPredictionGoesOn) {
   // A scan from the past is refused without harm.
   const OdometryResult back = odometry.process(seq.scans[3]);
   EXPECT_FALSE(back.valid);
-  EXPECT_NE(back.status.find("not after"), std::string::npos);
+  EXPECT_EQ(back.outcome, OdometryOutcome::kNotAfterPrevious) << back.status;
 }
 
 TEST(Odometry, FirstScanEmptyThenTheMapStartsAtTheNextOne) {

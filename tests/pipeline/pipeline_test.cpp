@@ -72,7 +72,8 @@ class ShrunkTruthOdometry final : public vision::VisualOdometry {
     const SE3 T_w_cam = first_->inverse() * T_nav_cam;
     vision::FrameResult r;
     r.time = frame.time;
-    r.initialized = r.tracking_ok = true;
+    r.initialized = true;
+    r.state = vision::TrackingState::kTracking;
     r.T_world_cam = SE3(T_w_cam.rotation(), shrink_ * T_w_cam.translation());
     return r;
   }

@@ -34,7 +34,7 @@ double path_ratio(const std::vector<FrameResult>& results, const std::vector<SE3
   double est = 0, ref = 0;
   for (int i = from + 1; i < to; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    if (results[k].tracking_ok && results[k - 1].tracking_ok) {
+    if (results[k].tracking_ok() && results[k - 1].tracking_ok()) {
       est += (results[k].T_world_cam.translation() - results[k - 1].T_world_cam.translation()).norm();
       ref += (truth[k].translation() - truth[k - 1].translation()).norm();
     }
@@ -50,7 +50,7 @@ TEST(DirectScale, PathLengthRatioStaysOverFifteenSeconds) {
   int tracked = 0, keyframes = 0;
   for (const CameraFrame& f : seq.frames) {
     results.push_back(vo->track(f));
-    tracked += results.back().tracking_ok ? 1 : 0;
+    tracked += results.back().tracking_ok() ? 1 : 0;
     keyframes += results.back().keyframe ? 1 : 0;
   }
   ASSERT_GT(tracked, kFrames * 9 / 10) << "tracking lost too often for the scale to mean anything";
@@ -91,7 +91,7 @@ CircleRun run_circle(bool rotation_prior, double prior_yaw_bias = 0.0) {
   CircleRun run;
   int tracked = 0, pairs = 0;
   for (std::size_t i = 1; i < results.size(); ++i) {
-    if (!results[i].tracking_ok || !results[i - 1].tracking_ok) continue;
+    if (!results[i].tracking_ok() || !results[i - 1].tracking_ok()) continue;
     ++tracked;
     const SO3 est = (results[i - 1].T_world_cam.inverse() * results[i].T_world_cam).rotation();
     const SO3 truth = (seq.T_world_cam[i - 1].inverse() * seq.T_world_cam[i]).rotation();

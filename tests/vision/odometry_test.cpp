@@ -33,7 +33,7 @@ Score score(const std::vector<FrameResult>& results, const std::vector<SE3>& tru
   Score s;
   std::vector<Eigen::Vector3d> est, ref;
   for (std::size_t i = 0; i < results.size(); ++i) {
-    if (!results[i].tracking_ok) {
+    if (!results[i].tracking_ok()) {
       continue;
     }
     if (s.first_tracked < 0) {
@@ -85,8 +85,8 @@ TEST_P(Odometry, StaticCameraEstimatesNoMotion) {
   for (const CameraFrame& f : seq.frames) {
     const FrameResult r = vo->track(f);
     // No parallax: the map never starts, or if it does the camera stays where it was.
-    EXPECT_LT(r.T_world_cam.translation().norm(), 1e-2) << r.status;
-    EXPECT_LT(r.T_world_cam.rotation().angle(), 1e-2) << r.status;
+    EXPECT_LT(r.T_world_cam.translation().norm(), 1e-2) << r.status();
+    EXPECT_LT(r.T_world_cam.rotation().angle(), 1e-2) << r.status();
   }
 }
 
@@ -103,10 +103,10 @@ TEST_P(Odometry, BlackFramesAreLostThenTrackingReturns) {
     }
     const FrameResult r = vo->track(f);
     if (black) {
-      EXPECT_FALSE(r.tracking_ok) << "frame " << i;
-      lost_seen = lost_seen || r.status.rfind("lost", 0) == 0;
+      EXPECT_FALSE(r.tracking_ok()) << "frame " << i;
+      lost_seen = lost_seen || r.state == TrackingState::kLost;
     }
-    if (i >= 55 && r.tracking_ok) {
+    if (i >= 55 && r.tracking_ok()) {
       ++tracked_after;
     }
   }
@@ -127,7 +127,7 @@ TEST(OdometryReal, EurocStaticCameraStaysPut) {
     auto vo = make(method, camera);
     for (std::size_t i = 0; i < ds.camera_index().size(); ++i) {
       const FrameResult r = vo->track(ds.load_camera_frame(i));
-      EXPECT_LT(r.T_world_cam.translation().norm(), 2e-2) << method << " frame " << i << ": " << r.status;
+      EXPECT_LT(r.T_world_cam.translation().norm(), 2e-2) << method << " frame " << i << ": " << r.status();
     }
   }
 }

@@ -20,7 +20,7 @@
 ///   the map shrinks keyframe by keyframe);
 /// - keyframes on optical flow, lost view or brightness change; new keyframes take their depths
 ///   from the previous keyframe's points;
-/// - lost tracking (too few points, too high residual) → tracking_ok false, "lost: ...", and a new
+/// - lost tracking (too few points, too high residual) → TrackingState::kLost with the reason, and a new
 ///   initialisation that continues from the last good pose.
 ///
 /// What DSO has and this does not: the sliding-window photometric bundle adjustment with

@@ -25,17 +25,29 @@ struct PinholeCamera {
   std::array<double, 4> distortion{0.0, 0.0, 0.0, 0.0};  ///< k1, k2, p1, p2
 };
 
+/// Where the odometry is with one frame.
+enum class TrackingState {
+  kInitialising,  ///< no map yet: the frame is a candidate for the monocular initialisation
+  kTracking,      ///< T_world_cam is an estimate for this frame
+  kLost,          ///< the frame could not be tracked (FrameResult::message says why)
+};
+[[nodiscard]] const char* to_string(TrackingState state);
+
 /// The odometry's estimate after one frame.
 struct FrameResult {
-  Time time = 0.0;           ///< s, the frame's time
-  bool initialized = false;  ///< a map exists (monocular initialisation done)
-  bool tracking_ok = false;  ///< T_world_cam is an estimate for this frame
-  bool keyframe = false;     ///< the frame became a keyframe
-  SE3 T_world_cam;           ///< camera pose, world = camera frame of the first frame, up to scale
-  int tracked_points = 0;    ///< points (direct) or features (ORB) used for the pose
-  double residual = 0.0;     ///< photometric RMS (direct, grey levels) or reprojection RMS (ORB, px)
-  std::string status;        ///< "ok", "initializing", "lost: ..."
-  double seconds = 0.0;      ///< CPU time of this frame
+  Time time = 0.0;                                     ///< s, the frame's time
+  TrackingState state = TrackingState::kInitialising;  ///< whether T_world_cam is an estimate
+  bool initialized = false;                            ///< a map exists (monocular initialisation done)
+  bool keyframe = false;                               ///< the frame became a keyframe
+  SE3 T_world_cam;         ///< camera pose, world = camera frame of the first frame, up to scale
+  int tracked_points = 0;  ///< points (direct) or features (ORB) used for the pose
+  double residual = 0.0;   ///< photometric RMS (direct, grey levels) or reprojection RMS (ORB, px)
+  std::string message;     ///< why, when lost ("too few features (12)"); empty otherwise
+  double seconds = 0.0;    ///< CPU time of this frame
+
+  [[nodiscard]] bool tracking_ok() const { return state == TrackingState::kTracking; }
+  /// The state and, when lost, why: "tracking", "initialising", "lost: too few features (12)".
+  [[nodiscard]] std::string status() const;
 };
 
 /// The common interface of both odometries.
