@@ -4,11 +4,13 @@
 #include "progress.hpp"
 
 #include <fednav/io/dataset.hpp>
+#include <fednav/io/rosbag_writer.hpp>
 #include <fednav/pipeline/config_yaml.hpp>
 #include <fednav/pipeline/run.hpp>
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -47,6 +49,22 @@ void print_summary(const pipeline::RunResult& result) {
   }
 }
 
+// OUT/trajectories.bag: each method's trajectory as nav_msgs/Odometry on /fednav/<method>/odom
+// ('-' becomes '_': ROS names allow letters, digits, '_' and '/').
+std::string write_trajectories_bag(const pipeline::RunResult& result, const std::string& out) {
+  std::vector<std::string> topics;
+  std::vector<io::OdometryTrack> tracks;
+  for (const pipeline::MethodRun& m : result.methods) {
+    if (!m.ran || m.trajectory.empty()) continue;
+    std::string name = pipeline::to_string(m.method);
+    std::replace(name.begin(), name.end(), '-', '_');
+    tracks.push_back({"/fednav/" + name + "/odom", &m.trajectory});
+  }
+  const std::string path = out + "/trajectories.bag";
+  io::write_odometry_bag(path, tracks, "odom", "base_link");
+  return path;
+}
+
 int run(const RunOptions& o) {
   pipeline::RunConfig config = o.config.empty() ? pipeline::RunConfig{} : pipeline::read_run_config(o.config);
   if (!o.methods.empty()) config.methods = pipeline::parse_methods(o.methods);
@@ -54,8 +72,10 @@ int run(const RunOptions& o) {
   const io::Dataset dataset = io::Dataset::open(o.dataset);
   const pipeline::RunResult result = pipeline::run(dataset, config, stage_progress());
   pipeline::write_run(result, o.out);
+  const std::string bag = io::rosbag_supported() ? ", " + write_trajectories_bag(result, o.out) : std::string();
   print_summary(result);
-  std::cerr << "  wrote " << o.out << "/<method>.tum, " << o.out << "/metrics.json and " << o.out << "/config.yaml\n";
+  std::cerr << "  wrote " << o.out << "/<method>.tum, " << o.out << "/metrics.json" << bag << " and " << o.out
+            << "/config.yaml\n";
   if (o.json) std::cout << pipeline::metrics_json(result) << "\n";
   return 0;
 }

@@ -2,11 +2,15 @@
 // YAML world, a path, the simulated sensors and a seed; deterministic per seed.
 #include "command.hpp"
 
+#include <fednav/core/error.hpp>
+#include <fednav/io/dataset.hpp>
+#include <fednav/io/rosbag_writer.hpp>
 #include <fednav/io/sensors_yaml.hpp>
 #include <fednav/sim/simulator.hpp>
 
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -22,6 +26,7 @@ struct SimulateOptions {
   std::string faults;
   std::string sensors;
   std::string out;
+  std::string format = "folder";
   bool no_camera = false, no_lidar = false, no_pictures = false, rolling_shutter = false;
   bool json = false;
 };
@@ -37,7 +42,29 @@ void progress_bar(double fraction) {
             << (percent >= 100 ? "\n" : "") << std::flush;
 }
 
+// --format rosbag: the dataset is simulated into a folder beside the bag, written as the bag (and
+// its X.sensors.yaml), and the folder removed.
+std::string folder_for(const SimulateOptions& o) {
+  if (o.format == "folder") return o.out;
+  if (o.format != "rosbag") throw Error("simulate: --format '" + o.format + "' is not folder or rosbag");
+  if (std::filesystem::path(o.out).extension() != ".bag")
+    throw Error(o.out + ": --format rosbag needs --out ending in .bag");
+  if (!io::rosbag_supported()) throw Error(o.out + ": fednav was built without ROS 1 bag support");
+  return o.out + ".folder";
+}
+
+void write_bag(const std::string& folder, const std::string& bag) {
+  {
+    const io::Dataset dataset = io::Dataset::open(folder);
+    const io::RosbagWriteResult w = io::write_rosbag(dataset, bag);
+    std::cerr << fmt::format("  written as {} ({} IMU, {} clouds, {} images, {} ground truth messages) and {}\n", bag,
+                             w.imu, w.lidar, w.camera, w.groundtruth, w.sensors_yaml);
+  }
+  std::filesystem::remove_all(folder);
+}
+
 int run(const SimulateOptions& o) {
+  const std::string folder = folder_for(o);
   sim::SimulationConfig config;
   config.world = o.world;
   config.path = o.path;
@@ -48,17 +75,18 @@ int run(const SimulateOptions& o) {
   if (o.no_camera) config.sensors.use_camera = false;
   if (o.no_lidar) config.sensors.use_lidar = false;
   if (o.rolling_shutter) config.sensors.camera.line_delay = 30e-6;
-  config.pictures = !o.no_pictures;
+  config.pictures = !o.no_pictures && o.format == "folder";
   const sim::SimulationResult r =
-      sim::simulate(config, o.out, stderr_is_terminal() ? std::function<void(double)>(progress_bar) : nullptr);
+      sim::simulate(config, folder, stderr_is_terminal() ? std::function<void(double)>(progress_bar) : nullptr);
   std::cerr << fmt::format(
       "fednav simulate: {:.1f} s of '{}' on path '{}' (seed {}) -> {}\n"
       "  imu {} samples, magnetometer {}, lidar {} scans, camera {} frames, ground truth {}\n"
       "  {:.1f} s wall clock (imu {:.1f} s, lidar {:.1f} s, camera {:.1f} s)\n",
       r.duration, o.world, o.path, o.seed, r.out, r.imu, r.mag, r.lidar, r.camera, r.groundtruth, r.seconds_total,
       r.seconds_imu, r.seconds_lidar, r.seconds_camera);
+  if (folder != o.out) write_bag(folder, o.out);
   if (o.json)
-    print_json({{"out", r.out},
+    print_json({{"out", o.out},
                 {"imu", r.imu},
                 {"lidar", r.lidar},
                 {"camera", r.camera},
@@ -92,8 +120,12 @@ void add_simulate_command(CLI::App& app) {
         sub.add_flag("--no-lidar", options->no_lidar, "leave the LiDAR out");
         sub.add_flag("--rolling-shutter", options->rolling_shutter, "expose rows 30 us apart (rolling shutter)");
         sub.add_flag("--no-pictures", options->no_pictures, "do not write OUT/preview/*.png");
-        sub.add_option("--out", options->out, "output folder (created; an existing dataset is overwritten)")
+        sub.add_option("--out", options->out, "output folder (created; an existing dataset is overwritten), or X.bag")
             ->required();
+        sub.add_option(
+               "--format", options->format,
+               "folder (the fednav layout) or rosbag (one ROS 1 bag, --out X.bag, with X.sensors.yaml beside it)")
+            ->capture_default_str();
         sub.add_flag("--json", options->json, "print {\"out\",\"imu\",\"lidar\",\"camera\",...} on stdout");
       },
       [options]() { return run(*options); });

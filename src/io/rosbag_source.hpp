@@ -36,8 +36,9 @@ struct BagSource {
   mutable bool is_open = false;
 };
 
-/// Seconds of a ROS time.
-inline Time to_seconds(const ros::Time& t) { return static_cast<double>(t.sec) + 1e-9 * static_cast<double>(t.nsec); }
+/// Seconds of a ROS time, converted from its nanoseconds as the fednav and EuRoC layouts' CSV
+/// columns are (from_nanoseconds), so that a dataset written as a bag reads back with the same times.
+inline Time to_seconds(const ros::Time& t) { return from_nanoseconds(static_cast<std::int64_t>(t.toNSec())); }
 
 /// The points of a cloud (x, y, z required; intensity, ring and the per-point time fields `time`,
 /// `t`, `timestamp` used when present), time_offset relative to the header stamp. Non-finite points

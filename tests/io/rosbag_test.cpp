@@ -68,7 +68,7 @@ std::vector<std::vector<LidarPoint>> reference_clouds(const std::string& path, c
   std::vector<std::vector<LidarPoint>> clouds;
   for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(topic))) {
     sensor_msgs::PointCloud2 msg = *m.instantiate<sensor_msgs::PointCloud2>();
-    stamps.push_back(msg.header.stamp.toSec());
+    stamps.push_back(from_nanoseconds(static_cast<std::int64_t>(msg.header.stamp.toNSec())));
     std::vector<LidarPoint> points;
     sensor_msgs::PointCloud2ConstIterator<float> x(msg, "x"), y(msg, "y"), z(msg, "z");
     for (; x != x.end(); ++x, ++y, ++z) {
@@ -140,7 +140,7 @@ TEST(Rosbag, ReadsTheRealHuskyBagQuickly) {
   rosbag::Bag bag(path, rosbag::bagmode::Read);
   const auto first = [&](const std::string& topic) { return *rosbag::View(bag, rosbag::TopicQuery(topic)).begin(); };
   const auto imu = first("/imu/data").instantiate<sensor_msgs::Imu>();
-  EXPECT_EQ(d.imu().front().time, imu->header.stamp.sec + 1e-9 * imu->header.stamp.nsec);
+  EXPECT_EQ(d.imu().front().time, from_nanoseconds(static_cast<std::int64_t>(imu->header.stamp.toNSec())));
   EXPECT_EQ(d.imu().front().angular_velocity.x(), imu->angular_velocity.x);
   EXPECT_EQ(d.imu().front().specific_force.y(), imu->linear_acceleration.y);
   EXPECT_NEAR(d.imu().front().specific_force.norm(), 9.8, 0.3);
@@ -278,14 +278,14 @@ TEST(Rosbag, WrittenBagReadsBackExactly) {
     const std::string path = write_test_bag(test::scratch_dir("rosbag_roundtrip"), compression);
     const Dataset d = Dataset::open(path);
     ASSERT_EQ(d.imu().size(), 5U);
-    EXPECT_EQ(d.imu()[3].time, ros::Time(100.03).toSec());
+    EXPECT_EQ(d.imu()[3].time, from_nanoseconds(static_cast<std::int64_t>(ros::Time(100.03).toNSec())));
     EXPECT_EQ(d.imu()[3].angular_velocity, Eigen::Vector3d(0.1 * 3, -0.2, 0.3));
     EXPECT_EQ(d.imu()[3].specific_force, Eigen::Vector3d(0.5, 3, 9.81));
 
     // Two PointCloud2 topics: the first by name (/velodyne_points) is used, with a note.
     EXPECT_THAT(d.notes(), Contains(HasSubstr("/velodyne_points, /z_os/points; /velodyne_points used")));
     ASSERT_EQ(d.lidar_index().size(), 2U);
-    EXPECT_EQ(d.lidar_index()[1].time, ros::Time(100.05).toSec());
+    EXPECT_EQ(d.lidar_index()[1].time, from_nanoseconds(static_cast<std::int64_t>(ros::Time(100.05).toNSec())));
     const LidarScan scan = d.load_lidar_scan(1);
     ASSERT_EQ(scan.points.size(), 3U);
     for (int k = 0; k < 3; ++k) {
