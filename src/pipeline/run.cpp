@@ -31,18 +31,18 @@ fusion::MainFilterMode filter_mode(Method method, const RunConfig& config) {
   }
 }
 
-// The IMU's rate, gravity and noise figures from the dataset's sensors.yaml (the defaults' MPU-9250
-// figures where it gives none).
-void apply_imu_info(const io::Dataset& dataset, fusion::NavigatorConfig& config) {
-  const auto& imu = dataset.sensors().imu;
-  if (!imu) return;
-  config.strapdown.nominal_period = 1.0 / imu->rate_hz;
-  config.strapdown.frame.gravity_constant = imu->gravity;
-  if (imu->gyroscope_noise_density > 0.0) config.imu_noise.gyro_noise_density = imu->gyroscope_noise_density;
-  if (imu->accelerometer_noise_density > 0.0) config.imu_noise.accel_noise_density = imu->accelerometer_noise_density;
-  if (imu->gyroscope_random_walk > 0.0) config.imu_noise.gyro_bias_random_walk = imu->gyroscope_random_walk;
-  if (imu->accelerometer_random_walk > 0.0) config.imu_noise.accel_bias_random_walk = imu->accelerometer_random_walk;
+}  // namespace
+
+void apply_imu_info(const io::ImuInfo& imu, fusion::NavigatorConfig& config) {
+  config.strapdown.nominal_period = 1.0 / imu.rate_hz;
+  config.strapdown.frame.gravity_constant = imu.gravity;
+  if (imu.gyroscope_noise_density > 0.0) config.imu_noise.gyro_noise_density = imu.gyroscope_noise_density;
+  if (imu.accelerometer_noise_density > 0.0) config.imu_noise.accel_noise_density = imu.accelerometer_noise_density;
+  if (imu.gyroscope_random_walk > 0.0) config.imu_noise.gyro_bias_random_walk = imu.gyroscope_random_walk;
+  if (imu.accelerometer_random_walk > 0.0) config.imu_noise.accel_bias_random_walk = imu.accelerometer_random_walk;
 }
+
+namespace {
 
 // Seconds of recording: the IMU's span, else the longest span of the scans or images.
 double dataset_duration(const io::Dataset& dataset) {
@@ -229,7 +229,7 @@ RunResult run(const io::Dataset& dataset, const RunConfig& config, const StagePr
   if (dataset.groundtruth().empty()) result.notes.push_back("no ground truth: trajectories only, no error figures");
 
   RunConfig with_imu_info = config;
-  apply_imu_info(dataset, with_imu_info.navigator.filter);
+  if (dataset.sensors().imu) apply_imu_info(*dataset.sensors().imu, with_imu_info.navigator.filter);
   std::vector<MethodState> running;
   std::vector<std::size_t> slot(config.methods.size(), std::string::npos);  // index into running
   std::vector<std::string> skip_reason(config.methods.size());

@@ -38,6 +38,10 @@ struct RunConfig {
 /// The sensors' mountings and the camera's intrinsics of a dataset, as the navigator takes them.
 [[nodiscard]] SensorRig sensor_rig(const io::Dataset& dataset);
 
+/// The IMU's rate, gravity and noise figures (of a sensors.yaml) in the filter's settings; a figure
+/// that is 0 (not given) leaves the default.
+void apply_imu_info(const io::ImuInfo& imu, fusion::NavigatorConfig& config);
+
 /// The navigator configuration of one method on a dataset with the given sensors: which sensors
 /// it takes, which pose it reports, which VO and main-filter mode. Nothing when the dataset lacks
 /// what the method needs; `why` then says what.

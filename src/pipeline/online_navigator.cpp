@@ -1,0 +1,181 @@
+#include <fednav/core/error.hpp>
+#include <fednav/core/euler.hpp>
+#include <fednav/pipeline/online_navigator.hpp>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace fednav::pipeline {
+namespace {
+
+using Measurement = std::variant<ImuSample, LidarScan, CameraFrame>;
+
+// The recording's order of sensors at one stamp (io::DatasetStream): IMU, LiDAR, camera.
+Sensor sensor_of(const Measurement& m) { return static_cast<Sensor>(m.index()); }
+Time time_of(const Measurement& m) {
+  return std::visit([](const auto& x) { return x.time; }, m);
+}
+
+bool uses(const NavigatorConfig& c, Sensor s) {
+  return s == Sensor::kImu ? c.use_imu : s == Sensor::kLidar ? c.use_lidar : c.use_camera;
+}
+
+}  // namespace
+
+struct OnlineNavigator::Impl {
+  OnlineNavigatorConfig config;
+  SensorRig rig;
+  // The tie order: (stamp, sensor, arrival).
+  std::map<std::tuple<Time, int, std::uint64_t>, Measurement> held;
+  std::optional<Time> newest;
+  std::uint64_t arrivals = 0;
+  // Before the start: what left the tie order, and the IMU samples the alignment looks at.
+  std::vector<Measurement> waiting;
+  std::vector<ImuSample> imu;
+  Time next_check = -std::numeric_limits<double>::infinity();
+  std::string alignment_error;
+  std::unique_ptr<Navigator> navigator;
+  std::optional<ins::InsState> start;
+  std::function<void(const NavigatorOutput&)> output;
+  std::function<void(Sensor, const AddResult&)> refusal;
+
+  AddResult add(Measurement m);
+  void release(bool all);
+  void take(Measurement m);
+  void feed(Measurement m);
+  void try_start();
+  void begin(const ins::AlignmentResult& aligned);
+};
+
+AddResult OnlineNavigator::Impl::add(Measurement m) {
+  const Time t = time_of(m);
+  const Sensor s = sensor_of(m);
+  if (!std::isfinite(t)) return {AddOutcome::kBadData, std::string(to_string(s)) + ": non-finite time"};
+  if (!uses(config.navigator, s)) return {AddOutcome::kUnusedSensor, std::string(to_string(s)) + ": not configured"};
+  held.emplace(std::make_tuple(t, static_cast<int>(s), arrivals++), std::move(m));
+  newest = std::max(newest.value_or(t), t);
+  release(false);
+  return {};
+}
+
+void OnlineNavigator::Impl::release(bool all) {
+  while (!held.empty()) {
+    auto first = held.begin();
+    if (!all && std::get<0>(first->first) >= *newest - config.tie_window) return;
+    Measurement m = std::move(first->second);
+    held.erase(first);
+    take(std::move(m));
+  }
+}
+
+void OnlineNavigator::Impl::take(Measurement m) {
+  if (navigator) return feed(std::move(m));
+  if (const auto* sample = std::get_if<ImuSample>(&m)) imu.push_back(*sample);
+  const bool is_imu = std::holds_alternative<ImuSample>(m);
+  waiting.push_back(std::move(m));
+  if (is_imu) try_start();
+}
+
+void OnlineNavigator::Impl::feed(Measurement m) {
+  const Sensor s = sensor_of(m);
+  // As fednav run: the INS starts at the still window's end, the front ends see everything.
+  if (s == Sensor::kImu && !(time_of(m) > start->time)) return;
+  const AddResult r = std::visit([this](auto& x) { return navigator->add(std::move(x)); }, m);
+  if (!r.accepted() && refusal) refusal(s, r);
+}
+
+// The first still interval can no longer grow once a whole window of motion follows it.
+void OnlineNavigator::Impl::try_start() {
+  const Time latest = imu.back().time;
+  if (latest < next_check) return;
+  next_check = latest + config.align_check_period;
+  const std::vector<ins::TimeInterval> still = ins::detect_still_intervals(imu, config.still);
+  if (still.empty() || still.front().end + config.still.window >= latest) return;
+  ins::AlignmentConfig alignment;
+  alignment.still = config.still;
+  alignment.initial_yaw = 0.0;
+  try {
+    begin(ins::align_static(imu, {}, alignment));
+  } catch (const Error& e) {
+    alignment_error = e.what();
+  }
+}
+
+void OnlineNavigator::Impl::begin(const ins::AlignmentResult& aligned) {
+  ins::InsState state = aligned.state;
+  EulerZYX angles = to_euler_zyx(state.R_nav_body);  // roll and pitch from the levelling
+  angles.yaw = config.start_yaw;
+  state.R_nav_body = from_euler_zyx(angles);
+  state.p_nav = config.start_position;
+  start = state;
+  navigator = std::make_unique<Navigator>(config.navigator, rig, NavigatorStart{state});
+  if (output) navigator->set_output(output);
+  // The recording's order: by stamp, IMU before LiDAR before camera at one stamp (indices sorted:
+  // the measurements are large).
+  std::vector<Measurement> buffered = std::move(waiting);
+  waiting.clear();
+  imu.clear();
+  imu.shrink_to_fit();
+  std::vector<std::size_t> order(buffered.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&buffered](std::size_t a, std::size_t b) {
+    return std::make_pair(time_of(buffered[a]), buffered[a].index()) <
+           std::make_pair(time_of(buffered[b]), buffered[b].index());
+  });
+  for (std::size_t i : order) feed(std::move(buffered[i]));
+}
+
+OnlineNavigator::OnlineNavigator(const OnlineNavigatorConfig& config, const SensorRig& rig)
+    : impl_(std::make_unique<Impl>()) {
+  if (!config.navigator.use_imu) throw Error("online navigator: the IMU is needed (the start is a static alignment)");
+  if (!(config.tie_window >= 0.0)) throw Error(fmt::format("online navigator: tie_window {} < 0", config.tie_window));
+  if (!(config.align_check_period > 0.0))
+    throw Error(fmt::format("online navigator: align_check_period {} <= 0", config.align_check_period));
+  // A navigator built now checks the rest of the configuration at once (it is not used).
+  (void)Navigator(config.navigator, rig, NavigatorStart{});
+  impl_->config = config;
+  impl_->rig = rig;
+}
+
+OnlineNavigator::~OnlineNavigator() = default;
+
+AddResult OnlineNavigator::add(const ImuSample& sample) { return impl_->add(sample); }
+AddResult OnlineNavigator::add(LidarScan scan) { return impl_->add(std::move(scan)); }
+AddResult OnlineNavigator::add(CameraFrame frame) { return impl_->add(std::move(frame)); }
+
+void OnlineNavigator::flush() {
+  impl_->release(true);
+  if (impl_->navigator) impl_->navigator->flush();
+}
+
+void OnlineNavigator::set_output(std::function<void(const NavigatorOutput&)> callback) {
+  impl_->output = std::move(callback);
+  if (impl_->navigator) impl_->navigator->set_output(impl_->output);
+}
+
+void OnlineNavigator::set_refusal(std::function<void(Sensor, const AddResult&)> callback) {
+  impl_->refusal = std::move(callback);
+}
+
+OnlinePhase OnlineNavigator::phase() const {
+  return impl_->navigator ? OnlinePhase::kRunning : OnlinePhase::kWaitingForStill;
+}
+
+const Navigator* OnlineNavigator::navigator() const { return impl_->navigator.get(); }
+
+std::optional<ins::InsState> OnlineNavigator::start() const { return impl_->start; }
+
+std::string OnlineNavigator::status() const {
+  const Impl& i = *impl_;
+  if (i.navigator) return fmt::format("running since the still start ended at t = {:.3f} s", i.start->time);
+  const double span = i.imu.size() >= 2 ? i.imu.back().time - i.imu.front().time : 0.0;
+  std::string s = fmt::format("waiting for a still start followed by motion: {:.1f} s of IMU, {} measurements buffered",
+                              span, i.waiting.size());
+  if (!i.alignment_error.empty()) s += "; last alignment failed: " + i.alignment_error;
+  return s;
+}
+
+}  // namespace fednav::pipeline
