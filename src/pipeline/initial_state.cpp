@@ -6,11 +6,11 @@
 
 namespace fednav::pipeline {
 
-std::optional<NavState> groundtruth_at(const io::Dataset& dataset, Time t) {
-  const auto& gt = dataset.groundtruth();
-  if (gt.empty() || t < gt.front().time || t > gt.back().time) return std::nullopt;
-  const auto after = std::lower_bound(gt.begin(), gt.end(), t, [](const NavState& s, Time x) { return s.time < x; });
-  if (after == gt.begin()) return *after;
+std::optional<NavState> state_at(const std::vector<NavState>& states, Time t) {
+  if (states.empty() || t < states.front().time || t > states.back().time) return std::nullopt;
+  const auto after =
+      std::lower_bound(states.begin(), states.end(), t, [](const NavState& s, Time x) { return s.time < x; });
+  if (after == states.begin()) return *after;
   const auto before = after - 1;
   const double span = after->time - before->time;
   const double u = span > 0.0 ? (t - before->time) / span : 0.0;
@@ -19,6 +19,10 @@ std::optional<NavState> groundtruth_at(const io::Dataset& dataset, Time t) {
   s.T_world_body = SE3::interpolate(before->T_world_body, after->T_world_body, u);
   s.v_world = (1.0 - u) * before->v_world + u * after->v_world;
   return s;
+}
+
+std::optional<NavState> groundtruth_at(const io::Dataset& dataset, Time t) {
+  return state_at(dataset.groundtruth(), t);
 }
 
 namespace {

@@ -1,5 +1,6 @@
 #include <fednav/core/error.hpp>
 #include <fednav/core/euler.hpp>
+#include <fednav/pipeline/initial_state.hpp>
 #include <fednav/pipeline/online_navigator.hpp>
 
 #include <fmt/format.h>
@@ -35,6 +36,7 @@ struct OnlineNavigator::Impl {
   // Before the start: what left the tie order, and the IMU samples the alignment looks at.
   std::vector<Measurement> waiting;
   std::vector<ImuSample> imu;
+  std::vector<NavState> references;
   Time next_check = -std::numeric_limits<double>::infinity();
   std::string alignment_error;
   std::unique_ptr<Navigator> navigator;
@@ -108,8 +110,14 @@ void OnlineNavigator::Impl::begin(const ins::AlignmentResult& aligned) {
   ins::InsState state = aligned.state;
   EulerZYX angles = to_euler_zyx(state.R_nav_body);  // roll and pitch from the levelling
   angles.yaw = config.start_yaw;
-  state.R_nav_body = from_euler_zyx(angles);
   state.p_nav = config.start_position;
+  if (!references.empty()) {  // as initial_state() takes the ground truth
+    const NavState at = state_at(references, state.time).value_or(references.front());
+    angles.yaw = to_euler_zyx(at.T_world_body.rotation()).yaw;
+    state.p_nav = at.T_world_body.translation();
+    references.clear();
+  }
+  state.R_nav_body = from_euler_zyx(angles);
   start = state;
   navigator = std::make_unique<Navigator>(config.navigator, rig, NavigatorStart{state});
   if (output) navigator->set_output(output);
@@ -145,6 +153,12 @@ OnlineNavigator::~OnlineNavigator() = default;
 AddResult OnlineNavigator::add(const ImuSample& sample) { return impl_->add(sample); }
 AddResult OnlineNavigator::add(LidarScan scan) { return impl_->add(std::move(scan)); }
 AddResult OnlineNavigator::add(CameraFrame frame) { return impl_->add(std::move(frame)); }
+
+void OnlineNavigator::add_start_reference(const NavState& reference) {
+  if (impl_->navigator) return;
+  if (!impl_->references.empty() && !(reference.time > impl_->references.back().time)) return;
+  impl_->references.push_back(reference);
+}
 
 void OnlineNavigator::flush() {
   impl_->release(true);

@@ -76,11 +76,8 @@ TEST(OnlineNavigator, GivesTheSamePosesAsTheOfflineRun) {
   config.navigator.max_latency = 0.06;  // shorter than fednav run's: changes when, not what
   config.still.gravity = d.sensors().imu->gravity;
   const InitialState init = initial_state(d);
-  const NavState gt = *groundtruth_at(d, init.state.time);
-  config.start_position = gt.T_world_body.translation();
-  config.start_yaw = to_euler_zyx(gt.T_world_body.rotation()).yaw;
-
   OnlineNavigator online(config, sensor_rig(d));
+  for (const NavState& gt : d.groundtruth()) online.add_start_reference(gt);  // the known start
   Trajectory got;
   online.set_output([&got](const NavigatorOutput& out) {
     // fednav run's recording rule at 20 Hz

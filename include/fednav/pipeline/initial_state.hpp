@@ -14,6 +14,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace fednav::pipeline {
 
@@ -29,6 +30,10 @@ struct InitialState {
 /// origin, yaw 0) just before the first scan or image. Throws fednav::Error (naming the dataset
 /// folder) when it has an IMU but no still interval to level on, or no sensor data at all.
 [[nodiscard]] InitialState initial_state(const io::Dataset& dataset, const ins::StillDetectorConfig& still = {});
+
+/// The state at `t` interpolated between the two of `states` (time-ordered) around it: pose on SE(3),
+/// velocity linearly; nothing outside their span.
+[[nodiscard]] std::optional<NavState> state_at(const std::vector<NavState>& states, Time t);
 
 /// Interpolated ground-truth pose at `t` (nothing outside its span or without ground truth).
 [[nodiscard]] std::optional<NavState> groundtruth_at(const io::Dataset& dataset, Time t);

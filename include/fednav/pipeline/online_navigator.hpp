@@ -9,11 +9,14 @@
 ///   arrivals ─► tie order: measurements at the same stamp are put in the recording's order (IMU,
 ///               LiDAR, camera) once a stamp `tie_window` newer has arrived
 ///            ─► before the start: buffered; the first still interval, once motion has ended it,
-///               gives the static alignment (ins::align_static on the IMU so far), the pose at the
-///               start is `start_position` / `start_yaw`; the buffer then goes in as `fednav run`
-///               feeds it (IMU after the still window's end, every scan and image)
+///               gives the static alignment (ins::align_static on the IMU so far); the heading and
+///               position at the start come from the start references (add_start_reference: ground
+///               truth, a map localisation) at that instant, as `fednav run` takes them from the
+///               ground truth, else from `start_position` / `start_yaw`; the buffer then goes in as
+///               `fednav run` feeds it (IMU after the still window's end, every scan and image)
 ///            ─► the Navigator (reorder buffer of max_latency, outputs after every IMU sample)
 
+#include <fednav/core/nav_state.hpp>
 #include <fednav/core/sensor_data.hpp>
 #include <fednav/ins/alignment.hpp>
 #include <fednav/pipeline/navigator.hpp>
@@ -40,7 +43,7 @@ struct OnlineNavigatorConfig {
   NavigatorConfig navigator;
   /// The still-start detection (its gravity is the IMU's |g|).
   ins::StillDetectorConfig still;
-  /// m, position of the body at the start in the navigation frame (ENU).
+  /// m, position of the body at the start in the navigation frame (ENU), without start references.
   Eigen::Vector3d start_position = Eigen::Vector3d::Zero();
   /// rad, heading (Z-Y-X yaw, counter-clockwise from East) at the start; roll and pitch come from
   /// the levelling.
@@ -73,6 +76,10 @@ class OnlineNavigator {
   AddResult add(const ImuSample& sample);
   AddResult add(LidarScan scan);
   AddResult add(CameraFrame frame);
+  /// A pose of the body from an external reference, before the start (time-ordered; later ones are
+  /// ignored). The start takes its heading and position interpolated at the alignment's end, or
+  /// the first reference's when that instant is outside their span.
+  void add_start_reference(const NavState& reference);
   /// Releases everything held and processes it (end of a recording, or all sensors silent).
   void flush();
 

@@ -1,0 +1,362 @@
+// fednav_node: the federated navigator as a ROS 1 node (docs/ros.md). Subscribes to the IMU, a
+// PointCloud2 and an Image (or CompressedImage) topic; publishes nav_msgs/Odometry with covariance
+// after every IMU sample, the odom → base_link transform, a nav_msgs/Path and each sensor's health
+// on /diagnostics. One thread: callbacks run in arrival order and hand their measurement to the
+// navigator at once.
+#include "message_checks.hpp"
+#include "navigator_bridge.hpp"
+
+#include <fednav/core/error.hpp>
+
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <nav_msgs/Path.h>
+#include <ros/ros.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <fstream>
+#include <vector>
+
+namespace fednav::ros_node {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// The node's ROS parameters (docs/ros.md, "Parameters").
+struct NodeSettings {
+  BridgeSettings navigator;
+  MessageChecks checks;
+  std::string start_topic;  ///< nav_msgs/Odometry whose pose at the start instant is the start (empty: start_x...)
+  std::string imu_topic = "/imu/data", lidar_topic = "/velodyne_points", camera_topic = "/camera/image_raw";
+  bool camera_compressed = false;
+  std::string odom_frame = "odom", base_frame = "base_link";
+  bool publish_tf = true;
+  double path_rate = 10.0;       ///< Hz of the poses kept in the Path
+  double idle_flush = 1.0;       ///< wall s without any message after which everything buffered is processed
+  double silence_warning = 2.0;  ///< wall s without a message on a used topic before it is reported
+  std::string stats_file;        ///< where to write the counters and latencies at shutdown (JSON)
+};
+
+NodeSettings read_settings(const ros::NodeHandle& p) {
+  NodeSettings s;
+  p.param<std::string>("config", s.navigator.config_file, "");
+  p.param<std::string>("sensors", s.navigator.sensors_file, "");
+  p.param<std::string>("method", s.navigator.method, "federated");
+  p.param("use_lidar", s.navigator.use_lidar, true);
+  p.param("use_camera", s.navigator.use_camera, true);
+  // Three scalars: roscpp reads a list given on the command line (_start_position:=[...]) as text.
+  p.param("start_x", s.navigator.start_position.x(), 0.0);
+  p.param("start_y", s.navigator.start_position.y(), 0.0);
+  p.param("start_z", s.navigator.start_position.z(), 0.0);
+  double yaw_deg = 0.0;
+  p.param("start_yaw_deg", yaw_deg, 0.0);
+  s.navigator.start_yaw = yaw_deg * kPi / 180.0;
+  p.param("tie_window", s.navigator.tie_window, 0.005);
+  double max_latency = 0.06;
+  p.param("max_latency", max_latency, max_latency);
+  s.navigator.max_latency = max_latency;
+  p.param<std::string>("start_topic", s.start_topic, "");
+  p.param<std::string>("imu_topic", s.imu_topic, s.imu_topic);
+  p.param<std::string>("lidar_topic", s.lidar_topic, s.lidar_topic);
+  p.param<std::string>("camera_topic", s.camera_topic, s.camera_topic);
+  p.param("camera_compressed", s.camera_compressed, false);
+  p.param<std::string>("imu_frame", s.checks.imu_frame, "");
+  p.param<std::string>("lidar_frame", s.checks.lidar_frame, "");
+  p.param<std::string>("camera_frame", s.checks.camera_frame, "");
+  p.param("max_future", s.checks.max_future, s.checks.max_future);
+  p.param("max_age", s.checks.max_age, s.checks.max_age);
+  p.param<std::string>("odom_frame", s.odom_frame, s.odom_frame);
+  p.param<std::string>("base_frame", s.base_frame, s.base_frame);
+  p.param("publish_tf", s.publish_tf, true);
+  p.param("path_rate", s.path_rate, s.path_rate);
+  p.param("idle_flush", s.idle_flush, s.idle_flush);
+  p.param("silence_warning", s.silence_warning, s.silence_warning);
+  p.param<std::string>("stats_file", s.stats_file, "");
+  return s;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) - 1;
+  return v[std::min(k, v.size() - 1)];
+}
+
+class FednavNode {
+ public:
+  FednavNode(ros::NodeHandle& nh, const NodeSettings& s);
+  void write_stats() const;
+
+ private:
+  template <typename Measurement>
+  void offer(int sensor, const std::string& topic, Checked<Measurement> checked);
+  void on_imu(const sensor_msgs::Imu::ConstPtr& msg);
+  void on_start_pose(const nav_msgs::Odometry::ConstPtr& msg);
+  void on_cloud(const sensor_msgs::PointCloud2::ConstPtr& msg);
+  void on_image(const sensor_msgs::Image::ConstPtr& msg);
+  void on_compressed(const sensor_msgs::CompressedImage::ConstPtr& msg);
+  bool header_ok(int sensor, const std::string& topic, const std_msgs::Header& h, const std::string& frame);
+  void on_output(const PoseReport& r);
+  void publish_odometry(const PoseReport& r);
+  void on_timer(const ros::WallTimerEvent&);
+  void publish_diagnostics();
+
+  NodeSettings s_;
+  NavigatorBridge bridge_;
+  DropLog drops_;
+  ros::Publisher odom_pub_, path_pub_, diag_pub_;
+  tf2_ros::TransformBroadcaster tf_;
+  std::vector<ros::Subscriber> subs_;
+  ros::Subscriber start_sub_;
+  ros::WallTimer timer_;
+  nav_msgs::Path path_;
+  std::array<std::string, 3> topics_;
+  std::array<bool, 3> used_{true, false, false};
+  std::array<std::size_t, 3> received_{};
+  std::array<double, 3> last_wall_{};  // wall s of each topic's latest message
+  double last_any_wall_ = 0.0;
+  bool flushed_ = false;
+  double last_diagnostics_ = 0.0;  // wall s
+  std::size_t published_ = 0;
+  // LiDAR message → the first pose corrected by it: (stamp, wall s of arrival).
+  std::deque<std::pair<double, double>> pending_scans_;
+  std::vector<double> latencies_;
+};
+
+FednavNode::FednavNode(ros::NodeHandle& nh, const NodeSettings& s) : s_(s), bridge_(s.navigator) {
+  ros::NodeHandle pn("~");
+  odom_pub_ = pn.advertise<nav_msgs::Odometry>("odom", 200);
+  path_pub_ = pn.advertise<nav_msgs::Path>("path", 2);
+  diag_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
+  path_.header.frame_id = s.odom_frame;
+  topics_ = {s.imu_topic, s.lidar_topic, s.camera_topic};
+  const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+  // Queues long enough for a few seconds of each sensor: a slow step delays, it does not drop.
+  subs_.push_back(nh.subscribe(s.imu_topic, 2000, &FednavNode::on_imu, this, hints));
+  used_[1] = s.navigator.use_lidar && bridge_.sensors().lidar.has_value();
+  used_[2] = s.navigator.use_camera && bridge_.sensors().camera.has_value();
+  if (used_[1]) subs_.push_back(nh.subscribe(s.lidar_topic, 50, &FednavNode::on_cloud, this, hints));
+  if (used_[2] && s.camera_compressed)
+    subs_.push_back(nh.subscribe(s.camera_topic, 150, &FednavNode::on_compressed, this, hints));
+  else if (used_[2])
+    subs_.push_back(nh.subscribe(s.camera_topic, 150, &FednavNode::on_image, this, hints));
+  if (!s.start_topic.empty()) start_sub_ = nh.subscribe(s.start_topic, 2000, &FednavNode::on_start_pose, this, hints);
+  bridge_.set_output([this](const PoseReport& r) { on_output(r); });
+  bridge_.set_refusal([this](int sensor, const std::string& why) {
+    drops_.drop(topics_[static_cast<std::size_t>(sensor)], {"refused by the navigator", why});
+  });
+  last_any_wall_ = ros::WallTime::now().toSec();
+  last_wall_.fill(last_any_wall_);
+  timer_ = nh.createWallTimer(ros::WallDuration(0.25), &FednavNode::on_timer, this);
+  ROS_INFO("fednav_node: IMU %s, LiDAR %s, camera %s%s; %s", s.imu_topic.c_str(),
+           used_[1] ? s.lidar_topic.c_str() : "(unused)", used_[2] ? s.camera_topic.c_str() : "(unused)",
+           s.camera_compressed ? " (compressed)" : "", bridge_.status().c_str());
+}
+
+bool FednavNode::header_ok(int sensor, const std::string& topic, const std_msgs::Header& h, const std::string& frame) {
+  const double wall = ros::WallTime::now().toSec();
+  ++received_[static_cast<std::size_t>(sensor)];
+  last_wall_[static_cast<std::size_t>(sensor)] = last_any_wall_ = wall;
+  if (const auto why = check_header(h, ros::Time::now(), frame, s_.checks)) {
+    drops_.drop(topic, *why);
+    return false;
+  }
+  return true;
+}
+
+template <typename Measurement>
+void FednavNode::offer(int sensor, const std::string& topic, Checked<Measurement> checked) {
+  if (auto* why = std::get_if<Rejection>(&checked)) return drops_.drop(topic, *why);
+  Measurement& m = std::get<Measurement>(checked);
+  if (sensor == 1 && bridge_.running()) pending_scans_.emplace_back(m.time, ros::WallTime::now().toSec());
+  flushed_ = false;
+  if (const auto why = bridge_.add(std::move(m))) drops_.drop(topic, {"refused by the navigator", *why});
+}
+
+void FednavNode::on_imu(const sensor_msgs::Imu::ConstPtr& msg) {
+  if (header_ok(0, s_.imu_topic, msg->header, s_.checks.imu_frame)) offer(0, s_.imu_topic, to_imu(*msg));
+}
+
+// The reference the start is taken from, until the navigator runs (as the bag reader reads it).
+void FednavNode::on_start_pose(const nav_msgs::Odometry::ConstPtr& msg) {
+  if (bridge_.running()) return start_sub_.shutdown();
+  const auto& q = msg->pose.pose.orientation;
+  const auto& p = msg->pose.pose.position;
+  const Eigen::Quaterniond e(q.w, q.x, q.y, q.z);
+  if (!(e.norm() > 1e-6) || !std::isfinite(e.norm()) || !std::isfinite(p.x + p.y + p.z))
+    return drops_.drop(s_.start_topic, {"non-finite field", "pose without a valid orientation or position"});
+  bridge_.add_start_reference(seconds_of(msg->header.stamp), {p.x, p.y, p.z}, e.normalized());
+}
+
+void FednavNode::on_cloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
+  if (header_ok(1, s_.lidar_topic, msg->header, s_.checks.lidar_frame))
+    offer(1, s_.lidar_topic, to_scan(*msg, s_.lidar_topic));
+}
+
+void FednavNode::on_image(const sensor_msgs::Image::ConstPtr& msg) {
+  if (header_ok(2, s_.camera_topic, msg->header, s_.checks.camera_frame))
+    offer(2, s_.camera_topic, to_frame(*msg, s_.camera_topic));
+}
+
+void FednavNode::on_compressed(const sensor_msgs::CompressedImage::ConstPtr& msg) {
+  if (header_ok(2, s_.camera_topic, msg->header, s_.checks.camera_frame))
+    offer(2, s_.camera_topic, to_frame(*msg, s_.camera_topic));
+}
+
+void FednavNode::on_output(const PoseReport& r) {
+  publish_odometry(r);
+  // The LiDAR latency: the first pose after the scan was taken is the one it corrected.
+  const auto& lidar = r.sensors[1].last_time;
+  if (lidar && !pending_scans_.empty()) {
+    const double now = ros::WallTime::now().toSec();
+    while (!pending_scans_.empty() && pending_scans_.front().first <= *lidar) {
+      latencies_.push_back(now - pending_scans_.front().second);
+      pending_scans_.pop_front();
+    }
+  }
+  if (path_.poses.empty() || r.time - path_.poses.back().header.stamp.toSec() >= 1.0 / s_.path_rate - 1e-9) {
+    geometry_msgs::PoseStamped p;
+    p.header.stamp.fromNSec(static_cast<std::uint64_t>(std::llround(r.time * 1e9)));
+    p.header.frame_id = s_.odom_frame;
+    p.pose.position.x = r.position.x(), p.pose.position.y = r.position.y(), p.pose.position.z = r.position.z();
+    p.pose.orientation.w = r.orientation.w(), p.pose.orientation.x = r.orientation.x();
+    p.pose.orientation.y = r.orientation.y(), p.pose.orientation.z = r.orientation.z();
+    path_.poses.push_back(p);
+  }
+}
+
+void FednavNode::publish_odometry(const PoseReport& r) {
+  nav_msgs::Odometry o;
+  o.header.stamp.fromNSec(static_cast<std::uint64_t>(std::llround(r.time * 1e9)));
+  o.header.frame_id = s_.odom_frame;
+  o.child_frame_id = s_.base_frame;
+  o.pose.pose.position.x = r.position.x(), o.pose.pose.position.y = r.position.y();
+  o.pose.pose.position.z = r.position.z();
+  o.pose.pose.orientation.w = r.orientation.w(), o.pose.pose.orientation.x = r.orientation.x();
+  o.pose.pose.orientation.y = r.orientation.y(), o.pose.pose.orientation.z = r.orientation.z();
+  o.twist.twist.linear.x = r.velocity_body.x(), o.twist.twist.linear.y = r.velocity_body.y();
+  o.twist.twist.linear.z = r.velocity_body.z();
+  o.twist.twist.angular.x = r.angular_velocity_body.x(), o.twist.twist.angular.y = r.angular_velocity_body.y();
+  o.twist.twist.angular.z = r.angular_velocity_body.z();
+  std::copy(r.pose_covariance.begin(), r.pose_covariance.end(), o.pose.covariance.begin());
+  std::copy(r.twist_covariance.begin(), r.twist_covariance.end(), o.twist.covariance.begin());
+  odom_pub_.publish(o);
+  ++published_;
+  if (!s_.publish_tf) return;
+  geometry_msgs::TransformStamped t;
+  t.header = o.header;
+  t.child_frame_id = s_.base_frame;
+  t.transform.translation.x = r.position.x(), t.transform.translation.y = r.position.y();
+  t.transform.translation.z = r.position.z();
+  t.transform.rotation = o.pose.pose.orientation;
+  tf_.sendTransform(t);
+}
+
+void FednavNode::on_timer(const ros::WallTimerEvent&) {
+  const double now = ros::WallTime::now().toSec();
+  // The end of a replay, or every sensor stopped: process what the latency window still holds.
+  if (!flushed_ && now - last_any_wall_ > s_.idle_flush) {
+    pending_scans_.clear();  // their poses come from the flush, not from live processing
+    bridge_.flush();
+    flushed_ = true;
+    if (received_[0] > 0) write_stats();
+  }
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (!used_[k] || now - last_wall_[k] < s_.silence_warning) continue;
+    ROS_WARN_THROTTLE(10.0, "fednav_node: %s: %s for %.1f s", topics_[k].c_str(),
+                      received_[k] == 0 ? "nothing received" : "no message", now - last_wall_[k]);
+  }
+  if (now - last_diagnostics_ < 1.0) return;
+  last_diagnostics_ = now;
+  publish_diagnostics();
+  if (!path_.poses.empty()) {
+    path_.header.stamp = path_.poses.back().header.stamp;
+    path_pub_.publish(path_);
+  }
+}
+
+void FednavNode::publish_diagnostics() {
+  diagnostic_msgs::DiagnosticArray a;
+  a.header.stamp = ros::Time::now();
+  auto kv = [](const std::string& key, const std::string& value) {
+    diagnostic_msgs::KeyValue k;
+    k.key = key, k.value = value;
+    return k;
+  };
+  diagnostic_msgs::DiagnosticStatus nav;
+  nav.name = "fednav: navigator";
+  nav.hardware_id = "fednav";
+  nav.level = bridge_.running() ? diagnostic_msgs::DiagnosticStatus::OK : diagnostic_msgs::DiagnosticStatus::WARN;
+  nav.message = bridge_.status();
+  nav.values.push_back(kv("odometry messages", std::to_string(published_)));
+  nav.values.push_back(kv("messages dropped", std::to_string(drops_.total())));
+  nav.values.push_back(kv("lidar latency p99 [ms]", std::to_string(1e3 * percentile(latencies_, 0.99))));
+  a.status.push_back(nav);
+  const std::array<SensorReport, 3> health = bridge_.health();
+  for (std::size_t k = 0; k < 3; ++k) {
+    diagnostic_msgs::DiagnosticStatus st;
+    st.name = "fednav: " + health[k].name;
+    st.hardware_id = topics_[k];
+    st.level = static_cast<std::uint8_t>(used_[k] ? health[k].level : 0);
+    st.message = used_[k] ? health[k].state + (health[k].message.empty() ? "" : ": " + health[k].message) : "unused";
+    st.values.push_back(kv("topic", topics_[k]));
+    st.values.push_back(kv("received", std::to_string(received_[k])));
+    st.values.push_back(kv("dropped", std::to_string(drops_.count(topics_[k]))));
+    st.values.push_back(kv("taken by the navigator", std::to_string(health[k].received)));
+    a.status.push_back(st);
+  }
+  diag_pub_.publish(a);
+}
+
+void FednavNode::write_stats() const {
+  const char* names[3] = {"imu", "lidar", "camera"};
+  std::string json = "{\n  \"received\": {";
+  for (std::size_t k = 0; k < 3; ++k)
+    json += std::string(k ? ", " : "") + "\"" + names[k] + "\": " + std::to_string(received_[k]);
+  json += "},\n  \"dropped\": {";
+  for (std::size_t k = 0; k < 3; ++k)
+    json += std::string(k ? ", " : "") + "\"" + names[k] + "\": " + std::to_string(drops_.count(topics_[k]));
+  json += "},\n  \"odometry_published\": " + std::to_string(published_);
+  json += ",\n  \"lidar_latency_ms\": {\"count\": " + std::to_string(latencies_.size()) +
+          ", \"p50\": " + std::to_string(1e3 * percentile(latencies_, 0.5)) +
+          ", \"p99\": " + std::to_string(1e3 * percentile(latencies_, 0.99)) +
+          ", \"max\": " + std::to_string(1e3 * percentile(latencies_, 1.0)) + "}\n}\n";
+  ROS_INFO_STREAM("fednav_node: " << json);
+  if (s_.stats_file.empty()) return;
+  // Written whole, then renamed: a reader never sees half a file.
+  const std::string part = s_.stats_file + ".part";
+  std::ofstream(part) << json;
+  std::rename(part.c_str(), s_.stats_file.c_str());
+}
+
+}  // namespace
+}  // namespace fednav::ros_node
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "fednav_node");
+  ros::NodeHandle nh;
+  try {
+    fednav::ros_node::NodeSettings settings = fednav::ros_node::read_settings(ros::NodeHandle("~"));
+    // --config FILE / --sensors FILE on the command line take precedence over the parameters.
+    for (int i = 1; i + 1 < argc; ++i) {
+      const std::string arg = argv[i];
+      if (arg == "--config")
+        settings.navigator.config_file = argv[++i];
+      else if (arg == "--sensors")
+        settings.navigator.sensors_file = argv[++i];
+    }
+    fednav::ros_node::FednavNode node(nh, settings);
+    ros::spin();
+    node.write_stats();
+  } catch (const fednav::Error& e) {
+    ROS_FATAL("fednav_node: %s", e.what());
+    return 1;
+  }
+  return 0;
+}
