@@ -16,6 +16,9 @@ packages=(
   # ROS 1 bags (optional in CMake): rosbag_storage with lz4/bz2, and the message headers
   librosbag-storage-dev libroslz4-dev libbz2-dev libroscpp-core-dev libstd-msgs-dev
   libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev libtf2-msgs-dev
+  # the ROS 1 node (optional in CMake): roscpp, tf2_ros, diagnostics; roscore, rosbag play/record
+  # and the Python message modules for its integration test (tests/ros/run_node_test.sh)
+  libroscpp-dev libtf2-ros-dev libdiagnostic-msgs-dev ros-core python3-rosbag python3-rospy python3-sensor-msgs
 )
 if [[ "${1:-}" == "--with-peers" ]]; then
   packages+=(libopen3d-dev python3-matplotlib)

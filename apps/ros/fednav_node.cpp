@@ -1,8 +1,9 @@
 // fednav_node: the federated navigator as a ROS 1 node (docs/ros.md). Subscribes to the IMU, a
 // PointCloud2 and an Image (or CompressedImage) topic; publishes nav_msgs/Odometry with covariance
 // after every IMU sample, the odom → base_link transform, a nav_msgs/Path and each sensor's health
-// on /diagnostics. One thread: callbacks run in arrival order and hand their measurement to the
-// navigator at once.
+// on /diagnostics. Two threads: ROS callbacks check and convert each message and queue it at once
+// (so that the sockets drain and the streams keep their arrival order while a step runs); the
+// worker takes the queue in order through the navigator and publishes.
 #include "message_checks.hpp"
 #include "navigator_bridge.hpp"
 
@@ -17,7 +18,15 @@
 #include <tf2_ros/transform_broadcaster.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 #include <cstdio>
 #include <deque>
 #include <fstream>
@@ -37,10 +46,13 @@ struct NodeSettings {
   bool camera_compressed = false;
   std::string odom_frame = "odom", base_frame = "base_link";
   bool publish_tf = true;
-  double path_rate = 10.0;       ///< Hz of the poses kept in the Path
-  double idle_flush = 1.0;       ///< wall s without any message after which everything buffered is processed
+  double path_rate = 10.0;  ///< Hz of the poses kept in the Path
+  /// wall s without any message after which everything buffered is processed (the end of a replay);
+  /// data older than what a flush processed is refused, so this outlasts a busy player's stalls.
+  double idle_flush = 3.0;
   double silence_warning = 2.0;  ///< wall s without a message on a used topic before it is reported
   std::string stats_file;        ///< where to write the counters and latencies at shutdown (JSON)
+  int worker_nice = 2;           ///< the worker thread's nice above the node's (receiving first)
 };
 
 NodeSettings read_settings(const ros::NodeHandle& p) {
@@ -78,6 +90,7 @@ NodeSettings read_settings(const ros::NodeHandle& p) {
   p.param("idle_flush", s.idle_flush, s.idle_flush);
   p.param("silence_warning", s.silence_warning, s.silence_warning);
   p.param<std::string>("stats_file", s.stats_file, "");
+  p.param("worker_nice", s.worker_nice, s.worker_nice);
   return s;
 }
 
@@ -88,14 +101,34 @@ double percentile(std::vector<double> v, double q) {
   return v[std::min(k, v.size() - 1)];
 }
 
+// What the callbacks hand to the worker.
+struct StartReference {
+  double time = 0.0;
+  Eigen::Vector3d position;
+  Eigen::Quaterniond orientation;
+};
+struct Flush {};   // the topics are idle: process what the latency window holds
+struct Report {};  // publish /diagnostics and the path
+using Work = std::variant<ImuSample, LidarScan, CameraFrame, StartReference, Flush, Report>;
+
 class FednavNode {
  public:
   FednavNode(ros::NodeHandle& nh, const NodeSettings& s);
-  void write_stats() const;
+  /// Stops the worker once it has taken everything queued, and writes the counters.
+  void finish();
 
  private:
   template <typename Measurement>
   void offer(int sensor, const std::string& topic, Checked<Measurement> checked);
+  void queue(Work work);
+  void work();
+  void handle(Work& work, double arrival);
+  template <typename Measurement>
+  void take(int sensor, Measurement m, double arrival);
+  void drop(const std::string& topic, const Rejection& why);
+  /// Drops so far on `topic` (all topics: "").
+  std::size_t dropped(const std::string& topic) const;
+  void write_stats() const;
   void on_imu(const sensor_msgs::Imu::ConstPtr& msg);
   void on_start_pose(const nav_msgs::Odometry::ConstPtr& msg);
   void on_cloud(const sensor_msgs::PointCloud2::ConstPtr& msg);
@@ -118,15 +151,26 @@ class FednavNode {
   nav_msgs::Path path_;
   std::array<std::string, 3> topics_;
   std::array<bool, 3> used_{true, false, false};
-  std::array<std::size_t, 3> received_{};
+  std::array<std::atomic<std::size_t>, 3> received_{};
   std::array<double, 3> last_wall_{};  // wall s of each topic's latest message
   double last_any_wall_ = 0.0;
+  ros::Time newest_stamp_;  // of the messages taken
   bool flushed_ = false;
   double last_diagnostics_ = 0.0;  // wall s
   std::size_t published_ = 0;
   // LiDAR message → the first pose corrected by it: (stamp, wall s of arrival).
   std::deque<std::pair<double, double>> pending_scans_;
   std::vector<double> latencies_;
+  mutable std::mutex drops_mutex_;
+  // The queue from the callbacks to the worker: (work, wall s of arrival).
+  std::mutex inbox_mutex_;
+  std::condition_variable inbox_ready_;
+  std::deque<std::pair<Work, double>> inbox_;
+  bool stop_ = false;
+  bool caught_up_ = false;         // worker: idle once since the start
+  double running_since_ = 0.0;     // wall s the start was reached
+  double catch_up_seconds_ = 0.0;  // wall s from the start to the backlog done
+  std::thread worker_;
 };
 
 FednavNode::FednavNode(ros::NodeHandle& nh, const NodeSettings& s) : s_(s), bridge_(s.navigator) {
@@ -149,10 +193,11 @@ FednavNode::FednavNode(ros::NodeHandle& nh, const NodeSettings& s) : s_(s), brid
   if (!s.start_topic.empty()) start_sub_ = nh.subscribe(s.start_topic, 2000, &FednavNode::on_start_pose, this, hints);
   bridge_.set_output([this](const PoseReport& r) { on_output(r); });
   bridge_.set_refusal([this](int sensor, const std::string& why) {
-    drops_.drop(topics_[static_cast<std::size_t>(sensor)], {"refused by the navigator", why});
+    drop(topics_[static_cast<std::size_t>(sensor)], {"refused by the navigator", why});
   });
   last_any_wall_ = ros::WallTime::now().toSec();
   last_wall_.fill(last_any_wall_);
+  worker_ = std::thread([this] { work(); });
   timer_ = nh.createWallTimer(ros::WallDuration(0.25), &FednavNode::on_timer, this);
   ROS_INFO("fednav_node: IMU %s, LiDAR %s, camera %s%s; %s", s.imu_topic.c_str(),
            used_[1] ? s.lidar_topic.c_str() : "(unused)", used_[2] ? s.camera_topic.c_str() : "(unused)",
@@ -163,20 +208,104 @@ bool FednavNode::header_ok(int sensor, const std::string& topic, const std_msgs:
   const double wall = ros::WallTime::now().toSec();
   ++received_[static_cast<std::size_t>(sensor)];
   last_wall_[static_cast<std::size_t>(sensor)] = last_any_wall_ = wall;
-  if (const auto why = check_header(h, ros::Time::now(), frame, s_.checks)) {
-    drops_.drop(topic, *why);
+  // The clock: ROS time, or the newest stamp taken when that is ahead (a replay's /clock arrives on
+  // a topic of its own and lags the sensors when the machine is busy).
+  const ros::Time clock = std::max(ros::Time::now(), newest_stamp_);
+  if (const auto why = check_header(h, clock, frame, s_.checks)) {
+    drop(topic, *why);
     return false;
   }
+  newest_stamp_ = std::max(newest_stamp_, h.stamp);
   return true;
 }
 
+void FednavNode::drop(const std::string& topic, const Rejection& why) {
+  const std::lock_guard<std::mutex> lock(drops_mutex_);
+  drops_.drop(topic, why);
+}
+
+std::size_t FednavNode::dropped(const std::string& topic) const {
+  const std::lock_guard<std::mutex> lock(drops_mutex_);
+  return topic.empty() ? drops_.total() : drops_.count(topic);
+}
+
 template <typename Measurement>
-void FednavNode::offer(int sensor, const std::string& topic, Checked<Measurement> checked) {
-  if (auto* why = std::get_if<Rejection>(&checked)) return drops_.drop(topic, *why);
-  Measurement& m = std::get<Measurement>(checked);
-  if (sensor == 1 && bridge_.running()) pending_scans_.emplace_back(m.time, ros::WallTime::now().toSec());
+void FednavNode::offer(int, const std::string& topic, Checked<Measurement> checked) {
+  if (auto* why = std::get_if<Rejection>(&checked)) return drop(topic, *why);
   flushed_ = false;
-  if (const auto why = bridge_.add(std::move(m))) drops_.drop(topic, {"refused by the navigator", *why});
+  queue(std::move(std::get<Measurement>(checked)));
+}
+
+void FednavNode::queue(Work work) {
+  const double arrival = ros::WallTime::now().toSec();
+  {
+    const std::lock_guard<std::mutex> lock(inbox_mutex_);
+    inbox_.emplace_back(std::move(work), arrival);
+  }
+  inbox_ready_.notify_one();
+}
+
+void FednavNode::work() {
+  // Below the receiving threads: when the machine is busy, a step waits, the sockets do not (a
+  // cloud read late would arrive after IMU samples beyond the navigator's max_latency).
+  const auto tid = static_cast<id_t>(syscall(SYS_gettid));
+  if (setpriority(PRIO_PROCESS, tid, getpriority(PRIO_PROCESS, tid) + s_.worker_nice) != 0)
+    ROS_WARN("fednav_node: could not lower the worker thread's priority");
+  std::unique_lock<std::mutex> lock(inbox_mutex_);
+  for (;;) {
+    if (inbox_.empty() && bridge_.running() && !caught_up_) {
+      caught_up_ = true;  // the backlog of the start is done: latencies from here on are live
+      catch_up_seconds_ = ros::WallTime::now().toSec() - running_since_;
+    }
+    inbox_ready_.wait(lock, [this] { return stop_ || !inbox_.empty(); });
+    if (inbox_.empty()) return;  // stopped, everything taken
+    std::pair<Work, double> next = std::move(inbox_.front());
+    inbox_.pop_front();
+    lock.unlock();
+    handle(next.first, next.second);
+    lock.lock();
+  }
+}
+
+template <typename Measurement>
+void FednavNode::take(int sensor, Measurement m, double arrival) {
+  if (sensor == 1 && caught_up_) pending_scans_.emplace_back(m.time, arrival);
+  const bool was_running = bridge_.running();
+  if (const auto why = bridge_.add(std::move(m)))
+    drop(topics_[static_cast<std::size_t>(sensor)], {"refused by the navigator", *why});
+  if (!was_running && bridge_.running()) running_since_ = ros::WallTime::now().toSec();
+}
+
+void FednavNode::handle(Work& w, double arrival) {
+  if (auto* imu = std::get_if<ImuSample>(&w)) return take(0, *imu, arrival);
+  if (auto* scan = std::get_if<LidarScan>(&w)) return take(1, std::move(*scan), arrival);
+  if (auto* frame = std::get_if<CameraFrame>(&w)) return take(2, std::move(*frame), arrival);
+  if (auto* ref = std::get_if<StartReference>(&w)) {
+    if (!bridge_.running()) bridge_.add_start_reference(ref->time, ref->position, ref->orientation);
+    return;
+  }
+  if (std::holds_alternative<Flush>(w)) {
+    pending_scans_.clear();  // their poses come from the flush, not from live processing
+    bridge_.flush();
+    if (received_[0] > 0) write_stats();
+    return;
+  }
+  publish_diagnostics();
+  if (!path_.poses.empty()) {
+    path_.header.stamp = path_.poses.back().header.stamp;
+    path_pub_.publish(path_);
+  }
+}
+
+void FednavNode::finish() {
+  timer_.stop();
+  {
+    const std::lock_guard<std::mutex> lock(inbox_mutex_);
+    stop_ = true;
+  }
+  inbox_ready_.notify_one();
+  worker_.join();
+  write_stats();
 }
 
 void FednavNode::on_imu(const sensor_msgs::Imu::ConstPtr& msg) {
@@ -185,13 +314,12 @@ void FednavNode::on_imu(const sensor_msgs::Imu::ConstPtr& msg) {
 
 // The reference the start is taken from, until the navigator runs (as the bag reader reads it).
 void FednavNode::on_start_pose(const nav_msgs::Odometry::ConstPtr& msg) {
-  if (bridge_.running()) return start_sub_.shutdown();
   const auto& q = msg->pose.pose.orientation;
   const auto& p = msg->pose.pose.position;
   const Eigen::Quaterniond e(q.w, q.x, q.y, q.z);
   if (!(e.norm() > 1e-6) || !std::isfinite(e.norm()) || !std::isfinite(p.x + p.y + p.z))
-    return drops_.drop(s_.start_topic, {"non-finite field", "pose without a valid orientation or position"});
-  bridge_.add_start_reference(seconds_of(msg->header.stamp), {p.x, p.y, p.z}, e.normalized());
+    return drop(s_.start_topic, {"non-finite field", "pose without a valid orientation or position"});
+  queue(StartReference{seconds_of(msg->header.stamp), {p.x, p.y, p.z}, e.normalized()});
 }
 
 void FednavNode::on_cloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
@@ -262,10 +390,8 @@ void FednavNode::on_timer(const ros::WallTimerEvent&) {
   const double now = ros::WallTime::now().toSec();
   // The end of a replay, or every sensor stopped: process what the latency window still holds.
   if (!flushed_ && now - last_any_wall_ > s_.idle_flush) {
-    pending_scans_.clear();  // their poses come from the flush, not from live processing
-    bridge_.flush();
+    queue(Flush{});
     flushed_ = true;
-    if (received_[0] > 0) write_stats();
   }
   for (std::size_t k = 0; k < 3; ++k) {
     if (!used_[k] || now - last_wall_[k] < s_.silence_warning) continue;
@@ -274,11 +400,7 @@ void FednavNode::on_timer(const ros::WallTimerEvent&) {
   }
   if (now - last_diagnostics_ < 1.0) return;
   last_diagnostics_ = now;
-  publish_diagnostics();
-  if (!path_.poses.empty()) {
-    path_.header.stamp = path_.poses.back().header.stamp;
-    path_pub_.publish(path_);
-  }
+  queue(Report{});
 }
 
 void FednavNode::publish_diagnostics() {
@@ -295,7 +417,7 @@ void FednavNode::publish_diagnostics() {
   nav.level = bridge_.running() ? diagnostic_msgs::DiagnosticStatus::OK : diagnostic_msgs::DiagnosticStatus::WARN;
   nav.message = bridge_.status();
   nav.values.push_back(kv("odometry messages", std::to_string(published_)));
-  nav.values.push_back(kv("messages dropped", std::to_string(drops_.total())));
+  nav.values.push_back(kv("messages dropped", std::to_string(dropped(""))));
   nav.values.push_back(kv("lidar latency p99 [ms]", std::to_string(1e3 * percentile(latencies_, 0.99))));
   a.status.push_back(nav);
   const std::array<SensorReport, 3> health = bridge_.health();
@@ -307,7 +429,7 @@ void FednavNode::publish_diagnostics() {
     st.message = used_[k] ? health[k].state + (health[k].message.empty() ? "" : ": " + health[k].message) : "unused";
     st.values.push_back(kv("topic", topics_[k]));
     st.values.push_back(kv("received", std::to_string(received_[k])));
-    st.values.push_back(kv("dropped", std::to_string(drops_.count(topics_[k]))));
+    st.values.push_back(kv("dropped", std::to_string(dropped(topics_[k]))));
     st.values.push_back(kv("taken by the navigator", std::to_string(health[k].received)));
     a.status.push_back(st);
   }
@@ -321,8 +443,9 @@ void FednavNode::write_stats() const {
     json += std::string(k ? ", " : "") + "\"" + names[k] + "\": " + std::to_string(received_[k]);
   json += "},\n  \"dropped\": {";
   for (std::size_t k = 0; k < 3; ++k)
-    json += std::string(k ? ", " : "") + "\"" + names[k] + "\": " + std::to_string(drops_.count(topics_[k]));
+    json += std::string(k ? ", " : "") + "\"" + names[k] + "\": " + std::to_string(dropped(topics_[k]));
   json += "},\n  \"odometry_published\": " + std::to_string(published_);
+  json += ",\n  \"start_catch_up_s\": " + std::to_string(catch_up_seconds_);
   json += ",\n  \"lidar_latency_ms\": {\"count\": " + std::to_string(latencies_.size()) +
           ", \"p50\": " + std::to_string(1e3 * percentile(latencies_, 0.5)) +
           ", \"p99\": " + std::to_string(1e3 * percentile(latencies_, 0.99)) +
@@ -353,7 +476,7 @@ int main(int argc, char** argv) {
     }
     fednav::ros_node::FednavNode node(nh, settings);
     ros::spin();
-    node.write_stats();
+    node.finish();
   } catch (const fednav::Error& e) {
     ROS_FATAL("fednav_node: %s", e.what());
     return 1;

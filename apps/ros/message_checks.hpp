@@ -22,8 +22,8 @@ namespace fednav::ros_node {
 
 /// Which stamps and frames are taken.
 struct MessageChecks {
-  double max_future = 0.5;                           ///< s a stamp may be ahead of the node's clock
-  double max_age = 5.0;                              ///< s a stamp may be behind it
+  double max_future = 2.0;                           ///< s a stamp may be ahead of the node's clock
+  double max_age = 10.0;                             ///< s a stamp may be behind the clock
   std::string imu_frame, lidar_frame, camera_frame;  ///< expected frame_id; empty: any
 };
 

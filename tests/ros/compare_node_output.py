@@ -67,6 +67,8 @@ def main(node_bag, run_bag, sim_bag, stats_file):
             failures.append(f"{topic}: {sent} played, {got} received, {dropped} dropped")
     latency = stats["lidar_latency_ms"]
     bound = float(os.environ.get("FEDNAV_ROS_LATENCY_P99_MS", "50"))
+    print(f"ros test: the backlog of the start (everything buffered until the alignment) took "
+          f"{stats['start_catch_up_s']:.2f} s to process; latencies are measured after it")
     print(f"ros test: LiDAR message -> corrected pose latency over {latency['count']} scans: "
           f"p50 {latency['p50']:.1f} ms, p99 {latency['p99']:.1f} ms, max {latency['max']:.1f} ms")
     if latency["count"] == 0 or not latency["p99"] < bound:

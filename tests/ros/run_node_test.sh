@@ -3,6 +3,11 @@
 # bag (fednav simulate --format rosbag) played at real time into the node, its odometry recorded
 # and compared with `fednav run` on the same bag; counts, drops and the LiDAR latency checked.
 # Usage: tests/ros/run_node_test.sh BUILD_DIR [SECONDS]   (SECONDS of simulation, default 10)
+# Environment: FEDNAV_ROS_PLAY_RATE (default 1: real time); FEDNAV_ROS_MAX_LATENCY (the node's
+# max_latency, default 0.2 s: on a busy machine a cloud can reach the node 100 ms after IMU samples
+# published after it, and the node's default 0.06 s would refuse it); FEDNAV_ROS_LATENCY_P99_MS (the
+# latency bound, default max_latency - 0.05 s + 50 ms: the scan is taken at mid-sweep and processed
+# max_latency after that, 50 ms after it arrives at the sweep's end with the node's 0.06 s).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 build=$(cd "$1" && pwd)
@@ -10,6 +15,8 @@ seconds=${2:-10}
 work="$build/test_scratch/ros_node"
 rm -rf "$work" && mkdir -p "$work"
 python=/usr/bin/python3  # the ROS 1 Python modules are Debian's
+max_latency=${FEDNAV_ROS_MAX_LATENCY:-0.2}
+export FEDNAV_ROS_LATENCY_P99_MS=${FEDNAV_ROS_LATENCY_P99_MS:-$("$python" -c "print(1e3 * ($max_latency - 0.05) + 50)")}
 
 # Everything ROS of this test is private: its own master port, log folder and home.
 port=$((20000 + RANDOM % 20000))
@@ -34,6 +41,7 @@ rosparam set /use_sim_time true
 
 # The known start: the ground truth's pose at the alignment's end, as fednav run takes it.
 "$build/fednav_node" __name:=fednav_node _sensors:="$work/sim.sensors.yaml" _start_topic:=/ground_truth/odom \
+  _imu_frame:=imu_link _lidar_frame:=velodyne _camera_frame:=camera _max_latency:="$max_latency" _max_age:=3 \
   _stats_file:="$work/node_stats.json" >"$work/node.log" 2>&1 &
 node=$!
 pids+=($node)
@@ -50,9 +58,9 @@ for _ in $(seq 150); do
 done
 [[ $ready == 1 ]] || { echo "ros test: FAILED: node or recorder did not come up (see $work/*.log)"; exit 1; }
 stamp "node and recorder up; playing"
-/usr/lib/rosbag/play --clock -q -d 1 "$work/sim.bag" >"$work/play.log" 2>&1
+/usr/lib/rosbag/play --clock -q -d 1 -r "${FEDNAV_ROS_PLAY_RATE:-1}" "$work/sim.bag" >"$work/play.log" 2>&1
 stamp "played"
-# The node processes what its latency window holds once the topics are idle for 1 s (idle_flush)
+# The node processes what its latency window holds once the topics are idle for 3 s (idle_flush)
 # and then writes its counters; wait for them to cover the whole bag (a slow node catches up).
 imu_count=$("$python" -c "import rosbag,sys; print(rosbag.Bag(sys.argv[1]).get_message_count(['/imu/data']))" "$work/sim.bag")
 for _ in $(seq 300); do
@@ -61,7 +69,31 @@ for _ in $(seq 300); do
 done
 sleep 0.5  # the last odometry messages reach the recorder
 kill -INT "$recorder" && wait "$recorder" || true
+status=0
+"$python" "$here/compare_node_output.py" "$work/node.bag" "$work/run/trajectories.bag" "$work/sim.bag" \
+  "$work/node_stats.json" || status=1
+
+# Bad input: each kind dropped with its reason logged, and the node keeps running.
+mv "$work/node_stats.json" "$work/node_stats_replay.json"
+"$python" "$here/publish_bad_messages.py" "$seconds" >"$work/bad_input.log" 2>&1 ||
+  { echo "ros test: FAILED: could not publish the bad messages (see $work/bad_input.log)" && status=1; }
+for _ in $(seq 100); do [[ -f "$work/node_stats.json" ]] && break; sleep 0.2; done
+if ! kill -0 "$node" 2>/dev/null; then
+  echo "ros test: FAILED: the node exited on bad input (see $work/node.log)" && status=1
+fi
+"$python" - "$work/node_stats_replay.json" "$work/node_stats.json" "$work/node.log" <<'PY' || status=1
+import json, sys
+before, after = (json.load(open(f))["dropped"] for f in sys.argv[1:3])
+log = open(sys.argv[3]).read()
+dropped = {k: after[k] - before[k] for k in after}
+print(f"ros test: bad input: dropped imu {dropped['imu']}, lidar {dropped['lidar']}, camera {dropped['camera']}")
+want = ["non-finite field", "wrong frame", "stamp in the future", "stamp in the past", "undecodable",
+        "refused by the navigator"]
+missing = [w for w in want if f"({w})" not in log]
+if dropped != {"imu": 5, "lidar": 1, "camera": 1} or missing:
+    sys.exit(f"ros test: FAILED: bad input: expected 5 IMU, 1 cloud, 1 image dropped; reasons not logged: {missing}")
+PY
 kill -INT "$node" && wait "$node" || true
 pids=("${pids[@]:0:1}")
-"$python" "$here/compare_node_output.py" "$work/node.bag" "$work/run/trajectories.bag" "$work/sim.bag" \
-  "$work/node_stats.json"
+[[ $status == 0 ]] && echo "ros test: passed"
+exit $status
