@@ -52,7 +52,7 @@ struct NodeSettings {
   double idle_flush = 3.0;
   double silence_warning = 2.0;  ///< wall s without a message on a used topic before it is reported
   std::string stats_file;        ///< where to write the counters and latencies at shutdown (JSON)
-  int worker_nice = 2;           ///< the worker thread's nice above the node's (receiving first)
+  int worker_nice = 0;           ///< the worker thread's nice above the node's (receiving first)
 };
 
 NodeSettings read_settings(const ros::NodeHandle& p) {
@@ -161,6 +161,7 @@ class FednavNode {
   // LiDAR message → the first pose corrected by it: (stamp, wall s of arrival).
   std::deque<std::pair<double, double>> pending_scans_;
   std::vector<double> latencies_;
+  std::vector<double> queue_waits_;  // wall s each IMU sample waited for the worker, after the start
   mutable std::mutex drops_mutex_;
   // The queue from the callbacks to the worker: (work, wall s of arrival).
   std::mutex inbox_mutex_;
@@ -270,6 +271,7 @@ void FednavNode::work() {
 template <typename Measurement>
 void FednavNode::take(int sensor, Measurement m, double arrival) {
   if (sensor == 1 && caught_up_) pending_scans_.emplace_back(m.time, arrival);
+  if (sensor == 0 && bridge_.running()) queue_waits_.push_back(ros::WallTime::now().toSec() - arrival);
   const bool was_running = bridge_.running();
   if (const auto why = bridge_.add(std::move(m)))
     drop(topics_[static_cast<std::size_t>(sensor)], {"refused by the navigator", *why});
@@ -445,7 +447,10 @@ void FednavNode::write_stats() const {
   for (std::size_t k = 0; k < 3; ++k)
     json += std::string(k ? ", " : "") + "\"" + names[k] + "\": " + std::to_string(dropped(topics_[k]));
   json += "},\n  \"odometry_published\": " + std::to_string(published_);
-  json += ",\n  \"start_catch_up_s\": " + std::to_string(catch_up_seconds_);
+  json += ",\n  \"start_catch_up_s\": " + (caught_up_ ? std::to_string(catch_up_seconds_) : std::string("null"));
+  json += ",\n  \"imu_queue_wait_ms\": {\"p50\": " + std::to_string(1e3 * percentile(queue_waits_, 0.5)) +
+          ", \"p99\": " + std::to_string(1e3 * percentile(queue_waits_, 0.99)) +
+          ", \"max\": " + std::to_string(1e3 * percentile(queue_waits_, 1.0)) + "}";
   json += ",\n  \"lidar_latency_ms\": {\"count\": " + std::to_string(latencies_.size()) +
           ", \"p50\": " + std::to_string(1e3 * percentile(latencies_, 0.5)) +
           ", \"p99\": " + std::to_string(1e3 * percentile(latencies_, 0.99)) +
