@@ -114,6 +114,9 @@ using Work = std::variant<ImuSample, LidarScan, CameraFrame, StartReference, Flu
 class FednavNode {
  public:
   FednavNode(ros::NodeHandle& nh, const NodeSettings& s);
+  ~FednavNode();
+  FednavNode(const FednavNode&) = delete;
+  FednavNode& operator=(const FednavNode&) = delete;
   /// Stops the worker once it has taken everything queued, and writes the counters.
   void finish();
 
@@ -122,6 +125,7 @@ class FednavNode {
   void offer(int sensor, const std::string& topic, Checked<Measurement> checked);
   void queue(Work work);
   void work();
+  void stop_worker();
   void handle(Work& work, double arrival);
   template <typename Measurement>
   void take(int sensor, Measurement m, double arrival);
@@ -198,11 +202,15 @@ FednavNode::FednavNode(ros::NodeHandle& nh, const NodeSettings& s) : s_(s), brid
   });
   last_any_wall_ = ros::WallTime::now().toSec();
   last_wall_.fill(last_any_wall_);
-  worker_ = std::thread([this] { work(); });
-  timer_ = nh.createWallTimer(ros::WallDuration(0.25), &FednavNode::on_timer, this);
   ROS_INFO("fednav_node: IMU %s, LiDAR %s, camera %s%s; %s", s.imu_topic.c_str(),
            used_[1] ? s.lidar_topic.c_str() : "(unused)", used_[2] ? s.camera_topic.c_str() : "(unused)",
            s.camera_compressed ? " (compressed)" : "", bridge_.status().c_str());
+  worker_ = std::thread([this] { work(); });  // from here on only the worker touches bridge_
+  timer_ = nh.createWallTimer(ros::WallDuration(0.25), &FednavNode::on_timer, this);
+}
+
+FednavNode::~FednavNode() {
+  if (worker_.joinable()) stop_worker();
 }
 
 bool FednavNode::header_ok(int sensor, const std::string& topic, const std_msgs::Header& h, const std::string& frame) {
@@ -299,14 +307,18 @@ void FednavNode::handle(Work& w, double arrival) {
   }
 }
 
-void FednavNode::finish() {
-  timer_.stop();
+void FednavNode::stop_worker() {
   {
     const std::lock_guard<std::mutex> lock(inbox_mutex_);
     stop_ = true;
   }
   inbox_ready_.notify_one();
   worker_.join();
+}
+
+void FednavNode::finish() {
+  timer_.stop();
+  stop_worker();
   write_stats();
 }
 

@@ -1,6 +1,7 @@
 // The online navigator fed as a robot's drivers deliver (scans at the end of their sweep, an image
 // arriving before the IMU sample of the same stamp, a shorter latency limit) gives the same poses
 // as `fednav run` on the recording: the node and the offline replay agree.
+#include "pipeline/small_office.hpp"
 #include "support/test_data.hpp"
 
 #include <fednav/core/euler.hpp>
@@ -8,7 +9,6 @@
 #include <fednav/pipeline/initial_state.hpp>
 #include <fednav/pipeline/online_navigator.hpp>
 #include <fednav/pipeline/run.hpp>
-#include <fednav/sim/simulator.hpp>
 
 #include <gtest/gtest.h>
 
@@ -20,18 +20,6 @@ namespace fednav::pipeline {
 namespace {
 
 using Measurement = std::variant<ImuSample, LidarScan, CameraFrame>;
-
-io::Dataset simulate_small(const std::string& name) {
-  sim::SimulationConfig sim;
-  sim.duration = 8.5;  // the still start (6.8 s) and the first metres
-  sim.pictures = false;
-  sim.sensors.camera.width = 160, sim.sensors.camera.height = 120;
-  sim.sensors.camera.fx = sim.sensors.camera.fy = 115.0;
-  sim.sensors.camera.cx = 80.0, sim.sensors.camera.cy = 60.0;
-  const std::string dir = test::scratch_dir(name);
-  (void)sim::simulate(sim, dir);
-  return io::Dataset::open(dir);
-}
 
 // The order a node sees: a scan when its sweep ends, an image 0.1 ms before the IMU sample of its
 // stamp (another connection), each stream in order.
@@ -60,10 +48,9 @@ std::vector<Measurement> arrivals(const io::Dataset& d) {
 }
 
 TEST(OnlineNavigator, GivesTheSamePosesAsTheOfflineRun) {
-  const io::Dataset d = simulate_small("online_navigator");
-  RunConfig run_config;
-  run_config.methods = {Method::kFederated};
-  const RunResult offline = run(d, run_config);
+  const io::Dataset& d = test_support::small_office();
+  const RunConfig run_config = test_support::federated_only();
+  const RunResult& offline = test_support::small_office_federated_run();
   ASSERT_TRUE(offline.methods[0].ran) << offline.methods[0].note;
   const Trajectory& expected = offline.methods[0].trajectory;
 

@@ -1,11 +1,11 @@
 // A simulated dataset and the same dataset written as a ROS 1 bag give identical runs: the same
 // poses to the bit for every method that ran.
+#include "pipeline/small_office.hpp"
 #include "support/test_data.hpp"
 
 #include <fednav/io/dataset.hpp>
 #include <fednav/io/rosbag_writer.hpp>
 #include <fednav/pipeline/run.hpp>
-#include <fednav/sim/simulator.hpp>
 
 #include <gtest/gtest.h>
 
@@ -14,22 +14,12 @@ namespace {
 
 TEST(RosbagRun, BagAndFolderGiveIdenticalRuns) {
   if (!io::rosbag_supported()) GTEST_SKIP() << "fednav was built without ROS 1 bag support";
-  sim::SimulationConfig sim;
-  sim.duration = 7.5;  // the still start (6.8 s) and the first metres
-  sim.pictures = false;
-  sim.sensors.camera.width = 160, sim.sensors.camera.height = 120;  // a small camera keeps it fast
-  sim.sensors.camera.fx = sim.sensors.camera.fy = 115.0;
-  sim.sensors.camera.cx = 80.0, sim.sensors.camera.cy = 60.0;
+  const io::Dataset& folder = test_support::small_office();
   const std::string dir = test::scratch_dir("rosbag_run");
-  (void)sim::simulate(sim, dir + "/folder");
-  const io::Dataset folder = io::Dataset::open(dir + "/folder");
   (void)io::write_rosbag(folder, dir + "/sim.bag");
   const io::Dataset bag = io::Dataset::open(dir + "/sim.bag");
-
-  RunConfig config;
-  config.methods = {Method::kFederated};
-  const RunResult a = run(folder, config);
-  const RunResult b = run(bag, config);
+  const RunResult& a = test_support::small_office_federated_run();
+  const RunResult b = run(bag, test_support::federated_only());
   ASSERT_EQ(a.methods.size(), b.methods.size());
   for (std::size_t m = 0; m < a.methods.size(); ++m) {
     SCOPED_TRACE(to_string(a.methods[m].method));
