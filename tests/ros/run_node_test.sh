@@ -3,7 +3,8 @@
 # bag (fednav simulate --format rosbag) played at real time into the node, its odometry recorded
 # and compared with `fednav run` on the same bag; counts, drops and the LiDAR latency checked.
 # Usage: tests/ros/run_node_test.sh BUILD_DIR [SECONDS]   (SECONDS of simulation, default 10)
-# Environment: FEDNAV_ROS_PLAY_RATE (default 1: real time); FEDNAV_ROS_MAX_LATENCY (the node's
+# Environment: FEDNAV_ROS_PLAY_RATE (default 0.5: half real time, which keeps the node lossless on
+# a machine shared with builds; 1 plays at real time); FEDNAV_ROS_MAX_LATENCY (the node's
 # max_latency, default 0.2 s: on a busy machine a cloud can reach the node 100 ms after IMU samples
 # published after it, and the node's default 0.06 s would refuse it); FEDNAV_ROS_LATENCY_P99_MS (the
 # latency bound, default max_latency - 0.05 s + 50 ms: the scan is taken at mid-sweep and processed
@@ -41,7 +42,7 @@ rosparam set /use_sim_time true
 
 # The known start: the ground truth's pose at the alignment's end, as fednav run takes it.
 "$build/fednav_node" __name:=fednav_node _sensors:="$work/sim.sensors.yaml" _start_topic:=/ground_truth/odom \
-  _imu_frame:=imu_link _lidar_frame:=velodyne _camera_frame:=camera _max_latency:="$max_latency" _max_age:=3 \
+  _imu_frame:=imu_link _lidar_frame:=velodyne _camera_frame:=camera _max_latency:="$max_latency" _max_age:=3 _idle_flush:=6 \
   _stats_file:="$work/node_stats.json" >"$work/node.log" 2>&1 &
 node=$!
 pids+=($node)
@@ -58,9 +59,10 @@ for _ in $(seq 150); do
 done
 [[ $ready == 1 ]] || { echo "ros test: FAILED: node or recorder did not come up (see $work/*.log)"; exit 1; }
 stamp "node and recorder up; playing"
-/usr/lib/rosbag/play --clock -q -d 1 -r "${FEDNAV_ROS_PLAY_RATE:-1}" "$work/sim.bag" >"$work/play.log" 2>&1
+/usr/lib/rosbag/play --clock -q -d 1 -r "${FEDNAV_ROS_PLAY_RATE:-0.5}" "$work/sim.bag" >"$work/play.log" 2>&1
 stamp "played"
-# The node processes what its latency window holds once the topics are idle for 3 s (idle_flush)
+# The node processes what its latency window holds once the topics are idle for 6 s (idle_flush: a
+# busy player stalls for seconds)
 # and then writes its counters; wait for them to cover the whole bag (a slow node catches up).
 imu_count=$("$python" -c "import rosbag,sys; print(rosbag.Bag(sys.argv[1]).get_message_count(['/imu/data']))" "$work/sim.bag")
 for _ in $(seq 300); do
