@@ -6,6 +6,7 @@
 #   make asan   build and run the tests under AddressSanitizer + UBSan, in build-asan/
 #   make fuzz   build the libFuzzer targets with clang and run each for FUZZ_SECONDS
 #   make bench  build with the benchmarks and run them
+#   make ros-test  replay a simulated bag into fednav_node under a private roscore (needs ROS 1)
 #   make package  install into a temporary prefix and build examples/external against the package
 #   make format        rewrite the C++ files in the style of .clang-format
 #   make format-check  fail, naming the files, when one differs from that style
@@ -14,7 +15,7 @@ JOBS ?= $(shell nproc)
 FUZZ_SECONDS ?= 45
 CMAKE_FLAGS ?=
 
-.PHONY: demo test deps build asan fuzz bench clean format format-check package
+.PHONY: demo test deps build asan fuzz bench clean format format-check package ros-test
 
 deps:
 	@bash scripts/install_deps.sh
@@ -47,6 +48,9 @@ bench: deps
 	@cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DFEDNAV_BUILD_BENCH=ON $(CMAKE_FLAGS) >/dev/null
 	@cmake --build build -j $(JOBS)
 	@bash scripts/run_benchmarks.sh build
+
+ros-test: build
+	@bash tests/ros/run_node_test.sh build
 
 package: build
 	@bash scripts/check_package.sh build
