@@ -119,7 +119,8 @@ TEST(Rosbag, ReadsTheRealLz4PointCloudBag) {
 TEST(Rosbag, ReadsTheRealHuskyBag) {
   FEDNAV_REQUIRE_ROSBAG();
   FEDNAV_REQUIRE_SHARED_DATA(kHusky);
-  const Dataset d = Dataset::open(test::shared_data(kHusky));
+  const std::string path = test::shared_data(kHusky);
+  const Dataset d = Dataset::open(path);
   // MANIFEST.md: /imu/data 11865 at 30 Hz, /husky_velocity_controller/odom 3952 at 10 Hz, /fix 989, 395.3 s.
   ASSERT_EQ(d.imu().size(), 11865U);
   ASSERT_EQ(d.odometry().size(), 3952U);
