@@ -22,6 +22,7 @@ struct RunOptions {
   std::string config;
   std::string methods;         // empty: the file's, else all
   std::string federated_mode;  // empty: the file's, else hybrid
+  std::string sensors;         // a sensors.yaml for a bag's mountings
   bool json = false;
 };
 
@@ -41,8 +42,13 @@ void print_summary(const pipeline::RunResult& result) {
           "  {:<20} {:>9.3f} {:>9.3f} {:>9} {:>10} {:>8.2f}\n", pipeline::to_string(m.method), x.horizontal.mean,
           x.horizontal.p95, x.ate ? fmt::format("{:.3f}", x.ate->rmse) : std::string("—"), x.ate_alignment, m.seconds);
     } else {
-      std::cerr << fmt::format("  {:<20} {:>9} {:>9} {:>9} {:>10} {:>8.2f}\n", pipeline::to_string(m.method), "—", "—",
+      std::cerr << fmt::format("  {:<20} {:>9} {:>9} {:>9} {:>10} {:>8.2f}", pipeline::to_string(m.method), "—", "—",
                                "—", "", m.seconds);
+      if (!m.trajectory.empty()) {
+        const Eigen::Vector3d p = m.trajectory.poses().back().translation();
+        std::cerr << fmt::format("  final position ({:.3f}, {:.3f}, {:.3f}) m", p.x(), p.y(), p.z());
+      }
+      std::cerr << "\n";
     }
   }
 }
@@ -51,7 +57,9 @@ int run(const RunOptions& o) {
   pipeline::RunConfig config = o.config.empty() ? pipeline::RunConfig{} : pipeline::read_run_config(o.config);
   if (!o.methods.empty()) config.methods = pipeline::parse_methods(o.methods);
   if (!o.federated_mode.empty()) config.federated_mode = o.federated_mode;
-  const io::Dataset dataset = io::Dataset::open(o.dataset);
+  io::DatasetOptions open_options;
+  open_options.sensors_file = o.sensors;
+  const io::Dataset dataset = io::Dataset::open(o.dataset, open_options);
   const pipeline::RunResult result = pipeline::run(dataset, config, stage_progress());
   pipeline::write_run(result, o.out);
   print_summary(result);
@@ -78,7 +86,10 @@ void add_run_command(CLI::App& app) {
                        "--methods and --federated-mode override it");
         sub.add_option("--methods", options->methods,
                        "comma-separated: all (default), ins, lidar, visual, visual-orb, lidar-ins, federated, "
-                       "federated-classic, federated-adaptive, centralized");
+                       "federated-classic, federated-adaptive, centralized, odom-ins, odom-gnss-ins");
+        sub.add_option("--sensors", options->sensors,
+                       "ROS bags: a sensors.yaml giving the mountings /tf_static lacks (odometry0, gnss0, ...),\n"
+                       "read instead of one beside the bag");
         sub.add_option("--federated-mode", options->federated_mode,
                        "main-filter mode of the 'federated' method: hybrid (default: the paper's hybrid filter,\n"
                        "corrected), paper-wls (eqs. 18-19 as printed), classic, classic-no-reset, adaptive");

@@ -13,8 +13,29 @@
 namespace fednav::fusion {
 namespace {
 
-constexpr int kLidar = 0;
-constexpr int kVisual = 1;
+constexpr int kLidar = static_cast<int>(SubFilterKind::kLidar);
+constexpr int kVisual = static_cast<int>(SubFilterKind::kVisual);
+constexpr int kOdometry = static_cast<int>(SubFilterKind::kOdometry);
+constexpr int kGnss = static_cast<int>(SubFilterKind::kGnss);
+constexpr std::array<int, kSubFilterCount> kIds{kLidar, kVisual, kOdometry, kGnss};
+
+// The local states of each sub-filter, by id.
+std::array<GaussMarkovStates, kSubFilterCount> local_states(const InsLayout& layout, const NavigatorConfig& c) {
+  return {lidar_error_states(layout, c.lidar), visual_scale_states(c.visual),
+          odometry_error_states(c.odometry, c.use_gnss || c.use_lidar), gnss_error_states(layout, c.gnss)};
+}
+
+// The blocks one after another (the centralised EKF's local states).
+GaussMarkovStates concatenate(const std::array<GaussMarkovStates, kSubFilterCount>& blocks) {
+  GaussMarkovStates all;
+  for (const GaussMarkovStates& b : blocks) {
+    all.tau.insert(all.tau.end(), b.tau.begin(), b.tau.end());
+    all.sigma.insert(all.sigma.end(), b.sigma.begin(), b.sigma.end());
+    const std::vector<double>& initial = b.initial_sigma.empty() ? b.sigma : b.initial_sigma;
+    all.initial_sigma.insert(all.initial_sigma.end(), initial.begin(), initial.end());
+  }
+  return all;
+}
 
 void validate(const NavigatorConfig& config) {
   if (config.error_model == ins::ErrorModelKind::k12 && !config.strapdown.hold_vertical) {
@@ -34,6 +55,19 @@ void validate(const NavigatorConfig& config) {
   if (!(config.zupt_sigma > 0.0)) throw Error("navigator: zupt_sigma must be > 0");
   if (!(config.nonholonomic_sigma > 0.0)) throw Error("navigator: nonholonomic_sigma must be > 0");
   if (config.visual.scale_test_window < 1) throw Error("navigator: visual.scale_test_window must be at least 1");
+  if (!(config.odometry.scale_sigma > 0.0) || !(config.odometry.mounting_yaw_sigma > 0.0) ||
+      !(config.odometry.velocity_noise > 0.0)) {
+    throw Error("navigator: odometry.scale_sigma, mounting_yaw_sigma and velocity_noise must be > 0");
+  }
+  if (!(config.gnss.bias_tau > 0.0) || !(config.gnss.bias_sigma > 0.0) || !(config.gnss.bias_vertical_sigma > 0.0) ||
+      !(config.gnss.frame_yaw_sigma > 0.0) || !(config.gnss.position_noise > 0.0)) {
+    throw Error(
+        "navigator: gnss.bias_tau, bias_sigma, bias_vertical_sigma, frame_yaw_sigma, position_noise must be > 0");
+  }
+  if (config.gnss.axes == GnssAxes::kAll && config.error_model == ins::ErrorModelKind::k12) {
+    throw Error("navigator: gnss.axes 'all' needs the 15-state error model (k12 has no vertical channel)");
+  }
+  if (!(config.attitude_sigma > 0.0)) throw Error("navigator: attitude_sigma must be > 0");
 }
 
 // νᵣᵀ S_rr⁻¹ νᵣ over the rows r of an innovation: the NIS of those rows alone (χ² with |r| dof for
@@ -52,6 +86,20 @@ double rows_nis(const Innovation& in, const std::vector<int>& rows) {
 
 }  // namespace
 
+const char* to_string(SubFilterKind kind) {
+  switch (kind) {
+    case SubFilterKind::kLidar:
+      return "lidar";
+    case SubFilterKind::kVisual:
+      return "visual";
+    case SubFilterKind::kOdometry:
+      return "odometry";
+    case SubFilterKind::kGnss:
+      return "gnss";
+  }
+  return "?";
+}
+
 Eigen::MatrixXd initial_ins_covariance(const InsLayout& layout, const InitialUncertainty& s) {
   Eigen::VectorXd sigma(layout.size);
   if (layout.kind == ins::ErrorModelKind::k12) {
@@ -68,24 +116,24 @@ FederatedNavigator::FederatedNavigator(const NavigatorConfig& config, const ins:
     : config_((validate(config), config)),
       layout_(make_ins_layout(config.error_model)),
       ins_(config.strapdown, initial),
-      monitors_{HealthMonitor(config.faults), HealthMonitor(config.faults)} {
+      monitors_{HealthMonitor(config.faults), HealthMonitor(config.faults), HealthMonitor(config.faults),
+                HealthMonitor(config.faults)} {
   const int n = layout_.size;
   const Eigen::MatrixXd P0 = initial_ins_covariance(layout_, config_.initial);
-  const GaussMarkovStates lidar = lidar_error_states(layout_, config_.lidar);
-  const GaussMarkovStates scale = visual_scale_states(config_.visual);
-  lidar_states_ = lidar.size();
+  const std::array<GaussMarkovStates, kSubFilterCount> blocks = local_states(layout_, config_);
+  int column = n;
+  for (int id : kIds) {
+    centralized_offset_[id] = column;
+    column += blocks[id].size();
+  }
   if (centralized()) {
-    GaussMarkovStates both = lidar;
-    both.tau.insert(both.tau.end(), scale.tau.begin(), scale.tau.end());
-    both.sigma.insert(both.sigma.end(), scale.sigma.begin(), scale.sigma.end());
-    both.initial_sigma.insert(both.initial_sigma.end(), scale.sigma.begin(), scale.sigma.end());
-    filters_.emplace_back(n, both, P0);
-    beta_ = {1.0, 1.0};
+    filters_.emplace_back(n, concatenate(blocks), P0);
+    beta_.fill(1.0);
   } else {
     main_ = make_main_filter(config_.mode, config_.main, layout_.position);  // β: shares of the position
-    for (int id : {kLidar, kVisual}) {
+    for (int id : kIds) {
       beta_[id] = main_->nominal_beta(id);
-      filters_.emplace_back(n, id == kLidar ? lidar : scale, P0 / share(id));  // P_i = β_i⁻¹ P
+      filters_.emplace_back(n, blocks[id], P0 / share(id));  // P_i = β_i⁻¹ P
     }
   }
   P_global_ = P0;
@@ -175,7 +223,7 @@ void FederatedNavigator::fuse_and_feed_back() {
   // filter's information, local states included (docs/fusion.md, "Re-admission").
   std::vector<LocalEstimate> inputs;
   std::vector<int> ids;
-  for (int id : {kLidar, kVisual}) {
+  for (int id : kIds) {
     if (!monitors_[id].healthy()) continue;
     inputs.push_back(
         {id, filters_[id].common_x(), filters_[id].common_P(), monitors_[id].innovation_ratio(),
@@ -188,9 +236,9 @@ void FederatedNavigator::fuse_and_feed_back() {
   // fusion hands its share of the prior back (docs/fusion.md, "Exclusion"). One excluded by the
   // χ² test does not: the test cannot tell which sensor is wrong, and a fused solution made
   // confident on the others would keep a sound sensor out.
-  std::array<bool, 2> share_kept{false, false};
+  std::array<bool, kSubFilterCount> share_kept{};
   if ((config_.mode == MainFilterMode::kHybrid || config_.mode == MainFilterMode::kClassic) && !inputs.empty()) {
-    for (int id : {kLidar, kVisual}) {
+    for (int id : kIds) {
       if (!fused_last_[id] || monitors_[id].health() != Health::kFlagged) continue;
       // its prior at this epoch, P_g/β_i (it was reset to that and has not been fused since)
       inputs.push_back({id, Eigen::VectorXd::Zero(layout_.size), P_global_ / share(id), 1.0, 1.0});
@@ -199,7 +247,8 @@ void FederatedNavigator::fuse_and_feed_back() {
   }
   Eigen::VectorXd x_g = Eigen::VectorXd::Zero(layout_.size);
   bool reset = true;
-  std::array<double, 2> beta{main_->nominal_beta(kLidar), main_->nominal_beta(kVisual)};
+  Shares beta{};
+  for (int id : kIds) beta[id] = main_->nominal_beta(id);
   if (!inputs.empty()) {
     const FusedEstimate fused = main_->fuse(inputs);
     if (fused.x.allFinite() && fused.P.allFinite()) {
@@ -209,12 +258,13 @@ void FederatedNavigator::fuse_and_feed_back() {
       count_repair(check);
       reset = fused.reset;
       for (std::size_t k = 0; k < ids.size(); ++k) beta[ids[k]] = fused.beta[k];
-      if (share_kept[kLidar] || share_kept[kVisual]) beta = shares_after_exclusion(beta);
+      if (std::find(share_kept.begin(), share_kept.end(), true) != share_kept.end())
+        beta = shares_after_exclusion(beta);
       ++stats_.fusions;
     }
   }
   feed_back(x_g);
-  for (int id : {kLidar, kVisual}) {
+  for (int id : kIds) {
     SubFilter& f = filters_[id];
     const bool fused = monitors_[id].healthy();
     if (fused && !reset) {
@@ -242,12 +292,12 @@ void FederatedNavigator::fuse_and_feed_back() {
   }
 }
 
-std::array<double, 2> FederatedNavigator::shares_after_exclusion(const std::array<double, 2>& beta) const {
+FederatedNavigator::Shares FederatedNavigator::shares_after_exclusion(const Shares& beta) const {
   // the fused filters share the whole prior from now on; the excluded ones are resynchronised
   double fused = 0.0;
-  for (int id : {kLidar, kVisual}) fused += monitors_[id].healthy() ? beta[id] : 0.0;
-  std::array<double, 2> out{};
-  for (int id : {kLidar, kVisual}) {
+  for (int id : kIds) fused += monitors_[id].healthy() ? beta[id] : 0.0;
+  Shares out{};
+  for (int id : kIds) {
     out[id] = monitors_[id].healthy() && fused > 0.0 ? beta[id] / fused : main_->nominal_beta(id);
   }
   return out;
@@ -259,13 +309,12 @@ FixReport FederatedNavigator::process_fix(int sensor, Time time, bool finite, bo
   ++stats_.fixes[sensor];
   FixReport report;
   report.health = monitors_[sensor].health();
-  const bool enabled = sensor == kLidar ? config_.use_lidar : config_.use_visual;
   auto refuse = [&](FixOutcome outcome) {
     ++stats_.refused[sensor];
     report.outcome = outcome;
     return report;
   };
-  if (!enabled) {
+  if (!enabled(sensor)) {
     report.outcome = FixOutcome::kIgnored;
     return report;
   }
@@ -285,12 +334,11 @@ FixReport FederatedNavigator::process_fix(int sensor, Time time, bool finite, bo
   if (!sensor_ok) {
     report.outcome = FixOutcome::kFlagged;
   } else {
-    const int offset = centralized() && sensor == kVisual ? f.n_ins() + lidar_states_ : f.n_ins();
-    const LinearMeasurement meas = build(ins_state_at(time), offset, f.size());
+    const LinearMeasurement meas = build(ins_state_at(time), local_column(sensor), f.size());
     const int m = static_cast<int>(meas.z.size());
     report.dof = m;
     // isolation needs another healthy source (health_monitor.hpp)
-    const bool redundant = monitors_[1 - sensor].healthy();
+    const bool redundant = other_healthy(sensor);
     if (!redundant) monitor.force_readmit();
     const bool was_healthy = monitor.healthy() || monitor.health() == Health::kNotStarted;
     if (was_healthy) {
@@ -318,6 +366,36 @@ FixReport FederatedNavigator::process_fix(int sensor, Time time, bool finite, bo
   fuse_and_feed_back();
   report.health = monitor.health();
   return report;
+}
+
+bool FederatedNavigator::enabled(int sensor) const {
+  switch (static_cast<SubFilterKind>(sensor)) {
+    case SubFilterKind::kLidar:
+      return config_.use_lidar;
+    case SubFilterKind::kVisual:
+      return config_.use_visual;
+    case SubFilterKind::kOdometry:
+      return config_.use_odometry;
+    case SubFilterKind::kGnss:
+      return config_.use_gnss;
+  }
+  return false;
+}
+
+bool FederatedNavigator::other_healthy(int sensor) const {
+  for (int id : kIds) {
+    if (id != sensor && monitors_[id].healthy()) return true;
+  }
+  return false;
+}
+
+int FederatedNavigator::local_column(int sensor) const {
+  return centralized() ? centralized_offset_[sensor] : filters_[sensor].local_offset();
+}
+
+double FederatedNavigator::local_state(int sensor, int k) const {
+  const SubFilter& f = centralized() ? filters_[0] : filters_[sensor];
+  return f.filter().x()[local_column(sensor) + k];
 }
 
 std::vector<int> FederatedNavigator::cross_checked_rows(int sensor, int m) const {
@@ -389,6 +467,35 @@ FixReport FederatedNavigator::add_visual(const VisualFix& fix) {
                      });
 }
 
+FixReport FederatedNavigator::add_odometry(const OdometryFix& fix) {
+  const bool finite = fix.velocity.allFinite() && fix.covariance.allFinite() && fix.up_body.allFinite();
+  return process_fix(kOdometry, fix.time, finite, true, [&](const ins::InsState& ins, int offset, int n_total) {
+    return make_odometry_measurement(layout_, ins, fix, config_.odometry, offset, n_total);
+  });
+}
+
+FixReport FederatedNavigator::add_gnss(const GnssPositionFix& fix) {
+  const bool finite = fix.p_nav.allFinite() && fix.from_origin.allFinite() && fix.lever_arm_body.allFinite() &&
+                      fix.covariance.allFinite();
+  return process_fix(kGnss, fix.time, finite, true, [&](const ins::InsState& ins, int offset, int n_total) {
+    return make_gnss_measurement(layout_, ins, fix, config_.gnss, offset, n_total);
+  });
+}
+
+FixReport FederatedNavigator::add_attitude(const AttitudeFix& fix) {
+  if (!fix.R_nav_body.quaternion().coeffs().allFinite() || !fix.covariance.allFinite()) {
+    FixReport report;
+    report.outcome = FixOutcome::kRefusedNonFinite;
+    return report;
+  }
+  const double sigma = config_.attitude_sigma;
+  FixReport report = update_common_states(fix.time, last_attitude_time_, [&](const ins::InsState& ins, int n_total) {
+    return make_attitude_measurement(layout_, ins, fix, sigma, n_total);
+  });
+  if (report.outcome == FixOutcome::kUpdated) ++stats_.attitude_updates;
+  return report;
+}
+
 bool FederatedNavigator::visual_scale_plausible(const VisualFix& fix) {
   const double r = config_.visual.max_scale_ratio;
   if (!(r > 1.0) || !started_) return true;
@@ -419,7 +526,7 @@ bool FederatedNavigator::visual_scale_plausible(const VisualFix& fix) {
       SubFilter& f = centralized() ? filters_[0] : filters_[kVisual];
       const GaussMarkovStates prior = visual_scale_states(config_.visual);
       f.restart_local(
-          centralized() ? lidar_states_ : 0,
+          local_column(kVisual) - f.n_ins(),
           Eigen::Map<const Eigen::VectorXd>(prior.sigma.data(), static_cast<Eigen::Index>(prior.sigma.size())));
     }
   }
@@ -481,7 +588,7 @@ FixReport FederatedNavigator::update_fused_solution(const LinearMeasurement& mea
   P_global_ = global.P();
   const Eigen::VectorXd dx = global.x();
   feed_back(dx);
-  for (int id : {kLidar, kVisual}) {
+  for (int id : kIds) {
     filters_[id].resynchronise_common(dx, P_global_, 1.0 / share(id));
     filters_[id].shift_common(dx);
   }
@@ -510,7 +617,7 @@ FixReport FederatedNavigator::update_common_states(
   last_time = time;
   predict_to_ins_time();
   const ins::InsState ins = ins_state_at(time);
-  const bool any_fused = centralized() || monitors_[kLidar].healthy() || monitors_[kVisual].healthy();
+  const bool any_fused = centralized() || other_healthy(-1);
   if (!any_fused) return update_fused_solution(build(ins, layout_.size));
   for (std::size_t i = 0; i < filters_.size(); ++i) {
     SubFilter& f = filters_[i];
@@ -565,10 +672,12 @@ Trajectory FederatedNavigator::trajectory() const {
   return out;
 }
 
-double FederatedNavigator::scale_error() const {
-  const SubFilter& f = centralized() ? filters_[0] : filters_[kVisual];
-  const int offset = centralized() ? f.n_ins() + lidar_states_ : f.n_ins();
-  return f.filter().x()[offset] + f.filter().x()[offset + 1];
-}
+double FederatedNavigator::scale_error() const { return local_state(kVisual, 0) + local_state(kVisual, 1); }
+
+double FederatedNavigator::odometry_scale_error() const { return local_state(kOdometry, 0); }
+
+double FederatedNavigator::odometry_mounting_yaw() const { return local_state(kOdometry, 1); }
+
+double FederatedNavigator::gnss_frame_yaw() const { return local_state(kGnss, gnss_axes(layout_, config_.gnss)); }
 
 }  // namespace fednav::fusion

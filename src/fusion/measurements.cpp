@@ -232,4 +232,87 @@ LinearMeasurement make_visual_measurement(const InsLayout& layout, const ins::In
   return meas;
 }
 
+GaussMarkovStates odometry_error_states(const OdometryErrorConfig& config, bool absolute_aiding) {
+  const bool estimated = config.calibration == OdometerCalibration::kEstimated ||
+                         (config.calibration == OdometerCalibration::kWithAbsoluteAiding && absolute_aiding);
+  constexpr double kHeld = 1e-6;  // σ of a held state: kept at 0, the filter stays regular
+  GaussMarkovStates states;
+  states.tau = {0.0, 0.0};
+  states.sigma = {estimated ? config.scale_sigma : kHeld, estimated ? config.mounting_yaw_sigma : kHeld};
+  return states;
+}
+
+int gnss_axes(const InsLayout& layout, const GnssErrorConfig& config) {
+  return config.axes == GnssAxes::kAll ? layout.axes() : 2;
+}
+
+GaussMarkovStates gnss_error_states(const InsLayout& layout, const GnssErrorConfig& config) {
+  GaussMarkovStates states;
+  for (int a = 0; a < gnss_axes(layout, config); ++a) {
+    states.tau.push_back(config.bias_tau);
+    states.sigma.push_back(a < 2 ? config.bias_sigma : config.bias_vertical_sigma);
+  }
+  states.tau.push_back(0.0);  // δα
+  states.sigma.push_back(config.frame_yaw_sigma);
+  return states;
+}
+
+LinearMeasurement make_odometry_measurement(const InsLayout& layout, const ins::InsState& ins, const OdometryFix& fix,
+                                            const OdometryErrorConfig& config, int odometry_offset, int n_total) {
+  const int axes = layout.axes();
+  const Eigen::Matrix3d C = ins.R_nav_body.matrix();
+  const Eigen::Vector3d v_odo_nav = C * fix.velocity;
+  const Eigen::Vector3d v = ins.v_nav;  // linearisation point
+  const Eigen::Matrix3d minus_v_hat = -hat(v);
+  const Eigen::Vector3d u_cross_v = (C * fix.up_body).cross(v);
+  LinearMeasurement meas;
+  meas.z.resize(axes);
+  meas.H = Eigen::MatrixXd::Zero(axes, n_total);
+  std::vector<int> rows;
+  for (int a = 0; a < axes; ++a) {
+    meas.z[a] = ins.v_nav[a] - v_odo_nav[a];
+    meas.H(a, layout.velocity[a]) = 1.0;
+    for (int k = 0; k < 3; ++k) meas.H(a, layout.attitude + k) = minus_v_hat(a, k);
+    meas.H(a, odometry_offset) = -v[a];             // δs
+    meas.H(a, odometry_offset + 1) = u_cross_v[a];  // δψ_m
+    rows.push_back(a);
+  }
+  const Eigen::Matrix3d cov =
+      fix.covariance.isZero(0.0) ? fix.covariance : Eigen::Matrix3d(C * fix.covariance * C.transpose());
+  meas.R = pick_covariance<3>(cov, rows, Eigen::VectorXd::Constant(axes, config.velocity_noise));
+  return meas;
+}
+
+LinearMeasurement make_gnss_measurement(const InsLayout& layout, const ins::InsState& ins, const GnssPositionFix& fix,
+                                        const GnssErrorConfig& config, int gnss_offset, int n_total) {
+  const int axes = gnss_axes(layout, config);
+  const Eigen::Vector3d lever_nav = ins.R_nav_body * fix.lever_arm_body;
+  const Eigen::Matrix3d lever_hat = hat(lever_nav);
+  const Eigen::Vector3d yaw_lever(-fix.from_origin.y(), fix.from_origin.x(), 0.0);  // [ẑ×] d
+  LinearMeasurement meas;
+  meas.z.resize(axes);
+  meas.H = Eigen::MatrixXd::Zero(axes, n_total);
+  std::vector<int> rows;
+  for (int a = 0; a < axes; ++a) {
+    meas.z[a] = ins.p_nav[a] + lever_nav[a] - fix.p_nav[a];
+    meas.H(a, layout.position[a]) = 1.0;
+    for (int k = 0; k < 3; ++k) meas.H(a, layout.attitude + k) = lever_hat(a, k);
+    meas.H(a, gnss_offset + a) = -1.0;              // b
+    meas.H(a, gnss_offset + axes) = -yaw_lever[a];  // δα
+    rows.push_back(a);
+  }
+  meas.R = pick_covariance<3>(fix.covariance, rows, Eigen::VectorXd::Constant(axes, config.position_noise));
+  return meas;
+}
+
+LinearMeasurement make_attitude_measurement(const InsLayout& layout, const ins::InsState& ins, const AttitudeFix& fix,
+                                            double sigma, int n_total) {
+  LinearMeasurement meas;
+  meas.z = -(ins.R_nav_body * fix.R_nav_body.inverse()).log();
+  meas.H = Eigen::MatrixXd::Zero(3, n_total);
+  for (int k = 0; k < 3; ++k) meas.H(k, layout.attitude + k) = 1.0;
+  meas.R = pick_covariance<3>(fix.covariance, {0, 1, 2}, Eigen::VectorXd::Constant(3, sigma));
+  return meas;
+}
+
 }  // namespace fednav::fusion

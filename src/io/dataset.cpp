@@ -111,7 +111,7 @@ Dataset Dataset::open(const std::string& path, const DatasetOptions& options) {
   if (d.root_.size() > 1 && d.root_.back() == '/') d.root_.pop_back();
   if (bag) {
 #if FEDNAV_HAVE_ROSBAG
-    d.c_ = detail::read_rosbag(d.root_, options.topics);
+    d.c_ = detail::read_rosbag(d.root_, options);
 #else
     (void)options;
     throw FileError(path,

@@ -21,7 +21,10 @@
 #include <std_msgs/Header.h>
 #include <tf2_msgs/TFMessage.h>
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -256,7 +259,36 @@ struct PassState {
   std::map<std::string, std::pair<ros::Time, std::uint32_t>> last_bag_time;  // per topic: time, rank
   std::size_t bad_quaternions = 0, fixes_without_fix = 0;
   std::string groundtruth_type;
+  std::string odometry_child;  ///< child_frame_id of the first odometry message
+  // sums of the per-axis variances of the Imu messages that give them (REP 145: [0] = −1 says none)
+  double gyro_variance = 0.0, accel_variance = 0.0;
+  std::size_t gyro_covariances = 0, accel_covariances = 0;
 };
+
+void add_imu_covariances(const sensor_msgs::Imu& msg, PassState& p) {
+  const auto mean_diagonal = [](const auto& c) { return (c[0] + c[4] + c[8]) / 3.0; };
+  if (msg.angular_velocity_covariance[0] > 0.0 && std::isfinite(mean_diagonal(msg.angular_velocity_covariance))) {
+    p.gyro_variance += mean_diagonal(msg.angular_velocity_covariance);
+    ++p.gyro_covariances;
+  }
+  if (msg.linear_acceleration_covariance[0] > 0.0 && std::isfinite(mean_diagonal(msg.linear_acceleration_covariance))) {
+    p.accel_variance += mean_diagonal(msg.linear_acceleration_covariance);
+    ++p.accel_covariances;
+  }
+}
+
+// The orientation of an Imu message, when it has one (REP 145: covariance[0] = −1 says none; an
+// all-zero quaternion is unset).
+void add_imu_orientation(const sensor_msgs::Imu& msg, DatasetContents& c) {
+  const auto& q = msg.orientation;
+  const Eigen::Quaterniond e(q.w, q.x, q.y, q.z);
+  if (msg.orientation_covariance[0] == -1.0 || !(e.norm() > 1e-6) || !e.coeffs().allFinite()) return;
+  ImuOrientation o;
+  o.time = to_seconds(msg.header.stamp);
+  o.R_ref_imu = SO3(e.normalized());
+  o.covariance = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(msg.orientation_covariance.data());
+  c.imu_orientation.push_back(o);
+}
 
 BagMessageRef bag_ref(PassState& p, const rosbag::MessageInstance& m) {
   const auto it = p.last_bag_time.find(m.getTopic());
@@ -293,9 +325,12 @@ void read_message(const rosbag::MessageInstance& m, const ChosenTopics& t, const
     const auto msg = instantiate<sensor_msgs::Imu>(m, path);
     if (!p.imu.accept(msg->header, path)) return;
     c.imu.push_back({to_seconds(msg->header.stamp), vec(msg->angular_velocity), vec(msg->linear_acceleration)});
+    add_imu_orientation(*msg, c);
+    add_imu_covariances(*msg, p);
   } else if (topic == t.odometry) {
     const auto msg = instantiate<nav_msgs::Odometry>(m, path);
     if (!p.odometry.accept(msg->header, path)) return;
+    if (p.odometry_child.empty()) p.odometry_child = frame_name(msg->child_frame_id);
     OdometrySample o;
     o.time = to_seconds(msg->header.stamp);
     o.T_odom_child = SE3(SO3(quaternion(msg->pose.pose.orientation, p.bad_quaternions)), vec(msg->pose.pose.position));
@@ -383,7 +418,8 @@ void read_messages(rosbag::Bag& bag, const ChosenTopics& t, const std::string& p
   }
 }
 
-std::optional<SensorsInfo> sensors_beside(const std::string& path) {
+std::optional<SensorsInfo> sensors_beside(const std::string& path, const std::string& chosen) {
+  if (!chosen.empty()) return read_sensors_yaml(chosen);
   const fs::path bag(path);
   for (const fs::path& yaml : {fs::path(bag).replace_extension(".sensors.yaml"), bag.parent_path() / "sensors.yaml"}) {
     if (fs::is_regular_file(yaml)) return read_sensors_yaml(yaml.string());
@@ -417,10 +453,50 @@ CameraInfo camera_info(const PassState& p, double rate_hz, std::vector<std::stri
   return info;
 }
 
+// The wheel odometry's child frame and the GNSS antenna: /tf_static, else the sensors.yaml, else
+// left unknown with a note (the navigator then takes the body frame).
+void place_mountings(const PassState& p, const std::optional<SensorsInfo>& yaml, const std::string& body,
+                     DatasetContents& c) {
+  const auto place = [&](const char* name, const std::string& frame, const std::optional<MountingInfo>& from_yaml,
+                         std::optional<MountingInfo>& out) {
+    if (auto T = p.frames.find(body, frame)) {
+      out = MountingInfo{*T};
+    } else if (from_yaml) {
+      out = from_yaml;
+    } else {
+      c.notes.push_back(std::string(name) + ": frame '" + frame + "' not related to the body frame '" + body +
+                        "' by /tf_static or a sensors.yaml (" + name + "0): mounting unknown, the body frame's taken");
+    }
+  };
+  if (!c.odometry.empty())
+    place("odometry", p.odometry_child, yaml ? yaml->odometry : std::nullopt, c.sensors.odometry);
+  if (!c.gnss.empty()) place("gnss", p.gnss.frame, yaml ? yaml->gnss : std::nullopt, c.sensors.gnss);
+}
+
+// White-noise densities from the messages' mean per-sample variances: σ_sample = N √rate, so
+// N = σ_sample / √rate (the bag carries no other noise figures).
+void noise_from_covariances(const PassState& p, ImuInfo& info, std::vector<std::string>& notes) {
+  if (p.gyro_covariances == 0 && p.accel_covariances == 0) {
+    notes.push_back("imu: noise figures not in the bag (0)");
+    return;
+  }
+  const double rate = info.rate_hz > 0.0 ? info.rate_hz : 1.0;
+  if (p.gyro_covariances > 0) {
+    info.gyroscope_noise_density = std::sqrt(p.gyro_variance / static_cast<double>(p.gyro_covariances) / rate);
+  }
+  if (p.accel_covariances > 0) {
+    info.accelerometer_noise_density = std::sqrt(p.accel_variance / static_cast<double>(p.accel_covariances) / rate);
+  }
+  notes.push_back(
+      fmt::format("imu: noise densities from the messages' covariances at {:.4g} Hz: gyroscope {:.3g} "
+                  "rad/s/sqrt(Hz), accelerometer {:.3g} m/s^2/sqrt(Hz) (bias random walks not in the bag)",
+                  rate, info.gyroscope_noise_density, info.accelerometer_noise_density));
+}
+
 // T_body_sensor of each sensor: /tf_static, else a sensors.yaml beside the bag, else identity.
-void place_sensors(const std::string& path, const PassState& p, DatasetContents& c) {
+void place_sensors(const std::string& path, const std::string& sensors_file, const PassState& p, DatasetContents& c) {
   const std::string body = !c.imu.empty() ? p.imu.frame : !c.lidar.empty() ? p.lidar.frame : p.camera.frame;
-  const std::optional<SensorsInfo> yaml = sensors_beside(path);
+  const std::optional<SensorsInfo> yaml = sensors_beside(path, sensors_file);
   const auto place = [&](const char* name, const TopicClock& clock, const std::optional<SE3>& from_yaml) {
     if (auto T = p.frames.find(body, clock.frame)) return *T;
     if (from_yaml) return *from_yaml;
@@ -429,6 +505,7 @@ void place_sensors(const std::string& path, const PassState& p, DatasetContents&
     return SE3();
   };
   if (c.imu.empty() && c.lidar.empty() && c.camera.empty()) return;
+  place_mountings(p, yaml, body, c);
   c.notes.push_back("body frame: '" + body + "' (the frame of the " +
                     (!c.imu.empty()     ? "IMU"
                      : !c.lidar.empty() ? "LiDAR"
@@ -440,7 +517,7 @@ void place_sensors(const std::string& path, const PassState& p, DatasetContents&
     for (std::size_t k = 0; k < c.imu.size(); ++k) times[k] = c.imu[k].time;
     info.rate_hz = median_rate_hz(times, info.rate_hz);
     info.T_body_sensor = SE3();
-    if (!(yaml && yaml->imu)) c.notes.push_back("imu: noise figures not in the bag (0)");
+    if (!(yaml && yaml->imu)) noise_from_covariances(p, info, c.notes);
     c.sensors.imu = info;
   }
   if (!c.lidar.empty()) {
@@ -465,8 +542,11 @@ void add_notes(const ChosenTopics& t, const PassState& p, DatasetContents& c) {
   }
   if (t.imu.empty())
     c.notes.push_back("no sensor_msgs/Imu topic: no IMU");
+  else if (c.imu_orientation.empty())
+    c.notes.push_back("imu: " + t.imu + " (no orientation; covariances not used)");
   else
-    c.notes.push_back("imu: " + t.imu + " (orientation and covariances of the messages not used)");
+    c.notes.push_back("imu: " + t.imu + " (orientation of " + std::to_string(c.imu_orientation.size()) +
+                      " messages in imu_orientation(); angular-rate and acceleration covariances not used)");
   if (t.lidar.empty())
     c.notes.push_back("no sensor_msgs/PointCloud2 topic: no LiDAR");
   else if (p.first_cloud) {
@@ -495,7 +575,8 @@ void add_notes(const ChosenTopics& t, const PassState& p, DatasetContents& c) {
 
 }  // namespace
 
-DatasetContents read_rosbag(const std::string& path, const RosbagTopics& wanted) {
+DatasetContents read_rosbag(const std::string& path, const DatasetOptions& options) {
+  const RosbagTopics& wanted = options.topics;
   auto source = std::make_shared<BagSource>();
   source->path = path;
   rosbag::Bag bag;
@@ -526,7 +607,7 @@ DatasetContents read_rosbag(const std::string& path, const RosbagTopics& wanted)
   p.groundtruth.topic = t.groundtruth, p.gnss.topic = t.gnss;
   read_messages(bag, t, path, *source, p, c);
   add_notes(t, p, c);
-  place_sensors(path, p, c);
+  place_sensors(path, options.sensors_file, p, c);
   c.bag = std::move(source);
   return c;
 }

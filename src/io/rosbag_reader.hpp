@@ -10,7 +10,7 @@
 namespace fednav::io::detail {
 
 /// Reads the bag at `path` (absolute): small topics at once, scans and images indexed.
-DatasetContents read_rosbag(const std::string& path, const RosbagTopics& topics);
+DatasetContents read_rosbag(const std::string& path, const DatasetOptions& options);
 /// Decodes scan i / image i of a bag's index (the bag is opened on first use and kept open).
 LidarScan load_bag_scan(const BagSource& source, std::size_t i);
 CameraFrame load_bag_frame(const BagSource& source, std::size_t i);

@@ -141,6 +141,13 @@ SensorsInfo read_sensors_yaml(const std::string& path) {
     m.reject_unknown_keys();
     s.lidar = l;
   }
+  for (const char* key : {"odometry0", "gnss0"}) {
+    if (!top.has(key)) continue;
+    ConfigMap m = top.child(key);
+    MountingInfo mounting{read_pose(m, "T_body_sensor")};
+    m.reject_unknown_keys();
+    (std::string(key) == "odometry0" ? s.odometry : s.gnss) = mounting;
+  }
   top.reject_unknown_keys();
   return s;
 }
@@ -183,6 +190,8 @@ void write_sensors_yaml(const std::string& path, const SensorsInfo& s) {
         << "\n  min_range: " << num(l.min_range) << "\n  max_range: " << num(l.max_range)
         << "\n  range_noise_sigma: " << num(l.range_noise_sigma) << "\n";
   }
+  if (s.odometry) out << "odometry0:\n  T_body_sensor: " << pose_text(s.odometry->T_body_sensor) << "\n";
+  if (s.gnss) out << "gnss0:\n  T_body_sensor: " << pose_text(s.gnss->T_body_sensor) << "\n";
   if (!out) throw FileError(path, "write error");
 }
 

@@ -76,6 +76,15 @@ FEDNAV_ENUM_NAMES(fusion::DegeneracyHandling, {fusion::DegeneracyHandling::kDrop
 FEDNAV_ENUM_NAMES(PoseSource, {PoseSource::kFused, "fused"}, {PoseSource::kLidarOdometry, "lidar-odometry"},
                   {PoseSource::kVisualOdometry, "visual-odometry"});
 FEDNAV_ENUM_NAMES(VisualOdometryKind, {VisualOdometryKind::kDirect, "direct"}, {VisualOdometryKind::kOrb, "orb"});
+FEDNAV_ENUM_NAMES(fusion::OdometerCalibration,
+                  {fusion::OdometerCalibration::kWithAbsoluteAiding, "with-absolute-aiding"},
+                  {fusion::OdometerCalibration::kEstimated, "estimated"},
+                  {fusion::OdometerCalibration::kFixed, "fixed"});
+FEDNAV_ENUM_NAMES(fusion::GnssAxes, {fusion::GnssAxes::kHorizontal, "horizontal"}, {fusion::GnssAxes::kAll, "all"});
+FEDNAV_ENUM_NAMES(ImuOrientationUse, {ImuOrientationUse::kAiding, "aiding"},
+                  {ImuOrientationUse::kAidingWithoutGnss, "aiding-without-gnss"},
+                  {ImuOrientationUse::kUnused, "unused"});
+FEDNAV_ENUM_NAMES(ReportedFrame, {ReportedFrame::kBody, "body"}, {ReportedFrame::kWheelBase, "wheel-base"});
 FEDNAV_ENUM_NAMES(registration::Method, {registration::Method::voxel_sift, "voxel-sift"},
                   {registration::Method::icp, "icp"}, {registration::Method::icp_plane, "icp-plane"});
 FEDNAV_ENUM_NAMES(registration::IcpMethod, {registration::IcpMethod::point_to_point, "point-to-point"},
@@ -307,6 +316,24 @@ void describe(V& v, fusion::VisualErrorConfig& c) {
 }
 
 template <class V>
+void describe(V& v, fusion::OdometryErrorConfig& c) {
+  v("calibration", c.calibration);
+  v("scale_sigma", c.scale_sigma, above(0));
+  v("mounting_yaw_sigma", c.mounting_yaw_sigma, above(0));
+  v("velocity_noise", c.velocity_noise, above(0));
+}
+
+template <class V>
+void describe(V& v, fusion::GnssErrorConfig& c) {
+  v("axes", c.axes);
+  v("bias_sigma", c.bias_sigma, above(0));
+  v("bias_vertical_sigma", c.bias_vertical_sigma, above(0));
+  v("bias_tau", c.bias_tau, above(0));
+  v("frame_yaw_sigma", c.frame_yaw_sigma, above(0));
+  v("position_noise", c.position_noise, above(0));
+}
+
+template <class V>
 void describe(V& v, fusion::FaultDetectionConfig& c) {
   v("gate_probability", c.gate_probability, right_open(0, 1));
   v("window", c.window, at_least(1));
@@ -334,9 +361,12 @@ void describe(V& v, fusion::NavigatorConfig& c) {
   v("initial", c.initial);
   v("lidar", c.lidar);
   v("visual", c.visual);
+  v("odometry", c.odometry);
+  v("gnss", c.gnss);
   v("faults", c.faults);
   v("main", c.main);
   v("max_fix_latency", c.max_fix_latency, at_least(0));
+  v("attitude_sigma", c.attitude_sigma, above(0));
   v("zupt_sigma", c.zupt_sigma, above(0));
   v("nonholonomic_sigma", c.nonholonomic_sigma, above(0));
   v("van_loan_every_step", c.van_loan_every_step);
@@ -356,7 +386,13 @@ void describe(V& v, NavigatorConfig& c) {
   v("use_imu", c.use_imu);
   v("use_lidar", c.use_lidar);
   v("use_camera", c.use_camera);
+  v("use_odometry", c.use_odometry);
+  v("use_gnss", c.use_gnss);
+  v("imu_orientation", c.imu_orientation);
+  v("imu_orientation_rate", c.imu_orientation_rate, above(0));
+  v("gnss_alignment_distance", c.gnss_alignment_distance, above(0));
   v("output", c.output);
+  v("reported_frame", c.reported_frame);
   v("visual_odometry", c.visual_odometry);
   v("filter", c.filter);
   v("lidar", c.lidar);

@@ -2,7 +2,10 @@
 #include <fednav/core/euler.hpp>
 #include <fednav/pipeline/initial_state.hpp>
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <cmath>
 
 namespace fednav::pipeline {
 
@@ -34,6 +37,7 @@ InitialState start_without_imu(const io::Dataset& dataset) {
   out.state.time = *first - 1e-6;
   out.heading_source = "none (yaw 0)";
   out.position_source = "origin";
+  out.kind = StartKind::kNoImu;
   if (!dataset.groundtruth().empty()) {
     const auto gt = groundtruth_at(dataset, *first);
     const NavState start = gt ? *gt : dataset.groundtruth().front();
@@ -44,12 +48,79 @@ InitialState start_without_imu(const io::Dataset& dataset) {
   return out;
 }
 
+// The wheel odometry's velocity at t in body axes (its mounting from the dataset, identity when
+// unknown), from the message nearest t within 0.2 s; nothing without one.
+std::optional<Eigen::Vector3d> odometry_velocity_at(const io::Dataset& dataset, Time t) {
+  const auto& odo = dataset.odometry();
+  if (odo.empty()) return std::nullopt;
+  const auto after =
+      std::lower_bound(odo.begin(), odo.end(), t, [](const io::OdometrySample& s, Time x) { return s.time < x; });
+  const io::OdometrySample* best = nullptr;
+  for (auto it : {after, after == odo.begin() ? after : after - 1}) {
+    if (it != odo.end() && (!best || std::abs(it->time - t) < std::abs(best->time - t))) best = &*it;
+  }
+  if (!best || std::abs(best->time - t) > 0.2 || !best->linear_velocity.allFinite()) return std::nullopt;
+  const SO3 R_body_odo = dataset.sensors().odometry ? dataset.sensors().odometry->T_body_sensor.rotation() : SO3();
+  return R_body_odo * best->linear_velocity;
+}
+
+// Without ground truth the origin is the wheel base's start when the odometry's mounting is known
+// (the pose a ROS robot reports starts there), else the body's.
+void place_origin(const io::Dataset& dataset, InitialState& out) {
+  if (out.position_source != "origin" || !dataset.sensors().odometry) return;
+  out.state.p_nav = -(out.state.R_nav_body * dataset.sensors().odometry->T_body_sensor.translation());
+  out.position_source = "origin (the wheel base's start)";
+}
+
+// Rules 1 and 2 of initial_state.hpp, at the first IMU sample.
+InitialState moving_start(const io::Dataset& dataset, const StartOptions& options, const std::string& why) {
+  const auto& imu = dataset.imu();
+  InitialState out;
+  out.state.time = imu.front().time;
+  out.position_source = "origin";
+  const auto& orientation = dataset.imu_orientation();
+  if (!orientation.empty() && orientation.front().time - imu.front().time < 1.0) {
+    out.kind = StartKind::kImuOrientation;
+    out.state.R_nav_body = orientation.front().R_ref_imu;
+    out.heading_source = "imu orientation";
+    out.note = why + ": moving start, attitude from the IMU's own orientation (navigation frame = its reference)";
+  } else {
+    if (!(options.levelling_window > 0.0)) throw Error("initial state: levelling_window must be > 0");
+    // the mean rate is not the gyro bias here: the robot turns
+    const ins::LevellingResult level =
+        ins::level(imu, ins::TimeInterval{imu.front().time, imu.front().time + options.levelling_window});
+    out.kind = StartKind::kMovingLevelling;
+    out.state.R_nav_body = from_euler_zyx(EulerZYX{0.0, level.pitch, level.roll});
+    out.heading_source = "none (yaw 0)";
+    out.note = fmt::format("{}: moving start, roll and pitch from the mean specific force of the first {} s, yaw 0",
+                           why, options.levelling_window);
+  }
+  if (const auto v = odometry_velocity_at(dataset, out.state.time)) {
+    out.state.v_nav = out.state.R_nav_body * *v;
+    out.note += fmt::format("; velocity {:.2f} m/s from the wheel odometry", v->norm());
+  }
+  place_origin(dataset, out);
+  return out;
+}
+
 }  // namespace
 
-InitialState initial_state(const io::Dataset& dataset, const ins::StillDetectorConfig& still) {
+fusion::InitialUncertainty moving_start_uncertainty(const InitialState& start, bool velocity_known,
+                                                    const fusion::InitialUncertainty& base) {
+  fusion::InitialUncertainty u = base;
+  if (start.kind != StartKind::kImuOrientation && start.kind != StartKind::kMovingLevelling) return u;
+  const bool ahrs = start.kind == StartKind::kImuOrientation;
+  u.gyro_bias = 0.01;
+  u.tilt = ahrs ? 0.035 : 0.05;
+  u.heading = ahrs ? 0.035 : 0.02;
+  u.velocity = velocity_known ? 0.1 : 0.5;
+  return u;
+}
+
+InitialState initial_state(const io::Dataset& dataset, const StartOptions& options) {
   if (dataset.imu().empty()) return start_without_imu(dataset);
   ins::AlignmentConfig config;
-  config.still = still;
+  config.still = options.still;
   if (dataset.sensors().imu) config.still.gravity = dataset.sensors().imu->gravity;
   const bool have_gt = !dataset.groundtruth().empty();
   // The heading is known at the start when there is ground truth; without it the magnetometer
@@ -61,7 +132,9 @@ InitialState initial_state(const io::Dataset& dataset, const ins::StillDetectorC
   try {
     aligned = ins::align_static(dataset.imu(), dataset.magnetometer(), config);
   } catch (const Error& e) {
-    throw Error(dataset.root() + ": static alignment failed: " + e.what());
+    if (options.moving_start == MovingStart::kRefuse)
+      throw Error(dataset.root() + ": static alignment failed: " + e.what());
+    return moving_start(dataset, options, e.what());
   }
   InitialState out;
   out.state = aligned.state;
@@ -77,6 +150,7 @@ InitialState initial_state(const io::Dataset& dataset, const ins::StillDetectorC
     out.state.p_nav = start.T_world_body.translation();
     out.position_source = "groundtruth";
   }
+  place_origin(dataset, out);
   return out;
 }
 

@@ -4,7 +4,7 @@
 
 namespace fednav::pipeline {
 
-void MeasurementBuffer::push(Time key, std::variant<ImuSample, LidarScan, CameraFrame> measurement) {
+void MeasurementBuffer::push(Time key, BufferedMeasurement measurement) {
   newest_ = std::max(newest_.value_or(key), key);
   queue_.emplace(Key{key, sequence_++}, std::move(measurement));
 }

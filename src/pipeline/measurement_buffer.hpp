@@ -7,6 +7,7 @@
 
 #include <fednav/core/sensor_data.hpp>
 #include <fednav/core/time.hpp>
+#include <fednav/io/odometry_gnss.hpp>
 
 #include <cstdint>
 #include <map>
@@ -17,11 +18,15 @@
 
 namespace fednav::pipeline {
 
+/// What the buffer holds.
+using BufferedMeasurement =
+    std::variant<ImuSample, LidarScan, CameraFrame, io::OdometrySample, io::GnssFix, io::ImuOrientation>;
+
 /// One buffered measurement.
 struct Buffered {
   Time key = 0.0;
   std::uint64_t sequence = 0;  // arrival order, breaks ties (an IMU sample before a scan at the same key)
-  std::variant<ImuSample, LidarScan, CameraFrame> measurement;
+  BufferedMeasurement measurement;
 };
 
 class MeasurementBuffer {
@@ -31,7 +36,7 @@ class MeasurementBuffer {
   /// False when `key` is older than what was already released.
   [[nodiscard]] bool accepts(Time key) const { return !released_ || key >= *released_; }
   /// Buffers a measurement (the caller checked accepts()).
-  void push(Time key, std::variant<ImuSample, LidarScan, CameraFrame> measurement);
+  void push(Time key, BufferedMeasurement measurement);
   /// The next measurement that is due (all of them with `flush`), or nothing.
   [[nodiscard]] std::optional<Buffered> pop(bool flush = false);
   /// The key of the last released measurement.
@@ -40,7 +45,7 @@ class MeasurementBuffer {
  private:
   using Key = std::pair<Time, std::uint64_t>;  // (key, sequence)
   double latency_;
-  std::map<Key, std::variant<ImuSample, LidarScan, CameraFrame>> queue_;
+  std::map<Key, BufferedMeasurement> queue_;
   std::optional<Time> newest_;
   std::optional<Time> released_;
   std::uint64_t sequence_ = 0;

@@ -26,14 +26,18 @@ std::string to_string(Method method) {
       return "federated-adaptive";
     case Method::kCentralized:
       return "centralized";
+    case Method::kOdometryIns:
+      return "odom-ins";
+    case Method::kOdometryGnssIns:
+      return "odom-gnss-ins";
   }
   return "unknown";
 }
 
 std::vector<Method> all_methods() {
-  return {Method::kIns,        Method::kLidar,     Method::kVisual,           Method::kVisualOrb,
-          Method::kLidarIns,   Method::kFederated, Method::kFederatedClassic, Method::kFederatedAdaptive,
-          Method::kCentralized};
+  return {Method::kIns,         Method::kLidar,       Method::kVisual,           Method::kVisualOrb,
+          Method::kLidarIns,    Method::kFederated,   Method::kFederatedClassic, Method::kFederatedAdaptive,
+          Method::kCentralized, Method::kOdometryIns, Method::kOdometryGnssIns};
 }
 
 std::vector<Method> parse_methods(const std::string& list) {
@@ -62,7 +66,8 @@ bool needs_camera(Method method) { return method == Method::kVisual || method ==
 
 bool is_filter(Method method) {
   return method == Method::kLidarIns || method == Method::kFederated || method == Method::kFederatedClassic ||
-         method == Method::kFederatedAdaptive || method == Method::kCentralized;
+         method == Method::kFederatedAdaptive || method == Method::kCentralized || method == Method::kOdometryIns ||
+         method == Method::kOdometryGnssIns;
 }
 
 }  // namespace fednav::pipeline

@@ -1,11 +1,13 @@
 #include <fednav/pipeline/navigator.hpp>
 
+#include "pipeline/gnss_frame.hpp"
 #include "pipeline/lidar_front_end.hpp"
 #include "pipeline/measurement_buffer.hpp"
 #include "pipeline/visual_front_end.hpp"
 
 #include <fednav/core/cpu_time.hpp>
 #include <fednav/core/error.hpp>
+#include <fednav/core/euler.hpp>
 #include <fednav/vision/orb_odometry.hpp>
 
 #include <Eigen/Eigenvalues>
@@ -24,6 +26,10 @@ const char* to_string(Sensor sensor) {
       return "lidar";
     case Sensor::kCamera:
       return "camera";
+    case Sensor::kOdometry:
+      return "odometry";
+    case Sensor::kGnss:
+      return "gnss";
   }
   return "?";
 }
@@ -72,6 +78,51 @@ void check(const NavigatorConfig& c, const SensorRig& rig) {
   if (!(c.max_latency >= 0.0) || !std::isfinite(c.max_latency)) fail("max_latency must be >= 0");
   if (!(c.silence_timeout > 0.0)) fail("silence_timeout must be positive");
   if (!(c.nonholonomic_rate >= 0.0)) fail("nonholonomic_rate must be >= 0");
+  if (!(c.imu_orientation_rate > 0.0)) fail("imu_orientation_rate must be positive");
+  if (!(c.gnss_alignment_distance > 0.0)) fail("gnss_alignment_distance must be positive");
+  if ((c.use_odometry || c.use_gnss) && c.output != PoseSource::kFused)
+    fail("wheel odometry and GNSS are used only by a fused pose (output kFused)");
+}
+
+// The sub-filter of a sensor (fusion::SubFilterKind id); −1 for the IMU.
+int sub_filter(Sensor sensor) {
+  switch (sensor) {
+    case Sensor::kLidar:
+      return static_cast<int>(fusion::SubFilterKind::kLidar);
+    case Sensor::kCamera:
+      return static_cast<int>(fusion::SubFilterKind::kVisual);
+    case Sensor::kOdometry:
+      return static_cast<int>(fusion::SubFilterKind::kOdometry);
+    case Sensor::kGnss:
+      return static_cast<int>(fusion::SubFilterKind::kGnss);
+    case Sensor::kImu:
+      break;
+  }
+  return -1;
+}
+
+const char* outcome_text(fusion::FixOutcome outcome) {
+  switch (outcome) {
+    case fusion::FixOutcome::kUpdated:
+      return "fused";
+    case fusion::FixOutcome::kGated:
+      return "refused by the chi-square gate";
+    case fusion::FixOutcome::kMonitored:
+      return "excluded by fault detection (monitored)";
+    case fusion::FixOutcome::kFlagged:
+      return "flagged bad by the sensor";
+    case fusion::FixOutcome::kIgnored:
+      return "sensor switched off";
+    case fusion::FixOutcome::kRefusedNoImu:
+      return "refused: no IMU sample yet";
+    case fusion::FixOutcome::kRefusedTime:
+      return "refused: out of order or too far from the INS time";
+    case fusion::FixOutcome::kRefusedNonFinite:
+      return "refused: not finite";
+    case fusion::FixOutcome::kRefusedNumerics:
+      return "refused: numerics";
+  }
+  return "?";
 }
 
 std::unique_ptr<vision::VisualOdometry> make_vo(const NavigatorConfig& c, const vision::PinholeCamera& camera) {
@@ -102,7 +153,10 @@ struct Navigator::Impl {
   Time now = 0.0;                                       // latest processed time
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();  // of the alignment, for the open-loop prior
   std::optional<ImuSample> last_imu;
-  std::optional<Time> last_nonholonomic;                            // INS time of the last non-holonomic update
+  std::optional<Time> last_nonholonomic;  // INS time of the last non-holonomic update
+  std::optional<Time> last_attitude;      // time of the last attitude fix
+  std::optional<SO3> R_nav_ref;           // AHRS reference frame → nav, tied at its first message
+  GnssFrame gnss_frame{1.0};
   SO3 R_gyro;                                                       // body rotation integrated since the previous image
   std::optional<SO3> R_nav_cam_previous;                            // fused camera attitude at the previous image
   std::optional<lidar::OdometryResult> last_lidar, previous_lidar;  // metric reference without fusion
@@ -116,12 +170,15 @@ struct Navigator::Impl {
 
   Impl(const NavigatorConfig& c, const SensorRig& r, const NavigatorStart& start);
 
-  AddResult offer(Sensor sensor, Time key, std::variant<ImuSample, LidarScan, CameraFrame> m);
+  AddResult offer(Sensor sensor, Time key, BufferedMeasurement m);
   void drain(bool flush);
   void process(const Buffered& b);
   void process_imu(const ImuSample& sample);
   void process_scan(const LidarScan& scan);
   void process_frame(const CameraFrame& frame);
+  void process_odometry(const io::OdometrySample& odometry);
+  void process_gnss(const io::GnssFix& fix);
+  void process_orientation(const io::ImuOrientation& orientation);
   [[nodiscard]] std::optional<lidar::MotionPrediction> predict_scan(Time t) const;
   [[nodiscard]] std::pair<double, double> fused_sigmas() const;
   void anchor_scan(const lidar::OdometryResult& r);
@@ -134,13 +191,20 @@ struct Navigator::Impl {
 };
 
 Navigator::Impl::Impl(const NavigatorConfig& c, const SensorRig& r, const NavigatorStart& start)
-    : config(c), rig(r), buffer(c.max_latency), now(start.state.time), gyro_bias(start.state.gyro_bias) {
+    : config(c),
+      rig(r),
+      buffer(c.max_latency),
+      now(start.state.time),
+      gyro_bias(start.state.gyro_bias),
+      gnss_frame(c.gnss_alignment_distance) {
   check(c, r);
   const SE3 T_nav_body0(start.state.R_nav_body, start.state.p_nav);
   if (c.output == PoseSource::kFused) {
     fusion::NavigatorConfig fc = c.filter;
     fc.use_lidar = c.use_lidar;
     fc.use_visual = c.use_camera;
+    fc.use_odometry = c.use_odometry;
+    fc.use_gnss = c.use_gnss;
     filter = std::make_unique<fusion::FederatedNavigator>(fc, start.state);
   }
   if (c.use_lidar) lidar.emplace(c.lidar, *r.T_body_lidar, T_nav_body0);
@@ -151,9 +215,11 @@ Navigator::Impl::Impl(const NavigatorConfig& c, const SensorRig& r, const Naviga
   if (c.use_imu) latest.health[0].state = SensorState::kWaiting;
   if (c.use_lidar) latest.health[1].state = SensorState::kWaiting;
   if (c.use_camera) latest.health[2].state = SensorState::kWaiting;
+  if (c.use_odometry) latest.health[3].state = SensorState::kWaiting;
+  if (c.use_gnss) latest.health[4].state = SensorState::kWaiting;
 }
 
-AddResult Navigator::Impl::offer(Sensor sensor, Time key, std::variant<ImuSample, LidarScan, CameraFrame> m) {
+AddResult Navigator::Impl::offer(Sensor sensor, Time key, BufferedMeasurement m) {
   SensorHealth& h = latest.health[static_cast<int>(sensor)];
   ++h.received;
   auto refuse = [&](AddOutcome outcome, std::string why) {
@@ -181,8 +247,14 @@ void Navigator::Impl::process(const Buffered& b) {
     process_imu(*imu);
   } else if (const auto* scan = std::get_if<LidarScan>(&b.measurement)) {
     process_scan(*scan);
+  } else if (const auto* frame = std::get_if<CameraFrame>(&b.measurement)) {
+    process_frame(*frame);
+  } else if (const auto* odometry = std::get_if<io::OdometrySample>(&b.measurement)) {
+    process_odometry(*odometry);
+  } else if (const auto* fix = std::get_if<io::GnssFix>(&b.measurement)) {
+    process_gnss(*fix);
   } else {
-    process_frame(std::get<CameraFrame>(b.measurement));
+    process_orientation(std::get<io::ImuOrientation>(b.measurement));
   }
 }
 
@@ -201,7 +273,7 @@ void Navigator::Impl::process_imu(const ImuSample& sample) {
   if (!filter) return;
   if (!filter->add_imu(sample).ok()) ++h.refused;
   const Time t = filter->ins_state().time;
-  if (config.nonholonomic_rate > 0.0 &&
+  if (config.nonholonomic_rate > 0.0 && !config.use_odometry &&
       (!last_nonholonomic || t - *last_nonholonomic >= 1.0 / config.nonholonomic_rate)) {
     (void)filter->add_nonholonomic(t);
     last_nonholonomic = t;
@@ -330,8 +402,66 @@ void Navigator::Impl::process_frame(const CameraFrame& frame) {
 }
 
 void Navigator::Impl::note_fix(Sensor sensor, const fusion::FixReport& report) {
-  const int i = sensor == Sensor::kLidar ? 0 : 1;
-  if (report.outcome == fusion::FixOutcome::kMonitored) ++stats.excluded_fixes[i];
+  const int id = sub_filter(sensor);
+  if (id >= 0 && report.outcome == fusion::FixOutcome::kMonitored) ++stats.excluded_fixes[static_cast<std::size_t>(id)];
+  if (sensor == Sensor::kOdometry || sensor == Sensor::kGnss) {
+    latest.health[static_cast<int>(sensor)].message = outcome_text(report.outcome);
+  }
+}
+
+// The twist of the wheel base moved to the IMU (body axes): v_b = R_bo v_o − ω_b × t_bo, with the
+// bias-corrected gyro rate; the twist covariance turned into body axes.
+void Navigator::Impl::process_odometry(const io::OdometrySample& odometry) {
+  latest.health[3].last_time = odometry.time;
+  if (!filter) return;
+  const SE3 T_bo = rig.T_body_odometry.value_or(SE3());
+  const Eigen::Matrix3d R_bo = T_bo.rotation().matrix();
+  fusion::OdometryFix fix;
+  fix.time = odometry.time;
+  fix.velocity = R_bo * odometry.linear_velocity - body_rate().cross(T_bo.translation());
+  fix.up_body = R_bo.col(2);
+  const Eigen::Matrix3d cov = odometry.twist_covariance.topLeftCorner<3, 3>();
+  if (cov.allFinite() && cov.diagonal().minCoeff() > 0.0) fix.covariance = R_bo * cov * R_bo.transpose();
+  note_fix(Sensor::kOdometry, filter->add_odometry(fix));
+}
+
+void Navigator::Impl::process_gnss(const io::GnssFix& fix) {
+  SensorHealth& h = latest.health[4];
+  h.last_time = fix.time;
+  if (!filter) return;
+  const ins::InsState s = filter->ins_state_at(fix.time);
+  const Eigen::Vector3d lever = rig.T_body_gnss ? rig.T_body_gnss->translation() : Eigen::Vector3d::Zero();
+  std::optional<fusion::GnssPositionFix> nav = gnss_frame.convert(fix, s.p_nav + s.R_nav_body * lever);
+  if (!nav) {
+    ++stats.gnss_held;
+    h.message =
+        "held until the GNSS frame is tied (" + std::to_string(config.gnss_alignment_distance) + " m of motion)";
+    return;
+  }
+  stats.gnss_frame_yaw = gnss_frame.yaw();
+  nav->lever_arm_body = lever;
+  note_fix(Sensor::kGnss, filter->add_gnss(*nav));
+}
+
+// The AHRS's attitude in the navigation frame, R_nav_ref R_ref_imu, at up to imu_orientation_rate.
+void Navigator::Impl::process_orientation(const io::ImuOrientation& orientation) {
+  const bool aiding = config.imu_orientation == ImuOrientationUse::kAiding ||
+                      (config.imu_orientation == ImuOrientationUse::kAidingWithoutGnss && !config.use_gnss);
+  if (!filter || !aiding || !last_imu) return;
+  // 0.9: a message stamped a little early (jitter of the stamps) still counts at the full rate
+  if (last_attitude && orientation.time - *last_attitude < 0.9 / config.imu_orientation_rate) return;
+  if (!R_nav_ref) {
+    const double yaw_ins = to_euler_zyx(filter->ins_state_at(orientation.time).R_nav_body).yaw;
+    const double yaw_imu = to_euler_zyx(orientation.R_ref_imu).yaw;
+    R_nav_ref = from_euler_zyx(EulerZYX{yaw_ins - yaw_imu, 0.0, 0.0});
+  }
+  fusion::AttitudeFix fix;
+  fix.time = orientation.time;
+  fix.R_nav_body = *R_nav_ref * orientation.R_ref_imu;
+  const Eigen::Matrix3d cov = orientation.covariance;
+  if (cov.allFinite() && cov.diagonal().minCoeff() > 0.0) fix.covariance = cov;
+  const fusion::FixReport report = filter->add_attitude(fix);
+  if (report.outcome == fusion::FixOutcome::kUpdated) last_attitude = orientation.time;
 }
 
 void Navigator::Impl::update_health() {
@@ -345,8 +475,7 @@ void Navigator::Impl::update_health() {
       h.state = SensorState::kSilent;
     } else if (lost[i]) {
       h.state = SensorState::kLost;
-    } else if (filter && sensor != Sensor::kImu &&
-               filter->health(sensor == Sensor::kLidar ? 0 : 1) != fusion::Health::kHealthy) {
+    } else if (filter && sensor != Sensor::kImu && filter->health(sub_filter(sensor)) != fusion::Health::kHealthy) {
       h.state = SensorState::kExcluded;
     } else {
       h.state = SensorState::kHealthy;
@@ -359,6 +488,13 @@ void Navigator::Impl::emit(Time t, const NavState& state) {
   latest.state = state;
   latest.state.time = t;
   latest.state.angular_velocity_body = body_rate();
+  if (config.reported_frame == ReportedFrame::kWheelBase && rig.T_body_odometry) {
+    // the wheel base's pose and velocity: T_wo = T_wb T_bo, v_o = v_b + R_wb (ω × t_bo)
+    const SE3& T_bo = *rig.T_body_odometry;
+    latest.state.v_world += state.T_world_body.rotation() * body_rate().cross(T_bo.translation());
+    latest.state.T_world_body = state.T_world_body * T_bo;
+    latest.state.angular_velocity_body = T_bo.rotation().inverse() * body_rate();
+  }
   if (config.output_covariance && filter) latest.covariance = filter->covariance();
   update_health();
   ++stats.outputs;
@@ -400,6 +536,53 @@ AddResult Navigator::add(CameraFrame frame) {
   } else {
     const Time key = frame.time;
     r = impl_->offer(Sensor::kCamera, key, std::move(frame));
+  }
+  impl_->stats.seconds += thread_cpu_seconds() - cpu0;
+  return r;
+}
+
+AddResult Navigator::add(const io::OdometrySample& odometry) {
+  const double cpu0 = thread_cpu_seconds();
+  AddResult r;
+  if (!odometry.linear_velocity.allFinite() || !odometry.twist_covariance.allFinite()) {
+    ++impl_->latest.health[3].received;
+    ++impl_->latest.health[3].refused;
+    r = AddResult{AddOutcome::kBadData,
+                  "odometry: velocity or its covariance is not finite at t = " + std::to_string(odometry.time) + " s"};
+  } else {
+    r = impl_->offer(Sensor::kOdometry, odometry.time, odometry);
+  }
+  impl_->stats.seconds += thread_cpu_seconds() - cpu0;
+  return r;
+}
+
+AddResult Navigator::add(const io::GnssFix& fix) {
+  const double cpu0 = thread_cpu_seconds();
+  AddResult r;
+  const bool finite = std::isfinite(fix.latitude_deg) && std::isfinite(fix.longitude_deg) &&
+                      std::isfinite(fix.altitude_m) && fix.position_covariance.allFinite();
+  if (!finite || fix.status == io::GnssFix::Status::no_fix) {
+    ++impl_->latest.health[4].received;
+    ++impl_->latest.health[4].refused;
+    r = AddResult{AddOutcome::kBadData, std::string("gnss: ") + (finite ? "no fix" : "position not finite") +
+                                            " at t = " + std::to_string(fix.time) + " s"};
+  } else {
+    r = impl_->offer(Sensor::kGnss, fix.time, fix);
+  }
+  impl_->stats.seconds += thread_cpu_seconds() - cpu0;
+  return r;
+}
+
+AddResult Navigator::add(const io::ImuOrientation& orientation) {
+  const double cpu0 = thread_cpu_seconds();
+  AddResult r;
+  if (impl_->config.imu_orientation == ImuOrientationUse::kUnused) {
+    r = AddResult{AddOutcome::kUnusedSensor, "imu: orientation not used by this configuration"};
+  } else if (!orientation.R_ref_imu.quaternion().coeffs().allFinite() || !orientation.covariance.allFinite()) {
+    r = AddResult{AddOutcome::kBadData,
+                  "imu: orientation not finite at t = " + std::to_string(orientation.time) + " s"};
+  } else {
+    r = impl_->offer(Sensor::kImu, orientation.time, orientation);  // counted with the IMU's messages
   }
   impl_->stats.seconds += thread_cpu_seconds() - cpu0;
   return r;

@@ -85,6 +85,10 @@ std::array<std::uint8_t, 3> method_colour(Method method) {
       return {120, 60, 0};
     case Method::kCentralized:
       return {0, 160, 0};
+    case Method::kOdometryIns:
+      return {90, 90, 90};
+    case Method::kOdometryGnssIns:
+      return {230, 0, 120};
   }
   return {0, 0, 0};
 }
@@ -109,6 +113,10 @@ std::string method_colour_name(Method method) {
       return "brown";
     case Method::kCentralized:
       return "green";
+    case Method::kOdometryIns:
+      return "dark grey";
+    case Method::kOdometryGnssIns:
+      return "pink";
   }
   return "black";
 }

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 namespace fednav::pipeline {
 namespace {
@@ -26,6 +27,8 @@ fusion::MainFilterMode filter_mode(Method method, const RunConfig& config) {
       return fusion::MainFilterMode::kAdaptive;
     case Method::kCentralized:
       return fusion::MainFilterMode::kCentralized;
+    case Method::kOdometryGnssIns:
+      return fusion::MainFilterMode::kHybrid;
     default:
       return fusion::MainFilterMode::kClassic;  // classic, and lidar-ins (one sub-filter: β = 1)
   }
@@ -67,18 +70,46 @@ void record(Trajectory& trajectory, const NavigatorOutput& out, double rate) {
   trajectory.push_back(out.time, out.state.T_world_body);
 }
 
+// The counters of every sub-filter a method ran, and the odometry and GNSS estimates.
+std::string filter_note(const fusion::FederatedNavigator& f, const NavigatorStats& st) {
+  const fusion::NavigatorConfig& c = f.config();
+  std::string note = fmt::format("mode {}", fusion::to_string(c.mode));
+  const std::array<bool, fusion::kSubFilterCount> used{c.use_lidar, c.use_visual, c.use_odometry, c.use_gnss};
+  for (int id = 0; id < fusion::kSubFilterCount; ++id) {
+    if (!used[id]) continue;
+    note += fmt::format("; {} fixes used {}/{}, excluded {}", fusion::to_string(static_cast<fusion::SubFilterKind>(id)),
+                        f.stats().updates[id], f.stats().fixes[id], st.excluded_fixes[id]);
+  }
+  if (c.use_visual) note += fmt::format("; scale error {:.3f}", f.scale_error());
+  if (c.use_odometry) {
+    note += fmt::format("; odometer scale error {:.4f}, mounting yaw {:.2f} deg", f.odometry_scale_error(),
+                        f.odometry_mounting_yaw() * 180.0 / 3.141592653589793);
+  }
+  if (c.use_gnss) {
+    note += st.gnss_frame_yaw ? fmt::format("; GNSS frame yaw {:.2f} + {:.2f} deg ({} fixes held for it)",
+                                            *st.gnss_frame_yaw * 180.0 / 3.141592653589793,
+                                            f.gnss_frame_yaw() * 180.0 / 3.141592653589793, st.gnss_held)
+                              : std::string("; GNSS frame never tied");
+  }
+  if (f.stats().attitude_updates > 0) note += fmt::format("; IMU orientation fixes {}", f.stats().attitude_updates);
+  return note;
+}
+
 std::string method_note(const MethodState& m) {
   const NavigatorStats& st = m.navigator->stats();
   const NavigatorConfig& c = m.navigator->config();
   std::string note;
   auto add = [&note](const std::string& part) { note += (note.empty() ? "" : "; ") + part; };
-  if (const fusion::FederatedNavigator* f = m.navigator->filter(); f && !c.use_lidar && !c.use_camera) {
-    add("free inertial from the static alignment, no aiding");
-  } else if (f) {
+  const fusion::FederatedNavigator* f = m.navigator->filter();
+  if (f && !c.use_lidar && !c.use_camera && !c.use_odometry && !c.use_gnss) {
+    add("free inertial from the start, no aiding");
+  } else if (f && !c.use_odometry && !c.use_gnss) {
     add(fmt::format("mode {}; fixes used LiDAR {}/{}, VO {}/{}; excluded by fault detection LiDAR {}, VO {}",
                     fusion::to_string(f->config().mode), f->stats().updates[0], f->stats().fixes[0],
                     f->stats().updates[1], f->stats().fixes[1], st.excluded_fixes[0], st.excluded_fixes[1]));
     if (c.use_camera) add(fmt::format("scale error {:.3f}", f->scale_error()));
+  } else if (f) {
+    add(filter_note(*f, st));
   }
   if (c.use_lidar)
     add(fmt::format("LiDAR: {} scans re-localised, {} not registered", st.lidar_relocalisations, st.lidar_failures));
@@ -103,20 +134,56 @@ MethodRun skipped(Method method, const std::string& why) {
 // end); scans and images from the recording's start, so the front ends start with the robot
 // standing at the known start pose (the LiDAR map from the still scans, the VO initialising).
 // Hands one measurement to every navigator that takes its sensor.
+bool wants(const NavigatorConfig& c, Sensor sensor) {
+  switch (sensor) {
+    case Sensor::kImu:
+      return c.use_imu;
+    case Sensor::kLidar:
+      return c.use_lidar;
+    case Sensor::kCamera:
+      return c.use_camera;
+    case Sensor::kOdometry:
+      return c.use_odometry;
+    case Sensor::kGnss:
+      return c.use_gnss;
+  }
+  return false;
+}
+
 template <typename M>
 void feed(std::vector<MethodState>& methods, const M& measurement, Sensor sensor) {
   for (MethodState& m : methods) {
-    const NavigatorConfig& c = m.navigator->config();
-    const bool wanted = sensor == Sensor::kImu ? c.use_imu : sensor == Sensor::kLidar ? c.use_lidar : c.use_camera;
-    if (wanted) (void)m.navigator->add(M(measurement));
+    if (wants(m.navigator->config(), sensor)) (void)m.navigator->add(M(measurement));
   }
 }
+
+// The measurements outside DatasetStream (wheel odometry, GNSS, the IMU's orientation), merged
+// into it by time: everything up to `t` is fed before the stream's item at t.
+struct SideStreams {
+  const io::Dataset& dataset;
+  Time start;
+  std::size_t odometry = 0, gnss = 0, orientation = 0;
+
+  void feed_until(std::vector<MethodState>& methods, Time t) {
+    const auto& o = dataset.odometry();
+    const auto& g = dataset.gnss();
+    const auto& q = dataset.imu_orientation();
+    for (; odometry < o.size() && o[odometry].time <= t; ++odometry)
+      if (o[odometry].time > start) feed(methods, o[odometry], Sensor::kOdometry);
+    for (; gnss < g.size() && g[gnss].time <= t; ++gnss)
+      if (g[gnss].time > start) feed(methods, g[gnss], Sensor::kGnss);
+    for (; orientation < q.size() && q[orientation].time <= t; ++orientation)
+      if (q[orientation].time > start) feed(methods, q[orientation], Sensor::kImu);
+  }
+};
 
 void stream_dataset(const io::Dataset& dataset, Time start, double duration, std::vector<MethodState>& methods,
                     const StageProgress& progress) {
   io::DatasetStream stream = dataset.stream();
+  SideStreams side{dataset, start};
   double last_report = -1.0;
   while (auto m = stream.next()) {
+    side.feed_until(methods, std::visit([](const auto& x) { return x.time; }, *m));
     if (const auto* imu = std::get_if<ImuSample>(&*m)) {
       if (imu->time > start) feed(methods, *imu, Sensor::kImu);
     } else if (const auto* scan = std::get_if<LidarScan>(&*m)) {
@@ -130,6 +197,7 @@ void stream_dataset(const io::Dataset& dataset, Time start, double duration, std
       last_report = t;
     }
   }
+  side.feed_until(methods, std::numeric_limits<double>::infinity());
   for (MethodState& m : methods) m.navigator->flush();
   if (progress) progress("navigating", 1.0);
 }
@@ -150,6 +218,8 @@ SensorRig sensor_rig(const io::Dataset& dataset) {
   SensorRig rig;
   const io::SensorsInfo& s = dataset.sensors();
   if (s.lidar) rig.T_body_lidar = s.lidar->T_body_sensor;
+  if (s.odometry) rig.T_body_odometry = s.odometry->T_body_sensor;
+  if (s.gnss) rig.T_body_gnss = s.gnss->T_body_sensor;
   if (s.camera) {
     rig.T_body_camera = s.camera->T_body_sensor;
     vision::PinholeCamera camera;
@@ -165,12 +235,30 @@ SensorRig sensor_rig(const io::Dataset& dataset) {
   return rig;
 }
 
+AvailableSensors available_sensors(const io::Dataset& dataset) {
+  AvailableSensors have;
+  have.imu = !dataset.imu().empty();
+  have.lidar = dataset.sensors().lidar && !dataset.lidar_index().empty();
+  have.camera = dataset.sensors().camera && !dataset.camera_index().empty();
+  have.odometry = !dataset.odometry().empty();
+  have.gnss = !dataset.gnss().empty();
+  return have;
+}
+
 std::optional<NavigatorConfig> method_config(Method method, const RunConfig& config, bool have_imu, bool have_lidar,
                                              bool have_camera, std::string& why) {
+  return method_config(method, config, AvailableSensors{have_imu, have_lidar, have_camera, false, false}, why);
+}
+
+std::optional<NavigatorConfig> method_config(Method method, const RunConfig& config, const AvailableSensors& have,
+                                             std::string& why) {
+  const bool have_imu = have.imu, have_lidar = have.lidar, have_camera = have.camera;
   NavigatorConfig c = config.navigator;
   c.use_imu = have_imu;
   c.use_lidar = have_lidar;
   c.use_camera = have_camera;
+  c.use_odometry = have.odometry && have_imu;
+  c.use_gnss = have.gnss && have_imu;
   auto need = [&why](bool have, const char* what) {
     if (!have) why = std::string("no ") + what;
     return have;
@@ -178,27 +266,38 @@ std::optional<NavigatorConfig> method_config(Method method, const RunConfig& con
   switch (method) {
     case Method::kIns:
       if (!need(have_imu, "IMU")) return std::nullopt;
-      c.use_lidar = c.use_camera = false;
+      c.use_lidar = c.use_camera = c.use_odometry = c.use_gnss = false;
+      c.imu_orientation = ImuOrientationUse::kUnused;  // free inertial
       c.output = PoseSource::kFused;
       break;
     case Method::kLidar:
       if (!need(have_lidar, "LiDAR scans")) return std::nullopt;
-      c.use_imu = c.use_camera = false;
+      c.use_imu = c.use_camera = c.use_odometry = c.use_gnss = false;
       c.output = PoseSource::kLidarOdometry;
       break;
     case Method::kVisual:
     case Method::kVisualOrb:
       if (!need(have_camera, "camera images")) return std::nullopt;
+      c.use_odometry = c.use_gnss = false;
       c.output = PoseSource::kVisualOdometry;  // the IMU's rotation and the LiDAR's scale, no fusion
       c.visual_odometry = method == Method::kVisualOrb ? VisualOdometryKind::kOrb : VisualOdometryKind::kDirect;
       break;
     case Method::kLidarIns:
       if (!need(have_imu, "IMU") || !need(have_lidar, "LiDAR scans")) return std::nullopt;
-      c.use_camera = false;
+      c.use_camera = c.use_odometry = c.use_gnss = false;
+      c.output = PoseSource::kFused;
+      break;
+    case Method::kOdometryIns:
+    case Method::kOdometryGnssIns:
+      if (!need(have_imu, "IMU") || !need(have.odometry, "wheel odometry")) return std::nullopt;
+      if (method == Method::kOdometryGnssIns && !need(have.gnss, "GNSS fixes")) return std::nullopt;
+      c.use_lidar = c.use_camera = false;
+      c.use_gnss = method == Method::kOdometryGnssIns;
       c.output = PoseSource::kFused;
       break;
     default:
-      if (!need(have_imu, "IMU") || !need(have_lidar || have_camera, "aiding sensor (LiDAR or camera)"))
+      if (!need(have_imu, "IMU") || !need(have_lidar || have_camera || have.odometry || have.gnss,
+                                          "aiding sensor (LiDAR, camera, wheel odometry or GNSS)"))
         return std::nullopt;
       c.output = PoseSource::kFused;
       break;
@@ -214,14 +313,20 @@ RunResult run(const io::Dataset& dataset, const RunConfig& config, const StagePr
   result.config = config;
   result.notes = dataset.notes();
   const InitialState init = initial_state(dataset);
-  const bool have_imu = !dataset.imu().empty();
-  const bool have_lidar = dataset.sensors().lidar && !dataset.lidar_index().empty();
-  const bool have_camera = dataset.sensors().camera && !dataset.camera_index().empty();
+  const AvailableSensors have = available_sensors(dataset);
+  const bool have_imu = have.imu, have_lidar = have.lidar, have_camera = have.camera;
   result.duration = dataset_duration(dataset);
-  result.notes.push_back(
-      fmt::format("start at t = {:.3f} s after a still window of {:.1f} s; heading from {}, "
-                  "position from {}",
-                  init.state.time, init.still_window.duration(), init.heading_source, init.position_source));
+  if (init.kind == StartKind::kStaticAlignment || init.kind == StartKind::kNoImu) {
+    result.notes.push_back(
+        fmt::format("start at t = {:.3f} s after a still window of {:.1f} s; heading from {}, "
+                    "position from {}",
+                    init.state.time, init.still_window.duration(), init.heading_source, init.position_source));
+  } else {
+    result.notes.push_back(
+        fmt::format("start at t = {:.3f} s without a still window ({}); heading from {}, "
+                    "position from {}",
+                    init.state.time, init.note, init.heading_source, init.position_source));
+  }
   if (!have_imu) result.notes.push_back("no IMU samples: inertial methods skipped, the odometries run alone");
   if (!have_lidar) result.notes.push_back("no LiDAR scans: LiDAR methods skipped, filters run without sub-filter 1");
   if (!have_camera)
@@ -230,12 +335,13 @@ RunResult run(const io::Dataset& dataset, const RunConfig& config, const StagePr
 
   RunConfig with_imu_info = config;
   apply_imu_info(dataset, with_imu_info.navigator.filter);
+  fusion::InitialUncertainty& prior = with_imu_info.navigator.filter.initial;
+  prior = moving_start_uncertainty(init, init.state.v_nav.norm() > 0.0, prior);
   std::vector<MethodState> running;
   std::vector<std::size_t> slot(config.methods.size(), std::string::npos);  // index into running
   std::vector<std::string> skip_reason(config.methods.size());
   for (std::size_t i = 0; i < config.methods.size(); ++i) {
-    const std::optional<NavigatorConfig> nc =
-        method_config(config.methods[i], with_imu_info, have_imu, have_lidar, have_camera, skip_reason[i]);
+    const std::optional<NavigatorConfig> nc = method_config(config.methods[i], with_imu_info, have, skip_reason[i]);
     if (!nc) continue;
     MethodState m;
     m.run.method = config.methods[i];
@@ -297,6 +403,10 @@ std::string metrics_json(const RunResult& result) {
       if (!steps->empty()) j[name] = eval::percentile(*steps, 0.99);
     }
     j["poses"] = m.trajectory.size();
+    if (!m.trajectory.empty()) {
+      const Eigen::Vector3d p = m.trajectory.poses().back().translation();
+      j["final_position"] = {p.x(), p.y(), p.z()};
+    }
     if (m.metrics) {
       const MethodMetrics& x = *m.metrics;
       j["mean"] = x.horizontal.mean;

@@ -1,10 +1,13 @@
 #pragma once
 /// @file
-/// The federated navigator: takes the time-ordered stream of IMU samples, LiDAR-odometry fixes and
-/// VO fixes, runs the strapdown INS (the common reference), sub-filter 1 (INS/LiDAR), sub-filter 2
-/// (INS/VO) and the main filter of the configured mode, feeds the fused error estimate back to the
-/// INS and resets the sub-filters' common states. In the "centralized" mode one EKF over
-/// [X_INS; X_L; δk] takes every measurement instead.
+/// The federated navigator: takes the time-ordered stream of IMU samples, LiDAR-odometry fixes,
+/// VO fixes, wheel-odometry velocities and GNSS position fixes, runs the strapdown INS (the common
+/// reference), sub-filter 1 (INS/LiDAR), sub-filter 2 (INS/VO), sub-filter 3 (INS/wheel odometry),
+/// sub-filter 4 (INS/GNSS) and the main filter of the configured mode, feeds the fused error
+/// estimate back to the INS and resets the sub-filters' common states. A sub-filter whose sensor is
+/// switched off or silent is simply not fused; one that fails its χ² test is excluded and
+/// re-admitted (health_monitor.hpp). In the "centralized" mode one EKF over
+/// [X_INS; X_L; δk; δs δψ_m; b δα] takes every measurement instead.
 ///
 /// Epochs: filters predict together to the INS time of each fix with the transition accumulated
 /// over the IMU steps since the last epoch (Φ = Π Φ_k, Q = Σ Φ Q_k Φᵀ, first order per IMU step,
@@ -54,6 +57,13 @@ struct InitialUncertainty {
 /// The prior covariance of the INS error states of a layout.
 [[nodiscard]] Eigen::MatrixXd initial_ins_covariance(const InsLayout& layout, const InitialUncertainty& sigma);
 
+/// The sub-filters of the federation, in the order of their ids (health(), beta(), the stats arrays).
+enum class SubFilterKind { kLidar = 0, kVisual = 1, kOdometry = 2, kGnss = 3 };
+/// Number of sub-filters.
+inline constexpr int kSubFilterCount = 4;
+/// "lidar", "visual", "odometry", "gnss".
+[[nodiscard]] const char* to_string(SubFilterKind kind);
+
 /// Settings of the navigator. Defaults: the paper's 12-state ground-robot set-up.
 struct NavigatorConfig {
   ins::ErrorModelKind error_model = ins::ErrorModelKind::k12;  ///< k12 needs strapdown.hold_vertical
@@ -62,15 +72,21 @@ struct NavigatorConfig {
     ins::StrapdownConfig c;
     c.hold_vertical = true;
     return c;
-  }();                          ///< INS mechanisation
-  ins::ImuNoise imu_noise;      ///< IMU noise figures (process noise of the error model)
-  InitialUncertainty initial;   ///< prior of the INS errors
-  LidarErrorConfig lidar;       ///< sub-filter 1 model
-  VisualErrorConfig visual;     ///< sub-filter 2 model
-  FaultDetectionConfig faults;  ///< χ² tests, exclusion and re-admission
-  MainFilterConfig main;        ///< main-filter settings
-  bool use_lidar = true;        ///< run sub-filter 1 (false: its fixes are ignored)
-  bool use_visual = true;       ///< run sub-filter 2 (false: its fixes are ignored)
+  }();                           ///< INS mechanisation
+  ins::ImuNoise imu_noise;       ///< IMU noise figures (process noise of the error model)
+  InitialUncertainty initial;    ///< prior of the INS errors
+  LidarErrorConfig lidar;        ///< sub-filter 1 model
+  VisualErrorConfig visual;      ///< sub-filter 2 model
+  OdometryErrorConfig odometry;  ///< sub-filter 3 model
+  GnssErrorConfig gnss;          ///< sub-filter 4 model
+  FaultDetectionConfig faults;   ///< χ² tests, exclusion and re-admission
+  MainFilterConfig main;         ///< main-filter settings
+  bool use_lidar = true;         ///< run sub-filter 1 (false: its fixes are ignored)
+  bool use_visual = true;        ///< run sub-filter 2 (false: its fixes are ignored)
+  bool use_odometry = true;      ///< run sub-filter 3 (false: its fixes are ignored)
+  bool use_gnss = true;          ///< run sub-filter 4 (false: its fixes are ignored)
+  /// rad, σ per axis of an attitude fix (add_attitude) that carries no covariance (> 0)
+  double attitude_sigma = 0.035;
   /// s, largest |fix time − INS time| accepted; the fix is compared with the INS moved to the fix's
   /// own time with the last IMU sample's rates (a fix between two IMU samples is not misaligned).
   double max_fix_latency = 0.02;
@@ -107,14 +123,15 @@ struct FixReport {
 
 /// Counters of a run.
 struct NavigatorStats {
-  std::size_t imu_samples = 0;           ///< samples offered
-  std::size_t imu_refused = 0;           ///< refused by the INS (order, duplicate, non-finite)
-  std::size_t fusions = 0;               ///< main-filter epochs with at least one sub-filter fused
-  std::size_t covariance_repairs = 0;    ///< covariances lifted to PD (or steps refused as not finite)
-  std::array<std::size_t, 2> fixes{};    ///< offered, [LiDAR, VO]
-  std::array<std::size_t, 2> updates{};  ///< applied
-  std::array<std::size_t, 2> refused{};  ///< refused for time, no IMU, non-finite, numerics
-  std::size_t scale_faults = 0;          ///< VO fixes flagged by the scale test (VisualErrorConfig::max_scale_ratio)
+  std::size_t imu_samples = 0;                         ///< samples offered
+  std::size_t imu_refused = 0;                         ///< refused by the INS (order, duplicate, non-finite)
+  std::size_t fusions = 0;                             ///< main-filter epochs with at least one sub-filter fused
+  std::size_t covariance_repairs = 0;                  ///< covariances lifted to PD (or steps refused as not finite)
+  std::array<std::size_t, kSubFilterCount> fixes{};    ///< offered, by sub-filter id [LiDAR, VO, odometry, GNSS]
+  std::array<std::size_t, kSubFilterCount> updates{};  ///< applied
+  std::array<std::size_t, kSubFilterCount> refused{};  ///< refused for time, no IMU, non-finite, numerics
+  std::size_t attitude_updates = 0;                    ///< attitude fixes applied (add_attitude)
+  std::size_t scale_faults = 0;  ///< VO fixes flagged by the scale test (VisualErrorConfig::max_scale_ratio)
 };
 
 /// The federated (or centralised) navigator.
@@ -132,6 +149,14 @@ class FederatedNavigator {
   FixReport add_lidar(const LidarFix& fix);
   /// Sub-filter 2 (eqs. 14–17).
   FixReport add_visual(const VisualFix& fix);
+  /// Sub-filter 3: a wheel-odometry velocity (measurements.hpp).
+  FixReport add_odometry(const OdometryFix& fix);
+  /// Sub-filter 4: a GNSS position fix (measurements.hpp).
+  FixReport add_gnss(const GnssPositionFix& fix);
+  /// The IMU's own attitude (an AHRS orientation in the navigation frame): a measurement of the
+  /// common states like add_zero_velocity (R/β_i in each sub-filter, no health monitor, no gate),
+  /// σ from the fix or attitude_sigma. Refused like a fix (time, non-finite).
+  FixReport add_attitude(const AttitudeFix& fix);
   /// Zero-velocity update: the caller knows (e.g. from the IMU's still detector) that the body is
   /// standing still at `time`, so z = v_ins − 0 (the measured axes), H = [0 I 0], R = σ² I with
   /// σ = zupt_sigma. It is a measurement of the common INS states, not of a sensor: each federated
@@ -159,13 +184,20 @@ class FederatedNavigator {
   [[nodiscard]] const std::vector<NavState>& history() const { return history_; }
   /// The history as a trajectory.
   [[nodiscard]] Trajectory trajectory() const;
-  /// Health of sub-filter 0 (LiDAR) or 1 (VO).
+  /// Health of sub-filter `sensor` (a SubFilterKind id: 0 LiDAR, 1 VO, 2 odometry, 3 GNSS).
   [[nodiscard]] Health health(int sensor) const { return monitors_.at(sensor).health(); }
+  [[nodiscard]] Health health(SubFilterKind kind) const { return health(static_cast<int>(kind)); }
   [[nodiscard]] const HealthMonitor& monitor(int sensor) const { return monitors_.at(sensor); }
   /// β of the last fusion, per sub-filter (0 when not fused).
-  [[nodiscard]] const std::array<double, 2>& beta() const { return beta_; }
+  [[nodiscard]] const std::array<double, kSubFilterCount>& beta() const { return beta_; }
   /// Scale-error estimate δk_c + δk_m of the VO (sub-filter 2 or the centralised EKF).
   [[nodiscard]] double scale_error() const;
+  /// Odometer scale-error estimate δs (sub-filter 3 or the centralised EKF): v_odo = (1 + δs) v.
+  [[nodiscard]] double odometry_scale_error() const;
+  /// Mounting-yaw error estimate δψ_m of the odometer, rad.
+  [[nodiscard]] double odometry_mounting_yaw() const;
+  /// Residual GNSS frame-yaw estimate δα, rad.
+  [[nodiscard]] double gnss_frame_yaw() const;
   [[nodiscard]] const NavigatorStats& stats() const { return stats_; }
   [[nodiscard]] const NavigatorConfig& config() const { return config_; }
   [[nodiscard]] const InsLayout& layout() const { return layout_; }
@@ -197,7 +229,15 @@ class FederatedNavigator {
   void fuse_and_feed_back();
   // β after a fusion that took in the prior share of a just-excluded filter: the fused filters
   // share the whole prior, the excluded ones get β_nominal (they are resynchronised).
-  [[nodiscard]] std::array<double, 2> shares_after_exclusion(const std::array<double, 2>& beta) const;
+  using Shares = std::array<double, kSubFilterCount>;
+  [[nodiscard]] Shares shares_after_exclusion(const Shares& beta) const;
+  [[nodiscard]] bool enabled(int sensor) const;
+  // Another sub-filter than `sensor` is healthy: isolation needs a second source.
+  [[nodiscard]] bool other_healthy(int sensor) const;
+  // Column of sub-filter `sensor`'s first local state in the filter that takes its fixes.
+  [[nodiscard]] int local_column(int sensor) const;
+  // The local-state value `k` (0-based) of sub-filter `sensor`.
+  [[nodiscard]] double local_state(int sensor, int k) const;
   void feed_back(const Eigen::VectorXd& dx);
   [[nodiscard]] bool centralized() const { return config_.mode == MainFilterMode::kCentralized; }
   // The rows of a fix (m rows) of `sensor` on which its re-admission is judged. Centralised EKF,
@@ -214,14 +254,15 @@ class FederatedNavigator {
   InsLayout layout_;
   ins::Strapdown ins_;
   std::unique_ptr<MainFilter> main_;
-  std::vector<SubFilter> filters_;  // federated: [LiDAR, VO]; centralised: one
-  std::array<HealthMonitor, 2> monitors_;
-  std::array<double, 2> beta_{};
-  std::array<bool, 2> fused_last_{false, false};  // fused at the last fusion
-  std::array<std::optional<Time>, 2> last_fix_time_;
+  std::vector<SubFilter> filters_;  // federated: one per SubFilterKind; centralised: one
+  std::array<HealthMonitor, kSubFilterCount> monitors_;
+  Shares beta_{};
+  std::array<bool, kSubFilterCount> fused_last_{};  // fused at the last fusion
+  std::array<std::optional<Time>, kSubFilterCount> last_fix_time_;
   std::optional<Time> last_zupt_time_;
   std::optional<Time> last_nonholonomic_time_;
-  int lidar_states_ = 0;
+  std::optional<Time> last_attitude_time_;
+  std::array<int, kSubFilterCount> centralized_offset_{};   // first local column of each block (centralised EKF)
   std::optional<Time> degenerate_since_;                    // start of the current degenerate LiDAR spell
   double degenerate_elapsed_ = 0.0;                         // s, of that spell at the last degenerate fix
   double degenerate_slide_sigma_ = 0.0;                     // m, σ of the slide X_L was given over that spell

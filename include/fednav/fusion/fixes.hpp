@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// The outputs of the LiDAR odometry and of the visual odometry as the fusion module takes them.
-/// The LiDAR and vision modules produce these; tests and benchmarks synthesise them.
+/// The outputs of the LiDAR odometry, the visual odometry, a wheel odometry and a satellite
+/// receiver, and an IMU's own attitude, as the fusion module takes them. The LiDAR and vision
+/// modules and the pipeline (navigator.hpp) produce these; tests and benchmarks synthesise them.
 
 #include <fednav/core/so3.hpp>
 #include <fednav/core/time.hpp>
@@ -40,6 +41,44 @@ struct VisualFix {
   VelocityFrame frame = VelocityFrame::kBody;          ///< axes of `velocity`
   bool tracking_ok = true;                             ///< false while the VO has lost tracking
   /// 3x3 covariance of the velocity's white noise, (m/s)². All zero = the configured noise.
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+};
+
+/// One wheel-odometry output (nav_msgs/Odometry's twist), already moved to the IMU: the velocity
+/// of the body origin in body axes, v_b = R_bo v_o − ω_b × t_bo (pipeline/navigator.cpp), known
+/// up to the odometer's scale (1 + δs) and the mounting yaw δψ_m about `up_body`. Input of
+/// sub-filter 3 (docs/fusion.md, "Wheel odometry").
+struct OdometryFix {
+  Time time = 0.0;                                     ///< s, the message's time
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< m/s, body axes
+  /// The odometry frame's z axis (the wheel base's up) in body axes: the axis of the mounting-yaw
+  /// error. Unit length.
+  Eigen::Vector3d up_body = Eigen::Vector3d::UnitZ();
+  /// 3x3 covariance of the velocity's white noise in body axes, (m/s)². All zero = the configured
+  /// noise.
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+};
+
+/// One satellite position fix in the navigation frame: the receiver's local east-north-up
+/// position turned by the frame yaw α₀ between that ENU frame and the navigation frame, and moved
+/// to the navigation origin (pipeline/navigator.cpp, "GNSS frame"). Input of sub-filter 4.
+struct GnssPositionFix {
+  Time time = 0.0;                                  ///< s, the fix's time
+  Eigen::Vector3d p_nav = Eigen::Vector3d::Zero();  ///< antenna position, m
+  /// Antenna position relative to the point where the frames were tied (nav axes, m): the lever of
+  /// a residual frame-yaw error δα, whose effect is δα [ẑ×] d.
+  Eigen::Vector3d from_origin = Eigen::Vector3d::Zero();
+  Eigen::Vector3d lever_arm_body = Eigen::Vector3d::Zero();  ///< antenna in body axes, m
+  /// 3x3 covariance of the fix in nav axes, m². All zero = the configured noise.
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+};
+
+/// An attitude given by the IMU itself (sensor_msgs/Imu orientation of an AHRS), in the
+/// navigation frame. A measurement of the common states (FederatedNavigator::add_attitude).
+struct AttitudeFix {
+  Time time = 0.0;  ///< s
+  SO3 R_nav_body;   ///< body → nav
+  /// 3x3 covariance of the attitude error (nav axes, rad²). All zero = the configured noise.
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
 };
 

@@ -14,6 +14,26 @@
 /// velocity rotated by the INS attitude, R_ins = (I − [φ×]) R_true:
 ///     z = v_ins − R_ins v_VO ≈ δv − [v×] φ − v δk_c − v δk_m      H = [0 | I | −[v×] | 0 | −v −v]
 /// (nav-frame VO velocities drop the [v×] term); rows E, N (k12) or E, N, U (k15).
+///
+/// Sub-filter 3, INS/wheel odometry (docs/fusion.md, "Wheel odometry"): the odometer measures the
+/// body velocity up to a scale error δs and a mounting-yaw error δψ_m about its up axis u (body
+/// axes), v_odo = (1 + δs) Exp(−δψ_m u) v_b, both random constants. In nav axes, with u_n = R_ins u:
+///     z = v_ins − R_ins v_odo ≈ δv − [v×] φ − v δs + (u_n × v) δψ_m
+///     H = [0 | I | −[v×] | 0 | −v  u_n × v]
+/// rows E, N (k12) or E, N, U (k15): the odometer's zero sideways and vertical speeds are measured
+/// with its forward speed (the non-holonomic constraint, with the message's covariance).
+///
+/// Sub-filter 4, INS/GNSS (docs/fusion.md, "GNSS position fixes"): the fix is the antenna position
+/// plus a Gauss–Markov bias b (multipath, atmosphere, the first fix's error that placed the frame)
+/// and a residual frame yaw δα between the receiver's ENU frame and the navigation frame, a random
+/// constant. With the lever arm l (body axes), R_ins l = R l + [(R l)×] φ:
+///     z = p_ins + R_ins l − p_gnss ≈ δp + [(R l)×] φ − b − δα [ẑ×] d
+///     H = [I | 0 | [(R l)×] | 0 | −I  −[ẑ×] d]
+/// d the fix's position from the point the frames were tied at; rows E, N, and U with
+/// GnssAxes::kAll and the 15-state model.
+///
+/// The IMU's own attitude (an AHRS's orientation, add_attitude): R_ins = Exp(−φ) R_true, so
+///     z = −Log(R_ins R_imuᵀ) = φ + v,   H = [0 | 0 | I | 0].
 
 #include <fednav/fusion/fixes.hpp>
 #include <fednav/fusion/state_layout.hpp>
@@ -116,6 +136,56 @@ struct VisualErrorConfig {
   double scale_test_min_speed = 0.15;  ///< m/s; slower fixes say little about the scale
 };
 
+/// When the odometer's calibration errors (scale δs, mounting yaw δψ_m) are estimated.
+enum class OdometerCalibration {
+  /// only while an absolute sensor (GNSS or LiDAR) runs beside the odometry; otherwise both are
+  /// held at 0 (prior σ 1e-6). With the odometry as the only velocity source, δψ_m is not
+  /// observable (a heading error of the velocity has no other witness) and δs only through the
+  /// accelerometer's integral: a ground robot's accelerations (a few 0.1 m/s², drowned in
+  /// vibration and in the leak of gravity through tilt errors) then calibrate the odometer
+  /// against the IMU's errors (docs/fusion.md, "Wheel odometry")
+  kWithAbsoluteAiding,
+  kEstimated,  ///< always, from whatever observes them
+  kFixed,      ///< never: the odometer's calibration is taken as exact
+};
+
+/// Error model and noise of sub-filter 3 (INS / wheel odometry).
+struct OdometryErrorConfig {
+  OdometerCalibration calibration = OdometerCalibration::kWithAbsoluteAiding;  ///< when δs and δψ_m are estimated
+  /// prior σ of the odometer's scale error δs, a random constant (wheel radius, tyre pressure)
+  double scale_sigma = 0.02;
+  /// rad, prior σ of the mounting-yaw error δψ_m about the odometry frame's up axis, a random
+  /// constant (the calibrated mounting is applied before the fix reaches the filter)
+  double mounting_yaw_sigma = 0.01;
+  double velocity_noise = 0.05;  ///< m/s, white noise σ per axis when a fix carries no covariance
+};
+
+/// The rows a GNSS fix measures.
+enum class GnssAxes {
+  kHorizontal,  ///< east and north: consumer receivers' altitude wanders by metres
+  kAll,         ///< east, north and up (the 15-state model only; k12 has no vertical channel)
+};
+
+/// Error model and noise of sub-filter 4 (INS / GNSS position fixes).
+struct GnssErrorConfig {
+  GnssAxes axes = GnssAxes::kHorizontal;  ///< measured rows
+  double bias_sigma = 0.5;                ///< m, stationary σ of the horizontal Gauss–Markov bias
+  double bias_vertical_sigma = 2.0;       ///< m, of the vertical bias (GnssAxes::kAll)
+  double bias_tau = 300.0;                ///< s, correlation time of the bias (> 0)
+  /// rad, prior σ of the residual yaw δα between the receiver's ENU frame and the navigation frame
+  /// after the pipeline's alignment (a random constant)
+  double frame_yaw_sigma = 0.05;
+  double position_noise = 2.0;  ///< m, white noise σ per axis when a fix carries no covariance
+};
+
+/// The two odometry error states [δs, δψ_m], random constants; held (σ 1e-6) unless
+/// OdometerCalibration says they are estimated (`absolute_aiding`: a GNSS or LiDAR sub-filter runs).
+[[nodiscard]] GaussMarkovStates odometry_error_states(const OdometryErrorConfig& config, bool absolute_aiding);
+/// The measured axes of a GNSS fix: 2 (east, north) or 3.
+[[nodiscard]] int gnss_axes(const InsLayout& layout, const GnssErrorConfig& config);
+/// The GNSS error states [b (gnss_axes), δα].
+[[nodiscard]] GaussMarkovStates gnss_error_states(const InsLayout& layout, const GnssErrorConfig& config);
+
 /// The seven (k12) or nine (k15) Gauss–Markov LiDAR error states.
 [[nodiscard]] GaussMarkovStates lidar_error_states(const InsLayout& layout, const LidarErrorConfig& config);
 
@@ -178,5 +248,21 @@ struct LocalTransition {
 [[nodiscard]] LinearMeasurement make_visual_measurement(const InsLayout& layout, const ins::InsState& ins,
                                                         const VisualFix& fix, const VisualErrorConfig& config,
                                                         int scale_offset, int n_total);
+
+/// The wheel-odometry measurement (sub-filter 3, above). Its two states start at column
+/// `odometry_offset`. The fix's body-axis covariance, when given, is turned into nav axes.
+[[nodiscard]] LinearMeasurement make_odometry_measurement(const InsLayout& layout, const ins::InsState& ins,
+                                                          const OdometryFix& fix, const OdometryErrorConfig& config,
+                                                          int odometry_offset, int n_total);
+
+/// The GNSS position measurement (sub-filter 4, above). Its states start at `gnss_offset`.
+[[nodiscard]] LinearMeasurement make_gnss_measurement(const InsLayout& layout, const ins::InsState& ins,
+                                                      const GnssPositionFix& fix, const GnssErrorConfig& config,
+                                                      int gnss_offset, int n_total);
+
+/// The attitude measurement of the IMU's own orientation (above), σ `sigma` rad per axis when the
+/// fix carries no covariance.
+[[nodiscard]] LinearMeasurement make_attitude_measurement(const InsLayout& layout, const ins::InsState& ins,
+                                                          const AttitudeFix& fix, double sigma, int n_total);
 
 }  // namespace fednav::fusion

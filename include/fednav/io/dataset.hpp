@@ -69,6 +69,9 @@ struct RosbagTopics {
 /// How to open a dataset; the defaults read everything a recording has.
 struct DatasetOptions {
   RosbagTopics topics;  ///< ROS bags only; ignored for folders
+  /// ROS bags only: a sensors.yaml (sensors_yaml.hpp) read instead of one beside the bag, for the
+  /// mountings /tf_static does not give. Empty: the one beside the bag, if any.
+  std::string sensors_file;
 };
 
 /// True when fednav was built with ROS 1 bag support (cmake/FednavDependencies.cmake).
@@ -92,6 +95,7 @@ struct DatasetContents {
   std::vector<NavState> groundtruth;
   std::vector<OdometrySample> odometry;
   std::vector<GnssFix> gnss;
+  std::vector<ImuOrientation> imu_orientation;
   std::vector<FileEntry> camera;
   std::vector<FileEntry> lidar;
   ScanFormat lidar_format = ScanFormat::fednav_bin;
@@ -124,6 +128,10 @@ class Dataset {
   /// Satellite fixes (a bag's sensor_msgs/NavSatFix topic), in time order; empty when none. Not
   /// part of stream().
   [[nodiscard]] const std::vector<GnssFix>& gnss() const { return c_.gnss; }
+  /// The IMU's own orientation (a bag's sensor_msgs/Imu messages that carry one: orientation
+  /// covariance[0] ≠ −1 and a non-zero quaternion), in time order; empty when none. Not part of
+  /// stream().
+  [[nodiscard]] const std::vector<ImuOrientation>& imu_orientation() const { return c_.imu_orientation; }
   /// Images present on disk, in time order (absolute paths in `filename`; for a bag, the bag's
   /// path and the topic, `X.bag:/topic`).
   [[nodiscard]] const std::vector<FileEntry>& camera_index() const { return c_.camera; }

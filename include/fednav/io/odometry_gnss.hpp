@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// Two measurements that datasets carry beside the IMU / LiDAR / camera stream (ROS bags today,
-/// docs/io.md "ROS 1 bags"): wheel (or any) odometry and satellite position fixes. Plain data.
+/// Measurements that datasets carry beside the IMU / LiDAR / camera stream (ROS bags today,
+/// docs/io.md "ROS 1 bags"): wheel (or any) odometry, satellite position fixes and the IMU's own
+/// orientation. Plain data.
 
 #include <fednav/core/se3.hpp>
 #include <fednav/core/time.hpp>
@@ -40,6 +41,16 @@ struct GnssFix {
   /// Position covariance in the local east-north-up frame, m².
   Eigen::Matrix3d position_covariance = Eigen::Matrix3d::Zero();
   CovarianceType covariance_type = CovarianceType::unknown;
+};
+
+/// The orientation an IMU reports itself (sensor_msgs/Imu orientation of an AHRS): the IMU frame
+/// in the AHRS's own reference frame (its z axis up, its heading reference the device's).
+struct ImuOrientation {
+  Time time = 0.0;  ///< s, header stamp
+  SO3 R_ref_imu;    ///< IMU → reference
+  /// Covariance of the rotation error about the reference axes (rad²), as the message gives it;
+  /// zero when the message gives none.
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
 };
 
 }  // namespace fednav::io

@@ -15,6 +15,8 @@
 ///              line_delay}
 ///     lidar0: {rate_hz, T_body_sensor, beams, elevation_min_deg, elevation_max_deg,
 ///              azimuth_step_deg, min_range, max_range, range_noise_sigma}
+///     odometry0: {T_body_sensor}   # the wheel odometry's child frame (base_link) in the body frame
+///     gnss0:     {T_body_sensor}   # the GNSS antenna (its translation is the lever arm)
 
 #include <fednav/core/se3.hpp>
 
@@ -70,12 +72,19 @@ struct LidarInfo {
   double range_noise_sigma = 0.02;  ///< m
 };
 
+/// A sensor known only by where it sits: a wheel odometry's child frame, a GNSS antenna.
+struct MountingInfo {
+  SE3 T_body_sensor;
+};
+
 /// The sensors of one dataset; absent sensors are empty.
 struct SensorsInfo {
   std::optional<ImuInfo> imu;
   std::optional<MagInfo> mag;
   std::optional<CameraInfo> camera;
   std::optional<LidarInfo> lidar;
+  std::optional<MountingInfo> odometry;  ///< wheel odometry (odometry0)
+  std::optional<MountingInfo> gnss;      ///< GNSS antenna (gnss0)
 };
 
 /// Reads a fednav `sensors.yaml` (strict: unknown keys are errors naming file and key).

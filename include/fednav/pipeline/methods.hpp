@@ -19,6 +19,9 @@ enum class Method {
   kFederatedClassic,   ///< "federated-classic": Carlson's federated filter, fixed β, fusion-reset
   kFederatedAdaptive,  ///< "federated-adaptive": minimum-variance weights
   kCentralized,        ///< "centralized": one EKF over every measurement (the optimal reference)
+  kOdometryIns,      ///< "odom-ins": sub-filter 3 alone (INS/wheel odometry), with the IMU's own orientation when given
+  kOdometryGnssIns,  ///< "odom-gnss-ins": sub-filters 3 and 4 (INS/wheel odometry, INS/GNSS) under the hybrid main
+                     ///< filter
 };
 
 /// The name of a method, as above.
@@ -30,7 +33,8 @@ enum class Method {
 [[nodiscard]] std::vector<Method> parse_methods(const std::string& list);
 
 /// True for the methods that need LiDAR scans / camera frames. The federated methods and the
-/// centralised EKF run with any aiding sensor the dataset has (and are skipped with none).
+/// centralised EKF run with every aiding sensor the dataset has (LiDAR, camera, wheel odometry,
+/// GNSS; skipped with none).
 [[nodiscard]] bool needs_lidar(Method method);
 [[nodiscard]] bool needs_camera(Method method);
 /// True for the methods that run the federated navigator.

@@ -13,6 +13,19 @@
 ///   image ─► VO tracked from the INS rotation since the previous image; each VO segment (between
 ///           initialisations) takes its metric scale from the fused path ─► velocity fix ─►
 ///           sub-filter 2
+///   wheel odometry (nav_msgs/Odometry twist) ─► moved to the IMU with the mounting and the gyro
+///           rate ─► body-velocity fix ─► sub-filter 3
+///   GNSS fix (NavSatFix) ─► local ENU at the first fix ─► turned into the navigation frame once
+///           the robot has moved gnss_alignment_distance ("GNSS frame" below) ─► sub-filter 4
+///   IMU orientation (an AHRS's, when the messages carry one) ─► attitude fix of the common states
+///
+/// GNSS frame: the navigation frame is the INS's (the AHRS's reference, a magnetometer's north, or
+/// yaw 0 at the start), not the receiver's ENU. The fixes are held back until both the fixes and
+/// the INS have moved gnss_alignment_distance from the first fix; the yaw α₀ between the two frames
+/// is then the 2D rotation that best maps the fixes' displacements onto the INS's over those held
+/// fixes (least squares, weights |d|²), and p_nav = Rz(α₀) (p_enu − p_enu,0) + p_ins,0 (the INS's
+/// antenna position at the first fix). The residual yaw and the first fix's error are states of
+/// sub-filter 4 (fusion/measurements.hpp).
 /// The sub-filters' χ² tests still refuse a fix that disagrees with the INS beyond their
 /// covariance: a LiDAR pose that jumps is a fault, not a measurement.
 ///
@@ -28,6 +41,7 @@
 #include <fednav/core/sensor_data.hpp>
 #include <fednav/fusion/federated_navigator.hpp>
 #include <fednav/ins/ins_state.hpp>
+#include <fednav/io/odometry_gnss.hpp>
 #include <fednav/lidar/odometry.hpp>
 #include <fednav/vision/direct_odometry.hpp>
 #include <fednav/vision/visual_odometry.hpp>
@@ -46,9 +60,10 @@
 namespace fednav::pipeline {
 
 /// The sensors a navigator takes.
-enum class Sensor { kImu = 0, kLidar = 1, kCamera = 2 };
-inline constexpr std::array<Sensor, 3> kAllSensors{Sensor::kImu, Sensor::kLidar, Sensor::kCamera};
-/// "imu", "lidar", "camera".
+enum class Sensor { kImu = 0, kLidar = 1, kCamera = 2, kOdometry = 3, kGnss = 4 };
+inline constexpr std::array<Sensor, 5> kAllSensors{Sensor::kImu, Sensor::kLidar, Sensor::kCamera, Sensor::kOdometry,
+                                                   Sensor::kGnss};
+/// "imu", "lidar", "camera", "odometry", "gnss".
 [[nodiscard]] const char* to_string(Sensor sensor);
 
 /// Which pose the navigator reports.
@@ -60,6 +75,28 @@ enum class PoseSource {
 
 /// Which visual odometry runs.
 enum class VisualOdometryKind { kDirect, kOrb };
+
+/// Which frame's pose the navigator reports.
+enum class ReportedFrame {
+  kBody,  ///< the body (IMU) frame
+  /// the wheel odometry's child frame (base_link, SensorRig::T_body_odometry) when the rig gives
+  /// it, the body frame otherwise: what a ROS robot calls its pose (REP 105)
+  kWheelBase,
+};
+
+/// What the navigator does with an IMU's own orientation (add(const io::ImuOrientation&)).
+enum class ImuOrientationUse {
+  /// an attitude fix of the common states at up to imu_orientation_rate; the first message ties
+  /// the AHRS's reference frame to the navigation frame by its yaw (R_nav_ref = Rz(ψ_ins − ψ_imu)),
+  /// so a start from that same orientation (initial_state.hpp) has R_nav_ref = I
+  kAiding,
+  /// kAiding while no GNSS sub-filter runs (use_gnss false). With position fixes the heading is
+  /// observable from the motion, and an AHRS's magnetic heading (disturbed by steel, motors, the
+  /// robot's own field) is a common-state measurement that fault detection cannot isolate: on
+  /// the Husky bag it disagrees with the GNSS track by tens of metres (docs/fusion.md)
+  kAidingWithoutGnss,
+  kUnused,  ///< not used (refused as unused)
+};
 
 /// Settings of the visual front end around the VO.
 struct VisualFrontEndConfig {
@@ -77,10 +114,18 @@ struct VisualFrontEndConfig {
 /// Everything the navigator needs to know; the defaults are what `fednav run` runs for the
 /// "federated" method.
 struct NavigatorConfig {
-  bool use_imu = true;     ///< take IMU samples (others are refused as unused)
-  bool use_lidar = true;   ///< take LiDAR scans
-  bool use_camera = true;  ///< take camera images
+  bool use_imu = true;       ///< take IMU samples (others are refused as unused)
+  bool use_lidar = true;     ///< take LiDAR scans
+  bool use_camera = true;    ///< take camera images
+  bool use_odometry = true;  ///< take wheel-odometry messages (sub-filter 3)
+  bool use_gnss = true;      ///< take GNSS fixes (sub-filter 4)
+  ImuOrientationUse imu_orientation = ImuOrientationUse::kAidingWithoutGnss;  ///< the IMU's own orientation, when given
+  double imu_orientation_rate = 30.0;  ///< Hz, most attitude fixes per second (> 0)
+  /// m the fixes and the INS must have moved from the first fix before the GNSS frame is tied
+  /// (see "GNSS frame" above; > 0)
+  double gnss_alignment_distance = 20.0;
   PoseSource output = PoseSource::kFused;
+  ReportedFrame reported_frame = ReportedFrame::kWheelBase;  ///< body frame without an odometry mounting
   VisualOdometryKind visual_odometry = VisualOdometryKind::kDirect;
   /// The filters: main-filter mode, error models, fault detection. The pipeline's defaults: the
   /// hybrid main filter; the 15-state INS error model, whose accelerometer and gyro biases are in
@@ -98,7 +143,9 @@ struct NavigatorConfig {
   VisualFrontEndConfig visual;  ///< scale and velocity fixes of the VO
   /// Hz of the non-holonomic constraint (fusion::FederatedNavigator::add_nonholonomic): a wheeled
   /// ground robot does not slide sideways, which bounds the INS's drift while no sensor aids it
-  /// (a LiDAR gap, a blind camera). 0 → off (hand-held sensors, drones). ≥ 0.
+  /// (a LiDAR gap, a blind camera). 0 → off (hand-held sensors, drones). ≥ 0. Not applied while
+  /// the wheel odometry is used: its fixes measure the sideways and vertical speeds (zero) in the
+  /// wheel base's own axes, which need not be the IMU's.
   double nonholonomic_rate = 10.0;
   /// Feed the front ends with the fused prediction (scan guess and de-skew, re-localisation
   /// width). false: the LiDAR odometry runs on its constant-velocity model, as when alone.
@@ -120,6 +167,9 @@ struct SensorRig {
   std::optional<SE3> T_body_lidar;              ///< the LiDAR's mounting (none: no LiDAR)
   std::optional<SE3> T_body_camera;             ///< the camera's mounting (none: no camera)
   std::optional<vision::PinholeCamera> camera;  ///< its intrinsics
+  /// The wheel odometry's child frame (base_link) in the body frame (none: the body frame itself)
+  std::optional<SE3> T_body_odometry;
+  std::optional<SE3> T_body_gnss;  ///< the GNSS antenna (none: at the body origin)
 };
 
 /// Where and when the navigator starts.
@@ -157,7 +207,7 @@ struct NavigatorOutput {
   /// Covariance of the INS errors (fusion::InsLayout order) when output_covariance and fused;
   /// else empty.
   Eigen::MatrixXd covariance;
-  std::array<SensorHealth, 3> health;  ///< indexed by Sensor
+  std::array<SensorHealth, kAllSensors.size()> health;  ///< indexed by Sensor
 };
 
 /// Why add() refused a measurement.
@@ -165,7 +215,7 @@ enum class AddOutcome {
   kAccepted,      ///< buffered
   kUnusedSensor,  ///< the configuration does not use this sensor
   kTooLate,       ///< older than the data already processed (beyond max_latency)
-  kBadData,       ///< non-finite time, or an image that does not fit the camera
+  kBadData,       ///< non-finite time or values, or an image that does not fit the camera
 };
 
 /// The answer of add().
@@ -178,16 +228,19 @@ struct AddResult {
 /// Counters and CPU time of a navigator.
 struct NavigatorStats {
   std::size_t outputs = 0;
-  std::size_t lidar_relocalisations = 0;        ///< scans registered by re-localisation
-  std::size_t lidar_failures = 0;               ///< scans that could not be registered
-  std::size_t visual_segments = 0;              ///< VO (re-)initialisations
-  std::size_t visual_fixes = 0;                 ///< velocity fixes given to the filter
-  std::size_t visual_tracked = 0;               ///< frames the VO tracked
-  std::size_t visual_frames = 0;                ///< frames the VO saw
-  std::array<std::size_t, 2> excluded_fixes{};  ///< fixes kept out by fault detection [LiDAR, VO]
-  double seconds = 0.0;                         ///< thread CPU time spent inside add() and flush()
-  std::vector<double> scan_seconds;             ///< CPU s of each scan (front end and filter update)
-  std::vector<double> frame_seconds;            ///< CPU s of each image (front end and filter update)
+  std::size_t lidar_relocalisations = 0;  ///< scans registered by re-localisation
+  std::size_t lidar_failures = 0;         ///< scans that could not be registered
+  std::size_t visual_segments = 0;        ///< VO (re-)initialisations
+  std::size_t visual_fixes = 0;           ///< velocity fixes given to the filter
+  std::size_t visual_tracked = 0;         ///< frames the VO tracked
+  std::size_t visual_frames = 0;          ///< frames the VO saw
+  /// fixes kept out by fault detection, by sub-filter [LiDAR, VO, odometry, GNSS]
+  std::array<std::size_t, fusion::kSubFilterCount> excluded_fixes{};
+  std::size_t gnss_held = 0;             ///< GNSS fixes before the frame was tied (not fused)
+  std::optional<double> gnss_frame_yaw;  ///< rad, α₀ of the GNSS frame once tied
+  double seconds = 0.0;                  ///< thread CPU time spent inside add() and flush()
+  std::vector<double> scan_seconds;      ///< CPU s of each scan (front end and filter update)
+  std::vector<double> frame_seconds;     ///< CPU s of each image (front end and filter update)
 };
 
 /// The streaming navigator. Not thread-safe: one caller at a time.
@@ -205,6 +258,14 @@ class Navigator {
   AddResult add(const ImuSample& sample);
   AddResult add(LidarScan scan);
   AddResult add(CameraFrame frame);
+  /// A wheel-odometry message: its twist (child-frame velocity) is used, its pose is not. Refused
+  /// (kBadData) when the velocity is not finite.
+  AddResult add(const io::OdometrySample& odometry);
+  /// A GNSS fix (latitude, longitude, altitude, ENU covariance). Refused (kBadData) when not
+  /// finite or the receiver had no fix.
+  AddResult add(const io::GnssFix& fix);
+  /// The IMU's own orientation (ImuOrientationUse). Refused (kBadData) when not finite.
+  AddResult add(const io::ImuOrientation& orientation);
   /// Processes everything still buffered (end of a recording).
   void flush();
 

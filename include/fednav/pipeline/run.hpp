@@ -38,9 +38,24 @@ struct RunConfig {
 /// The sensors' mountings and the camera's intrinsics of a dataset, as the navigator takes them.
 [[nodiscard]] SensorRig sensor_rig(const io::Dataset& dataset);
 
+/// The sensors a dataset has.
+struct AvailableSensors {
+  bool imu = false;
+  bool lidar = false;
+  bool camera = false;
+  bool odometry = false;  ///< wheel odometry (Dataset::odometry())
+  bool gnss = false;      ///< GNSS fixes (Dataset::gnss())
+};
+
+/// What a dataset has, as method_config takes it.
+[[nodiscard]] AvailableSensors available_sensors(const io::Dataset& dataset);
+
 /// The navigator configuration of one method on a dataset with the given sensors: which sensors
 /// it takes, which pose it reports, which VO and main-filter mode. Nothing when the dataset lacks
 /// what the method needs; `why` then says what.
+[[nodiscard]] std::optional<NavigatorConfig> method_config(Method method, const RunConfig& config,
+                                                           const AvailableSensors& have, std::string& why);
+/// As above for a dataset without wheel odometry and GNSS.
 [[nodiscard]] std::optional<NavigatorConfig> method_config(Method method, const RunConfig& config, bool have_imu,
                                                            bool have_lidar, bool have_camera, std::string& why);
 
