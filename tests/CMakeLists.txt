@@ -18,7 +18,8 @@ foreach(dir IN LISTS test_dirs)
   target_include_directories(${target} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}/src")
   target_compile_definitions(${target} PRIVATE
     FEDNAV_SHARED_DATA_DIR="${FEDNAV_SHARED_DATA_DIR}"
-    FEDNAV_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    FEDNAV_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    FEDNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # A suite links its own module (and so the modules below it); tests/<module>/CMakeLists.txt may add
   # more (io to read files, PCL as a reference implementation). Suites build independently.
   target_link_libraries(${target} PRIVATE fednav_${module} GTest::gtest GTest::gtest_main GTest::gmock)

@@ -80,8 +80,6 @@ void check(const NavigatorConfig& c, const SensorRig& rig) {
   if (!(c.nonholonomic_rate >= 0.0)) fail("nonholonomic_rate must be >= 0");
   if (!(c.imu_orientation_rate > 0.0)) fail("imu_orientation_rate must be positive");
   if (!(c.gnss_alignment_distance > 0.0)) fail("gnss_alignment_distance must be positive");
-  if ((c.use_odometry || c.use_gnss) && c.output != PoseSource::kFused)
-    fail("wheel odometry and GNSS are used only by a fused pose (output kFused)");
 }
 
 // The sub-filter of a sensor (fusion::SubFilterKind id); −1 for the IMU.
@@ -215,8 +213,9 @@ Navigator::Impl::Impl(const NavigatorConfig& c, const SensorRig& r, const Naviga
   if (c.use_imu) latest.health[0].state = SensorState::kWaiting;
   if (c.use_lidar) latest.health[1].state = SensorState::kWaiting;
   if (c.use_camera) latest.health[2].state = SensorState::kWaiting;
-  if (c.use_odometry) latest.health[3].state = SensorState::kWaiting;
-  if (c.use_gnss) latest.health[4].state = SensorState::kWaiting;
+  // the wheel odometry and the GNSS aid only the fused pose (sub-filters 3 and 4)
+  if (c.use_odometry && filter) latest.health[3].state = SensorState::kWaiting;
+  if (c.use_gnss && filter) latest.health[4].state = SensorState::kWaiting;
 }
 
 AddResult Navigator::Impl::offer(Sensor sensor, Time key, BufferedMeasurement m) {

@@ -59,9 +59,12 @@ TEST(SensorsYaml, RoundTripAndStrictKeys) {
   s.camera->distortion = {-0.1, 0.02, 1e-4, -2e-4};
   s.camera->T_body_sensor = SE3(SO3::rot_z(0.3), Eigen::Vector3d(0.1, 0.2, 0.3));
   s.lidar = LidarInfo{};
+  s.odometry = MountingInfo{SE3(SO3::rot_z(-1.2), Eigen::Vector3d(-0.3, -0.52, 0.0))};
   write_sensors_yaml(dir + "/sensors.yaml", s);
   const SensorsInfo back = read_sensors_yaml(dir + "/sensors.yaml");
-  ASSERT_TRUE(back.imu && back.camera && back.lidar);
+  ASSERT_TRUE(back.imu && back.camera && back.lidar && back.odometry);
+  EXPECT_FALSE(back.gnss);
+  EXPECT_LT((back.odometry->T_body_sensor.matrix() - s.odometry->T_body_sensor.matrix()).norm(), 1e-12);
   EXPECT_FALSE(back.mag);
   EXPECT_EQ(back.imu->gyroscope_noise_density, 1.745e-4);
   EXPECT_EQ(back.camera->fx, 460.5);

@@ -144,6 +144,15 @@ TEST(Rosbag, ReadsTheRealHuskyBagQuickly) {
   EXPECT_EQ(d.imu().front().angular_velocity.x(), imu->angular_velocity.x);
   EXPECT_EQ(d.imu().front().specific_force.y(), imu->linear_acceleration.y);
   EXPECT_NEAR(d.imu().front().specific_force.norm(), 9.8, 0.3);
+  // the AHRS orientation of every message, and noise densities σ/√rate from the covariances
+  ASSERT_EQ(d.imu_orientation().size(), 11865U);
+  const Eigen::Quaterniond q(imu->orientation.w, imu->orientation.x, imu->orientation.y, imu->orientation.z);
+  EXPECT_LT(d.imu_orientation().front().R_ref_imu.quaternion().angularDistance(q.normalized()), 1e-9);
+  EXPECT_EQ(d.imu_orientation().front().covariance(2, 2), imu->orientation_covariance[8]);
+  EXPECT_NEAR(d.sensors().imu->accelerometer_noise_density, 0.0179, 2e-4);  // √(9.604e-3 / 30 Hz)
+  EXPECT_NEAR(d.sensors().imu->gyroscope_noise_density, 0.00365, 5e-5);     // √(4e-4 / 30 Hz)
+  EXPECT_FALSE(d.sensors().odometry.has_value()) << "no /tf_static, no sensors.yaml";
+  EXPECT_THAT(d.notes(), Contains(HasSubstr("odometry: frame 'base_link' not related to the body frame")));
   const auto odom = first("/husky_velocity_controller/odom").instantiate<nav_msgs::Odometry>();
   EXPECT_EQ(d.odometry().front().linear_velocity.x(), odom->twist.twist.linear.x);
   EXPECT_EQ(d.odometry().front().twist_covariance(0, 0), odom->twist.covariance[0]);

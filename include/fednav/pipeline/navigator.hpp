@@ -117,8 +117,8 @@ struct NavigatorConfig {
   bool use_imu = true;       ///< take IMU samples (others are refused as unused)
   bool use_lidar = true;     ///< take LiDAR scans
   bool use_camera = true;    ///< take camera images
-  bool use_odometry = true;  ///< take wheel-odometry messages (sub-filter 3)
-  bool use_gnss = true;      ///< take GNSS fixes (sub-filter 4)
+  bool use_odometry = true;  ///< take wheel-odometry messages (sub-filter 3; a fused pose only)
+  bool use_gnss = true;      ///< take GNSS fixes (sub-filter 4; a fused pose only)
   ImuOrientationUse imu_orientation = ImuOrientationUse::kAidingWithoutGnss;  ///< the IMU's own orientation, when given
   double imu_orientation_rate = 30.0;  ///< Hz, most attitude fixes per second (> 0)
   /// m the fixes and the INS must have moved from the first fix before the GNSS frame is tied
