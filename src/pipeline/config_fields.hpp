@@ -402,6 +402,7 @@ void describe(V& v, NavigatorConfig& c) {
   v("closed_loop", c.closed_loop);
   v("max_latency", c.max_latency, at_least(0));
   v("silence_timeout", c.silence_timeout, above(0));
+  v("gnss_silence_timeout", c.gnss_silence_timeout, above(0));
   v("output_covariance", c.output_covariance);
 }
 

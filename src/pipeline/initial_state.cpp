@@ -64,6 +64,22 @@ std::optional<Eigen::Vector3d> odometry_velocity_at(const io::Dataset& dataset, 
   return R_body_odo * best->linear_velocity;
 }
 
+// With ground truth the start is known: its yaw (roll and pitch stay the levelling's or the
+// AHRS's) and its position at the start time.
+void start_at_groundtruth(const io::Dataset& dataset, InitialState& out) {
+  if (dataset.groundtruth().empty()) return;
+  const auto gt = groundtruth_at(dataset, out.state.time);
+  const NavState start = gt ? *gt : dataset.groundtruth().front();
+  EulerZYX angles = to_euler_zyx(out.state.R_nav_body);
+  angles.yaw = to_euler_zyx(start.T_world_body.rotation()).yaw;
+  const SO3 R = from_euler_zyx(angles);
+  out.state.v_nav = R * (out.state.R_nav_body.inverse() * out.state.v_nav);  // body velocity kept
+  out.state.R_nav_body = R;
+  out.state.p_nav = start.T_world_body.translation();
+  out.heading_source = "groundtruth";
+  out.position_source = "groundtruth";
+}
+
 // Without ground truth the origin is the wheel base's start when the odometry's mounting is known
 // (the pose a ROS robot reports starts there), else the body's.
 void place_origin(const io::Dataset& dataset, InitialState& out) {
@@ -99,6 +115,7 @@ InitialState moving_start(const io::Dataset& dataset, const StartOptions& option
     out.state.v_nav = out.state.R_nav_body * *v;
     out.note += fmt::format("; velocity {:.2f} m/s from the wheel odometry", v->norm());
   }
+  start_at_groundtruth(dataset, out);
   place_origin(dataset, out);
   return out;
 }
@@ -141,15 +158,7 @@ InitialState initial_state(const io::Dataset& dataset, const StartOptions& optio
   out.still_window = aligned.window;
   out.heading_source = have_gt ? "groundtruth" : (aligned.heading_from_magnetometer ? "magnetometer" : "none (yaw 0)");
   out.position_source = "origin";
-  if (have_gt) {
-    const auto gt = groundtruth_at(dataset, aligned.state.time);
-    const NavState start = gt ? *gt : dataset.groundtruth().front();
-    EulerZYX angles = to_euler_zyx(aligned.state.R_nav_body);  // roll and pitch from levelling
-    angles.yaw = to_euler_zyx(start.T_world_body.rotation()).yaw;
-    out.state.R_nav_body = from_euler_zyx(angles);
-    out.state.p_nav = start.T_world_body.translation();
-    out.position_source = "groundtruth";
-  }
+  start_at_groundtruth(dataset, out);
   place_origin(dataset, out);
   return out;
 }

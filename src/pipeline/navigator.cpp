@@ -80,6 +80,7 @@ void check(const NavigatorConfig& c, const SensorRig& rig) {
   if (!(c.nonholonomic_rate >= 0.0)) fail("nonholonomic_rate must be >= 0");
   if (!(c.imu_orientation_rate > 0.0)) fail("imu_orientation_rate must be positive");
   if (!(c.gnss_alignment_distance > 0.0)) fail("gnss_alignment_distance must be positive");
+  if (!(c.gnss_silence_timeout > 0.0)) fail("gnss_silence_timeout must be positive");
 }
 
 // The sub-filter of a sensor (fusion::SubFilterKind id); −1 for the IMU.
@@ -470,10 +471,13 @@ void Navigator::Impl::update_health() {
     if (h.state == SensorState::kUnused) continue;
     if (!h.last_time) {
       h.state = SensorState::kWaiting;
-    } else if (now - *h.last_time > config.silence_timeout) {
+    } else if (now - *h.last_time > (sensor == Sensor::kGnss ? config.gnss_silence_timeout : config.silence_timeout)) {
       h.state = SensorState::kSilent;
     } else if (lost[i]) {
       h.state = SensorState::kLost;
+    } else if (sensor == Sensor::kGnss && filter &&
+               filter->health(fusion::SubFilterKind::kGnss) == fusion::Health::kNotStarted) {
+      h.state = SensorState::kWaiting;  // fixes held until the GNSS frame is tied
     } else if (filter && sensor != Sensor::kImu && filter->health(sub_filter(sensor)) != fusion::Health::kHealthy) {
       h.state = SensorState::kExcluded;
     } else {

@@ -72,7 +72,7 @@ TEST(SensorsYaml, RoundTripAndStrictKeys) {
   EXPECT_LT((back.camera->T_body_sensor.matrix() - s.camera->T_body_sensor.matrix()).norm(), 1e-12);
   std::ofstream(dir + "/sensors.yaml", std::ios::app) << "  colour: blue\n";
   EXPECT_THAT([&] { (void)read_sensors_yaml(dir + "/sensors.yaml"); },
-              ::testing::ThrowsMessage<Error>(HasSubstr("lidar0.colour")));
+              ::testing::ThrowsMessage<Error>(HasSubstr("odometry0.colour")));  // the last section
 }
 
 TEST(Dataset, WriterOutputReadsBack) {

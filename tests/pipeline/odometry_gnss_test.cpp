@@ -6,7 +6,9 @@
 #include "pipeline/gnss_frame.hpp"
 
 #include <fednav/core/error.hpp>
+#include <fednav/core/euler.hpp>
 #include <fednav/io/dataset.hpp>
+#include <fednav/io/dataset_writer.hpp>
 #include <fednav/pipeline/initial_state.hpp>
 #include <fednav/pipeline/navigator.hpp>
 #include <fednav/pipeline/run.hpp>
@@ -98,6 +100,50 @@ TEST(Navigator, OdometryAndGnssBadInputIsRefusedNamingTheSensor) {
   EXPECT_NE(gnss.message.find("gnss"), std::string::npos) << gnss.message;
   EXPECT_EQ(nav.health(Sensor::kOdometry).refused, 2u);
   EXPECT_EQ(nav.health(Sensor::kGnss).refused, 1u);
+}
+
+// Rule 2 of initial_state.hpp: an IMU turning in place the whole time (no still window, no
+// orientation in the data) is levelled on its mean specific force, gyro bias 0; its yaw and
+// position are the ground truth's, as for a static start.
+TEST(MovingStart, WithoutOrientationRollAndPitchFromTheMeanSpecificForce) {
+  const std::string dir = test::scratch_dir("moving_start_levelling");
+  io::SensorsInfo sensors;
+  sensors.imu = io::ImuInfo{};
+  sensors.imu->rate_hz = 100.0;
+  io::DatasetWriter writer(dir, sensors);
+  const double pitch = 0.1, roll = -0.05;
+  const SO3 R_tilt = from_euler_zyx(EulerZYX{0.0, pitch, roll});
+  for (int k = 0; k <= 500; ++k) {
+    const double t = 0.01 * k;
+    ImuSample s;
+    s.time = t;
+    // yaw rate 0.3 sin(2t) about the vertical: the gyro's spread keeps the detector from a still window
+    s.angular_velocity = R_tilt.inverse() * Eigen::Vector3d(0.0, 0.0, 0.3 * std::sin(2.0 * t));
+    s.specific_force = R_tilt.inverse() * Eigen::Vector3d(0.0, 0.0, 9.80665);  // turning about z leaves f alone
+    writer.add_imu(s);
+    NavState truth;
+    truth.time = t;
+    truth.T_world_body = SE3(SO3::rot_z(0.7) * R_tilt, Eigen::Vector3d(1.0, 2.0, 0.0));
+    writer.add_groundtruth(truth);
+  }
+  writer.finish();
+  const io::Dataset data = io::Dataset::open(dir);
+  StartOptions refuse;
+  refuse.moving_start = MovingStart::kRefuse;
+  EXPECT_THROW((void)initial_state(data, refuse), Error) << "the data has no still window";
+  const InitialState start = initial_state(data);
+  EXPECT_EQ(start.kind, StartKind::kMovingLevelling);
+  const EulerZYX e = to_euler_zyx(start.state.R_nav_body);
+  EXPECT_NEAR(e.pitch, pitch, 1e-6);
+  EXPECT_NEAR(e.roll, roll, 1e-6);
+  EXPECT_NEAR(e.yaw, 0.7, 1e-9) << "the ground truth's yaw at the start";
+  EXPECT_EQ(start.position_source, "groundtruth");
+  EXPECT_LT((start.state.p_nav - Eigen::Vector3d(1.0, 2.0, 0.0)).norm(), 1e-9);
+  EXPECT_EQ(start.state.gyro_bias, Eigen::Vector3d::Zero());
+  EXPECT_EQ(start.state.time, 0.0);
+  const fusion::InitialUncertainty u = moving_start_uncertainty(start, false, fusion::InitialUncertainty{});
+  EXPECT_EQ(u.velocity, 0.5);
+  EXPECT_EQ(u.gyro_bias, 0.01);
 }
 
 TEST(HuskyBag, NoStillWindowStartsFromTheImuOrientation) {

@@ -14,6 +14,7 @@
 ///   2. otherwise roll and pitch from the mean specific force over the first `levelling_window`
 ///      s (the robot's own acceleration tilts this by about |a|/g), yaw 0 (it defines the frame);
 ///      gyro bias 0.
+/// With ground truth, its yaw and position at the start replace these, as for a static start.
 /// In both the velocity is the wheel odometry's at the start when the dataset has one (its
 /// mounting from Dataset::sensors().odometry), else 0; the start is then flagged `moving`, and
 /// `fednav run` widens the prior of the INS errors (moving_start_uncertainty).

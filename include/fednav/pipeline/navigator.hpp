@@ -155,6 +155,8 @@ struct NavigatorConfig {
   double max_latency = 0.1;
   /// s without data after which a started sensor is reported silent (> 0).
   double silence_timeout = 0.5;
+  /// s without a fix after which the GNSS is reported silent (> 0): receivers give 1–10 Hz.
+  double gnss_silence_timeout = 2.5;
   /// Compute the state covariance for every output (NavigatorOutput::covariance).
   bool output_covariance = false;
 
