@@ -273,7 +273,10 @@ void Navigator::Impl::process_imu(const ImuSample& sample) {
   if (!filter) return;
   if (!filter->add_imu(sample).ok()) ++h.refused;
   const Time t = filter->ins_state().time;
-  if (config.nonholonomic_rate > 0.0 && !config.use_odometry &&
+  // the wheel odometry's fixes measure the sideways speed in the wheel base's axes while it runs
+  const std::optional<Time>& odometry_time = latest.health[static_cast<int>(Sensor::kOdometry)].last_time;
+  const bool odometry_running = config.use_odometry && odometry_time && t - *odometry_time <= config.silence_timeout;
+  if (config.nonholonomic_rate > 0.0 && !odometry_running &&
       (!last_nonholonomic || t - *last_nonholonomic >= 1.0 / config.nonholonomic_rate)) {
     (void)filter->add_nonholonomic(t);
     last_nonholonomic = t;
@@ -445,8 +448,9 @@ void Navigator::Impl::process_gnss(const io::GnssFix& fix) {
 
 // The AHRS's attitude in the navigation frame, R_nav_ref R_ref_imu, at up to imu_orientation_rate.
 void Navigator::Impl::process_orientation(const io::ImuOrientation& orientation) {
+  const bool gnss_seen = config.use_gnss && latest.health[static_cast<int>(Sensor::kGnss)].last_time.has_value();
   const bool aiding = config.imu_orientation == ImuOrientationUse::kAiding ||
-                      (config.imu_orientation == ImuOrientationUse::kAidingWithoutGnss && !config.use_gnss);
+                      (config.imu_orientation == ImuOrientationUse::kAidingWithoutGnss && !gnss_seen);
   if (!filter || !aiding || !last_imu) return;
   // 0.9: a message stamped a little early (jitter of the stamps) still counts at the full rate
   if (last_attitude && orientation.time - *last_attitude < 0.9 / config.imu_orientation_rate) return;

@@ -90,7 +90,7 @@ enum class ImuOrientationUse {
   /// the AHRS's reference frame to the navigation frame by its yaw (R_nav_ref = Rz(ψ_ins − ψ_imu)),
   /// so a start from that same orientation (initial_state.hpp) has R_nav_ref = I
   kAiding,
-  /// kAiding while no GNSS sub-filter runs (use_gnss false). With position fixes the heading is
+  /// kAiding until the first GNSS fix arrives (with use_gnss). With position fixes the heading is
   /// observable from the motion, and an AHRS's magnetic heading (disturbed by steel, motors, the
   /// robot's own field) is a common-state measurement that fault detection cannot isolate: on
   /// the Husky bag it disagrees with the GNSS track by tens of metres (docs/fusion.md)
@@ -144,8 +144,8 @@ struct NavigatorConfig {
   /// Hz of the non-holonomic constraint (fusion::FederatedNavigator::add_nonholonomic): a wheeled
   /// ground robot does not slide sideways, which bounds the INS's drift while no sensor aids it
   /// (a LiDAR gap, a blind camera). 0 → off (hand-held sensors, drones). ≥ 0. Not applied while
-  /// the wheel odometry is used: its fixes measure the sideways and vertical speeds (zero) in the
-  /// wheel base's own axes, which need not be the IMU's.
+  /// the wheel odometry runs (a message within silence_timeout): its fixes measure the sideways
+  /// and vertical speeds (zero) in the wheel base's own axes, which need not be the IMU's.
   double nonholonomic_rate = 10.0;
   /// Feed the front ends with the fused prediction (scan guess and de-skew, re-localisation
   /// width). false: the LiDAR odometry runs on its constant-velocity model, as when alone.
