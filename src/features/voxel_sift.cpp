@@ -12,6 +12,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <string>
 
 #if defined(__SSE2__)
@@ -151,6 +152,77 @@ constexpr std::array<Lanes, 16> make_compact_lanes() {
 constexpr std::array<Lanes, 16> compact_lanes = make_compact_lanes();
 #endif
 
+/// The occupied voxels around one block as kernel sources: centroids and masses in structure of
+/// arrays, sorted into shells of one voxel's width by their distance to the block's centre
+/// (shell_end[s]: the sources in shells below s).
+struct BlockSources {
+  std::vector<std::uint32_t> box, shell, shell_end, fill;
+  std::vector<float> sx, sy, sz, sw;
+};
+
+void gather_block_sources(const SparseVoxels& g, const std::vector<Eigen::Vector3f>& c, const std::vector<float>& mass,
+                          std::size_t b, int reach, int shells, const Eigen::Vector3f& centre, BlockSources& s) {
+  const Eigen::Vector3i lo = g.block_coords[b] * detail::block_size - Eigen::Vector3i::Constant(reach);
+  const Eigen::Vector3i hi = lo + Eigen::Vector3i::Constant(detail::block_size - 1 + 2 * reach);
+  s.box.clear();
+  g.for_each_in_box(lo, hi, [&](std::uint32_t v) { s.box.push_back(v); });
+  const std::size_t n = s.box.size();
+  // Counting sort of the sources by shell.
+  s.shell_end.assign(static_cast<std::size_t>(shells) + 1, 0u);
+  s.shell.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    s.shell[i] = static_cast<std::uint32_t>(std::min((c[s.box[i]] - centre).norm(), static_cast<float>(shells - 1)));
+    ++s.shell_end[s.shell[i] + 1];
+  }
+  for (std::size_t k = 1; k < s.shell_end.size(); ++k) s.shell_end[k] += s.shell_end[k - 1];
+  s.fill.assign(s.shell_end.begin(), s.shell_end.end() - 1);
+  s.sx.resize(n);
+  s.sy.resize(n);
+  s.sz.resize(n);
+  s.sw.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t j = s.fill[s.shell[i]]++;
+    const std::uint32_t u = s.box[i];
+    s.sx[j] = c[u].x();
+    s.sy[j] = c[u].y();
+    s.sz[j] = c[u].z();
+    s.sw[j] = mass[u];
+  }
+}
+
+/// Squared distances r2[i] from a = (ax, ay, az) to the first `reachable` sources, and the
+/// indices of those within max_r2 compacted into `inside_index` (branch-free, fused); returns
+/// their count. Four at a time where SSE2 is there (the scalar compaction's one store and carried
+/// add per source costs a third of the scale space's time). The scalar loop's arithmetic, in its
+/// order: same results. `inside_index` holds 3 entries more than `reachable`.
+std::size_t sources_within(const BlockSources& s, std::size_t reachable, float ax, float ay, float az, float max_r2,
+                           std::vector<float>& r2, std::vector<std::uint32_t>& inside_index) {
+  std::size_t inside = 0;
+  std::size_t i = 0;
+#if defined(__SSE2__)
+  const __m128 vx = _mm_set1_ps(ax), vy = _mm_set1_ps(ay), vz = _mm_set1_ps(az), vmax = _mm_set1_ps(max_r2);
+  for (; i + 4 <= reachable; i += 4) {
+    const __m128 dx = _mm_sub_ps(_mm_loadu_ps(&s.sx[i]), vx);
+    const __m128 dy = _mm_sub_ps(_mm_loadu_ps(&s.sy[i]), vy);
+    const __m128 dz = _mm_sub_ps(_mm_loadu_ps(&s.sz[i]), vz);
+    const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+    _mm_storeu_ps(&r2[i], d2);
+    const int mask = _mm_movemask_ps(_mm_cmple_ps(d2, vmax));
+    const __m128i picked = _mm_add_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(compact_lanes[mask].data())),
+                                         _mm_set1_epi32(static_cast<int>(i)));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(&inside_index[inside]), picked);
+    inside += static_cast<std::size_t>(compact_lanes[mask].count);
+  }
+#endif
+  for (; i < reachable; ++i) {
+    const float dx = s.sx[i] - ax, dy = s.sy[i] - ay, dz = s.sz[i] - az;
+    r2[i] = dx * dx + dy * dy + dz * dz;
+    inside_index[inside] = static_cast<std::uint32_t>(i);
+    inside += r2[i] <= max_r2 ? 1 : 0;
+  }
+  return inside;
+}
+
 /// Eq. 5: M_k = M ⊗ G_k at every occupied voxel (M: the voxel masses above, each at its voxel's
 /// centroid). Blockwise: each 8x8x8 block gathers the occupied voxels within the kernel radius once
 /// (structure of arrays, so the distance pass vectorises), sorted into shells by their distance to
@@ -168,77 +240,28 @@ std::vector<float> scale_space(const SparseVoxels& g, const std::vector<Eigen::V
   // Shells of one voxel's width around the block centre, out to the box's corners.
   const int shells = static_cast<int>(std::ceil(std::sqrt(3.0) * (0.5 * detail::block_size + reach))) + 1;
   std::vector<float> m(g.size() * static_cast<std::size_t>(K), 0.f);
-  std::vector<std::uint32_t> box, shell, shell_end(static_cast<std::size_t>(shells) + 1), fill, inside_index;
-  std::vector<float> sx, sy, sz, sw, r2;
+  BlockSources sources;
+  std::vector<std::uint32_t> inside_index;
+  std::vector<float> r2;
   for (std::size_t b = 0; b < g.block_coords.size(); ++b) {
-    const Eigen::Vector3i lo = g.block_coords[b] * detail::block_size - Eigen::Vector3i::Constant(reach);
-    const Eigen::Vector3i hi = lo + Eigen::Vector3i::Constant(detail::block_size - 1 + 2 * reach);
     const Eigen::Vector3f centre =
         (g.block_coords[b] * detail::block_size).cast<float>() + Eigen::Vector3f::Constant(0.5f * detail::block_size);
-    box.clear();
-    g.for_each_in_box(lo, hi, [&](std::uint32_t v) { box.push_back(v); });
-    const std::size_t n = box.size();
-    // Counting sort of the sources by shell.
-    std::fill(shell_end.begin(), shell_end.end(), 0u);
-    shell.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      shell[i] = static_cast<std::uint32_t>(std::min((c[box[i]] - centre).norm(), static_cast<float>(shells - 1)));
-      ++shell_end[shell[i] + 1];
-    }
-    for (std::size_t s = 1; s < shell_end.size(); ++s) shell_end[s] += shell_end[s - 1];
-    fill.assign(shell_end.begin(), shell_end.end() - 1);
-    sx.resize(n);
-    sy.resize(n);
-    sz.resize(n);
-    sw.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t j = fill[shell[i]]++;
-      const std::uint32_t u = box[i];
-      sx[j] = c[u].x();
-      sy[j] = c[u].y();
-      sz[j] = c[u].z();
-      sw[j] = mass[u];
-    }
+    gather_block_sources(g, c, mass, b, reach, shells, centre, sources);
+    const std::size_t n = sources.box.size();
     r2.resize(n);
     inside_index.resize(n + 4);  // the 4-wide compaction stores up to 3 lanes past the count
     for (std::uint32_t k = g.block_begin[b]; k < g.block_begin[b + 1]; ++k) {
       const std::uint32_t v = g.block_voxels[k];
-      const float ax = c[v].x(), ay = c[v].y(), az = c[v].z();
       // Sources in shells beyond radius + |voxel − centre| cannot lie within the radius.
       const auto last_shell = std::min(static_cast<int>(radius + (c[v] - centre).norm()) + 1, shells);
-      const std::size_t reachable = shell_end[static_cast<std::size_t>(last_shell)];
-      // Distances and the branch-free compaction of the sources within the radius, fused; four at
-      // a time where SSE2 is there (the scalar compaction's one store and carried add per source
-      // costs a third of the scale space's time). The scalar loop's arithmetic, in its order: same results.
-      std::size_t inside = 0;
-      std::size_t i = 0;
-#if defined(__SSE2__)
-      const __m128 vx = _mm_set1_ps(ax), vy = _mm_set1_ps(ay), vz = _mm_set1_ps(az), vmax = _mm_set1_ps(max_r2);
-      for (; i + 4 <= reachable; i += 4) {
-        const __m128 dx = _mm_sub_ps(_mm_loadu_ps(&sx[i]), vx);
-        const __m128 dy = _mm_sub_ps(_mm_loadu_ps(&sy[i]), vy);
-        const __m128 dz = _mm_sub_ps(_mm_loadu_ps(&sz[i]), vz);
-        const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
-        _mm_storeu_ps(&r2[i], d2);
-        const int mask = _mm_movemask_ps(_mm_cmple_ps(d2, vmax));
-        const __m128i picked =
-            _mm_add_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(compact_lanes[mask].data())),
-                          _mm_set1_epi32(static_cast<int>(i)));
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(&inside_index[inside]), picked);
-        inside += static_cast<std::size_t>(compact_lanes[mask].count);
-      }
-#endif
-      for (; i < reachable; ++i) {
-        const float dx = sx[i] - ax, dy = sy[i] - ay, dz = sz[i] - az;
-        r2[i] = dx * dx + dy * dy + dz * dz;
-        inside_index[inside] = static_cast<std::uint32_t>(i);
-        inside += r2[i] <= max_r2 ? 1 : 0;
-      }
+      const std::size_t reachable = sources.shell_end[static_cast<std::size_t>(last_shell)];
+      const std::size_t inside =
+          sources_within(sources, reachable, c[v].x(), c[v].y(), c[v].z(), max_r2, r2, inside_index);
       float row[stride] = {};  // fixed size: the compiler keeps it in registers
       for (std::size_t q = 0; q < inside; ++q) {
         const std::uint32_t i = inside_index[q];
         const float* w = &t.table[static_cast<std::size_t>(r2[i] * table_steps + 0.5f) * stride];
-        const float a = sw[i];
+        const float a = sources.sw[i];
         for (int l = 0; l < stride; ++l) row[l] += a * w[l];
       }
       std::copy(row, row + K, m.begin() + static_cast<std::ptrdiff_t>(v * static_cast<std::size_t>(K)));
@@ -283,34 +306,91 @@ QuadraticFit fit_quadratic(const std::vector<Eigen::Vector3d>& x, const std::vec
   return f;
 }
 
-/// Keypoints of a cloud already in the grid's frame.
-Keypoints detect_in_grid_frame(const cloud::PointCloud& cloud, const VoxelSiftConfig& config) {
-  Keypoints out;
-  if (config.describe) out.descriptors.resize(0, voxel_sift_descriptor_size(config));
-  const SparseVoxels g = detail::build_sparse_voxels(cloud, config.voxel_size, config.max_voxels);
-  if (g.size() == 0) return out;
-  const int K = config.levels;
-  const GaussianTable table = make_table(config);
-  const std::vector<Eigen::Vector3f> c = centroids(cloud, g);
-  const std::vector<std::int32_t> neighbours = detail::neighbours27(g);
-  const std::vector<float> mass = config.mass == VoxelMass::density  ? density_mass(g, c, neighbours)
-                                  : config.mass == VoxelMass::points ? point_mass(g)
-                                                                     : std::vector<float>(g.size(), 1.f);
-  const std::vector<float> m = scale_space(g, c, mass, table);
-  // Eq. 7, scale-normalised: DoG_j = (M_{j+1} − M_j) (σ_mid/δ)^p. p = 1 gives Lindeberg's σ²∇²;
-  // p = 2 also undoes the 1/σ fall-off of a blurred surface (LiDAR points sample surfaces).
-  std::vector<float> norm(static_cast<std::size_t>(K - 1));
-  for (int j = 0; j + 1 < K; ++j)
-    norm[static_cast<std::size_t>(j)] = static_cast<float>(std::pow(j + 1.5, config.scale_exponent));
-  const auto dog = [&](std::size_t v, int j) {
-    const float* row = &m[v * static_cast<std::size_t>(K)];
-    return (row[j + 1] - row[j]) * norm[static_cast<std::size_t>(j)];
-  };
+/// The scale-normalised difference of Gaussians of eq. 7 over the scale space `m` (K values per
+/// voxel): DoG_j = (M_{j+1} − M_j) (σ_mid/δ)^p. p = 1 gives Lindeberg's σ²∇²; p = 2 also undoes the
+/// 1/σ fall-off of a blurred surface (LiDAR points sample surfaces).
+class DogSpace {
+ public:
+  DogSpace(const std::vector<float>& m, const VoxelSiftConfig& config)
+      : m_(m), K_(config.levels), norm_(static_cast<std::size_t>(config.levels - 1)) {
+    for (int j = 0; j + 1 < K_; ++j)
+      norm_[static_cast<std::size_t>(j)] = static_cast<float>(std::pow(j + 1.5, config.scale_exponent));
+  }
+  [[nodiscard]] float operator()(std::size_t v, int j) const {
+    const float* row = &m_[v * static_cast<std::size_t>(K_)];
+    return (row[j + 1] - row[j]) * norm_[static_cast<std::size_t>(j)];
+  }
+  [[nodiscard]] int levels() const { return K_; }
 
+ private:
+  const std::vector<float>& m_;
+  int K_;
+  std::vector<float> norm_;
+};
+
+/// Whether DoG value d of voxel v at scale j is a strict extremum over the 3x3x3 voxels `nbr` of
+/// its own and both adjacent scales (the occupied ones: the scale space is sampled on the surface,
+/// where keypoints must lie).
+bool is_extremum(const DogSpace& dog, const std::int32_t* nbr, std::size_t v, int j, float d) {
+  for (int q = 0; q < 27; ++q) {
+    if (nbr[q] < 0) continue;
+    const auto u = static_cast<std::size_t>(nbr[q]);
+    for (int l = j - 1; l <= j + 1; ++l) {
+      if (u == v && l == j) continue;
+      const float o = dog(u, l);
+      if (d > 0 ? o >= d : o <= d) return false;
+    }
+  }
+  return true;
+}
+
+/// Sub-voxel refinement and edge test of the extremum d of voxel v at scale j, from a quadratic fit
+/// over its neighbourhood; no value when the edge or offset test rejects it. `fit_x`, `fit_d` are
+/// scratch.
+std::optional<Candidate> refine_extremum(const DogSpace& dog, const std::vector<Eigen::Vector3f>& c,
+                                         const std::int32_t* nbr, std::size_t v, int j, float d,
+                                         const VoxelSiftConfig& config, std::vector<Eigen::Vector3d>& fit_x,
+                                         std::vector<double>& fit_d) {
+  fit_x.clear();
+  fit_d.clear();
+  for (int q = 0; q < 27; ++q) {
+    if (nbr[q] < 0) continue;
+    const auto u = static_cast<std::size_t>(nbr[q]);
+    fit_x.push_back((c[u] - c[v]).cast<double>());
+    fit_d.push_back(dog(u, j));
+  }
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+  double response = std::fabs(d);
+  const QuadraticFit f = fit_quadratic(fit_x, fit_d);
+  if (f.ok) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+    es.computeDirect(f.hessian);
+    // Curvatures signed so that an extremum has positive ones; the two strongest must both be
+    // positive and of similar size (SIFT's edge test), the third may be flat (a surface).
+    Eigen::Vector3d e = d > 0 ? Eigen::Vector3d(-es.eigenvalues()) : Eigen::Vector3d(es.eigenvalues());
+    std::sort(e.data(), e.data() + 3, [](double a, double b) { return std::fabs(a) > std::fabs(b); });
+    if (!(e[0] > 0.0 && e[1] > 0.0) || e[0] > config.edge_ratio * e[1]) return std::nullopt;
+    // Newton step in the well-curved directions only (the flat one is undetermined).
+    const Eigen::Matrix3d V = es.eigenvectors();
+    for (int a = 0; a < 3; ++a) {
+      const double lambda = es.eigenvalues()[a];
+      if (std::fabs(lambda) > 1e-3 * std::fabs(e[0])) offset -= V.col(a) * (V.col(a).dot(f.gradient) / lambda);
+    }
+    if (!offset.allFinite() || offset.cwiseAbs().maxCoeff() > config.max_offset) return std::nullopt;
+    response = std::fabs(d + 0.5 * f.gradient.dot(offset));
+    if (response < config.contrast_threshold) return std::nullopt;
+  }
+  return Candidate{static_cast<std::uint32_t>(v), c[v].cast<double>() + offset, response};
+}
+
+/// The refined DoG extrema of every voxel and inner scale, in voxel order.
+std::vector<Candidate> find_extrema(const DogSpace& dog, const std::vector<Eigen::Vector3f>& c,
+                                    const std::vector<std::int32_t>& neighbours, const VoxelSiftConfig& config) {
+  const int K = dog.levels();
   std::vector<Candidate> found;
   std::vector<Eigen::Vector3d> fit_x;
   std::vector<double> fit_d;
-  for (std::size_t v = 0; v < g.size(); ++v) {
+  for (std::size_t v = 0; v < c.size(); ++v) {
     for (int j = 1; j + 1 < K - 1; ++j) {
       const float d = dog(v, j);
       if (std::fabs(d) < config.contrast_threshold) continue;
@@ -318,65 +398,27 @@ Keypoints detect_in_grid_frame(const cloud::PointCloud& cloud, const VoxelSiftCo
       const float below = dog(v, j - 1), above = dog(v, j + 1);
       if (d > 0 ? (below >= d || above >= d) : (below <= d || above <= d)) continue;
       const std::int32_t* nbr = &neighbours[27 * v];
-      // Extremum over the 3x3x3 voxels of its own and both adjacent scales (the occupied ones:
-      // the scale space is sampled on the surface, where keypoints must lie).
-      bool extremum = true;
-      for (int q = 0; q < 27 && extremum; ++q) {
-        if (nbr[q] < 0) continue;
-        const auto u = static_cast<std::size_t>(nbr[q]);
-        for (int l = j - 1; l <= j + 1; ++l) {
-          if (u == v && l == j) continue;
-          const float o = dog(u, l);
-          if (d > 0 ? o >= d : o <= d) {
-            extremum = false;
-            break;
-          }
-        }
-      }
-      if (!extremum) continue;
-      // Sub-voxel refinement and edge test from a quadratic fit over the neighbourhood.
-      fit_x.clear();
-      fit_d.clear();
-      for (int q = 0; q < 27; ++q) {
-        if (nbr[q] < 0) continue;
-        const auto u = static_cast<std::size_t>(nbr[q]);
-        fit_x.push_back((c[u] - c[v]).cast<double>());
-        fit_d.push_back(dog(u, j));
-      }
-      Eigen::Vector3d offset = Eigen::Vector3d::Zero();
-      double response = std::fabs(d);
-      const QuadraticFit f = fit_quadratic(fit_x, fit_d);
-      if (f.ok) {
-        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-        es.computeDirect(f.hessian);
-        // Curvatures signed so that an extremum has positive ones; the two strongest must both be
-        // positive and of similar size (SIFT's edge test), the third may be flat (a surface).
-        Eigen::Vector3d e = d > 0 ? Eigen::Vector3d(-es.eigenvalues()) : Eigen::Vector3d(es.eigenvalues());
-        std::sort(e.data(), e.data() + 3, [](double a, double b) { return std::fabs(a) > std::fabs(b); });
-        if (!(e[0] > 0.0 && e[1] > 0.0) || e[0] > config.edge_ratio * e[1]) continue;
-        // Newton step in the well-curved directions only (the flat one is undetermined).
-        const Eigen::Matrix3d V = es.eigenvectors();
-        for (int a = 0; a < 3; ++a) {
-          const double lambda = es.eigenvalues()[a];
-          if (std::fabs(lambda) > 1e-3 * std::fabs(e[0])) offset -= V.col(a) * (V.col(a).dot(f.gradient) / lambda);
-        }
-        if (!offset.allFinite() || offset.cwiseAbs().maxCoeff() > config.max_offset) continue;
-        response = std::fabs(d + 0.5 * f.gradient.dot(offset));
-        if (response < config.contrast_threshold) continue;
-      }
-      found.push_back({static_cast<std::uint32_t>(v), c[v].cast<double>() + offset, response});
+      if (!is_extremum(dog, nbr, v, j, d)) continue;
+      if (auto e = refine_extremum(dog, c, nbr, v, j, d, config, fit_x, fit_d)) found.push_back(*e);
     }
   }
-  // One keypoint per voxel (its strongest scale).
+  return found;
+}
+
+/// One candidate per voxel (its strongest scale), in voxel order.
+void keep_strongest_per_voxel(std::vector<Candidate>& found) {
   std::sort(found.begin(), found.end(), [](const Candidate& a, const Candidate& b) {
     return a.voxel != b.voxel ? a.voxel < b.voxel : a.response > b.response;
   });
   found.erase(std::unique(found.begin(), found.end(),
                           [](const Candidate& a, const Candidate& b) { return a.voxel == b.voxel; }),
               found.end());
+}
 
-  // Back to the cloud: the input point nearest the refined extremum, within its 3x3x3 voxels.
-  std::vector<std::uint8_t> taken;
+/// Back to the cloud: for each candidate the input point nearest the refined extremum, within its
+/// 3x3x3 voxels (a point taken twice is kept once).
+void snap_to_cloud(const cloud::PointCloud& cloud, const SparseVoxels& g, const std::vector<Candidate>& found,
+                   Keypoints& out) {
   for (const Candidate& e : found) {
     const Eigen::Vector3d target = g.origin + e.position * g.voxel_size;
     double best = std::numeric_limits<double>::infinity();
@@ -396,6 +438,24 @@ Keypoints detect_in_grid_frame(const cloud::PointCloud& cloud, const VoxelSiftCo
     out.source_index.push_back(best_index);
     out.response.push_back(static_cast<float>(e.response));
   }
+}
+
+/// Keypoints of a cloud already in the grid's frame.
+Keypoints detect_in_grid_frame(const cloud::PointCloud& cloud, const VoxelSiftConfig& config) {
+  Keypoints out;
+  if (config.describe) out.descriptors.resize(0, voxel_sift_descriptor_size(config));
+  const SparseVoxels g = detail::build_sparse_voxels(cloud, config.voxel_size, config.max_voxels);
+  if (g.size() == 0) return out;
+  const GaussianTable table = make_table(config);
+  const std::vector<Eigen::Vector3f> c = centroids(cloud, g);
+  const std::vector<std::int32_t> neighbours = detail::neighbours27(g);
+  const std::vector<float> mass = config.mass == VoxelMass::density  ? density_mass(g, c, neighbours)
+                                  : config.mass == VoxelMass::points ? point_mass(g)
+                                                                     : std::vector<float>(g.size(), 1.f);
+  const std::vector<float> m = scale_space(g, c, mass, table);
+  std::vector<Candidate> found = find_extrema(DogSpace(m, config), c, neighbours, config);
+  keep_strongest_per_voxel(found);
+  snap_to_cloud(cloud, g, found, out);
   if (config.describe) out.descriptors = detail::describe_keypoints(cloud, g, out.points, config, &neighbours);
   return out;
 }
