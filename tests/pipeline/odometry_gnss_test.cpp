@@ -19,6 +19,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <optional>
@@ -29,7 +30,9 @@ namespace {
 
 const char* const kHuskyBag = "fusion/husky_imu_wheelodom_gps_rl_test1/test1.bag";
 
-std::string husky_sensors() { return std::string(FEDNAV_SOURCE_DIR) + "/configs/husky_rl_test1.sensors.yaml"; }
+std::string husky_sensors() {
+  return (std::filesystem::path(FEDNAV_SOURCE_DIR) / "configs" / "husky_rl_test1.sensors.yaml").string();
+}
 
 TEST(GnssFrame, EnuOfTheWgs84Ellipsoid) {
   const LocalTangentPlane plane(42.0, -71.0, 10.0);
