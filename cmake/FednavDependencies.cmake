@@ -81,7 +81,7 @@ if(FEDNAV_WITH_ROSBAG)
     # files that include them are compiled as C++17 (their code and fednav's headers allow it).
     set(FEDNAV_ROSBAG_CXX_OPTIONS -std=c++17)
     set_source_files_properties(${PROJECT_SOURCE_DIR}/src/io/rosbag_dataset.cpp ${PROJECT_SOURCE_DIR}/src/io/rosbag_decode.cpp
-                                ${PROJECT_SOURCE_DIR}/src/io/rosbag_load.cpp
+                                ${PROJECT_SOURCE_DIR}/src/io/rosbag_load.cpp ${PROJECT_SOURCE_DIR}/src/io/rosbag_writer.cpp
                                 PROPERTIES COMPILE_OPTIONS "${FEDNAV_ROSBAG_CXX_OPTIONS}" SKIP_PRECOMPILE_HEADERS ON)
     message(STATUS "fednav: ROS 1 bags supported")
   endif()
@@ -90,4 +90,33 @@ if(FEDNAV_HAVE_ROSBAG)
   target_compile_definitions(fednav_rosbag INTERFACE FEDNAV_HAVE_ROSBAG=1)
 else()
   target_compile_definitions(fednav_rosbag INTERFACE FEDNAV_HAVE_ROSBAG=0)
+endif()
+
+# The ROS 1 node (optional): apps/ros/fednav_node, when the bag support above is on and Debian's
+# roscpp, tf2_ros (pkg-config) and diagnostic_msgs are installed (scripts/install_deps.sh). Their
+# headers are used inside apps/ros only.
+option(FEDNAV_WITH_ROS "Build the ROS 1 node when Debian's roscpp is installed" ON)
+set(FEDNAV_HAVE_ROS OFF)
+if(FEDNAV_WITH_ROS AND FEDNAV_BUILD_APPS)
+  find_package(PkgConfig QUIET)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(FEDNAV_ROSCPP QUIET IMPORTED_TARGET roscpp tf2_ros)
+  endif()
+  find_path(FEDNAV_ROS_DIAGNOSTIC_MSGS_INCLUDE_DIR diagnostic_msgs/DiagnosticArray.h)
+  set(_fednav_node_missing "")
+  if(NOT FEDNAV_HAVE_ROSBAG)
+    list(APPEND _fednav_node_missing "ROS 1 bag support")
+  endif()
+  if(NOT FEDNAV_ROSCPP_FOUND)
+    list(APPEND _fednav_node_missing "roscpp/tf2_ros (pkg-config)")
+  endif()
+  if(NOT FEDNAV_ROS_DIAGNOSTIC_MSGS_INCLUDE_DIR)
+    list(APPEND _fednav_node_missing "diagnostic_msgs headers")
+  endif()
+  if(_fednav_node_missing)
+    message(STATUS "fednav: ROS 1 node not built (missing: ${_fednav_node_missing}; scripts/install_deps.sh installs them)")
+  else()
+    set(FEDNAV_HAVE_ROS ON)
+    message(STATUS "fednav: ROS 1 node built (fednav_node)")
+  endif()
 endif()

@@ -28,6 +28,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace fednav::pipeline {
 
@@ -75,6 +76,10 @@ struct InitialState {
 /// 0.1 m/s (from the odometry) or 0.5 m/s; `base` gives the rest.
 [[nodiscard]] fusion::InitialUncertainty moving_start_uncertainty(const InitialState& start, bool velocity_known,
                                                                   const fusion::InitialUncertainty& base);
+
+/// The state at `t` interpolated between the two of `states` (time-ordered) around it: pose on SE(3),
+/// velocity linearly; nothing outside their span.
+[[nodiscard]] std::optional<NavState> state_at(const std::vector<NavState>& states, Time t);
 
 /// Interpolated ground-truth pose at `t` (nothing outside its span or without ground truth).
 [[nodiscard]] std::optional<NavState> groundtruth_at(const io::Dataset& dataset, Time t);
