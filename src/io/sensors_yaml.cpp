@@ -136,6 +136,13 @@ LidarInfo read_lidar(ConfigMap m) {
   return l;
 }
 
+/// A sensor known only by its mounting (odometry0, gnss0).
+MountingInfo read_mounting(ConfigMap m) {
+  MountingInfo info{read_pose(m, "T_body_sensor")};
+  m.reject_unknown_keys();
+  return info;
+}
+
 }  // namespace
 
 SensorsInfo read_sensors_yaml(const std::string& path) {
@@ -145,6 +152,8 @@ SensorsInfo read_sensors_yaml(const std::string& path) {
   if (top.has("mag0")) s.mag = read_mag(top.child("mag0"));
   if (top.has("cam0")) s.camera = read_camera(top.child("cam0"));
   if (top.has("lidar0")) s.lidar = read_lidar(top.child("lidar0"));
+  if (top.has("odometry0")) s.odometry = read_mounting(top.child("odometry0"));
+  if (top.has("gnss0")) s.gnss = read_mounting(top.child("gnss0"));
   top.reject_unknown_keys();
   return s;
 }
@@ -187,6 +196,8 @@ void write_sensors_yaml(const std::string& path, const SensorsInfo& s) {
         << "\n  min_range: " << num(l.min_range) << "\n  max_range: " << num(l.max_range)
         << "\n  range_noise_sigma: " << num(l.range_noise_sigma) << "\n";
   }
+  if (s.odometry) out << "odometry0:\n  T_body_sensor: " << pose_text(s.odometry->T_body_sensor) << "\n";
+  if (s.gnss) out << "gnss0:\n  T_body_sensor: " << pose_text(s.gnss->T_body_sensor) << "\n";
   if (!out) throw FileError(path, "write error");
 }
 
