@@ -12,6 +12,11 @@
 namespace fednav::ros_node {
 namespace {
 
+// The sensors the node subscribes to, in the order of its reports (the navigator's first three;
+// it does not take wheel odometry or GNSS).
+constexpr std::array<pipeline::Sensor, 3> kNodeSensors{pipeline::Sensor::kImu, pipeline::Sensor::kLidar,
+                                                       pipeline::Sensor::kCamera};
+
 pipeline::SensorRig rig_of(const io::SensorsInfo& s) {
   pipeline::SensorRig rig;
   if (s.lidar) rig.T_body_lidar = s.lidar->T_body_sensor;
@@ -117,8 +122,10 @@ void NavigatorBridge::Impl::on_output(const pipeline::NavigatorOutput& out) cons
     fill(r.twist_covariance, P, {at(layout.velocity, 0), at(layout.velocity, 1), at(layout.velocity, 2), -1, -1, -1},
          R_nav_body.transpose());
   }
-  for (pipeline::Sensor s : pipeline::kAllSensors)
-    r.sensors[static_cast<std::size_t>(s)] = report_of(s, out.health[static_cast<std::size_t>(s)]);
+  for (std::size_t k = 0; k < kNodeSensors.size(); ++k) {
+    const pipeline::Sensor s = kNodeSensors[k];
+    r.sensors[k] = report_of(s, out.health[static_cast<std::size_t>(s)]);
+  }
   output(r);
 }
 
@@ -173,10 +180,10 @@ std::string NavigatorBridge::status() const { return impl_->online->status(); }
 std::array<SensorReport, 3> NavigatorBridge::health() const {
   std::array<SensorReport, 3> out;
   const pipeline::Navigator* nav = impl_->online->navigator();
-  for (pipeline::Sensor s : pipeline::kAllSensors) {
+  for (std::size_t k = 0; k < kNodeSensors.size(); ++k) {
     pipeline::SensorHealth h;
     h.state = pipeline::SensorState::kWaiting;
-    out[static_cast<std::size_t>(s)] = report_of(s, nav ? nav->health(s) : h);
+    out[k] = report_of(kNodeSensors[k], nav ? nav->health(kNodeSensors[k]) : h);
   }
   return out;
 }

@@ -52,7 +52,7 @@ struct PoseReport {
   /// the body frame (its angular block is 0: not estimated). Zero when no covariance is known.
   std::array<double, 36> pose_covariance{};
   std::array<double, 36> twist_covariance{};
-  std::array<SensorReport, 3> sensors;  ///< imu, lidar, camera
+  std::array<SensorReport, 3> sensors;  ///< imu, lidar, camera: the sensors the node subscribes to
 };
 
 /// The navigator from power-on (pipeline::OnlineNavigator) with the settings of `fednav run`.
