@@ -148,7 +148,7 @@ struct Navigator::Impl {
   std::function<void(const NavigatorOutput&)> on_output;
   NavigatorOutput latest;
   NavigatorStats stats;
-  std::array<bool, 3> lost{};                           // the front end could not use its latest data
+  std::array<bool, kAllSensors.size()> lost{};          // per Sensor: the front end could not use its latest data
   Time now = 0.0;                                       // latest processed time
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();  // of the alignment, for the open-loop prior
   std::optional<ImuSample> last_imu;
@@ -329,7 +329,7 @@ void Navigator::Impl::process_scan(const LidarScan& scan) {
   const lidar::OdometryResult& r = step.result;
   h.last_time = scan.time;
   h.message = r.status;
-  lost[1] = !r.valid;
+  lost[static_cast<int>(Sensor::kLidar)] = !r.valid;
   if (!r.valid) ++stats.lidar_failures;
   if (r.outcome == lidar::OdometryOutcome::kRelocalised || r.outcome == lidar::OdometryOutcome::kRelocalisedGlobal)
     ++stats.lidar_relocalisations;
@@ -387,7 +387,7 @@ void Navigator::Impl::process_frame(const CameraFrame& frame) {
   const VisualStep step = visual->process(frame, rotation, metric_reference(frame.time), body_rate());
   const vision::FrameResult& f = step.frame;
   h.message = f.status();
-  lost[2] = !f.tracking_ok();
+  lost[static_cast<int>(Sensor::kCamera)] = !f.tracking_ok();
   ++stats.visual_frames;
   if (f.tracking_ok()) ++stats.visual_tracked;
   if (step.new_segment) ++stats.visual_segments;
