@@ -29,6 +29,7 @@
 #include <unistd.h>
 #include <cstdio>
 #include <deque>
+#include <limits>
 #include <fstream>
 #include <vector>
 
@@ -123,12 +124,14 @@ class FednavNode {
  private:
   template <typename Measurement>
   void offer(int sensor, const std::string& topic, Checked<Measurement> checked);
-  void queue(Work work);
+  /// `stamp`: the data time of a measurement (else -inf).
+  void queue(Work work, double stamp = -std::numeric_limits<double>::infinity());
   void work();
   void stop_worker();
   void handle(Work& work, double arrival);
   template <typename Measurement>
   void take(int sensor, Measurement m, double arrival);
+  void note_if_live(double output_time);
   void drop(const std::string& topic, const Rejection& why);
   /// Drops so far on `topic` (all topics: "").
   std::size_t dropped(const std::string& topic) const;
@@ -165,14 +168,15 @@ class FednavNode {
   // LiDAR message → the first pose corrected by it: (stamp, wall s of arrival).
   std::deque<std::pair<double, double>> pending_scans_;
   std::vector<double> latencies_;
-  std::vector<double> queue_waits_;  // wall s each IMU sample waited for the worker, after the start
+  std::vector<double> queue_waits_;  // wall s each IMU sample waited for the worker, once live
   mutable std::mutex drops_mutex_;
   // The queue from the callbacks to the worker: (work, wall s of arrival).
   std::mutex inbox_mutex_;
   std::condition_variable inbox_ready_;
   std::deque<std::pair<Work, double>> inbox_;
+  double newest_arrival_ = -std::numeric_limits<double>::infinity();  // data s of the newest measurement queued
   bool stop_ = false;
-  bool caught_up_ = false;         // worker: idle once since the start
+  bool caught_up_ = false;         // worker: live since the start's backlog was worked off
   double running_since_ = 0.0;     // wall s the start was reached
   double catch_up_seconds_ = 0.0;  // wall s from the start to the backlog done
   std::thread worker_;
@@ -242,13 +246,16 @@ template <typename Measurement>
 void FednavNode::offer(int, const std::string& topic, Checked<Measurement> checked) {
   if (auto* why = std::get_if<Rejection>(&checked)) return drop(topic, *why);
   flushed_ = false;
-  queue(std::move(std::get<Measurement>(checked)));
+  Measurement& m = std::get<Measurement>(checked);
+  const double time = m.time;
+  queue(std::move(m), time);
 }
 
-void FednavNode::queue(Work work) {
+void FednavNode::queue(Work work, double stamp) {
   const double arrival = ros::WallTime::now().toSec();
   {
     const std::lock_guard<std::mutex> lock(inbox_mutex_);
+    newest_arrival_ = std::max(newest_arrival_, stamp);
     inbox_.emplace_back(std::move(work), arrival);
   }
   inbox_ready_.notify_one();
@@ -262,10 +269,6 @@ void FednavNode::work() {
     ROS_WARN("fednav_node: could not lower the worker thread's priority");
   std::unique_lock<std::mutex> lock(inbox_mutex_);
   for (;;) {
-    if (inbox_.empty() && bridge_.running() && !caught_up_) {
-      caught_up_ = true;  // the backlog of the start is done: latencies from here on are live
-      catch_up_seconds_ = ros::WallTime::now().toSec() - running_since_;
-    }
     inbox_ready_.wait(lock, [this] { return stop_ || !inbox_.empty(); });
     if (inbox_.empty()) return;  // stopped, everything taken
     std::pair<Work, double> next = std::move(inbox_.front());
@@ -279,7 +282,7 @@ void FednavNode::work() {
 template <typename Measurement>
 void FednavNode::take(int sensor, Measurement m, double arrival) {
   if (sensor == 1 && caught_up_) pending_scans_.emplace_back(m.time, arrival);
-  if (sensor == 0 && bridge_.running()) queue_waits_.push_back(ros::WallTime::now().toSec() - arrival);
+  if (sensor == 0 && caught_up_) queue_waits_.push_back(ros::WallTime::now().toSec() - arrival);
   const bool was_running = bridge_.running();
   if (const auto why = bridge_.add(std::move(m)))
     drop(topics_[static_cast<std::size_t>(sensor)], {"refused by the navigator", *why});
@@ -351,8 +354,26 @@ void FednavNode::on_compressed(const sensor_msgs::CompressedImage::ConstPtr& msg
     offer(2, s_.camera_topic, to_frame(*msg, s_.camera_topic));
 }
 
+// The start's backlog (every scan and image buffered before the alignment, fed as `fednav run`
+// feeds them) is worked off inside the navigator step by step while live messages queue behind
+// it. The worker is live once its output is as recent as the navigator's latency window allows
+// behind the newest message received; latencies and waits are measured from then on.
+void FednavNode::note_if_live(double output_time) {
+  if (caught_up_) return;
+  constexpr double kMargin = 0.05;  // s of data: the tie window, a step, the IMU period
+  double newest = 0.0;
+  {
+    const std::lock_guard<std::mutex> lock(inbox_mutex_);
+    newest = newest_arrival_;
+  }
+  if (newest - output_time > *s_.navigator.max_latency + kMargin) return;
+  caught_up_ = true;
+  catch_up_seconds_ = ros::WallTime::now().toSec() - running_since_;
+}
+
 void FednavNode::on_output(const PoseReport& r) {
   publish_odometry(r);
+  note_if_live(r.time);
   // The LiDAR latency: the first pose after the scan was taken is the one it corrected.
   const auto& lidar = r.sensors[1].last_time;
   if (lidar && !pending_scans_.empty()) {

@@ -4,8 +4,8 @@ Usage: compare_node_output.py NODE.bag RUN/trajectories.bag SIM.bag NODE_STATS.j
 Passes (exit 0) when: the node published one odometry message per IMU sample from its start on, in
 stamp order; every pose of `fednav run` (20 Hz) is among them within 1 mm; the node received every
 message of the bag and dropped none; the LiDAR latency p99 is below FEDNAV_ROS_LATENCY_P99_MS (default
-50 ms), when the node caught up with real time after its start (else the latency is reported as not
-measured: a machine too busy to run the node in real time).
+50 ms; run_node_test.sh sets it from the play rate), when the node caught up with the player after its
+start (else the latency is reported as not measured: a machine too busy to run the node in real time).
 """
 import json
 import math

@@ -7,8 +7,9 @@
 # a machine shared with builds; 1 plays at real time); FEDNAV_ROS_MAX_LATENCY (the node's
 # max_latency, default 0.2 s: on a busy machine a cloud can reach the node 100 ms after IMU samples
 # published after it, and the node's default 0.06 s would refuse it); FEDNAV_ROS_LATENCY_P99_MS (the
-# latency bound, default max_latency - 0.05 s + 50 ms: the scan is taken at mid-sweep and processed
-# max_latency after that, 50 ms after it arrives at the sweep's end with the node's 0.06 s).
+# latency bound, default (max_latency - 0.05 s) / rate + 100 ms: the scan is taken at mid-sweep and
+# processed max_latency of data time after that, which the player stretches by 1 / rate, plus the
+# processing).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 build=$(cd "$1" && pwd)
@@ -21,7 +22,8 @@ work="$build/test_scratch/ros_node"
 rm -rf "$work" && mkdir -p "$work"
 python=/usr/bin/python3  # the ROS 1 Python modules are Debian's
 max_latency=${FEDNAV_ROS_MAX_LATENCY:-0.2}
-export FEDNAV_ROS_LATENCY_P99_MS=${FEDNAV_ROS_LATENCY_P99_MS:-$("$python" -c "print(1e3 * ($max_latency - 0.05) + 50)")}
+rate=${FEDNAV_ROS_PLAY_RATE:-0.5}
+export FEDNAV_ROS_LATENCY_P99_MS=${FEDNAV_ROS_LATENCY_P99_MS:-$("$python" -c "print(1e3 * ($max_latency - 0.05) / $rate + 100)")}
 
 # Everything ROS of this test is private: its own master port, log folder and home.
 port=$((20000 + RANDOM % 20000))
@@ -63,7 +65,7 @@ for _ in $(seq 150); do
 done
 [[ $ready == 1 ]] || { echo "ros test: FAILED: node or recorder did not come up (see $work/*.log)"; exit 1; }
 stamp "node and recorder up; playing"
-/usr/lib/rosbag/play --clock -q -d 1 -r "${FEDNAV_ROS_PLAY_RATE:-0.5}" "$work/sim.bag" >"$work/play.log" 2>&1
+/usr/lib/rosbag/play --clock -q -d 1 -r "$rate" "$work/sim.bag" >"$work/play.log" 2>&1
 stamp "played"
 # The node processes what its latency window holds once the topics are idle for 6 s (idle_flush: a
 # busy player stalls for seconds)
