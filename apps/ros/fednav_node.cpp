@@ -29,8 +29,8 @@
 #include <unistd.h>
 #include <cstdio>
 #include <deque>
-#include <limits>
 #include <fstream>
+#include <limits>
 #include <vector>
 
 namespace fednav::ros_node {
