@@ -1,6 +1,7 @@
 #include <fednav/fusion/federated_navigator.hpp>
 
 #include <fednav/core/error.hpp>
+#include <fednav/core/order_statistics.hpp>
 
 #include <Eigen/Cholesky>
 
@@ -12,12 +13,6 @@
 
 namespace fednav::fusion {
 namespace {
-
-constexpr int kLidar = static_cast<int>(SubFilterKind::kLidar);
-constexpr int kVisual = static_cast<int>(SubFilterKind::kVisual);
-constexpr int kOdometry = static_cast<int>(SubFilterKind::kOdometry);
-constexpr int kGnss = static_cast<int>(SubFilterKind::kGnss);
-constexpr std::array<int, kSubFilterCount> kIds{kLidar, kVisual, kOdometry, kGnss};
 
 // The local states of each sub-filter, by id.
 std::array<GaussMarkovStates, kSubFilterCount> local_states(const InsLayout& layout, const NavigatorConfig& c) {
@@ -86,20 +81,6 @@ double rows_nis(const Innovation& in, const std::vector<int>& rows) {
 
 }  // namespace
 
-const char* to_string(SubFilterKind kind) {
-  switch (kind) {
-    case SubFilterKind::kLidar:
-      return "lidar";
-    case SubFilterKind::kVisual:
-      return "visual";
-    case SubFilterKind::kOdometry:
-      return "odometry";
-    case SubFilterKind::kGnss:
-      return "gnss";
-  }
-  return "?";
-}
-
 Eigen::MatrixXd initial_ins_covariance(const InsLayout& layout, const InitialUncertainty& s) {
   Eigen::VectorXd sigma(layout.size);
   if (layout.kind == ins::ErrorModelKind::k12) {
@@ -122,18 +103,18 @@ FederatedNavigator::FederatedNavigator(const NavigatorConfig& config, const ins:
   const Eigen::MatrixXd P0 = initial_ins_covariance(layout_, config_.initial);
   const std::array<GaussMarkovStates, kSubFilterCount> blocks = local_states(layout_, config_);
   int column = n;
-  for (int id : kIds) {
-    centralized_offset_[id] = column;
-    column += blocks[id].size();
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    centralized_offset_[i] = column;
+    column += blocks[i].size();
   }
   if (centralized()) {
     filters_.emplace_back(n, concatenate(blocks), P0);
     beta_.fill(1.0);
   } else {
     main_ = make_main_filter(config_.mode, config_.main, layout_.position);  // β: shares of the position
-    for (int id : kIds) {
-      beta_[id] = main_->nominal_beta(id);
-      filters_.emplace_back(n, blocks[id], P0 / share(id));  // P_i = β_i⁻¹ P
+    for (SubFilterKind kind : kSubFilterKinds) {
+      beta_[index(kind)] = main_->nominal_beta(kind);
+      filters_.emplace_back(n, blocks[index(kind)], P0 / share(kind));  // P_i = β_i⁻¹ P
     }
   }
   P_global_ = P0;
@@ -172,7 +153,7 @@ ins::StepStatus FederatedNavigator::add_imu(const ImuSample& sample) {
   return status;
 }
 
-double FederatedNavigator::share(int id) const { return main_ ? beta_[id] : 1.0; }
+double FederatedNavigator::share(SubFilterKind kind) const { return main_ ? beta_[index(kind)] : 1.0; }
 
 void FederatedNavigator::count_repair(const CovarianceCheck& check) {
   if (check.repaired || check.rejected) ++stats_.covariance_repairs;
@@ -187,9 +168,11 @@ void FederatedNavigator::predict_to_ins_time() {
     lidar =
         lidar_error_transition(layout_, config_.lidar, epoch_displacement_, epoch_distance_, ins_.state().v_nav, dt);
   }
+  // federated: filter i is sub-filter kSubFilterKinds[i]; centralised: the one EKF, LiDAR states first
   for (std::size_t i = 0; i < filters_.size(); ++i) {
-    const double q_scale = centralized() ? 1.0 : 1.0 / share(static_cast<int>(i));  // Q_i = β_i⁻¹ Q
-    const bool has_lidar_states = static_cast<int>(i) == kLidar;  // federated [LiDAR, VO]; centralised: one
+    const SubFilterKind kind = kSubFilterKinds[i];
+    const double q_scale = centralized() ? 1.0 : 1.0 / share(kind);  // Q_i = β_i⁻¹ Q
+    const bool has_lidar_states = kind == SubFilterKind::kLidar;
     count_repair(filters_[i].predict(Phi_acc_, Q_acc_, q_scale, dt, has_lidar_states ? lidar : LocalTransition{}));
   }
   epoch_displacement_.setZero();
@@ -208,11 +191,7 @@ void FederatedNavigator::feed_back(const Eigen::VectorXd& dx) {
 
 void FederatedNavigator::fuse_and_feed_back() {
   if (centralized()) {
-    SubFilter& f = filters_[0];
-    const Eigen::VectorXd dx = f.common_x();
-    feed_back(dx);
-    f.shift_common(dx);
-    P_global_ = f.common_P();
+    feed_back_centralized();
     return;
   }
   // A re-admitted sub-filter is fused as it is: while excluded it was only monitored and
@@ -221,145 +200,163 @@ void FederatedNavigator::fuse_and_feed_back() {
   // modes it takes the share from the filter that holds the information for good (the VO filter's
   // position variance doubles at every re-admission), and in the reset modes it halves the lone
   // filter's information, local states included (docs/fusion.md, "Re-admission").
+  std::vector<LocalEstimate> inputs = fusion_inputs();
+  const bool shares_returned = add_returned_shares(inputs);
+  const Fusion fusion = run_main_filter(inputs, shares_returned);
+  feed_back(fusion.x);
+  return_fusion(fusion);
+}
+
+// The one EKF holds the whole solution: its common states are the INS error, fed back at once.
+void FederatedNavigator::feed_back_centralized() {
+  SubFilter& f = filters_[0];
+  const Eigen::VectorXd dx = f.common_x();
+  feed_back(dx);
+  f.shift_common(dx);
+  P_global_ = f.common_P();
+}
+
+std::vector<LocalEstimate> FederatedNavigator::fusion_inputs() const {
   std::vector<LocalEstimate> inputs;
-  std::vector<int> ids;
-  for (int id : kIds) {
-    if (!monitors_[id].healthy()) continue;
-    inputs.push_back(
-        {id, filters_[id].common_x(), filters_[id].common_P(), monitors_[id].innovation_ratio(),
-         config_.mode == MainFilterMode::kHybrid
-             ? monitors_[id].innovation_scale(config_.main.wls_decay, config_.main.hybrid_consistency_probability)
-             : 1.0});
-    ids.push_back(id);
+  for (SubFilterKind kind : kSubFilterKinds) {
+    const HealthMonitor& m = monitor(kind);
+    if (!m.healthy()) continue;
+    const SubFilter& f = filters_[index(kind)];
+    // the hybrid mode inflates a sub-filter whose recent innovations are larger than it claims
+    const double scale = config_.mode == MainFilterMode::kHybrid
+                             ? m.innovation_scale(config_.main.wls_decay, config_.main.hybrid_consistency_probability)
+                             : 1.0;
+    inputs.push_back({kind, f.common_x(), f.common_P(), m.innovation_ratio(), scale});
   }
-  // Reset modes that fuse by information: a sub-filter whose sensor flagged itself since the last
-  // fusion hands its share of the prior back (docs/fusion.md, "Exclusion"). One excluded by the
-  // χ² test does not: the test cannot tell which sensor is wrong, and a fused solution made
-  // confident on the others would keep a sound sensor out.
-  std::array<bool, kSubFilterCount> share_kept{};
-  if ((config_.mode == MainFilterMode::kHybrid || config_.mode == MainFilterMode::kClassic) && !inputs.empty()) {
-    for (int id : kIds) {
-      if (!fused_last_[id] || monitors_[id].health() != Health::kFlagged) continue;
-      // its prior at this epoch, P_g/β_i (it was reset to that and has not been fused since)
-      inputs.push_back({id, Eigen::VectorXd::Zero(layout_.size), P_global_ / share(id), 1.0, 1.0});
-      share_kept[id] = true;
-    }
+  return inputs;
+}
+
+// Reset modes that fuse by information: a sub-filter whose sensor flagged itself since the last
+// fusion hands its share of the prior back (docs/fusion.md, "Exclusion"). One excluded by the
+// χ² test does not: the test cannot tell which sensor is wrong, and a fused solution made
+// confident on the others would keep a sound sensor out.
+bool FederatedNavigator::add_returned_shares(std::vector<LocalEstimate>& inputs) const {
+  const bool by_information = config_.mode == MainFilterMode::kHybrid || config_.mode == MainFilterMode::kClassic;
+  if (!by_information || inputs.empty()) return false;
+  bool returned = false;
+  for (SubFilterKind kind : kSubFilterKinds) {
+    if (!fused_last_[index(kind)] || monitor(kind).health() != Health::kFlagged) continue;
+    // its prior at this epoch, P_g/β_i (it was reset to that and has not been fused since)
+    inputs.push_back({kind, Eigen::VectorXd::Zero(layout_.size), P_global_ / share(kind), 1.0, 1.0});
+    returned = true;
   }
-  Eigen::VectorXd x_g = Eigen::VectorXd::Zero(layout_.size);
-  bool reset = true;
-  Shares beta{};
-  for (int id : kIds) beta[id] = main_->nominal_beta(id);
-  if (!inputs.empty()) {
-    const FusedEstimate fused = main_->fuse(inputs);
-    if (fused.x.allFinite() && fused.P.allFinite()) {
-      x_g = fused.x;
-      P_global_ = fused.P;
-      CovarianceCheck check = make_positive_definite(P_global_, 1e-14);
-      count_repair(check);
-      reset = fused.reset;
-      for (std::size_t k = 0; k < ids.size(); ++k) beta[ids[k]] = fused.beta[k];
-      if (std::find(share_kept.begin(), share_kept.end(), true) != share_kept.end())
-        beta = shares_after_exclusion(beta);
-      ++stats_.fusions;
-    }
+  return returned;
+}
+
+FederatedNavigator::Fusion FederatedNavigator::run_main_filter(const std::vector<LocalEstimate>& inputs,
+                                                               bool shares_returned) {
+  Fusion out;
+  out.x = Eigen::VectorXd::Zero(layout_.size);
+  for (SubFilterKind kind : kSubFilterKinds) out.beta[index(kind)] = main_->nominal_beta(kind);
+  if (inputs.empty()) return out;
+  const FusedEstimate fused = main_->fuse(inputs);
+  if (!fused.x.allFinite() || !fused.P.allFinite()) return out;
+  out.x = fused.x;
+  P_global_ = fused.P;
+  count_repair(make_positive_definite(P_global_, 1e-14));
+  out.reset = fused.reset;
+  // the healthy sub-filters come first in `inputs`, in id order
+  std::size_t k = 0;
+  for (SubFilterKind kind : kSubFilterKinds) {
+    if (monitor(kind).healthy()) out.beta[index(kind)] = fused.beta[k++];
   }
-  feed_back(x_g);
-  for (int id : kIds) {
-    SubFilter& f = filters_[id];
-    const bool fused = monitors_[id].healthy();
-    if (fused && !reset) {
+  if (shares_returned) out.beta = shares_after_exclusion(out.beta);
+  ++stats_.fusions;
+  return out;
+}
+
+void FederatedNavigator::return_fusion(const Fusion& fusion) {
+  for (SubFilterKind kind : kSubFilterKinds) {
+    const std::size_t i = index(kind);
+    SubFilter& f = filters_[i];
+    const bool fused = monitor(kind).healthy();
+    beta_[i] = fused ? fusion.beta[i] : main_->nominal_beta(kind);  // share() below reads it
+    fused_last_[i] = fused;
+    if (fused && !fusion.reset) {
       // no covariance reset: the local filter keeps its own covariance, but its mean moves to
       // the fused one (the local states along their regression), so that every filter stays
       // linearised about the corrected INS; a shift alone lets the beliefs of a sub-filter that
       // does not observe some states (VO: position, heading, gyro bias) drift far from the INS
       // and out of the linear range of the error model.
-      f.reset_common(x_g, f.common_P());
-      f.shift_common(x_g);
+      f.reset_common(fusion.x, f.common_P());
+    } else if (fused) {
+      f.reset_common(fusion.x, P_global_, 1.0 / share(kind),
+                     config_.main.split_local_states);  // fusion reset P_i = β_i⁻¹ P_g
     } else {
-      beta_[id] = fused ? beta[id] : main_->nominal_beta(id);
-      if (fused) {
-        f.reset_common(x_g, P_global_, 1.0 / share(id),
-                       config_.main.split_local_states);  // fusion reset P_i = β_i⁻¹ P_g
-      } else {
-        // excluded: resynchronised to a solution made without its sensor; its local states (its
-        // sensor's errors) keep what they knew (SubFilter::resynchronise_common)
-        f.resynchronise_common(x_g, P_global_, 1.0 / share(id));
-      }
-      f.shift_common(x_g);
+      // excluded: resynchronised to a solution made without its sensor; its local states (its
+      // sensor's errors) keep what they knew (SubFilter::resynchronise_common)
+      f.resynchronise_common(fusion.x, P_global_, 1.0 / share(kind));
     }
-    beta_[id] = fused ? beta[id] : main_->nominal_beta(id);
-    fused_last_[id] = fused && !inputs.empty();
+    f.shift_common(fusion.x);
   }
 }
 
 FederatedNavigator::Shares FederatedNavigator::shares_after_exclusion(const Shares& beta) const {
   // the fused filters share the whole prior from now on; the excluded ones are resynchronised
   double fused = 0.0;
-  for (int id : kIds) fused += monitors_[id].healthy() ? beta[id] : 0.0;
+  for (SubFilterKind kind : kSubFilterKinds) fused += monitor(kind).healthy() ? beta[index(kind)] : 0.0;
   Shares out{};
-  for (int id : kIds) {
-    out[id] = monitors_[id].healthy() && fused > 0.0 ? beta[id] / fused : main_->nominal_beta(id);
+  for (SubFilterKind kind : kSubFilterKinds) {
+    const std::size_t i = index(kind);
+    out[i] = monitor(kind).healthy() && fused > 0.0 ? beta[i] / fused : main_->nominal_beta(kind);
   }
   return out;
 }
 
-FixReport FederatedNavigator::process_fix(int sensor, Time time, bool finite, bool sensor_ok,
+std::optional<FixOutcome> FederatedNavigator::timing_refusal(Time time, const std::optional<Time>& last) const {
+  if (!std::isfinite(time)) return FixOutcome::kRefusedNonFinite;
+  if (!started_ || ins_.stats().propagated == 0) return FixOutcome::kRefusedNoImu;
+  if ((last && time <= *last) || std::abs(time - ins_.state().time) > config_.max_fix_latency) {
+    return FixOutcome::kRefusedTime;
+  }
+  return std::nullopt;
+}
+
+FixReport FederatedNavigator::refuse(SubFilterKind sensor, FixReport report, FixOutcome outcome) {
+  ++stats_.refused[index(sensor)];
+  report.outcome = outcome;
+  return report;
+}
+
+FixReport FederatedNavigator::process_fix(SubFilterKind sensor, Time time, FixScreening screening,
                                           const std::function<LinearMeasurement(const ins::InsState&, int, int)>& build,
                                           const std::function<void(SubFilter&)>& prepare) {
-  ++stats_.fixes[sensor];
+  const std::size_t i = index(sensor);
+  ++stats_.fixes[i];
   FixReport report;
-  report.health = monitors_[sensor].health();
-  auto refuse = [&](FixOutcome outcome) {
-    ++stats_.refused[sensor];
-    report.outcome = outcome;
-    return report;
-  };
+  HealthMonitor& monitor = monitors_[i];
+  report.health = monitor.health();
   if (!enabled(sensor)) {
     report.outcome = FixOutcome::kIgnored;
     return report;
   }
-  if (!finite || !std::isfinite(time)) return refuse(FixOutcome::kRefusedNonFinite);
-  if (!started_ || ins_.stats().propagated == 0) return refuse(FixOutcome::kRefusedNoImu);
-  if ((last_fix_time_[sensor] && time <= *last_fix_time_[sensor]) ||
-      std::abs(time - ins_.state().time) > config_.max_fix_latency) {
-    return refuse(FixOutcome::kRefusedTime);
+  if (screening == FixScreening::kNonFinite) return refuse(sensor, report, FixOutcome::kRefusedNonFinite);
+  if (const std::optional<FixOutcome> refused = timing_refusal(time, last_fix_time_[i])) {
+    return refuse(sensor, report, *refused);
   }
-  last_fix_time_[sensor] = time;
-  HealthMonitor& monitor = monitors_[sensor];
-  monitor.set_sensor_flag(sensor_ok);
+  last_fix_time_[i] = time;
+  monitor.set_sensor_flag(screening == FixScreening::kValid);
   predict_to_ins_time();
-  SubFilter& f = centralized() ? filters_[0] : filters_[sensor];
+  SubFilter& f = filter_of(sensor);
   // before the flag test: a flagged sensor's own errors still evolve (a degenerate LiDAR slides)
   if (prepare) prepare(f);
-  if (!sensor_ok) {
+  if (screening == FixScreening::kFlaggedBySensor) {
     report.outcome = FixOutcome::kFlagged;
   } else {
     const LinearMeasurement meas = build(ins_state_at(time), local_column(sensor), f.size());
-    const int m = static_cast<int>(meas.z.size());
-    report.dof = m;
+    report.dof = static_cast<int>(meas.z.size());
     // isolation needs another healthy source (health_monitor.hpp)
     const bool redundant = other_healthy(sensor);
     if (!redundant) monitor.force_readmit();
     const bool was_healthy = monitor.healthy() || monitor.health() == Health::kNotStarted;
-    if (was_healthy) {
-      const UpdateResult result = f.update(meas, redundant ? monitor.gate(m) : 0.0);
-      count_repair(result.covariance);
-      if (!result.innovation.valid || result.covariance.rejected) return refuse(FixOutcome::kRefusedNumerics);
-      report.nis = result.innovation.nis;
-      report.outcome = result.applied ? FixOutcome::kUpdated : FixOutcome::kGated;
-      if (result.gated_out) monitor.count_gated();
-      if (result.applied) ++stats_.updates[sensor];
-      monitor.record(report.nis, m, redundant);
-    } else {
-      const Innovation in = f.innovation(meas);
-      if (!in.valid) return refuse(FixOutcome::kRefusedNumerics);
-      report.nis = in.nis;
-      report.outcome = FixOutcome::kMonitored;
-      // re-admission is judged on what the healthy sensor cross-checks (cross_checked_rows)
-      const std::vector<int> rows = cross_checked_rows(sensor, m);
-      const bool subset = static_cast<int>(rows.size()) < m;
-      monitor.record(subset ? rows_nis(in, rows) : in.nis, static_cast<int>(rows.size()), redundant, subset);
-    }
+    const bool usable = was_healthy ? update_with_fix(sensor, f, meas, redundant, report)
+                                    : monitor_fix(sensor, f, meas, redundant, report);
+    if (!usable) return refuse(sensor, report, FixOutcome::kRefusedNumerics);
     // An update that made the sub-filter fail its windowed test is kept out of the fusion: the
     // filter is resynchronised to the global solution below.
   }
@@ -368,8 +365,38 @@ FixReport FederatedNavigator::process_fix(int sensor, Time time, bool finite, bo
   return report;
 }
 
-bool FederatedNavigator::enabled(int sensor) const {
-  switch (static_cast<SubFilterKind>(sensor)) {
+bool FederatedNavigator::update_with_fix(SubFilterKind sensor, SubFilter& f, const LinearMeasurement& meas,
+                                         bool redundant, FixReport& report) {
+  HealthMonitor& monitor = monitors_[index(sensor)];
+  const int m = static_cast<int>(meas.z.size());
+  const UpdateResult result = f.update(meas, redundant ? monitor.gate(m) : 0.0);
+  count_repair(result.covariance);
+  if (!result.innovation.valid || result.covariance.rejected) return false;
+  report.nis = result.innovation.nis;
+  report.outcome = result.applied ? FixOutcome::kUpdated : FixOutcome::kGated;
+  if (result.gated_out) monitor.count_gated();
+  if (result.applied) ++stats_.updates[index(sensor)];
+  monitor.record(report.nis, m, redundant);
+  return true;
+}
+
+bool FederatedNavigator::monitor_fix(SubFilterKind sensor, const SubFilter& f, const LinearMeasurement& meas,
+                                     bool redundant, FixReport& report) {
+  const Innovation in = f.innovation(meas);
+  if (!in.valid) return false;
+  report.nis = in.nis;
+  report.outcome = FixOutcome::kMonitored;
+  // re-admission is judged on what the healthy sensor cross-checks (cross_checked_rows)
+  const int m = static_cast<int>(meas.z.size());
+  const std::vector<int> rows = cross_checked_rows(sensor, m);
+  const bool subset = static_cast<int>(rows.size()) < m;
+  monitors_[index(sensor)].record(subset ? rows_nis(in, rows) : in.nis, static_cast<int>(rows.size()), redundant,
+                                  subset);
+  return true;
+}
+
+bool FederatedNavigator::enabled(SubFilterKind sensor) const {
+  switch (sensor) {
     case SubFilterKind::kLidar:
       return config_.use_lidar;
     case SubFilterKind::kVisual:
@@ -382,25 +409,36 @@ bool FederatedNavigator::enabled(int sensor) const {
   return false;
 }
 
-bool FederatedNavigator::other_healthy(int sensor) const {
-  for (int id : kIds) {
-    if (id != sensor && monitors_[id].healthy()) return true;
+bool FederatedNavigator::any_healthy() const {
+  return std::any_of(monitors_.begin(), monitors_.end(), [](const HealthMonitor& m) { return m.healthy(); });
+}
+
+bool FederatedNavigator::other_healthy(SubFilterKind sensor) const {
+  for (SubFilterKind kind : kSubFilterKinds) {
+    if (kind != sensor && monitor(kind).healthy()) return true;
   }
   return false;
 }
 
-int FederatedNavigator::local_column(int sensor) const {
-  return centralized() ? centralized_offset_[sensor] : filters_[sensor].local_offset();
+SubFilter& FederatedNavigator::filter_of(SubFilterKind sensor) {
+  return centralized() ? filters_[0] : filters_[index(sensor)];
 }
 
-double FederatedNavigator::local_state(int sensor, int k) const {
-  const SubFilter& f = centralized() ? filters_[0] : filters_[sensor];
-  return f.filter().x()[local_column(sensor) + k];
+const SubFilter& FederatedNavigator::filter_of(SubFilterKind sensor) const {
+  return centralized() ? filters_[0] : filters_[index(sensor)];
 }
 
-std::vector<int> FederatedNavigator::cross_checked_rows(int sensor, int m) const {
+int FederatedNavigator::local_column(SubFilterKind sensor) const {
+  return centralized() ? centralized_offset_[index(sensor)] : filters_[index(sensor)].local_offset();
+}
+
+double FederatedNavigator::local_state(SubFilterKind sensor, int k) const {
+  return filter_of(sensor).filter().x()[local_column(sensor) + k];
+}
+
+std::vector<int> FederatedNavigator::cross_checked_rows(SubFilterKind sensor, int m) const {
   std::vector<int> rows;
-  if (centralized() && sensor == kLidar) {
+  if (centralized() && sensor == SubFilterKind::kLidar) {
     // eq. 12: [p, v, ψθγ]; the VO measures only the velocity rows
     for (int a = 0; a < layout_.axes(); ++a) rows.push_back(layout_.axes() + a);
   } else {
@@ -413,10 +451,13 @@ FixReport FederatedNavigator::add_lidar(const LidarFix& fix) {
   const bool finite = fix.p_nav.allFinite() && fix.v_nav.allFinite() && fix.covariance.allFinite() &&
                       fix.R_nav_body.quaternion().coeffs().allFinite();
   const bool inflate = fix.degenerate && config_.lidar.degenerate_handling == DegeneracyHandling::kInflate;
-  const bool sensor_ok = !fix.degenerate || inflate;
-  const std::optional<Time> previous = last_fix_time_[kLidar];
+  // a degenerate fix is the sensor's own warning, unless it is to be used with its slide inflated
+  const FixScreening screening = !finite                      ? FixScreening::kNonFinite
+                                 : fix.degenerate && !inflate ? FixScreening::kFlaggedBySensor
+                                                              : FixScreening::kValid;
+  const std::optional<Time> previous = last_fix_time_[index(SubFilterKind::kLidar)];
   return process_fix(
-      kLidar, fix.time, finite, sensor_ok,
+      SubFilterKind::kLidar, fix.time, screening,
       [&](const ins::InsState& ins, int offset, int n_total) {
         LidarFix corrected = fix;
         corrected.p_nav -= lidar_offset_;
@@ -460,8 +501,11 @@ void FederatedNavigator::absorb_degenerate_slide(SubFilter& f) {
 
 FixReport FederatedNavigator::add_visual(const VisualFix& fix) {
   const bool finite = fix.velocity.allFinite() && fix.covariance.allFinite();
-  const bool scale_ok = !(finite && fix.tracking_ok) || visual_scale_plausible(fix);
-  return process_fix(kVisual, fix.time, finite, fix.tracking_ok && scale_ok,
+  // the scale test runs (and counts) only on a finite fix the VO itself vouches for
+  const FixScreening screening = !finite                                            ? FixScreening::kNonFinite
+                                 : !fix.tracking_ok || !visual_scale_plausible(fix) ? FixScreening::kFlaggedBySensor
+                                                                                    : FixScreening::kValid;
+  return process_fix(SubFilterKind::kVisual, fix.time, screening,
                      [&](const ins::InsState& ins, int offset, int n_total) {
                        return make_visual_measurement(layout_, ins, fix, config_.visual, offset, n_total);
                      });
@@ -469,15 +513,18 @@ FixReport FederatedNavigator::add_visual(const VisualFix& fix) {
 
 FixReport FederatedNavigator::add_odometry(const OdometryFix& fix) {
   const bool finite = fix.velocity.allFinite() && fix.covariance.allFinite() && fix.up_body.allFinite();
-  return process_fix(kOdometry, fix.time, finite, true, [&](const ins::InsState& ins, int offset, int n_total) {
-    return make_odometry_measurement(layout_, ins, fix, config_.odometry, offset, n_total);
-  });
+  const FixScreening screening = finite ? FixScreening::kValid : FixScreening::kNonFinite;
+  return process_fix(SubFilterKind::kOdometry, fix.time, screening,
+                     [&](const ins::InsState& ins, int offset, int n_total) {
+                       return make_odometry_measurement(layout_, ins, fix, config_.odometry, offset, n_total);
+                     });
 }
 
 FixReport FederatedNavigator::add_gnss(const GnssPositionFix& fix) {
   const bool finite = fix.p_nav.allFinite() && fix.from_origin.allFinite() && fix.lever_arm_body.allFinite() &&
                       fix.covariance.allFinite();
-  return process_fix(kGnss, fix.time, finite, true, [&](const ins::InsState& ins, int offset, int n_total) {
+  const FixScreening screening = finite ? FixScreening::kValid : FixScreening::kNonFinite;
+  return process_fix(SubFilterKind::kGnss, fix.time, screening, [&](const ins::InsState& ins, int offset, int n_total) {
     return make_gnss_measurement(layout_, ins, fix, config_.gnss, offset, n_total);
   });
 }
@@ -514,19 +561,19 @@ bool FederatedNavigator::visual_scale_plausible(const VisualFix& fix) {
   }
   bool ok = true;
   if (static_cast<int>(visual_speed_ratios_.size()) == config_.visual.scale_test_window) {
-    std::vector<double> sorted(visual_speed_ratios_.begin(), visual_speed_ratios_.end());
-    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
-    const double median = sorted[sorted.size() / 2];
+    // a full window holds at least one ratio: the fallback is never taken
+    const double median =
+        upper_median(std::vector<double>(visual_speed_ratios_.begin(), visual_speed_ratios_.end()), 1.0);
     ok = median > 1.0 / r && median < r;
   }
   if (!ok) {
     ++stats_.scale_faults;
     if (!visual_scale_fault_) {
       // The scale states knew a scale that is gone: when the VO comes back they learn it anew.
-      SubFilter& f = centralized() ? filters_[0] : filters_[kVisual];
+      SubFilter& f = filter_of(SubFilterKind::kVisual);
       const GaussMarkovStates prior = visual_scale_states(config_.visual);
       f.restart_local(
-          local_column(kVisual) - f.n_ins(),
+          local_column(SubFilterKind::kVisual) - f.n_ins(),
           Eigen::Map<const Eigen::VectorXd>(prior.sigma.data(), static_cast<Eigen::Index>(prior.sigma.size())));
     }
   }
@@ -588,9 +635,10 @@ FixReport FederatedNavigator::update_fused_solution(const LinearMeasurement& mea
   P_global_ = global.P();
   const Eigen::VectorXd dx = global.x();
   feed_back(dx);
-  for (int id : kIds) {
-    filters_[id].resynchronise_common(dx, P_global_, 1.0 / share(id));
-    filters_[id].shift_common(dx);
+  for (SubFilterKind kind : kSubFilterKinds) {
+    SubFilter& f = filters_[index(kind)];
+    f.resynchronise_common(dx, P_global_, 1.0 / share(kind));
+    f.shift_common(dx);
   }
   return report;
 }
@@ -602,27 +650,19 @@ FixReport FederatedNavigator::update_common_states(
     Time time, std::optional<Time>& last_time,
     const std::function<LinearMeasurement(const ins::InsState&, int n_total)>& build) {
   FixReport report;
-  if (!std::isfinite(time)) {
-    report.outcome = FixOutcome::kRefusedNonFinite;
-    return report;
-  }
-  if (!started_ || ins_.stats().propagated == 0) {
-    report.outcome = FixOutcome::kRefusedNoImu;
-    return report;
-  }
-  if ((last_time && time <= *last_time) || std::abs(time - ins_.state().time) > config_.max_fix_latency) {
-    report.outcome = FixOutcome::kRefusedTime;
+  if (const std::optional<FixOutcome> refused = timing_refusal(time, last_time)) {
+    report.outcome = *refused;
     return report;
   }
   last_time = time;
   predict_to_ins_time();
   const ins::InsState ins = ins_state_at(time);
-  const bool any_fused = centralized() || other_healthy(-1);
+  const bool any_fused = centralized() || any_healthy();
   if (!any_fused) return update_fused_solution(build(ins, layout_.size));
   for (std::size_t i = 0; i < filters_.size(); ++i) {
     SubFilter& f = filters_[i];
     LinearMeasurement meas = build(ins, f.size());
-    if (!centralized()) meas.R /= share(static_cast<int>(i));
+    if (!centralized()) meas.R /= share(kSubFilterKinds[i]);
     const UpdateResult result = f.update(meas, 0.0);
     count_repair(result.covariance);
     if (!result.innovation.valid || result.covariance.rejected) {
@@ -672,12 +712,16 @@ Trajectory FederatedNavigator::trajectory() const {
   return out;
 }
 
-double FederatedNavigator::scale_error() const { return local_state(kVisual, 0) + local_state(kVisual, 1); }
+double FederatedNavigator::scale_error() const {
+  return local_state(SubFilterKind::kVisual, 0) + local_state(SubFilterKind::kVisual, 1);
+}
 
-double FederatedNavigator::odometry_scale_error() const { return local_state(kOdometry, 0); }
+double FederatedNavigator::odometry_scale_error() const { return local_state(SubFilterKind::kOdometry, 0); }
 
-double FederatedNavigator::odometry_mounting_yaw() const { return local_state(kOdometry, 1); }
+double FederatedNavigator::odometry_mounting_yaw() const { return local_state(SubFilterKind::kOdometry, 1); }
 
-double FederatedNavigator::gnss_frame_yaw() const { return local_state(kGnss, gnss_axes(layout_, config_.gnss)); }
+double FederatedNavigator::gnss_frame_yaw() const {
+  return local_state(SubFilterKind::kGnss, gnss_axes(layout_, config_.gnss));
+}
 
 }  // namespace fednav::fusion

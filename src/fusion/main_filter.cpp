@@ -39,8 +39,8 @@ class ClassicMainFilter final : public MainFilter {
     out.reset = reset_;
     return out;
   }
-  [[nodiscard]] double nominal_beta(int id) const override {
-    return id == 0 ? config_.classic_beta_lidar : 1.0 - config_.classic_beta_lidar;
+  [[nodiscard]] double nominal_beta(SubFilterKind id) const override {
+    return id == SubFilterKind::kLidar ? config_.classic_beta_lidar : 1.0 - config_.classic_beta_lidar;
   }
 
  private:
@@ -71,7 +71,7 @@ class AdaptiveMainFilter final : public MainFilter {
     out.reset = false;
     return out;
   }
-  [[nodiscard]] double nominal_beta(int /*id*/) const override { return 0.5; }
+  [[nodiscard]] double nominal_beta(SubFilterKind /*id*/) const override { return 0.5; }
 
  private:
   MainFilterConfig config_;
@@ -103,7 +103,7 @@ class HybridMainFilter final : public MainFilter {
     out.reset = true;
     return out;
   }
-  [[nodiscard]] double nominal_beta(int /*id*/) const override { return 0.5; }
+  [[nodiscard]] double nominal_beta(SubFilterKind /*id*/) const override { return 0.5; }
 
  private:
   MainFilterConfig config_;
@@ -130,7 +130,7 @@ class PaperWlsMainFilter final : public MainFilter {
       history_.clear();
       return pass_through(inputs[0]);
     }
-    std::vector<int> ids;
+    std::vector<SubFilterKind> ids;
     for (const auto& in : inputs) ids.push_back(in.id);
     if (ids != ids_) {
       history_.clear();
@@ -172,11 +172,11 @@ class PaperWlsMainFilter final : public MainFilter {
     out.reset = true;
     return out;
   }
-  [[nodiscard]] double nominal_beta(int /*id*/) const override { return 0.5; }
+  [[nodiscard]] double nominal_beta(SubFilterKind /*id*/) const override { return 0.5; }
 
  private:
   MainFilterConfig config_;
-  std::vector<int> ids_;
+  std::vector<SubFilterKind> ids_;
   std::vector<double> weights_;
   std::deque<Eigen::MatrixXd> history_;
 };

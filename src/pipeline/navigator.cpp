@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 namespace fednav::pipeline {
@@ -83,21 +84,21 @@ void check(const NavigatorConfig& c, const SensorRig& rig) {
   if (!(c.gnss_silence_timeout > 0.0)) fail("gnss_silence_timeout must be positive");
 }
 
-// The sub-filter of a sensor (fusion::SubFilterKind id); −1 for the IMU.
-int sub_filter(Sensor sensor) {
+// The sub-filter of a sensor; none for the IMU (the common reference, not a sub-filter).
+std::optional<fusion::SubFilterKind> sub_filter(Sensor sensor) {
   switch (sensor) {
     case Sensor::kLidar:
-      return static_cast<int>(fusion::SubFilterKind::kLidar);
+      return fusion::SubFilterKind::kLidar;
     case Sensor::kCamera:
-      return static_cast<int>(fusion::SubFilterKind::kVisual);
+      return fusion::SubFilterKind::kVisual;
     case Sensor::kOdometry:
-      return static_cast<int>(fusion::SubFilterKind::kOdometry);
+      return fusion::SubFilterKind::kOdometry;
     case Sensor::kGnss:
-      return static_cast<int>(fusion::SubFilterKind::kGnss);
+      return fusion::SubFilterKind::kGnss;
     case Sensor::kImu:
       break;
   }
-  return -1;
+  return std::nullopt;
 }
 
 const char* outcome_text(fusion::FixOutcome outcome) {
@@ -405,8 +406,8 @@ void Navigator::Impl::process_frame(const CameraFrame& frame) {
 }
 
 void Navigator::Impl::note_fix(Sensor sensor, const fusion::FixReport& report) {
-  const int id = sub_filter(sensor);
-  if (id >= 0 && report.outcome == fusion::FixOutcome::kMonitored) ++stats.excluded_fixes[static_cast<std::size_t>(id)];
+  const std::optional<fusion::SubFilterKind> kind = sub_filter(sensor);
+  if (kind && report.outcome == fusion::FixOutcome::kMonitored) ++stats.excluded_fixes[fusion::index(*kind)];
   if (sensor == Sensor::kOdometry || sensor == Sensor::kGnss) {
     latest.health[static_cast<int>(sensor)].message = outcome_text(report.outcome);
   }
@@ -482,7 +483,8 @@ void Navigator::Impl::update_health() {
     } else if (sensor == Sensor::kGnss && filter &&
                filter->health(fusion::SubFilterKind::kGnss) == fusion::Health::kNotStarted) {
       h.state = SensorState::kWaiting;  // fixes held until the GNSS frame is tied
-    } else if (filter && sensor != Sensor::kImu && filter->health(sub_filter(sensor)) != fusion::Health::kHealthy) {
+    } else if (const std::optional<fusion::SubFilterKind> kind = sub_filter(sensor);
+               filter && kind && filter->health(*kind) != fusion::Health::kHealthy) {
       h.state = SensorState::kExcluded;
     } else {
       h.state = SensorState::kHealthy;

@@ -75,10 +75,11 @@ std::string filter_note(const fusion::FederatedNavigator& f, const NavigatorStat
   const fusion::NavigatorConfig& c = f.config();
   std::string note = fmt::format("mode {}", fusion::to_string(c.mode));
   const std::array<bool, fusion::kSubFilterCount> used{c.use_lidar, c.use_visual, c.use_odometry, c.use_gnss};
-  for (int id = 0; id < fusion::kSubFilterCount; ++id) {
-    if (!used[id]) continue;
-    note += fmt::format("; {} fixes used {}/{}, excluded {}", fusion::to_string(static_cast<fusion::SubFilterKind>(id)),
-                        f.stats().updates[id], f.stats().fixes[id], st.excluded_fixes[id]);
+  for (fusion::SubFilterKind kind : fusion::kSubFilterKinds) {
+    const std::size_t i = fusion::index(kind);
+    if (!used[i]) continue;
+    note += fmt::format("; {} fixes used {}/{}, excluded {}", fusion::to_string(kind), f.stats().updates[i],
+                        f.stats().fixes[i], st.excluded_fixes[i]);
   }
   if (c.use_visual) note += fmt::format("; scale error {:.3f}", f.scale_error());
   if (c.use_odometry) {
@@ -104,9 +105,11 @@ std::string method_note(const MethodState& m) {
   if (f && !c.use_lidar && !c.use_camera && !c.use_odometry && !c.use_gnss) {
     add("free inertial from the start, no aiding");
   } else if (f && !c.use_odometry && !c.use_gnss) {
+    const std::size_t lidar = fusion::index(fusion::SubFilterKind::kLidar);
+    const std::size_t vo = fusion::index(fusion::SubFilterKind::kVisual);
     add(fmt::format("mode {}; fixes used LiDAR {}/{}, VO {}/{}; excluded by fault detection LiDAR {}, VO {}",
-                    fusion::to_string(f->config().mode), f->stats().updates[0], f->stats().fixes[0],
-                    f->stats().updates[1], f->stats().fixes[1], st.excluded_fixes[0], st.excluded_fixes[1]));
+                    fusion::to_string(f->config().mode), f->stats().updates[lidar], f->stats().fixes[lidar],
+                    f->stats().updates[vo], f->stats().fixes[vo], st.excluded_fixes[lidar], st.excluded_fixes[vo]));
     if (c.use_camera) add(fmt::format("scale error {:.3f}", f->scale_error()));
   } else if (f) {
     add(filter_note(*f, st));

@@ -56,8 +56,8 @@ void run_comparison(bool process_noise, bool reset, double tolerance, bool expec
       central.update(meas.back(), 0.0);
       local[i].update(meas.back(), 0.0);
     }
-    const FusedEstimate fused = main->fuse(
-        {{0, local[0].common_x(), local[0].common_P(), 1.0}, {1, local[1].common_x(), local[1].common_P(), 1.0}});
+    const FusedEstimate fused = main->fuse({{SubFilterKind::kLidar, local[0].common_x(), local[0].common_P(), 1.0},
+                                            {SubFilterKind::kVisual, local[1].common_x(), local[1].common_P(), 1.0}});
     EXPECT_NEAR(fused.beta[0], 0.3, 1e-15);
     if (fused.reset) {
       for (std::size_t i = 0; i < local.size(); ++i) local[i].reset_common(fused.x, fused.P, 1.0 / beta[i]);

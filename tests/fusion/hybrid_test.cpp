@@ -17,7 +17,10 @@
 namespace fednav::fusion {
 namespace {
 
-LocalEstimate estimate(int id, const Eigen::Vector2d& x, const Eigen::Matrix2d& P, double scale = 1.0) {
+constexpr SubFilterKind kLidar = SubFilterKind::kLidar;
+constexpr SubFilterKind kVisual = SubFilterKind::kVisual;
+
+LocalEstimate estimate(SubFilterKind id, const Eigen::Vector2d& x, const Eigen::Matrix2d& P, double scale = 1.0) {
   LocalEstimate e;
   e.id = id;
   e.x = x;
@@ -32,7 +35,7 @@ TEST(HybridMainFilter, ConsistentSubFiltersFuseByMinimumVariance) {
   Eigen::Matrix2d P1, P2;
   P1 << 1.0, 0.3, 0.3, 0.5;
   P2 << 0.2, -0.05, -0.05, 2.0;
-  const std::vector<LocalEstimate> in = {estimate(0, {1.0, -1.0}, P1), estimate(1, {0.5, 2.0}, P2)};
+  const std::vector<LocalEstimate> in = {estimate(kLidar, {1.0, -1.0}, P1), estimate(kVisual, {0.5, 2.0}, P2)};
   const FusedEstimate h = hybrid->fuse(in);
   const FusedEstimate c = classic->fuse(in);
   EXPECT_LT((h.x - c.x).norm(), 1e-12);  // a = P_g P₁⁻¹, b = P_g P₂⁻¹, a + b = I
@@ -47,13 +50,13 @@ TEST(HybridMainFilter, ConsistentSubFiltersFuseByMinimumVariance) {
 TEST(HybridMainFilter, AnInconsistentSubFilterLosesWeight) {
   const auto hybrid = make_main_filter(MainFilterMode::kHybrid, {});
   const Eigen::Matrix2d I = Eigen::Matrix2d::Identity();
-  const FusedEstimate equal = hybrid->fuse({estimate(0, {0.0, 0.0}, I), estimate(1, {1.0, 1.0}, I)});
-  const FusedEstimate skewed = hybrid->fuse({estimate(0, {0.0, 0.0}, I, 4.0), estimate(1, {1.0, 1.0}, I)});
+  const FusedEstimate equal = hybrid->fuse({estimate(kLidar, {0.0, 0.0}, I), estimate(kVisual, {1.0, 1.0}, I)});
+  const FusedEstimate skewed = hybrid->fuse({estimate(kLidar, {0.0, 0.0}, I, 4.0), estimate(kVisual, {1.0, 1.0}, I)});
   EXPECT_NEAR(equal.x[0], 0.5, 1e-12);
   EXPECT_NEAR(skewed.x[0], 0.8, 1e-12);  // weights 1/4 : 1
   EXPECT_NEAR(skewed.beta[0], 0.2, 1e-12);
   // a scale below one (over-dispersed by chance the other way) is not used to sharpen a sub-filter
-  const FusedEstimate low = hybrid->fuse({estimate(0, {0.0, 0.0}, I, 0.25), estimate(1, {1.0, 1.0}, I)});
+  const FusedEstimate low = hybrid->fuse({estimate(kLidar, {0.0, 0.0}, I, 0.25), estimate(kVisual, {1.0, 1.0}, I)});
   EXPECT_NEAR(low.x[0], 0.5, 1e-12);
 }
 
@@ -61,14 +64,15 @@ TEST(HybridMainFilter, AnInconsistentSubFilterLosesWeight) {
 // everything else (states 1-3) well. β from the shares of every state gives the first 1/4 of the
 // prior whatever it knows; from the shares of the position it gets what it holds of the position.
 TEST(HybridMainFilter, DynamicFactorsAreSharesOfThePositionInformation) {
-  const auto local = [](int id, const Eigen::Vector4d& sigma) {
+  const auto local = [](SubFilterKind id, const Eigen::Vector4d& sigma) {
     LocalEstimate e;
     e.id = id;
     e.x = Eigen::Vector4d::Zero();
     e.P = sigma.array().square().matrix().asDiagonal();
     return e;
   };
-  const std::vector<LocalEstimate> in = {local(0, {0.1, 10.0, 10.0, 10.0}), local(1, {1.0, 0.01, 0.01, 0.01})};
+  const std::vector<LocalEstimate> in = {local(kLidar, {0.1, 10.0, 10.0, 10.0}),
+                                         local(kVisual, {1.0, 0.01, 0.01, 0.01})};
   MainFilterConfig config;
   config.min_beta = 0.0;
   const FusedEstimate all = make_main_filter(MainFilterMode::kHybrid, config)->fuse(in);
@@ -256,7 +260,7 @@ TEST(Navigator, DegenerateLidarHoldingItsOwnVelocityDoesNotDragTheFusedPosition)
   FederatedNavigator nav(nc, sc.initial);
   const synthetic::RunErrors e = synthetic::run(nav, sc);
   EXPECT_LT(synthetic::percentile(e.horizontal, 1.0), 0.3);  // v_slide = 0.3 m/s alone: 0.55 m
-  EXPECT_EQ(nav.health(0), Health::kHealthy);
+  EXPECT_EQ(nav.health(SubFilterKind::kLidar), Health::kHealthy);
 }
 
 // Largest horizontal error after the first second of a scenario.

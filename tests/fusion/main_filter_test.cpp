@@ -7,7 +7,10 @@
 namespace fednav::fusion {
 namespace {
 
-LocalEstimate scalar(int id, double x, double var, double ratio = 1.0) {
+constexpr SubFilterKind kLidar = SubFilterKind::kLidar;
+constexpr SubFilterKind kVisual = SubFilterKind::kVisual;
+
+LocalEstimate scalar(SubFilterKind id, double x, double var, double ratio = 1.0) {
   return {id, Eigen::VectorXd::Constant(1, x), Eigen::MatrixXd::Constant(1, 1, var), ratio};
 }
 
@@ -20,25 +23,26 @@ TEST(MainFilter, ModesAreSelectedByName) {
 
 TEST(MainFilter, ClassicFusesByInformationWithFixedBeta) {
   const auto f = make_main_filter(MainFilterMode::kClassic, MainFilterConfig{0.4});
-  const FusedEstimate out = f->fuse({scalar(0, 1.0, 1.0), scalar(1, 3.0, 3.0)});
+  const FusedEstimate out = f->fuse({scalar(kLidar, 1.0, 1.0), scalar(kVisual, 3.0, 3.0)});
   EXPECT_NEAR(out.P(0, 0), 0.75, 1e-12);
   EXPECT_NEAR(out.x[0], 0.75 * (1.0 + 1.0), 1e-12);
   EXPECT_NEAR(out.beta[0], 0.4, 1e-12);
   EXPECT_NEAR(out.beta[1], 0.6, 1e-12);
   EXPECT_TRUE(out.reset);
-  EXPECT_FALSE(make_main_filter(MainFilterMode::kClassicNoReset, {})->fuse({scalar(0, 1, 1), scalar(1, 1, 1)}).reset);
+  EXPECT_FALSE(
+      make_main_filter(MainFilterMode::kClassicNoReset, {})->fuse({scalar(kLidar, 1, 1), scalar(kVisual, 1, 1)}).reset);
   // a single sub-filter passes through with β = 1
-  const FusedEstimate one = f->fuse({scalar(1, 2.0, 5.0)});
+  const FusedEstimate one = f->fuse({scalar(kVisual, 2.0, 5.0)});
   EXPECT_EQ(one.x[0], 2.0);
   EXPECT_EQ(one.beta[0], 1.0);
 }
 
 TEST(MainFilter, AdaptiveDownWeightsAnInconsistentSubFilter) {
   const auto f = make_main_filter(MainFilterMode::kAdaptive, {});
-  const FusedEstimate equal = f->fuse({scalar(0, 0.0, 1.0), scalar(1, 1.0, 1.0)});
+  const FusedEstimate equal = f->fuse({scalar(kLidar, 0.0, 1.0), scalar(kVisual, 1.0, 1.0)});
   EXPECT_NEAR(equal.x[0], 0.5, 1e-12);
   EXPECT_NEAR(equal.beta[0], 0.5, 1e-12);
-  const FusedEstimate skewed = f->fuse({scalar(0, 0.0, 1.0, 4.0), scalar(1, 1.0, 1.0)});
+  const FusedEstimate skewed = f->fuse({scalar(kLidar, 0.0, 1.0, 4.0), scalar(kVisual, 1.0, 1.0)});
   EXPECT_NEAR(skewed.x[0], 0.8, 1e-12);  // weights 1/4 : 1
   EXPECT_NEAR(skewed.beta[0], 0.2, 1e-12);
   EXPECT_NEAR(skewed.beta[0] + skewed.beta[1], 1.0, 1e-12);
@@ -52,13 +56,13 @@ TEST(MainFilter, PaperWlsWeightsFollowEquation19AsPrinted) {
   config.min_beta = 0.0;
   const auto f = make_main_filter(MainFilterMode::kPaperWls, config);
   FusedEstimate out;
-  for (int k = 0; k < 5; ++k) out = f->fuse({scalar(0, 2.0, 1.0), scalar(1, -1.0, 1.0)});
+  for (int k = 0; k < 5; ++k) out = f->fuse({scalar(kLidar, 2.0, 1.0), scalar(kVisual, -1.0, 1.0)});
   EXPECT_NEAR(out.beta[0], 1.0 / 3.0, 1e-6);
   EXPECT_NEAR(out.x[0], 0.0, 1e-6);
   EXPECT_NEAR(out.P(0, 0), (1.0 / 9.0 + 4.0 / 9.0), 1e-6);
   // degenerate history (identical corrections): the weights stay finite and sum to one
   const auto g = make_main_filter(MainFilterMode::kPaperWls, {});
-  const FusedEstimate d = g->fuse({scalar(0, 0.0, 1.0), scalar(1, 0.0, 1.0)});
+  const FusedEstimate d = g->fuse({scalar(kLidar, 0.0, 1.0), scalar(kVisual, 0.0, 1.0)});
   EXPECT_NEAR(d.beta[0] + d.beta[1], 1.0, 1e-12);
   EXPECT_TRUE(d.x.allFinite());
 }

@@ -182,8 +182,8 @@ TEST(Navigator, CameraBlackoutExcludesSubFilterTwoAndReadmitsIt) {
   }
   EXPECT_EQ(during.back(), Health::kFlagged);
   EXPECT_EQ(after.back(), Health::kHealthy);
-  EXPECT_EQ(nav.health(0), Health::kHealthy);
-  EXPECT_GE(nav.monitor(1).stats().readmissions, 1u);
+  EXPECT_EQ(nav.health(SubFilterKind::kLidar), Health::kHealthy);
+  EXPECT_GE(nav.monitor(SubFilterKind::kVisual).stats().readmissions, 1u);
   EXPECT_LT(max_err, 0.6);
 }
 
@@ -326,7 +326,7 @@ TEST(Navigator, AFlaggedSensorHandsItsShareOfThePriorBack) {
       if (std::abs(t.time - 41.9) < 1e-6) before = sigma;
       if (std::abs(t.time - 42.5) < 1e-6) {
         after = sigma;
-        vo_after = n.health(1);
+        vo_after = n.health(SubFilterKind::kVisual);
       }
     });
     ASSERT_GT(before, 0.0);
@@ -363,7 +363,7 @@ TEST(Navigator, RepeatedExclusionsDoNotDrainTheInformation) {
         if (std::abs(t.time - 57.99) < 1e-6) out.sigma = std::sqrt(n.covariance().topLeftCorner(2, 2).trace());
       });
       out.error = synthetic::mean(e.horizontal);
-      out.readmissions = nav.monitor(0).stats().readmissions;
+      out.readmissions = nav.monitor(SubFilterKind::kLidar).stats().readmissions;
       out.finite = all_finite(nav);
       return out;
     };
@@ -390,11 +390,11 @@ TEST(Navigator, WorksWithAnySubsetOfSensors) {
   FederatedNavigator* nav = nullptr;
   for (MainFilterMode mode : {MainFilterMode::kPaperWls, MainFilterMode::kAdaptive, MainFilterMode::kCentralized}) {
     const auto lidar_only = run_mode(c, mode, true, false, &nav);
-    EXPECT_EQ(nav->health(1), Health::kNotStarted) << to_string(mode);
+    EXPECT_EQ(nav->health(SubFilterKind::kVisual), Health::kNotStarted) << to_string(mode);
     EXPECT_TRUE(all_finite(*nav));
     EXPECT_LT(synthetic::mean(lidar_only.horizontal), 0.5);
     const auto visual_only = run_mode(c, mode, false, true, &nav);
-    EXPECT_EQ(nav->health(0), Health::kNotStarted) << to_string(mode);
+    EXPECT_EQ(nav->health(SubFilterKind::kLidar), Health::kNotStarted) << to_string(mode);
     EXPECT_TRUE(all_finite(*nav));
     // position is not observable from velocities: it drifts, but slowly (scale and noise only)
     EXPECT_LT(synthetic::mean(visual_only.horizontal), 1.0) << to_string(mode);
@@ -444,7 +444,8 @@ TEST(Navigator, BadInputIsRefusedAndNoNanReachesTheOutput) {
   EXPECT_EQ(refused[1], FixOutcome::kUpdated);
   EXPECT_EQ(refused[2], FixOutcome::kRefusedTime);
   EXPECT_GE(nav.stats().imu_refused, 3u);
-  EXPECT_GT(nav.stats().refused[0], 0u);  // fixes during the IMU gap are too far from the INS time
+  EXPECT_GT(nav.stats().refused[index(SubFilterKind::kLidar)],
+            0u);  // fixes during the IMU gap are too far from the INS time
   EXPECT_TRUE(all_finite(nav));
   const Eigen::Vector3d err = nav.state().T_world_body.translation() - synthetic::truth_at(c.path, 30.0).p;
   EXPECT_LT(err.head<2>().norm(), 0.5);

@@ -212,7 +212,7 @@ TEST(OdometryGnss, BadInputIsRefused) {
   attitude.time = 1.0;
   attitude.covariance(0, 0) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(nav.add_attitude(attitude).outcome, FixOutcome::kRefusedNonFinite);
-  EXPECT_EQ(nav.stats().refused[static_cast<int>(SubFilterKind::kOdometry)], 4u);
+  EXPECT_EQ(nav.stats().refused[index(SubFilterKind::kOdometry)], 4u);
   EXPECT_TRUE(nav.state().T_world_body.translation().allFinite());
 }
 

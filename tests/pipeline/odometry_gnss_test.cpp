@@ -188,7 +188,7 @@ TEST(HuskyBag, ImuAndWheelOdometryEndWithinRobotLocalizationsTolerance) {
   std::cout << "odom-ins final position " << end.transpose() << ", " << (end - expected).norm()
             << " m from robot_localization's EKF\n";
   EXPECT_LT((end - expected).norm(), 1.0452) << end.transpose();
-  EXPECT_EQ(odometry.stats.excluded_fixes[static_cast<int>(fusion::SubFilterKind::kOdometry)], 0u);
+  EXPECT_EQ(odometry.stats.excluded_fixes[fusion::index(fusion::SubFilterKind::kOdometry)], 0u);
 
   // With the GNSS sub-filter: the fixes say the robot ended 13.5 m from where it started; the
   // IMU's heading has drifted the dead reckoning by some 80 m (docs/fusion.md).

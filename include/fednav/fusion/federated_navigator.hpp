@@ -28,6 +28,7 @@
 #include <fednav/fusion/measurements.hpp>
 #include <fednav/fusion/state_layout.hpp>
 #include <fednav/fusion/sub_filter.hpp>
+#include <fednav/fusion/sub_filter_kind.hpp>
 #include <fednav/ins/error_model.hpp>
 #include <fednav/ins/imu_noise.hpp>
 #include <fednav/ins/strapdown.hpp>
@@ -56,13 +57,6 @@ struct InitialUncertainty {
 
 /// The prior covariance of the INS error states of a layout.
 [[nodiscard]] Eigen::MatrixXd initial_ins_covariance(const InsLayout& layout, const InitialUncertainty& sigma);
-
-/// The sub-filters of the federation, in the order of their ids (health(), beta(), the stats arrays).
-enum class SubFilterKind { kLidar = 0, kVisual = 1, kOdometry = 2, kGnss = 3 };
-/// Number of sub-filters.
-inline constexpr int kSubFilterCount = 4;
-/// "lidar", "visual", "odometry", "gnss".
-[[nodiscard]] const char* to_string(SubFilterKind kind);
 
 /// Settings of the navigator. Defaults: the paper's 12-state ground-robot set-up.
 struct NavigatorConfig {
@@ -127,7 +121,7 @@ struct NavigatorStats {
   std::size_t imu_refused = 0;                         ///< refused by the INS (order, duplicate, non-finite)
   std::size_t fusions = 0;                             ///< main-filter epochs with at least one sub-filter fused
   std::size_t covariance_repairs = 0;                  ///< covariances lifted to PD (or steps refused as not finite)
-  std::array<std::size_t, kSubFilterCount> fixes{};    ///< offered, by sub-filter id [LiDAR, VO, odometry, GNSS]
+  std::array<std::size_t, kSubFilterCount> fixes{};    ///< offered, by index(SubFilterKind)
   std::array<std::size_t, kSubFilterCount> updates{};  ///< applied
   std::array<std::size_t, kSubFilterCount> refused{};  ///< refused for time, no IMU, non-finite, numerics
   std::size_t attitude_updates = 0;                    ///< attitude fixes applied (add_attitude)
@@ -184,11 +178,10 @@ class FederatedNavigator {
   [[nodiscard]] const std::vector<NavState>& history() const { return history_; }
   /// The history as a trajectory.
   [[nodiscard]] Trajectory trajectory() const;
-  /// Health of sub-filter `sensor` (a SubFilterKind id: 0 LiDAR, 1 VO, 2 odometry, 3 GNSS).
-  [[nodiscard]] Health health(int sensor) const { return monitors_.at(sensor).health(); }
-  [[nodiscard]] Health health(SubFilterKind kind) const { return health(static_cast<int>(kind)); }
-  [[nodiscard]] const HealthMonitor& monitor(int sensor) const { return monitors_.at(sensor); }
-  /// β of the last fusion, per sub-filter (0 when not fused).
+  /// Health of sub-filter `sensor`.
+  [[nodiscard]] Health health(SubFilterKind sensor) const { return monitor(sensor).health(); }
+  [[nodiscard]] const HealthMonitor& monitor(SubFilterKind sensor) const { return monitors_[index(sensor)]; }
+  /// β of the last fusion, per sub-filter by index(SubFilterKind) (0 when not fused).
   [[nodiscard]] const std::array<double, kSubFilterCount>& beta() const { return beta_; }
   /// Scale-error estimate δk_c + δk_m of the VO (sub-filter 2 or the centralised EKF).
   [[nodiscard]] double scale_error() const;
@@ -203,11 +196,30 @@ class FederatedNavigator {
   [[nodiscard]] const InsLayout& layout() const { return layout_; }
 
  private:
+  // What the add_* function found in a fix's own values, before process_fix looks at its time.
+  enum class FixScreening {
+    kValid,            // finite, and the sensor vouches for it
+    kNonFinite,        // a NaN or infinite value
+    kFlaggedBySensor,  // finite, but the sensor (or the VO's scale test) calls it bad
+  };
   // `build` makes the measurement from the INS state at the fix time; `prepare` (optional) acts on
   // the filter that takes it before the update (the LiDAR's degenerate slide).
-  FixReport process_fix(int sensor, Time time, bool finite, bool sensor_ok,
+  FixReport process_fix(SubFilterKind sensor, Time time, FixScreening screening,
                         const std::function<LinearMeasurement(const ins::InsState&, int offset, int n_total)>& build,
                         const std::function<void(SubFilter&)>& prepare = {});
+  // Why a measurement at `time` cannot be taken now (non-finite time, no IMU yet, out of order
+  // after `last`, too far from the INS time); nullopt when it can.
+  [[nodiscard]] std::optional<FixOutcome> timing_refusal(Time time, const std::optional<Time>& last) const;
+  // `report` with `outcome`, counted as a refused fix of `sensor`.
+  FixReport refuse(SubFilterKind sensor, FixReport report, FixOutcome outcome);
+  // A fix of a sub-filter in the fusion: the update, gated when `redundant`. False: numerically
+  // unusable (report untouched).
+  bool update_with_fix(SubFilterKind sensor, SubFilter& f, const LinearMeasurement& meas, bool redundant,
+                       FixReport& report);
+  // A fix of an excluded sub-filter: only its innovation, for re-admission. False: numerically
+  // unusable (report untouched).
+  bool monitor_fix(SubFilterKind sensor, const SubFilter& f, const LinearMeasurement& meas, bool redundant,
+                   FixReport& report);
   // A degenerate LiDAR fix, used (DegeneracyHandling::kInflate) or not (kDrop): X_L's position may
   // have slid along the degenerate axes by up to ∫ v_slide dt since the spell began (at the
   // previous fix's time; v_slide from degenerate_slide_rate). With kDrop the grown uncertainty is
@@ -227,17 +239,39 @@ class FederatedNavigator {
   FixReport update_fused_solution(const LinearMeasurement& meas);
   void predict_to_ins_time();
   void fuse_and_feed_back();
+  void feed_back_centralized();
+  using Shares = std::array<double, kSubFilterCount>;
+  // The main filter's output as the sub-filters take it back.
+  struct Fusion {
+    Eigen::VectorXd x;  // fused common states (zero when nothing was fused)
+    bool reset = true;  // the fused sub-filters are reset to (x, P_g/β)
+    Shares beta{};      // β of each sub-filter after the fusion
+  };
+  // The estimates of the healthy sub-filters, in id order, as the main filter takes them.
+  [[nodiscard]] std::vector<LocalEstimate> fusion_inputs() const;
+  // Appends to `inputs` the prior of each sub-filter that flagged itself since the last fusion;
+  // true when there was one.
+  bool add_returned_shares(std::vector<LocalEstimate>& inputs) const;
+  // The main filter over `inputs` (the healthy sub-filters first, in id order); β of a sub-filter
+  // not fused, or of every one when the fusion is not finite, is its nominal β.
+  [[nodiscard]] Fusion run_main_filter(const std::vector<LocalEstimate>& inputs, bool shares_returned);
+  // Moves every sub-filter to the fused solution: reset or shifted when fused, resynchronised when
+  // excluded.
+  void return_fusion(const Fusion& fusion);
   // β after a fusion that took in the prior share of a just-excluded filter: the fused filters
   // share the whole prior, the excluded ones get β_nominal (they are resynchronised).
-  using Shares = std::array<double, kSubFilterCount>;
   [[nodiscard]] Shares shares_after_exclusion(const Shares& beta) const;
-  [[nodiscard]] bool enabled(int sensor) const;
+  [[nodiscard]] bool enabled(SubFilterKind sensor) const;
+  [[nodiscard]] bool any_healthy() const;
   // Another sub-filter than `sensor` is healthy: isolation needs a second source.
-  [[nodiscard]] bool other_healthy(int sensor) const;
+  [[nodiscard]] bool other_healthy(SubFilterKind sensor) const;
+  // The filter that takes the fixes of `sensor`: its sub-filter, or the centralised EKF.
+  [[nodiscard]] SubFilter& filter_of(SubFilterKind sensor);
+  [[nodiscard]] const SubFilter& filter_of(SubFilterKind sensor) const;
   // Column of sub-filter `sensor`'s first local state in the filter that takes its fixes.
-  [[nodiscard]] int local_column(int sensor) const;
+  [[nodiscard]] int local_column(SubFilterKind sensor) const;
   // The local-state value `k` (0-based) of sub-filter `sensor`.
-  [[nodiscard]] double local_state(int sensor, int k) const;
+  [[nodiscard]] double local_state(SubFilterKind sensor, int k) const;
   void feed_back(const Eigen::VectorXd& dx);
   [[nodiscard]] bool centralized() const { return config_.mode == MainFilterMode::kCentralized; }
   // The rows of a fix (m rows) of `sensor` on which its re-admission is judged. Centralised EKF,
@@ -245,10 +279,10 @@ class FederatedNavigator {
   // compared with the position dead-reckoned with the VO, whose drift the innovation test cannot
   // tell from a LiDAR fault (docs/fusion.md, "Re-admission on the cross-checked rows"). Otherwise
   // every row (VO: the LiDAR measures velocity too; federated modes: see the docs).
-  [[nodiscard]] std::vector<int> cross_checked_rows(int sensor, int m) const;
+  [[nodiscard]] std::vector<int> cross_checked_rows(SubFilterKind sensor, int m) const;
   void count_repair(const CovarianceCheck& check);
   // β_i of a federated mode (Q_i = Q/β_i, P_i = P/β_i), 1 for the centralised EKF.
-  [[nodiscard]] double share(int id) const;
+  [[nodiscard]] double share(SubFilterKind kind) const;
 
   NavigatorConfig config_;
   InsLayout layout_;

@@ -11,6 +11,8 @@
 /// (classic-no-reset, adaptive) keep each sub-filter's covariance. In every mode the fused
 /// estimate is fed back to the INS and every sub-filter's mean is moved to the fused one.
 
+#include <fednav/fusion/sub_filter_kind.hpp>
+
 #include <Eigen/Core>
 
 #include <deque>
@@ -66,10 +68,10 @@ struct MainFilterConfig {
 
 /// One sub-filter's contribution to a fusion.
 struct LocalEstimate {
-  int id = 0;                     ///< which sub-filter (0 = LiDAR, 1 = VO): the nominal β and the WLS history use it
-  Eigen::VectorXd x;              ///< common-state estimate
-  Eigen::MatrixXd P;              ///< its covariance
-  double innovation_ratio = 1.0;  ///< windowed mean NIS / dof of the sub-filter (adaptive mode)
+  SubFilterKind id = SubFilterKind::kLidar;  ///< which sub-filter: the nominal β and the WLS history use it
+  Eigen::VectorXd x;                         ///< common-state estimate
+  Eigen::MatrixXd P;                         ///< its covariance
+  double innovation_ratio = 1.0;             ///< windowed mean NIS / dof of the sub-filter (adaptive mode)
   /// hybrid mode: covariance scale s_i ≥ 1 from the weighted least squares of the recent
   /// innovations (HealthMonitor::innovation_scale); 1 = consistent.
   double innovation_scale = 1.0;
@@ -90,7 +92,7 @@ class MainFilter {
   /// Fuses one or more local estimates (same size). One input is returned as it is, β = 1.
   virtual FusedEstimate fuse(const std::vector<LocalEstimate>& inputs) = 0;
   /// β that sub-filter `id` starts with and keeps while it is not fused.
-  [[nodiscard]] virtual double nominal_beta(int id) const = 0;
+  [[nodiscard]] virtual double nominal_beta(SubFilterKind id) const = 0;
 };
 
 /// The main filter of a mode (not kCentralized). `share_states` are the common states whose

@@ -236,7 +236,7 @@ struct NavigatorStats {
   std::size_t visual_fixes = 0;           ///< velocity fixes given to the filter
   std::size_t visual_tracked = 0;         ///< frames the VO tracked
   std::size_t visual_frames = 0;          ///< frames the VO saw
-  /// fixes kept out by fault detection, by sub-filter [LiDAR, VO, odometry, GNSS]
+  /// fixes kept out by fault detection, by sub-filter (fusion::index(fusion::SubFilterKind))
   std::array<std::size_t, fusion::kSubFilterCount> excluded_fixes{};
   std::size_t gnss_held = 0;             ///< GNSS fixes before the frame was tied (not fused)
   std::optional<double> gnss_frame_yaw;  ///< rad, α₀ of the GNSS frame once tied
