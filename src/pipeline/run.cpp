@@ -309,6 +309,68 @@ std::optional<NavigatorConfig> method_config(Method method, const RunConfig& con
   return c;
 }
 
+namespace {
+
+// Where the run starts and which sensors (and ground truth) the dataset lacks, for the report.
+void add_start_notes(const io::Dataset& dataset, const InitialState& init, const AvailableSensors& have,
+                     std::vector<std::string>& notes) {
+  if (init.kind == StartKind::kStaticAlignment || init.kind == StartKind::kNoImu) {
+    notes.push_back(
+        fmt::format("start at t = {:.3f} s after a still window of {:.1f} s; heading from {}, "
+                    "position from {}",
+                    init.state.time, init.still_window.duration(), init.heading_source, init.position_source));
+  } else {
+    notes.push_back(
+        fmt::format("start at t = {:.3f} s without a still window ({}); heading from {}, "
+                    "position from {}",
+                    init.state.time, init.note, init.heading_source, init.position_source));
+  }
+  if (!have.imu) notes.push_back("no IMU samples: inertial methods skipped, the odometries run alone");
+  if (!have.lidar) notes.push_back("no LiDAR scans: LiDAR methods skipped, filters run without sub-filter 1");
+  if (!have.camera) notes.push_back("no camera frames: visual methods skipped, filters run without sub-filter 2");
+  if (dataset.groundtruth().empty()) notes.push_back("no ground truth: trajectories only, no error figures");
+}
+
+// The navigators of the requested methods that the dataset's sensors allow, each recording its
+// trajectory at the output rate.
+struct StartedMethods {
+  std::vector<MethodState> running;
+  std::vector<std::size_t> slot;         // per requested method: its index into running, npos when skipped
+  std::vector<std::string> skip_reason;  // per requested method: why it was skipped
+};
+
+StartedMethods start_methods(const io::Dataset& dataset, const RunConfig& config, const InitialState& init,
+                             const AvailableSensors& have) {
+  // every method's filter takes the dataset's IMU figures and a prior widened for a moving start
+  RunConfig with_imu_info = config;
+  if (dataset.sensors().imu) apply_imu_info(*dataset.sensors().imu, with_imu_info.navigator.filter);
+  fusion::InitialUncertainty& prior = with_imu_info.navigator.filter.initial;
+  prior = moving_start_uncertainty(init, init.state.v_nav.norm() > 0.0, prior);
+  StartedMethods started;
+  started.slot.assign(config.methods.size(), std::string::npos);
+  started.skip_reason.resize(config.methods.size());
+  for (std::size_t i = 0; i < config.methods.size(); ++i) {
+    const std::optional<NavigatorConfig> nc =
+        method_config(config.methods[i], with_imu_info, have, started.skip_reason[i]);
+    if (!nc) continue;
+    MethodState m;
+    m.run.method = config.methods[i];
+    m.output_rate = config.output_rate;
+    m.navigator = std::make_unique<Navigator>(*nc, sensor_rig(dataset), NavigatorStart{init.state});
+    started.slot[i] = started.running.size();
+    started.running.push_back(std::move(m));
+  }
+  // after the last push_back: the outputs hold pointers into `running`
+  for (MethodState& m : started.running) {
+    Trajectory* trajectory = &m.run.trajectory;
+    const double rate = m.output_rate;
+    m.navigator->set_output([trajectory, rate](const NavigatorOutput& out) { record(*trajectory, out, rate); });
+  }
+  return started;
+}
+
+}  // namespace
+
 RunResult run(const io::Dataset& dataset, const RunConfig& config, const StageProgress& progress) {
   if (config.methods.empty()) throw Error("run: no method requested");
   RunResult result;
@@ -317,55 +379,18 @@ RunResult run(const io::Dataset& dataset, const RunConfig& config, const StagePr
   result.notes = dataset.notes();
   const InitialState init = initial_state(dataset);
   const AvailableSensors have = available_sensors(dataset);
-  const bool have_imu = have.imu, have_lidar = have.lidar, have_camera = have.camera;
   result.duration = dataset_duration(dataset);
-  if (init.kind == StartKind::kStaticAlignment || init.kind == StartKind::kNoImu) {
-    result.notes.push_back(
-        fmt::format("start at t = {:.3f} s after a still window of {:.1f} s; heading from {}, "
-                    "position from {}",
-                    init.state.time, init.still_window.duration(), init.heading_source, init.position_source));
-  } else {
-    result.notes.push_back(
-        fmt::format("start at t = {:.3f} s without a still window ({}); heading from {}, "
-                    "position from {}",
-                    init.state.time, init.note, init.heading_source, init.position_source));
-  }
-  if (!have_imu) result.notes.push_back("no IMU samples: inertial methods skipped, the odometries run alone");
-  if (!have_lidar) result.notes.push_back("no LiDAR scans: LiDAR methods skipped, filters run without sub-filter 1");
-  if (!have_camera)
-    result.notes.push_back("no camera frames: visual methods skipped, filters run without sub-filter 2");
-  if (dataset.groundtruth().empty()) result.notes.push_back("no ground truth: trajectories only, no error figures");
+  add_start_notes(dataset, init, have, result.notes);
 
-  RunConfig with_imu_info = config;
-  if (dataset.sensors().imu) apply_imu_info(*dataset.sensors().imu, with_imu_info.navigator.filter);
-  fusion::InitialUncertainty& prior = with_imu_info.navigator.filter.initial;
-  prior = moving_start_uncertainty(init, init.state.v_nav.norm() > 0.0, prior);
-  std::vector<MethodState> running;
-  std::vector<std::size_t> slot(config.methods.size(), std::string::npos);  // index into running
-  std::vector<std::string> skip_reason(config.methods.size());
-  for (std::size_t i = 0; i < config.methods.size(); ++i) {
-    const std::optional<NavigatorConfig> nc = method_config(config.methods[i], with_imu_info, have, skip_reason[i]);
-    if (!nc) continue;
-    MethodState m;
-    m.run.method = config.methods[i];
-    m.output_rate = config.output_rate;
-    m.navigator = std::make_unique<Navigator>(*nc, sensor_rig(dataset), NavigatorStart{init.state});
-    slot[i] = running.size();
-    running.push_back(std::move(m));
-  }
-  for (MethodState& m : running) {
-    Trajectory* trajectory = &m.run.trajectory;
-    const double rate = m.output_rate;
-    m.navigator->set_output([trajectory, rate](const NavigatorOutput& out) { record(*trajectory, out, rate); });
-  }
-  stream_dataset(dataset, init.state.time, result.duration, running, progress);
+  StartedMethods started = start_methods(dataset, config, init, have);
+  stream_dataset(dataset, init.state.time, result.duration, started.running, progress);
 
   for (std::size_t i = 0; i < config.methods.size(); ++i) {
-    if (slot[i] == std::string::npos) {
-      result.methods.push_back(skipped(config.methods[i], skip_reason[i]));
+    if (started.slot[i] == std::string::npos) {
+      result.methods.push_back(skipped(config.methods[i], started.skip_reason[i]));
       continue;
     }
-    MethodState& m = running[slot[i]];
+    MethodState& m = started.running[started.slot[i]];
     m.run.ran = true;
     m.run.note = method_note(m);
     m.run.stats = m.navigator->stats();
