@@ -300,87 +300,110 @@ BagMessageRef bag_ref(PassState& p, const rosbag::MessageInstance& m) {
   return {m.getTime(), 0};
 }
 
+// A scan or an image: only its header and its position in the bag, decoded when it is used. The
+// first one is decoded now, so that a topic whose messages cannot be used is refused at open.
+void read_scan_or_image(const rosbag::MessageInstance& m, bool lidar, const std::string& path, BagSource& source,
+                        PassState& p, DatasetContents& c) {
+  const BagMessageRef ref = bag_ref(p, m);
+  const std_msgs::Header h = read_header(m);
+  if (!(lidar ? p.lidar : p.camera).accept(h, path)) return;
+  (lidar ? source.lidar : source.camera).push_back(ref);
+  (lidar ? c.lidar : c.camera).push_back({to_seconds(h.stamp), path + ":" + m.getTopic()});
+  const std::string where = "topic " + m.getTopic() + ", message 0";
+  if (lidar && !p.first_cloud) {
+    p.first_cloud = *instantiate<sensor_msgs::PointCloud2>(m, path);
+    (void)decode_point_cloud(*p.first_cloud, path, where);  // refuses a cloud without x, y, z now
+  } else if (!lidar && !p.first_image) {
+    p.first_image = source.camera_compressed
+                        ? decode_compressed_image(*instantiate<sensor_msgs::CompressedImage>(m, path), path, where)
+                        : decode_image(*instantiate<sensor_msgs::Image>(m, path), path, where);
+  }
+}
+
+void read_imu(const rosbag::MessageInstance& m, const std::string& path, PassState& p, DatasetContents& c) {
+  const auto msg = instantiate<sensor_msgs::Imu>(m, path);
+  if (!p.imu.accept(msg->header, path)) return;
+  c.imu.push_back({to_seconds(msg->header.stamp), vec(msg->angular_velocity), vec(msg->linear_acceleration)});
+  add_imu_orientation(*msg, c);
+  add_imu_covariances(*msg, p);
+}
+
+void read_odometry(const rosbag::MessageInstance& m, const std::string& path, PassState& p, DatasetContents& c) {
+  const auto msg = instantiate<nav_msgs::Odometry>(m, path);
+  if (!p.odometry.accept(msg->header, path)) return;
+  if (p.odometry_child.empty()) p.odometry_child = frame_name(msg->child_frame_id);
+  OdometrySample o;
+  o.time = to_seconds(msg->header.stamp);
+  o.T_odom_child = SE3(SO3(quaternion(msg->pose.pose.orientation, p.bad_quaternions)), vec(msg->pose.pose.position));
+  o.linear_velocity = vec(msg->twist.twist.linear);
+  o.angular_velocity = vec(msg->twist.twist.angular);
+  o.pose_covariance = Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(msg->pose.covariance.data());
+  o.twist_covariance = Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(msg->twist.covariance.data());
+  c.odometry.push_back(o);
+}
+
+// Ground truth as a PoseStamped, a TransformStamped or an Odometry (which adds the velocities).
+void read_groundtruth(const rosbag::MessageInstance& m, const std::string& path, PassState& p, DatasetContents& c) {
+  p.groundtruth_type = m.getDataType();
+  if (m.getDataType() == kPose) {
+    const auto msg = instantiate<geometry_msgs::PoseStamped>(m, path);
+    if (!p.groundtruth.accept(msg->header, path)) return;
+    c.groundtruth.push_back(
+        state_from_pose(to_seconds(msg->header.stamp),
+                        SE3(SO3(quaternion(msg->pose.orientation, p.bad_quaternions)), vec(msg->pose.position))));
+  } else if (m.getDataType() == kTransform) {
+    const auto msg = instantiate<geometry_msgs::TransformStamped>(m, path);
+    if (!p.groundtruth.accept(msg->header, path)) return;
+    c.groundtruth.push_back(state_from_pose(
+        to_seconds(msg->header.stamp),
+        SE3(SO3(quaternion(msg->transform.rotation, p.bad_quaternions)), vec(msg->transform.translation))));
+  } else {
+    const auto msg = instantiate<nav_msgs::Odometry>(m, path);
+    if (!p.groundtruth.accept(msg->header, path)) return;
+    NavState s = state_from_pose(
+        to_seconds(msg->header.stamp),
+        SE3(SO3(quaternion(msg->pose.pose.orientation, p.bad_quaternions)), vec(msg->pose.pose.position)));
+    s.v_world = s.T_world_body.rotation().matrix() * vec(msg->twist.twist.linear);  // twist is in the child frame
+    s.angular_velocity_body = vec(msg->twist.twist.angular);
+    c.groundtruth.push_back(s);
+  }
+}
+
+// A NavSatFix without a fix (status below STATUS_FIX, or no latitude/longitude) is counted and left out.
+void read_gnss(const rosbag::MessageInstance& m, const std::string& path, PassState& p, DatasetContents& c) {
+  const auto msg = instantiate<sensor_msgs::NavSatFix>(m, path);
+  if (!p.gnss.accept(msg->header, path)) return;
+  if (msg->status.status < sensor_msgs::NavSatStatus::STATUS_FIX || !std::isfinite(msg->latitude) ||
+      !std::isfinite(msg->longitude)) {
+    ++p.fixes_without_fix;
+    return;
+  }
+  GnssFix f;
+  f.time = to_seconds(msg->header.stamp);
+  f.latitude_deg = msg->latitude;
+  f.longitude_deg = msg->longitude;
+  f.altitude_m = msg->altitude;
+  f.status = static_cast<GnssFix::Status>(std::min<int>(msg->status.status, 2));
+  f.position_covariance =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(msg->position_covariance.data());
+  f.covariance_type = static_cast<GnssFix::CovarianceType>(std::min<int>(msg->position_covariance_type, 3));
+  c.gnss.push_back(f);
+}
+
+// One message of a chosen topic, to the reader of its kind.
 void read_message(const rosbag::MessageInstance& m, const ChosenTopics& t, const std::string& path, BagSource& source,
                   PassState& p, DatasetContents& c) {
   const std::string& topic = m.getTopic();
-  const std::string entry = path + ":" + topic;
   if (topic == t.lidar || topic == t.camera) {
-    // Scans and images: the header and the position in the bag, decoded later.
-    const BagMessageRef ref = bag_ref(p, m);
-    const std_msgs::Header h = read_header(m);
-    const bool lidar = topic == t.lidar;
-    if (!(lidar ? p.lidar : p.camera).accept(h, path)) return;
-    (lidar ? source.lidar : source.camera).push_back(ref);
-    (lidar ? c.lidar : c.camera).push_back({to_seconds(h.stamp), entry});
-    const std::string where = "topic " + topic + ", message 0";
-    if (lidar && !p.first_cloud) {
-      p.first_cloud = *instantiate<sensor_msgs::PointCloud2>(m, path);
-      (void)decode_point_cloud(*p.first_cloud, path, where);  // refuses a cloud without x, y, z now
-    } else if (!lidar && !p.first_image) {
-      p.first_image = source.camera_compressed
-                          ? decode_compressed_image(*instantiate<sensor_msgs::CompressedImage>(m, path), path, where)
-                          : decode_image(*instantiate<sensor_msgs::Image>(m, path), path, where);
-    }
+    read_scan_or_image(m, topic == t.lidar, path, source, p, c);
   } else if (topic == t.imu) {
-    const auto msg = instantiate<sensor_msgs::Imu>(m, path);
-    if (!p.imu.accept(msg->header, path)) return;
-    c.imu.push_back({to_seconds(msg->header.stamp), vec(msg->angular_velocity), vec(msg->linear_acceleration)});
-    add_imu_orientation(*msg, c);
-    add_imu_covariances(*msg, p);
+    read_imu(m, path, p, c);
   } else if (topic == t.odometry) {
-    const auto msg = instantiate<nav_msgs::Odometry>(m, path);
-    if (!p.odometry.accept(msg->header, path)) return;
-    if (p.odometry_child.empty()) p.odometry_child = frame_name(msg->child_frame_id);
-    OdometrySample o;
-    o.time = to_seconds(msg->header.stamp);
-    o.T_odom_child = SE3(SO3(quaternion(msg->pose.pose.orientation, p.bad_quaternions)), vec(msg->pose.pose.position));
-    o.linear_velocity = vec(msg->twist.twist.linear);
-    o.angular_velocity = vec(msg->twist.twist.angular);
-    o.pose_covariance = Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(msg->pose.covariance.data());
-    o.twist_covariance = Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(msg->twist.covariance.data());
-    c.odometry.push_back(o);
+    read_odometry(m, path, p, c);
   } else if (topic == t.groundtruth) {
-    p.groundtruth_type = m.getDataType();
-    if (m.getDataType() == kPose) {
-      const auto msg = instantiate<geometry_msgs::PoseStamped>(m, path);
-      if (!p.groundtruth.accept(msg->header, path)) return;
-      c.groundtruth.push_back(
-          state_from_pose(to_seconds(msg->header.stamp),
-                          SE3(SO3(quaternion(msg->pose.orientation, p.bad_quaternions)), vec(msg->pose.position))));
-    } else if (m.getDataType() == kTransform) {
-      const auto msg = instantiate<geometry_msgs::TransformStamped>(m, path);
-      if (!p.groundtruth.accept(msg->header, path)) return;
-      c.groundtruth.push_back(state_from_pose(
-          to_seconds(msg->header.stamp),
-          SE3(SO3(quaternion(msg->transform.rotation, p.bad_quaternions)), vec(msg->transform.translation))));
-    } else {
-      const auto msg = instantiate<nav_msgs::Odometry>(m, path);
-      if (!p.groundtruth.accept(msg->header, path)) return;
-      NavState s = state_from_pose(
-          to_seconds(msg->header.stamp),
-          SE3(SO3(quaternion(msg->pose.pose.orientation, p.bad_quaternions)), vec(msg->pose.pose.position)));
-      s.v_world = s.T_world_body.rotation().matrix() * vec(msg->twist.twist.linear);  // twist is in the child frame
-      s.angular_velocity_body = vec(msg->twist.twist.angular);
-      c.groundtruth.push_back(s);
-    }
+    read_groundtruth(m, path, p, c);
   } else if (topic == t.gnss) {
-    const auto msg = instantiate<sensor_msgs::NavSatFix>(m, path);
-    if (!p.gnss.accept(msg->header, path)) return;
-    if (msg->status.status < sensor_msgs::NavSatStatus::STATUS_FIX || !std::isfinite(msg->latitude) ||
-        !std::isfinite(msg->longitude)) {
-      ++p.fixes_without_fix;
-      return;
-    }
-    GnssFix f;
-    f.time = to_seconds(msg->header.stamp);
-    f.latitude_deg = msg->latitude;
-    f.longitude_deg = msg->longitude;
-    f.altitude_m = msg->altitude;
-    f.status = static_cast<GnssFix::Status>(std::min<int>(msg->status.status, 2));
-    f.position_covariance =
-        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(msg->position_covariance.data());
-    f.covariance_type = static_cast<GnssFix::CovarianceType>(std::min<int>(msg->position_covariance_type, 3));
-    c.gnss.push_back(f);
+    read_gnss(m, path, p, c);
   } else if (topic == t.camera_info) {
     if (!p.camera_info) p.camera_info = *instantiate<sensor_msgs::CameraInfo>(m, path);
   } else if (topic == t.tf_static) {
