@@ -55,7 +55,6 @@ const char* to_string(SensorState state) {
 
 fusion::NavigatorConfig NavigatorConfig::default_filter_config() {
   fusion::NavigatorConfig c;
-  c.mode = fusion::MainFilterMode::kHybrid;
   c.error_model = ins::ErrorModelKind::k15;
   c.strapdown.hold_vertical = false;
   c.record_history = false;

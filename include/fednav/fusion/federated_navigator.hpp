@@ -58,10 +58,11 @@ struct InitialUncertainty {
 /// The prior covariance of the INS error states of a layout.
 [[nodiscard]] Eigen::MatrixXd initial_ins_covariance(const InsLayout& layout, const InitialUncertainty& sigma);
 
-/// Settings of the navigator. Defaults: the paper's 12-state ground-robot set-up.
+/// Settings of the navigator. Defaults: the paper's 12-state ground-robot set-up, fused by the
+/// hybrid main filter (the mode `fednav run` uses for its federated method).
 struct NavigatorConfig {
   ins::ErrorModelKind error_model = ins::ErrorModelKind::k12;  ///< k12 needs strapdown.hold_vertical
-  MainFilterMode mode = MainFilterMode::kPaperWls;             ///< main-filter mode
+  MainFilterMode mode = MainFilterMode::kHybrid;               ///< main-filter mode
   ins::StrapdownConfig strapdown = [] {
     ins::StrapdownConfig c;
     c.hold_vertical = true;
