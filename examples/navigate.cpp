@@ -19,7 +19,7 @@ void print(const fednav::pipeline::NavigatorOutput& out) {
   std::printf("t %8.2f s  p (%7.3f, %7.3f, %6.3f) m ", out.time, p.x(), p.y(), p.z());
   for (fednav::pipeline::Sensor sensor : fednav::pipeline::kAllSensors) {
     std::printf(" %s %s", fednav::pipeline::to_string(sensor),
-                fednav::pipeline::to_string(out.health[static_cast<int>(sensor)].state));
+                fednav::pipeline::to_string(out.health[fednav::pipeline::index(sensor)].state));
   }
   std::printf("\n");
 }

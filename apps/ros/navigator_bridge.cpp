@@ -124,7 +124,7 @@ void NavigatorBridge::Impl::on_output(const pipeline::NavigatorOutput& out) cons
   }
   for (std::size_t k = 0; k < kNodeSensors.size(); ++k) {
     const pipeline::Sensor s = kNodeSensors[k];
-    r.sensors[k] = report_of(s, out.health[static_cast<std::size_t>(s)]);
+    r.sensors[k] = report_of(s, out.health[pipeline::index(s)]);
   }
   output(r);
 }

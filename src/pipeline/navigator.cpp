@@ -210,17 +210,17 @@ Navigator::Impl::Impl(const NavigatorConfig& c, const SensorRig& r, const Naviga
   if (c.use_camera) visual.emplace(make_vo(c, *r.camera), *r.T_body_camera, c.visual, T_nav_body0);
   latest.time = start.state.time;
   latest.state = ins::to_nav_state(start.state);
-  for (Sensor s : kAllSensors) latest.health[static_cast<int>(s)].state = SensorState::kUnused;
-  if (c.use_imu) latest.health[0].state = SensorState::kWaiting;
-  if (c.use_lidar) latest.health[1].state = SensorState::kWaiting;
-  if (c.use_camera) latest.health[2].state = SensorState::kWaiting;
+  for (Sensor s : kAllSensors) latest.health[index(s)].state = SensorState::kUnused;
+  if (c.use_imu) latest.health[index(Sensor::kImu)].state = SensorState::kWaiting;
+  if (c.use_lidar) latest.health[index(Sensor::kLidar)].state = SensorState::kWaiting;
+  if (c.use_camera) latest.health[index(Sensor::kCamera)].state = SensorState::kWaiting;
   // the wheel odometry and the GNSS aid only the fused pose (sub-filters 3 and 4)
-  if (c.use_odometry && filter) latest.health[3].state = SensorState::kWaiting;
-  if (c.use_gnss && filter) latest.health[4].state = SensorState::kWaiting;
+  if (c.use_odometry && filter) latest.health[index(Sensor::kOdometry)].state = SensorState::kWaiting;
+  if (c.use_gnss && filter) latest.health[index(Sensor::kGnss)].state = SensorState::kWaiting;
 }
 
 AddResult Navigator::Impl::offer(Sensor sensor, Time key, BufferedMeasurement m) {
-  SensorHealth& h = latest.health[static_cast<int>(sensor)];
+  SensorHealth& h = latest.health[index(sensor)];
   ++h.received;
   auto refuse = [&](AddOutcome outcome, std::string why) {
     ++h.refused;
@@ -265,7 +265,7 @@ Eigen::Vector3d Navigator::Impl::body_rate() const {
 }
 
 void Navigator::Impl::process_imu(const ImuSample& sample) {
-  SensorHealth& h = latest.health[0];
+  SensorHealth& h = latest.health[index(Sensor::kImu)];
   if (last_imu && sample.time > last_imu->time)
     R_gyro = R_gyro * SO3::exp((sample.angular_velocity - gyro_bias) * (sample.time - last_imu->time));
   if (!last_imu || sample.time > last_imu->time) last_imu = sample;
@@ -274,7 +274,7 @@ void Navigator::Impl::process_imu(const ImuSample& sample) {
   if (!filter->add_imu(sample).ok()) ++h.refused;
   const Time t = filter->ins_state().time;
   // the wheel odometry's fixes measure the sideways speed in the wheel base's axes while it runs
-  const std::optional<Time>& odometry_time = latest.health[static_cast<int>(Sensor::kOdometry)].last_time;
+  const std::optional<Time>& odometry_time = latest.health[index(Sensor::kOdometry)].last_time;
   const bool odometry_running = config.use_odometry && odometry_time && t - *odometry_time <= config.silence_timeout;
   if (config.nonholonomic_rate > 0.0 && !odometry_running &&
       (!last_nonholonomic || t - *last_nonholonomic >= 1.0 / config.nonholonomic_rate)) {
@@ -323,13 +323,13 @@ void Navigator::Impl::anchor_scan(const lidar::OdometryResult& r) {
 }
 
 void Navigator::Impl::process_scan(const LidarScan& scan) {
-  SensorHealth& h = latest.health[1];
+  SensorHealth& h = latest.health[index(Sensor::kLidar)];
   const double cpu0 = thread_cpu_seconds();
   const LidarStep step = lidar->process(scan, predict_scan(lidar->reference_time(scan)));
   const lidar::OdometryResult& r = step.result;
   h.last_time = scan.time;
   h.message = r.status;
-  lost[static_cast<int>(Sensor::kLidar)] = !r.valid;
+  lost[index(Sensor::kLidar)] = !r.valid;
   if (!r.valid) ++stats.lidar_failures;
   if (r.outcome == lidar::OdometryOutcome::kRelocalised || r.outcome == lidar::OdometryOutcome::kRelocalisedGlobal)
     ++stats.lidar_relocalisations;
@@ -380,14 +380,14 @@ std::optional<SE3> Navigator::Impl::metric_reference(Time t) const {
 }
 
 void Navigator::Impl::process_frame(const CameraFrame& frame) {
-  SensorHealth& h = latest.health[2];
+  SensorHealth& h = latest.health[index(Sensor::kCamera)];
   h.last_time = frame.time;
   const double cpu0 = thread_cpu_seconds();
   const std::optional<SO3> rotation = camera_rotation(frame.time);
   const VisualStep step = visual->process(frame, rotation, metric_reference(frame.time), body_rate());
   const vision::FrameResult& f = step.frame;
   h.message = f.status();
-  lost[static_cast<int>(Sensor::kCamera)] = !f.tracking_ok();
+  lost[index(Sensor::kCamera)] = !f.tracking_ok();
   ++stats.visual_frames;
   if (f.tracking_ok()) ++stats.visual_tracked;
   if (step.new_segment) ++stats.visual_segments;
@@ -408,14 +408,14 @@ void Navigator::Impl::note_fix(Sensor sensor, const fusion::FixReport& report) {
   const std::optional<fusion::SubFilterKind> kind = sub_filter(sensor);
   if (kind && report.outcome == fusion::FixOutcome::kMonitored) ++stats.excluded_fixes[fusion::index(*kind)];
   if (sensor == Sensor::kOdometry || sensor == Sensor::kGnss) {
-    latest.health[static_cast<int>(sensor)].message = outcome_text(report.outcome);
+    latest.health[index(sensor)].message = outcome_text(report.outcome);
   }
 }
 
 // The twist of the wheel base moved to the IMU (body axes): v_b = R_bo v_o − ω_b × t_bo, with the
 // bias-corrected gyro rate; the twist covariance turned into body axes.
 void Navigator::Impl::process_odometry(const io::OdometrySample& odometry) {
-  latest.health[3].last_time = odometry.time;
+  latest.health[index(Sensor::kOdometry)].last_time = odometry.time;
   if (!filter) return;
   const SE3 T_bo = rig.T_body_odometry.value_or(SE3());
   const Eigen::Matrix3d R_bo = T_bo.rotation().matrix();
@@ -429,7 +429,7 @@ void Navigator::Impl::process_odometry(const io::OdometrySample& odometry) {
 }
 
 void Navigator::Impl::process_gnss(const io::GnssFix& fix) {
-  SensorHealth& h = latest.health[4];
+  SensorHealth& h = latest.health[index(Sensor::kGnss)];
   h.last_time = fix.time;
   if (!filter) return;
   const ins::InsState s = filter->ins_state_at(fix.time);
@@ -448,7 +448,7 @@ void Navigator::Impl::process_gnss(const io::GnssFix& fix) {
 
 // The AHRS's attitude in the navigation frame, R_nav_ref R_ref_imu, at up to imu_orientation_rate.
 void Navigator::Impl::process_orientation(const io::ImuOrientation& orientation) {
-  const bool gnss_seen = config.use_gnss && latest.health[static_cast<int>(Sensor::kGnss)].last_time.has_value();
+  const bool gnss_seen = config.use_gnss && latest.health[index(Sensor::kGnss)].last_time.has_value();
   const bool aiding = config.imu_orientation == ImuOrientationUse::kAiding ||
                       (config.imu_orientation == ImuOrientationUse::kAidingWithoutGnss && !gnss_seen);
   if (!filter || !aiding || !last_imu) return;
@@ -470,7 +470,7 @@ void Navigator::Impl::process_orientation(const io::ImuOrientation& orientation)
 
 void Navigator::Impl::update_health() {
   for (Sensor sensor : kAllSensors) {
-    const int i = static_cast<int>(sensor);
+    const std::size_t i = index(sensor);
     SensorHealth& h = latest.health[i];
     if (h.state == SensorState::kUnused) continue;
     if (!h.last_time) {
@@ -536,8 +536,8 @@ AddResult Navigator::add(CameraFrame frame) {
   if (impl_->visual && camera &&
       (frame.width != camera->width || frame.height != camera->height ||
        frame.pixels.size() != static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height))) {
-    ++impl_->latest.health[2].received;
-    ++impl_->latest.health[2].refused;
+    ++impl_->latest.health[index(Sensor::kCamera)].received;
+    ++impl_->latest.health[index(Sensor::kCamera)].refused;
     r = AddResult{AddOutcome::kBadData, "camera: image of " + std::to_string(frame.width) + "x" +
                                             std::to_string(frame.height) + " does not fit the camera's " +
                                             std::to_string(camera->width) + "x" + std::to_string(camera->height)};
@@ -553,8 +553,8 @@ AddResult Navigator::add(const io::OdometrySample& odometry) {
   const double cpu0 = thread_cpu_seconds();
   AddResult r;
   if (!odometry.linear_velocity.allFinite() || !odometry.twist_covariance.allFinite()) {
-    ++impl_->latest.health[3].received;
-    ++impl_->latest.health[3].refused;
+    ++impl_->latest.health[index(Sensor::kOdometry)].received;
+    ++impl_->latest.health[index(Sensor::kOdometry)].refused;
     r = AddResult{AddOutcome::kBadData,
                   "odometry: velocity or its covariance is not finite at t = " + std::to_string(odometry.time) + " s"};
   } else {
@@ -570,8 +570,8 @@ AddResult Navigator::add(const io::GnssFix& fix) {
   const bool finite = std::isfinite(fix.latitude_deg) && std::isfinite(fix.longitude_deg) &&
                       std::isfinite(fix.altitude_m) && fix.position_covariance.allFinite();
   if (!finite || fix.status == io::GnssFix::Status::no_fix) {
-    ++impl_->latest.health[4].received;
-    ++impl_->latest.health[4].refused;
+    ++impl_->latest.health[index(Sensor::kGnss)].received;
+    ++impl_->latest.health[index(Sensor::kGnss)].refused;
     r = AddResult{AddOutcome::kBadData, std::string("gnss: ") + (finite ? "no fix" : "position not finite") +
                                             " at t = " + std::to_string(fix.time) + " s"};
   } else {
@@ -607,7 +607,7 @@ void Navigator::set_output(std::function<void(const NavigatorOutput&)> callback)
 }
 
 const NavigatorOutput& Navigator::latest() const { return impl_->latest; }
-const SensorHealth& Navigator::health(Sensor sensor) const { return impl_->latest.health[static_cast<int>(sensor)]; }
+const SensorHealth& Navigator::health(Sensor sensor) const { return impl_->latest.health[index(sensor)]; }
 const NavigatorStats& Navigator::stats() const { return impl_->stats; }
 const NavigatorConfig& Navigator::config() const { return impl_->config; }
 const fusion::FederatedNavigator* Navigator::filter() const { return impl_->filter.get(); }

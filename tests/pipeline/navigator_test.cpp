@@ -56,8 +56,8 @@ TEST(Navigator, StreamsAnImuOnlyStateAndRefusesWhatItCannotUse) {
   nav.set_output([&](const NavigatorOutput& out) {
     output_times.push_back(out.time);
     EXPECT_LE(out.time, newest_added) << "an output before its data arrived";
-    EXPECT_EQ(out.health[static_cast<int>(Sensor::kImu)].state, SensorState::kHealthy);
-    EXPECT_EQ(out.health[static_cast<int>(Sensor::kLidar)].state, SensorState::kUnused);
+    EXPECT_EQ(out.health[index(Sensor::kImu)].state, SensorState::kHealthy);
+    EXPECT_EQ(out.health[index(Sensor::kLidar)].state, SensorState::kUnused);
   });
   // 200 Hz, each pair of samples swapped: within the latency, so every sample is used in order.
   for (int i = 1; i <= 400; i += 2) {
@@ -144,7 +144,7 @@ Replay replay(const io::Dataset& data) {
     r.finite = r.finite && out.state.T_world_body.translation().allFinite();
     if (r.trajectory.empty() || out.time >= r.trajectory.times().back() + 0.05) {
       r.trajectory.push_back(out.time, out.state.T_world_body);
-      r.lidar_health.emplace_back(out.time, out.health[static_cast<int>(Sensor::kLidar)].state);
+      r.lidar_health.emplace_back(out.time, out.health[index(Sensor::kLidar)].state);
     }
   });
   io::DatasetStream stream = data.stream();

@@ -63,6 +63,8 @@ namespace fednav::pipeline {
 enum class Sensor { kImu = 0, kLidar = 1, kCamera = 2, kOdometry = 3, kGnss = 4 };
 inline constexpr std::array<Sensor, 5> kAllSensors{Sensor::kImu, Sensor::kLidar, Sensor::kCamera, Sensor::kOdometry,
                                                    Sensor::kGnss};
+/// The position of `sensor` in the per-sensor arrays (NavigatorOutput::health).
+[[nodiscard]] constexpr std::size_t index(Sensor sensor) { return static_cast<std::size_t>(sensor); }
 /// "imu", "lidar", "camera", "odometry", "gnss".
 [[nodiscard]] const char* to_string(Sensor sensor);
 
@@ -209,7 +211,7 @@ struct NavigatorOutput {
   /// Covariance of the INS errors (fusion::InsLayout order) when output_covariance and fused;
   /// else empty.
   Eigen::MatrixXd covariance;
-  std::array<SensorHealth, kAllSensors.size()> health;  ///< indexed by Sensor
+  std::array<SensorHealth, kAllSensors.size()> health;  ///< by index(Sensor)
 };
 
 /// Why add() refused a measurement.
