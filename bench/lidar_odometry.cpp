@@ -2,14 +2,20 @@
 // datasets, full length, against ground truth from the known initial pose; beside it, in the same
 // process, plain frame-to-frame point-to-plane ICP from the registration module (the baseline) and,
 // when it was built as a peer (bench/lidar_odometry.cmake), KISS-ICP's C++ pipeline, single thread.
-// Figures per method: horizontal position error mean / p95 (m), relative translation error (% of
-// 10 m segments, KITTI style), final horizontal error, ms per scan (median, wall clock), failures.
+// Figures per method: ATE (RMSE of the positions after an SE(3) alignment, every scan's pose,
+// refused ones included), horizontal position error mean / p95 (m) from the known start,
+// relative translation error (% of 10 m segments, KITTI style), final horizontal error, ms per
+// scan (median, wall clock) and scans/s (loading included), scans refused.
+// KISS-ICP runs three ways: as released (its defaults: 100 m range, 1 m voxels), as released with
+// its motion guess reset to the previous pose before each scan (for scans far apart), and with the
+// indoor settings of ours (30 m, 0.5 m voxels). It de-skews only scans that have point times.
 //
 //   build/bench/bench_lidar_odometry [--dataset DIR]... [--scans N] [--seed S] [--cache DIR]
 // Without --dataset: the built-in office simulated on the zigzag and circle paths, full length
 // (seed --seed), kept under --cache.
 #include <fednav/cloud/voxel_grid.hpp>
 #include <fednav/core/trajectory.hpp>
+#include <fednav/eval/evaluate.hpp>
 #include <fednav/io/dataset.hpp>
 #include <fednav/lidar/odometry.hpp>
 #include <fednav/registration/icp.hpp>
@@ -38,16 +44,26 @@ using namespace fednav;
 
 struct Run {
   std::string method;
-  std::vector<double> times;  // the instant each pose refers to
-  std::vector<SE3> poses;     // T_world_body
-  std::vector<double> ms;
+  std::vector<double> times;   // the instant each pose refers to
+  std::vector<SE3> poses;      // T_world_body
+  std::vector<double> ms;      // per scan, processing only
+  double total_seconds = 0.0;  // loading and processing, every scan
   int failures = 0;
   int degenerate = 0;
 };
 
 struct Metrics {
-  double mean = 0, p95 = 0, final = 0, rte = 0, ms = 0;
+  double ate = 0, mean = 0, p95 = 0, final = 0, rte = 0, ms = 0, scans_per_second = 0;
 };
+
+// RMSE of the positions after the SE(3) alignment (evo_ape --align), poses paired by time.
+double aligned_ate(const Run& run, const Trajectory& gt) {
+  Trajectory estimate;
+  for (std::size_t i = 0; i < run.poses.size(); ++i) estimate.push_back(run.times[i], run.poses[i]);
+  eval::EvaluationConfig config;
+  config.alignment = eval::Alignment::se3;
+  return eval::evaluate(gt, estimate, config).ate.translation.rmse;
+}
 
 Metrics evaluate(const Run& run, const Trajectory& gt) {
   Metrics m;
@@ -77,6 +93,8 @@ Metrics evaluate(const Run& run, const Trajectory& gt) {
   }
   m.rte = n > 0 ? 100.0 * sum / n : 0.0;
   m.ms = fednav::upper_median(run.ms, 0.0);
+  m.scans_per_second = run.total_seconds > 0 ? static_cast<double>(run.poses.size()) / run.total_seconds : 0.0;
+  m.ate = aligned_ate(run, gt);
   return m;
 }
 
@@ -87,19 +105,29 @@ double wall_ms(F&& f) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Runs `method` on each of the first `scans` scans as it is loaded, timing the whole of it.
+template <class F>
+void for_each_scan(const io::Dataset& data, std::size_t scans, Run& run, F&& method) {
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < scans; ++i) method(data.load_lidar_scan(i));
+  run.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 Run run_fednav(const io::Dataset& data, std::size_t scans, const SE3& T_bl, const SE3& T0) {
   Run run;
   run.method = "fednav scan-to-map";
   lidar::Odometry odometry({}, T_bl, T0);
-  for (std::size_t i = 0; i < scans; ++i) {
-    const LidarScan scan = data.load_lidar_scan(i);
+  for_each_scan(data, scans, run, [&](const LidarScan& scan) {
     lidar::OdometryResult r;
     run.ms.push_back(wall_ms([&] { r = odometry.process(scan); }));
     run.times.push_back(r.time);
     run.poses.push_back(r.T_world_body);
     run.failures += r.valid ? 0 : 1;
     run.degenerate += r.degenerate ? 1 : 0;
-  }
+    std::fprintf(stderr, "%zu %d pairs %zu/%zu it %d ms %.0f p %.2f %.2f %.2f %s\n", run.poses.size(), (int)r.outcome,
+                 r.correspondences, r.registered_points, r.iterations, run.ms.back(), r.T_world_body.translation().x(),
+                 r.T_world_body.translation().y(), r.T_world_body.translation().z(), r.status.substr(0, 40).c_str());
+  });
   return run;
 }
 
@@ -114,8 +142,7 @@ Run run_frame_to_frame(const io::Dataset& data, std::size_t scans, const SE3& T_
   config.fail_on_degenerate = false;
   std::optional<registration::IcpTarget> target;
   SE3 pose = T0, delta;  // delta: T_prev_curr of the LiDAR
-  for (std::size_t i = 0; i < scans; ++i) {
-    const LidarScan scan = data.load_lidar_scan(i);
+  for_each_scan(data, scans, run, [&](const LidarScan& scan) {
     run.ms.push_back(wall_ms([&] {
       cloud::PointCloud cloud;
       for (const LidarPoint& p : scan.points) {
@@ -136,24 +163,25 @@ Run run_frame_to_frame(const io::Dataset& data, std::size_t scans, const SE3& T_
     }));
     run.times.push_back(scan.time);
     run.poses.push_back(pose);
-  }
+  });
   return run;
 }
 
 #ifdef FEDNAV_HAVE_KISS_ICP
-// KISS-ICP, its indoor settings (voxel = max_range / 100 with max_range 30 m → 0.3 m would be its
-// default rule; 0.5 m as ours), one thread. Its pose refers to the sweep's end (it de-skews there).
-Run run_kiss(const io::Dataset& data, std::size_t scans, const SE3& T_bl, const SE3& T0) {
+enum class KissGuess { kConstantVelocity, kPreviousPose };
+
+// KISS-ICP's pipeline, one thread; its pose refers to the sweep's end (it de-skews there).
+Run run_kiss(const io::Dataset& data, std::size_t scans, const SE3& T_bl, const SE3& T0,
+             kiss_icp::pipeline::KISSConfig config, KissGuess guess, const std::string& name) {
   Run run;
-  run.method = "KISS-ICP (peer)";
-  kiss_icp::pipeline::KISSConfig config;
-  config.voxel_size = 0.5;
-  config.max_range = 30.0;
-  config.min_range = 0.5;
+  run.method = name;
   config.max_num_threads = 1;
+  // Without point times its de-skew would divide by a zero time span.
+  const LidarScan first = data.load_lidar_scan(0);
+  config.deskew =
+      std::any_of(first.points.begin(), first.points.end(), [](const LidarPoint& p) { return p.time_offset != 0; });
   kiss_icp::pipeline::KissICP kiss(config);
-  for (std::size_t i = 0; i < scans; ++i) {
-    const LidarScan scan = data.load_lidar_scan(i);
+  for_each_scan(data, scans, run, [&](const LidarScan& scan) {
     double t_end = 0.0;
     run.ms.push_back(wall_ms([&] {
       std::vector<Eigen::Vector3d> frame;
@@ -164,13 +192,27 @@ Run run_kiss(const io::Dataset& data, std::size_t scans, const SE3& T_bl, const 
         stamps.push_back(p.time_offset);
         t_end = std::max(t_end, static_cast<double>(p.time_offset));
       }
+      if (guess == KissGuess::kPreviousPose) kiss.delta() = Sophus::SE3d();
       kiss.RegisterFrame(frame, stamps);
     }));
     const Eigen::Matrix4d M = kiss.pose().matrix();
     run.times.push_back(scan.time + t_end);
     run.poses.push_back(T0 * T_bl * SE3(M) * T_bl.inverse());
-  }
+  });
   return run;
+}
+
+void add_kiss_runs(const io::Dataset& data, std::size_t scans, const SE3& T_bl, const SE3& T0, std::vector<Run>& runs) {
+  const kiss_icp::pipeline::KISSConfig released;
+  runs.push_back(
+      run_kiss(data, scans, T_bl, T0, released, KissGuess::kConstantVelocity, "KISS-ICP (peer) as released"));
+  runs.push_back(
+      run_kiss(data, scans, T_bl, T0, released, KissGuess::kPreviousPose, "KISS-ICP (peer) previous-pose guess"));
+  kiss_icp::pipeline::KISSConfig indoor;  // the range and voxel of ours
+  indoor.voxel_size = 0.5;
+  indoor.max_range = 30.0;
+  indoor.min_range = 0.5;
+  runs.push_back(run_kiss(data, scans, T_bl, T0, indoor, KissGuess::kConstantVelocity, "KISS-ICP (peer) 30 m, 0.5 m"));
 }
 #endif
 
@@ -199,13 +241,14 @@ void bench_dataset(const std::string& dir, std::size_t max_scans) {
   runs.push_back(run_fednav(data, scans, T_bl, T0));
   runs.push_back(run_frame_to_frame(data, scans, T_bl, T0));
 #ifdef FEDNAV_HAVE_KISS_ICP
-  runs.push_back(run_kiss(data, scans, T_bl, T0));
+  add_kiss_runs(data, scans, T_bl, T0, runs);
 #endif
   const std::string name = std::filesystem::path(dir).filename().string();
   for (const Run& run : runs) {
     const Metrics m = evaluate(run, gt);
-    std::printf("| %s | %s | %zu | %.3f | %.3f | %.3f | %.2f | %.1f | %d | %d |\n", name.c_str(), run.method.c_str(),
-                run.poses.size(), m.mean, m.p95, m.final, m.rte, m.ms, run.failures, run.degenerate);
+    std::printf("| %s | %s | %zu | %.3f | %.3f | %.3f | %.3f | %.2f | %.1f | %.1f | %d | %d |\n", name.c_str(),
+                run.method.c_str(), run.poses.size(), m.ate, m.mean, m.p95, m.final, m.rte, m.ms, m.scans_per_second,
+                run.failures, run.degenerate);
   }
   std::fflush(stdout);
 }
@@ -227,9 +270,9 @@ int main(int argc, char** argv) {
         o.datasets.push_back(bench::simulated_dataset(o.cache, path, 0.0, o.seed));
     }
     std::printf(
-        "| dataset | method | scans | horiz. err mean (m) | p95 (m) | final (m) | RTE %% / 10 m | ms/scan median | "
-        "failed | degenerate |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+        "| dataset | method | scans | ATE (m) | horiz. err mean (m) | p95 (m) | final (m) | RTE %% / 10 m | ms/scan "
+        "median | scans/s | refused | degenerate |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const std::string& dir : o.datasets) bench_dataset(dir, o.scans);
     return 0;
   } catch (const std::exception& e) {

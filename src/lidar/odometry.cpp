@@ -4,6 +4,7 @@
 
 #include <fednav/core/cpu_time.hpp>
 #include <fednav/core/error.hpp>
+#include <fednav/core/order_statistics.hpp>
 #include <fednav/lidar/deskew.hpp>
 #include <fednav/lidar/scan_points.hpp>
 
@@ -11,8 +12,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace fednav::lidar {
 namespace {
@@ -61,9 +65,37 @@ struct PreparedScan {
   SE3 T_predicted;  // the guess
   Vector6d sweep_twist = Vector6d::Zero();
   double search_distance = 0.0;         // m, the prediction's 3σ displacement at typical range
+  std::vector<SE3> alternatives;        // other guesses, when the motion model cannot be trusted
+  double heading_search = 0.0;          // rad, the prediction's 3σ rotation
   std::vector<Eigen::Vector3d> frame;   // what enters the map (body frame)
   std::vector<Eigen::Vector3d> source;  // what is registered (body frame)
 };
+
+// The prediction turned about the world's vertical by multiples of kHeadingStep up to ±`search`
+// (at most half a turn), nearest first: the coarse search converges from about a step's error, the
+// heading of a ground vehicle is what an uncertain prediction gets most wrong.
+std::vector<SE3> heading_hypotheses(const SE3& predicted, double search) {
+  constexpr double kHeadingStep = 10.0 * M_PI / 180.0;
+  std::vector<SE3> out;
+  const int steps = static_cast<int>(std::min(search, M_PI) / kHeadingStep);
+  for (int k = 1; k <= steps; ++k) {
+    for (const double sign : {1.0, -1.0}) {
+      const SO3 turn = SO3::exp(Eigen::Vector3d(0.0, 0.0, sign * k * kHeadingStep));
+      out.emplace_back(turn * predicted.rotation(), predicted.translation());
+    }
+  }
+  return out;
+}
+
+// The guesses a re-localisation starts from: the prediction, the alternatives, the headings;
+// and how it chooses between them.
+std::pair<std::vector<SE3>, GuessChoice> relocalisation_guesses(const PreparedScan& scan) {
+  std::vector<SE3> guesses{scan.T_predicted};
+  guesses.insert(guesses.end(), scan.alternatives.begin(), scan.alternatives.end());
+  const std::vector<SE3> headings = heading_hypotheses(scan.T_predicted, scan.heading_search);
+  guesses.insert(guesses.end(), headings.begin(), headings.end());
+  return {guesses, headings.empty() ? GuessChoice::kFirstAccepted : GuessChoice::kBestFitness};
+}
 
 }  // namespace
 
@@ -78,9 +110,11 @@ struct Odometry::Impl {
   Time last_time = 0.0;
   SE3 last_pose;  // T_world_body at last_time
   Time last_registered_time = 0.0;
-  Vector6d twist = Vector6d::Zero();  // body twist per second, for the constant-velocity model
-  double span = 0.0;                  // time span of the last sweep with points (s)
-  SE3 last_map_pose;                  // T_world_body of the last scan added to the map
+  SE3 last_registered_pose;             // T_world_body at last_registered_time
+  std::deque<double> recent_intervals;  // s between the last scans, newest last
+  Vector6d twist = Vector6d::Zero();    // body twist per second, for the constant-velocity model
+  double span = 0.0;                    // time span of the last sweep with points (s)
+  SE3 last_map_pose;                    // T_world_body of the last scan added to the map
 
   Impl(const OdometryConfig& c, const SE3& T_bl, const SE3& T0)
       : config(c), T_body_lidar(T_bl), T_world_body0(T0), map(c.map), threshold(c.threshold, c.max_range) {}
@@ -89,6 +123,10 @@ struct Odometry::Impl {
 
  private:
   [[nodiscard]] SE3 guess(double dt, const MotionPrediction* prediction) const;
+  [[nodiscard]] double typical_interval() const;
+  [[nodiscard]] bool after_gap(Time time) const;
+  [[nodiscard]] std::vector<SE3> alternative_guesses(Time time, const MotionPrediction* prediction) const;
+  void note_interval(double dt);
   [[nodiscard]] PreparedScan prepare(const TimedPoints& points, double dt, const MotionPrediction* prediction,
                                      double reference_offset) const;
   [[nodiscard]] bool needs_relocalisation(const PreparedScan& scan) const;
@@ -125,12 +163,38 @@ SE3 Odometry::Impl::guess(double dt, const MotionPrediction* prediction) const {
   return T_world_body0;
 }
 
+// The median of the recent intervals between scans (0 before the second scan).
+double Odometry::Impl::typical_interval() const {
+  std::vector<double> v(recent_intervals.begin(), recent_intervals.end());
+  return upper_median(v, 0.0);
+}
+
+// More than max_gap since the last registered scan.
+bool Odometry::Impl::after_gap(Time time) const { return time - last_registered_time > config.relocalisation.max_gap; }
+
+void Odometry::Impl::note_interval(double dt) {
+  constexpr std::size_t kIntervals = 10;
+  if (!(dt > 0.0)) return;
+  recent_intervals.push_back(dt);
+  if (recent_intervals.size() > kIntervals) recent_intervals.pop_front();
+}
+
+// Without a prediction, after a gap or a failure the constant-velocity extrapolation may be far
+// off (a robot that stopped for the interval is extrapolated at its earlier speed): the last
+// registered pose (no motion since) and that pose moved by one typical interval at the last
+// twist are tried as well.
+std::vector<SE3> Odometry::Impl::alternative_guesses(Time time, const MotionPrediction* prediction) const {
+  if (prediction || !started || !(lost || after_gap(time))) return {};
+  return {last_registered_pose, last_registered_pose * SE3::exp(typical_interval() * twist)};
+}
+
 PreparedScan Odometry::Impl::prepare(const TimedPoints& points, double dt, const MotionPrediction* prediction,
                                      double reference_offset) const {
   const OdometryConfig& c = config;
   PreparedScan s;
   s.dt = dt;
   s.T_predicted = guess(dt, prediction);
+  s.alternatives = alternative_guesses(last_time + dt, prediction);
   // The motion over this sweep: the caller's twist, else that from the last pose to the guess.
   if (prediction && prediction->twist_body) {
     s.sweep_twist = *prediction->twist_body;
@@ -140,6 +204,7 @@ PreparedScan Odometry::Impl::prepare(const TimedPoints& points, double dt, const
   if (prediction) {
     const RelocalisationConfig& r = c.relocalisation;
     s.search_distance = r.sigma_factor * (prediction->position_sigma + prediction->rotation_sigma * r.typical_range);
+    s.heading_search = r.sigma_factor * prediction->rotation_sigma;
   }
   const std::vector<Eigen::Vector3d> body =
       deskew(points.points, points.times, T_body_lidar, c.deskew ? s.sweep_twist : Vector6d::Zero(), reference_offset);
@@ -151,10 +216,8 @@ PreparedScan Odometry::Impl::prepare(const TimedPoints& points, double dt, const
 // After a gap, a failure, or a prediction too uncertain for the tracking threshold.
 bool Odometry::Impl::needs_relocalisation(const PreparedScan& scan) const {
   if (lost) return true;
-  if (started && scan.dt > 0.0 && scan.T_predicted.translation().allFinite()) {
-    const Time since = (last_time + scan.dt) - last_registered_time;
-    if (since > config.relocalisation.max_gap) return true;
-  }
+  if (started && scan.dt > 0.0 && scan.T_predicted.translation().allFinite() && after_gap(last_time + scan.dt))
+    return true;
   return scan.search_distance > threshold.threshold();
 }
 
@@ -191,7 +254,8 @@ bool Odometry::Impl::register_to_map(const PreparedScan& scan, OdometryResult& r
     const double wide =
         std::clamp(std::max(scan.search_distance, 2.0 * tracking_distance), config.relocalisation.min_search_distance,
                    config.relocalisation.max_search_distance);
-    Relocalisation found = relocalise(scan.source, map, scan.T_predicted, wide, tracking_distance, config);
+    const auto [guesses, choice] = relocalisation_guesses(scan);
+    Relocalisation found = relocalise(scan.source, map, guesses, choice, wide, tracking_distance, config);
     if (!found.result || !accepted(*found.result)) {
       why += (why.empty() ? "" : "; ") + found.failure;
       return false;
@@ -229,6 +293,7 @@ OdometryResult& Odometry::Impl::reject(OdometryResult& result, const PreparedSca
   result.status = why;
   result.covariance = Matrix6d::Identity();
   if (started) twist = scan.sweep_twist;
+  note_interval(scan.dt);
   last_pose = scan.T_predicted;
   last_time = result.time;
   started = true;
@@ -251,11 +316,13 @@ void Odometry::Impl::accept(OdometryResult& result, const PreparedScan& scan, co
   if (started && scan.dt > 0.0) {
     twist = body_twist(last_pose, T_estimated, scan.dt);
     result.velocity_world = (T_estimated.translation() - last_pose.translation()) / scan.dt;
-    result.velocity_valid = !lost && result.time - last_registered_time <= c.relocalisation.max_gap;
+    result.velocity_valid = !lost && !after_gap(result.time);
   }
+  note_interval(scan.dt);
   last_pose = T_estimated;
   last_time = result.time;
   last_registered_time = result.time;
+  last_registered_pose = T_estimated;
   started = true;
   lost = false;
   result.T_world_body = T_estimated;

@@ -6,6 +6,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <limits>
+
 namespace fednav::lidar {
 namespace {
 
@@ -45,10 +48,18 @@ std::optional<SE3> global_search(const std::vector<Eigen::Vector3d>& source, con
   return r.T_target_source;
 }
 
+// Distance from `pose` to the nearest of `guesses`.
+double nearest_guess_distance(const std::vector<SE3>& guesses, const SE3& pose) {
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const SE3& g : guesses) nearest = std::min(nearest, (pose.translation() - g.translation()).norm());
+  return nearest;
+}
+
 }  // namespace
 
-Relocalisation relocalise(const std::vector<Eigen::Vector3d>& source, const VoxelMap& map, const SE3& guess,
-                          double search_distance, double tracking_distance, const OdometryConfig& config) {
+Relocalisation relocalise(const std::vector<Eigen::Vector3d>& source, const VoxelMap& map,
+                          const std::vector<SE3>& guesses, GuessChoice choice, double search_distance,
+                          double tracking_distance, const OdometryConfig& config) {
   Relocalisation out;
   const std::vector<Eigen::Vector3d> map_points = map.points();
   const registration::IcpTarget target{cloud::PointCloud{map_points, {}, {}, {}}, 10};
@@ -56,11 +67,15 @@ Relocalisation relocalise(const std::vector<Eigen::Vector3d>& source, const Voxe
     ScanToMapResult r = register_scan(source, map, start, tracking_distance, config.icp);
     return r.ok && r.fitness >= config.relocalisation.min_fitness ? std::optional(std::move(r)) : std::nullopt;
   };
-  if (const auto coarse = coarse_search(source, target, guess, search_distance, tracking_distance)) {
-    out.result = refine(*coarse);
-    if (out.result) return out;
+  for (const SE3& guess : guesses) {
+    const auto coarse = coarse_search(source, target, guess, search_distance, tracking_distance);
+    std::optional<ScanToMapResult> fit = coarse ? refine(*coarse) : std::nullopt;
+    if (fit && (!out.result || fit->fitness > out.result->fitness)) out.result = std::move(fit);
+    if (out.result && choice == GuessChoice::kFirstAccepted) return out;
   }
-  out.failure = fmt::format("no fit within {:.2f} m of the prediction", search_distance);
+  if (out.result) return out;
+  out.failure = fmt::format("no fit within {:.2f} m of the prediction{}", search_distance,
+                            guesses.size() > 1 ? fmt::format(" or {} other guesses", guesses.size() - 1) : "");
   if (!config.relocalisation.global_registration) return out;
   std::string why;
   const auto global = global_search(source, map_points, why);
@@ -68,7 +83,7 @@ Relocalisation relocalise(const std::vector<Eigen::Vector3d>& source, const Voxe
     out.failure += "; " + why;
     return out;
   }
-  const double offset = (global->translation() - guess.translation()).norm();
+  const double offset = nearest_guess_distance(guesses, *global);
   if (offset > config.relocalisation.max_global_offset) {
     out.failure += fmt::format("; the global fit is {:.1f} m from the prediction", offset);
     return out;

@@ -24,11 +24,24 @@ struct Relocalisation {
   std::string failure;                    ///< why nothing was found
 };
 
-/// Registers `source` (body frame) in `map`: from `guess` with pairs up to `search_distance`
-/// apart shrinking to `tracking_distance`, and, when that fails and the configuration allows it,
-/// globally. Every candidate ends with the scan-to-map registration at `tracking_distance`.
+/// How the guesses of a re-localisation are chosen between.
+enum class GuessChoice {
+  /// The first accepted, in the order given (the prediction first, then other hypotheses of the
+  /// motion). Not by fitness: a scan dominated by the ground pairs about as well wherever it slides
+  /// along a road.
+  kFirstAccepted,
+  /// The accepted one with the largest fitness: headings spread around an uncertain prediction,
+  /// where a wrong heading leaves the walls and kerbs unpaired.
+  kBestFitness,
+};
+
+/// Registers `source` (body frame) in `map` from each of `guesses` with pairs up to
+/// `search_distance` apart shrinking to `tracking_distance`, keeping one accepted fit as `choice`
+/// says; when none is accepted and the configuration allows it, globally, within
+/// max_global_offset of the nearest guess. Every candidate ends with the scan-to-map registration
+/// at `tracking_distance`.
 [[nodiscard]] Relocalisation relocalise(const std::vector<Eigen::Vector3d>& source, const VoxelMap& map,
-                                        const SE3& guess, double search_distance, double tracking_distance,
-                                        const OdometryConfig& config);
+                                        const std::vector<SE3>& guesses, GuessChoice choice, double search_distance,
+                                        double tracking_distance, const OdometryConfig& config);
 
 }  // namespace fednav::lidar

@@ -38,8 +38,9 @@ namespace fednav::lidar {
 /// A result is accepted when at least `min_fitness` of the registered points found a map
 /// partner; otherwise the scan is rejected (valid = false) and the next one tries again.
 struct RelocalisationConfig {
-  /// A scan more than this long after the last registered one is re-localised (s). > 0; about
-  /// five scan periods.
+  /// A scan more than this long after the last registered one is after a gap: it is
+  /// re-localised, and without a prediction from the last registered pose as well as by constant
+  /// velocity (s). > 0; about five scan periods.
   double max_gap = 0.5;
   /// Half-width of the wide search as a multiple of the prediction's 1σ displacement of a point
   /// at `typical_range` (position σ + rotation σ × range). > 0.
@@ -147,8 +148,8 @@ struct OdometryResult {
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity();
   bool valid = false;                                  ///< false: registration failed, the pose is a prediction only
   OdometryOutcome outcome = OdometryOutcome::kFailed;  ///< how the scan was used
-  /// velocity_world is the pose difference over at most RelocalisationConfig::max_gap; false
-  /// after a gap (a mean over the gap is no velocity) and at the first scan.
+  /// velocity_world is the pose difference since the previous scan; false after a gap (a mean
+  /// over the gap is no velocity, RelocalisationConfig::max_gap), a failure, and at the first scan.
   bool velocity_valid = false;
   bool degenerate = false;  ///< the registration was poorly constrained in some direction
   /// Smallest / largest eigenvalue of the translation block of the ICP normal equations (the
