@@ -58,7 +58,8 @@ TEST(RealKeyframes, RecoverTheMotionFromAPredictionOneMetreAndThirtyDegreesOff) 
     ASSERT_TRUE(odometry.process(d.load_lidar_scan(k)).valid);
     const SE3 truth = d.groundtruth()[k + 1].T_world_body;
     MotionPrediction poor;
-    poor.T_world_body = truth * SE3(SO3::exp(Eigen::Vector3d(0.0, 0.0, 30.0 * M_PI / 180.0)), Eigen::Vector3d(1.0, 0.0, 0.0));
+    poor.T_world_body =
+        truth * SE3(SO3::exp(Eigen::Vector3d(0.0, 0.0, 30.0 * M_PI / 180.0)), Eigen::Vector3d(1.0, 0.0, 0.0));
     poor.position_sigma = 1.0;
     poor.rotation_sigma = 30.0 * M_PI / 180.0;
     const OdometryResult r = odometry.process(d.load_lidar_scan(k + 1), poor);
