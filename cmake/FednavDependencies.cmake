@@ -24,7 +24,6 @@ if(FEDNAV_BUILD_APPS)
 endif()
 if(FEDNAV_BUILD_TESTS)
   find_package(GTest REQUIRED)
-  include(GoogleTest)
 endif()
 
 # ROS 1 bags (optional): Debian's ROS 1 libraries (librosbag-storage-dev with its lz4 and bz2

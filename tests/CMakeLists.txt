@@ -1,5 +1,11 @@
-# One GoogleTest executable per module: tests/<module>/*.cpp -> fednav_<module>_tests.
-# Tests that read the real recordings in ../shared/data skip with a message when they are absent.
+# One GoogleTest executable per module: tests/<module>/*.cpp -> fednav_<module>_tests, and one CTest
+# entry per test suite in it (cmake/FednavTestSuites.cmake). Tests that read the real recordings in
+# ../shared/data skip with a message when they are absent, and CTest lists their suite as skipped.
+include(FednavTestSuites)
+# GoogleTest's main, with the exit status that marks a suite with a skipped test (support/main.cpp).
+add_library(fednav_test_main STATIC "${CMAKE_CURRENT_SOURCE_DIR}/support/main.cpp")
+target_link_libraries(fednav_test_main PUBLIC GTest::gtest PRIVATE fednav_options)
+
 file(GLOB test_dirs LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/*")
 foreach(dir IN LISTS test_dirs)
   if(NOT IS_DIRECTORY "${dir}")
@@ -20,21 +26,20 @@ foreach(dir IN LISTS test_dirs)
     FEDNAV_SHARED_DATA_DIR="${FEDNAV_SHARED_DATA_DIR}"
     FEDNAV_BINARY_DIR="${CMAKE_BINARY_DIR}"
     FEDNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  # A suite links its own module (and so the modules below it); tests/<module>/CMakeLists.txt may add
-  # more (io to read files, PCL as a reference implementation). Suites build independently.
-  target_link_libraries(${target} PRIVATE fednav_${module} GTest::gtest GTest::gtest_main GTest::gmock)
+  # A test program links its own module (and so the modules below it); tests/<module>/CMakeLists.txt may add
+  # more (io to read files, PCL as a reference implementation). Test programs build independently.
+  target_link_libraries(${target} PRIVATE fednav_${module} fednav_test_main GTest::gmock)
   if(EXISTS "${dir}/CMakeLists.txt")
     include("${dir}/CMakeLists.txt")
   endif()
-  # Test files are compiled one by one: batches of them took longer than the files alone (their
-  # Eigen-heavy bodies optimise worse in one big unit), and they reuse helper names.
+  # A suite's files compile in unity batches, so file-local helpers need names of their own.
   if(NOT first_suite)
     set(first_suite ${target})
-    fednav_speed_up(${target} NO_UNITY HEADERS ${FEDNAV_PCH_HEADERS} <gtest/gtest.h> <gmock/gmock.h>)
+    fednav_speed_up(${target} HEADERS ${FEDNAV_PCH_HEADERS} <gtest/gtest.h> <gmock/gmock.h>)
   else()
-    fednav_speed_up(${target} NO_UNITY PCH_FROM ${first_suite})
+    fednav_speed_up(${target} PCH_FROM ${first_suite})
   endif()
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  fednav_add_test_suites(${target} PREFIX ${module})
 endforeach()
 if(FEDNAV_HAVE_ROS)
   include("${CMAKE_CURRENT_SOURCE_DIR}/ros/CMakeLists.txt")

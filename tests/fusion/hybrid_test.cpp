@@ -17,8 +17,7 @@
 namespace fednav::fusion {
 namespace {
 
-constexpr SubFilterKind kLidar = SubFilterKind::kLidar;
-constexpr SubFilterKind kVisual = SubFilterKind::kVisual;
+using enum SubFilterKind;
 
 LocalEstimate estimate(SubFilterKind id, const Eigen::Vector2d& x, const Eigen::Matrix2d& P, double scale = 1.0) {
   LocalEstimate e;

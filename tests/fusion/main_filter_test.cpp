@@ -7,8 +7,7 @@
 namespace fednav::fusion {
 namespace {
 
-constexpr SubFilterKind kLidar = SubFilterKind::kLidar;
-constexpr SubFilterKind kVisual = SubFilterKind::kVisual;
+using enum SubFilterKind;
 
 LocalEstimate scalar(SubFilterKind id, double x, double var, double ratio = 1.0) {
   return {id, Eigen::VectorXd::Constant(1, x), Eigen::MatrixXd::Constant(1, 1, var), ratio};

@@ -14,7 +14,7 @@ namespace fednav::ins {
 namespace {
 
 constexpr double kRate = 200.0;
-constexpr double kT = 1.0 / kRate;
+constexpr double kPeriod = 1.0 / kRate;
 
 double attitude_error(const SO3& a, const SO3& b) { return (a * b.inverse()).angle(); }
 
@@ -22,7 +22,7 @@ double attitude_error(const SO3& a, const SO3& b) { return (a * b.inverse()).ang
 Strapdown run(const test::AnalyticMotion& motion, double t0, double seconds, StrapdownConfig config = {}) {
   Strapdown ins(config, motion.state(t0));
   const int n = static_cast<int>(std::lround(seconds * kRate));
-  for (int k = 0; k <= n; ++k) ins.propagate(motion.imu(t0 + k * kT));
+  for (int k = 0; k <= n; ++k) ins.propagate(motion.imu(t0 + k * kPeriod));
   return ins;
 }
 
@@ -51,9 +51,9 @@ TEST(Strapdown, ConingMotionThreeSampleSchemeBeatsOneSample) {
   ImuSample prev = m.imu(0.0);
   ins.propagate(prev);
   for (int k = 1; k <= static_cast<int>(seconds * kRate); ++k) {
-    const ImuSample s = m.imu(k * kT);
+    const ImuSample s = m.imu(k * kPeriod);
     ins.propagate(s);
-    one_sample = one_sample * SO3::exp(0.5 * (prev.angular_velocity + s.angular_velocity) * kT);
+    one_sample = one_sample * SO3::exp(0.5 * (prev.angular_velocity + s.angular_velocity) * kPeriod);
     prev = s;
   }
   const SO3 truth = m.state(seconds).R_nav_body;
@@ -69,7 +69,7 @@ TEST(Strapdown, AccelerometerBiasGivesHalfBTSquaredWhenStillAndLevel) {
   const double seconds = 10.0;
   for (int k = 0; k <= static_cast<int>(seconds * kRate); ++k) {
     ImuSample s;
-    s.time = k * kT;
+    s.time = k * kPeriod;
     s.specific_force = Eigen::Vector3d(b, 0.0, 9.80665);
     ins.propagate(s);
   }
@@ -84,7 +84,7 @@ TEST(Strapdown, GyroBiasGivesHeadingDriftBiasTimesT) {
   const double seconds = 30.0;
   for (int k = 0; k <= static_cast<int>(seconds * kRate); ++k) {
     ImuSample s;
-    s.time = k * kT;
+    s.time = k * kPeriod;
     s.angular_velocity = Eigen::Vector3d(0.0, 0.0, eps);
     s.specific_force = Eigen::Vector3d(0.0, 0.0, 9.80665);
     ins.propagate(s);
@@ -100,7 +100,7 @@ TEST(Strapdown, BiasEstimatesAreCompensated) {
   Strapdown ins(StrapdownConfig{}, start);
   for (int k = 0; k <= 1000; ++k) {
     ImuSample s;
-    s.time = k * kT;
+    s.time = k * kPeriod;
     s.angular_velocity = start.gyro_bias;
     s.specific_force = Eigen::Vector3d(0.0, 0.0, 9.80665) + start.accel_bias;
     ins.propagate(s);
@@ -113,11 +113,11 @@ TEST(Strapdown, RefusesOutOfOrderDuplicateAndNonFiniteSamples) {
   const auto motion = test::smooth_motion();
   Strapdown ins(StrapdownConfig{}, motion.state(0.0));
   EXPECT_EQ(ins.propagate(motion.imu(0.0)).outcome, StepOutcome::kStarted);
-  EXPECT_TRUE(ins.propagate(motion.imu(kT)).ok());
+  EXPECT_TRUE(ins.propagate(motion.imu(kPeriod)).ok());
   const InsState before = ins.state();
-  EXPECT_EQ(ins.propagate(motion.imu(kT)).outcome, StepOutcome::kRefusedDuplicate);
-  EXPECT_EQ(ins.propagate(motion.imu(0.5 * kT)).outcome, StepOutcome::kRefusedOutOfOrder);
-  ImuSample bad = motion.imu(2 * kT);
+  EXPECT_EQ(ins.propagate(motion.imu(kPeriod)).outcome, StepOutcome::kRefusedDuplicate);
+  EXPECT_EQ(ins.propagate(motion.imu(0.5 * kPeriod)).outcome, StepOutcome::kRefusedOutOfOrder);
+  ImuSample bad = motion.imu(2 * kPeriod);
   bad.specific_force.y() = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(ins.propagate(bad).outcome, StepOutcome::kRefusedNonFinite);
   EXPECT_EQ(ins.state().time, before.time);
@@ -126,7 +126,7 @@ TEST(Strapdown, RefusesOutOfOrderDuplicateAndNonFiniteSamples) {
   EXPECT_EQ(ins.stats().refused_out_of_order, 1u);
   EXPECT_EQ(ins.stats().refused_non_finite, 1u);
   // The stream goes on after refused samples.
-  EXPECT_TRUE(ins.propagate(motion.imu(2 * kT)).ok());
+  EXPECT_TRUE(ins.propagate(motion.imu(2 * kPeriod)).ok());
   EXPECT_TRUE(ins.state().p_nav.allFinite());
 }
 
@@ -142,15 +142,15 @@ TEST(Strapdown, BridgesAGapAndReportsIt) {
     return s;
   };
   ins.propagate(sample(0.0));
-  ins.propagate(sample(kT));
-  const StepStatus st = ins.propagate(sample(kT + 0.5));
+  ins.propagate(sample(kPeriod));
+  const StepStatus st = ins.propagate(sample(kPeriod + 0.5));
   EXPECT_TRUE(st.ok());
   EXPECT_TRUE(st.gap_bridged);
   EXPECT_NEAR(st.dt, 0.5, 1e-12);
   EXPECT_EQ(ins.stats().gaps_bridged, 1u);
   EXPECT_NEAR(ins.stats().bridged_time, 0.5, 1e-12);
-  EXPECT_NEAR(to_euler_zyx(ins.state().R_nav_body).yaw, 0.5 * (kT + 0.5), 1e-12);
-  EXPECT_FALSE(ins.propagate(sample(2 * kT + 0.5)).gap_bridged);
+  EXPECT_NEAR(to_euler_zyx(ins.state().R_nav_body).yaw, 0.5 * (kPeriod + 0.5), 1e-12);
+  EXPECT_FALSE(ins.propagate(sample(2 * kPeriod + 0.5)).gap_bridged);
 }
 
 TEST(Strapdown, FlagsSaturatedReadings) {
@@ -160,7 +160,7 @@ TEST(Strapdown, FlagsSaturatedReadings) {
   ImuSample s;
   s.specific_force = Eigen::Vector3d(0, 0, 9.8);
   EXPECT_FALSE(ins.propagate(s).saturated);
-  s.time = kT;
+  s.time = kPeriod;
   s.angular_velocity = Eigen::Vector3d(0, 5.0, 0);
   const StepStatus st = ins.propagate(s);
   EXPECT_TRUE(st.ok());

@@ -33,11 +33,6 @@ void expect_same(const cloud::PointCloud& a, const cloud::PointCloud& b) {
   }
 }
 
-void write_bytes(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out << bytes;
-}
-
 std::string read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream s;
@@ -65,7 +60,7 @@ TEST(CloudIo, KittiBinIsDetectedAndReflectanceBecomesIntensity) {
   std::string bytes;
   const float values[] = {1.f, 2.f, 3.f, 0.25f, -1.f, 5.f, 0.5f, 0.75f, 7.f, 8.f, 9.f, 0.1f};  // 3 points: 48 bytes
   bytes.append(reinterpret_cast<const char*>(values), sizeof values);
-  write_bytes(dir + "/000000.bin", bytes);  // 48 bytes: a multiple of 16 and 24; rings 0.5 are implausible
+  test::write_bytes(dir + "/000000.bin", bytes);  // 48 bytes: a multiple of 16 and 24; rings 0.5 are implausible
   const CloudReadResult r = read_cloud_file(dir + "/000000.bin");
   EXPECT_EQ(r.format, CloudFormat::kitti_bin);
   ASSERT_EQ(r.cloud.size(), 3u);
@@ -75,7 +70,7 @@ TEST(CloudIo, KittiBinIsDetectedAndReflectanceBecomesIntensity) {
 
 TEST(CloudIo, AsciiPcdAndPlyWithNanPointsDropThemWithACount) {
   const std::string dir = test::scratch_dir("cloud_io_ascii");
-  write_bytes(
+  test::write_bytes(
       dir + "/a.pcd",
       "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z intensity ring\nSIZE 4 4 4 4 2\nTYPE F F F F U\nCOUNT 1 1 1 1 1\n"
       "WIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n1 2 3 0.5 7\nnan nan nan 0 0\n4 5 6 1 9\n");
@@ -85,7 +80,7 @@ TEST(CloudIo, AsciiPcdAndPlyWithNanPointsDropThemWithACount) {
   EXPECT_EQ(r.cloud.rings[1], 9);
   EXPECT_DOUBLE_EQ(r.cloud.points[1].y(), 5.0);
 
-  write_bytes(
+  test::write_bytes(
       dir + "/a.ply",
       "ply\nformat ascii 1.0\ncomment x\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
       "property uchar ring\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
@@ -107,27 +102,27 @@ TEST(CloudIo, BadFilesThrowFileErrorNamingTheFile) {
     }
   };
   expect_file_error(dir + "/missing.pcd");
-  write_bytes(dir + "/empty.pcd", "");
+  test::write_bytes(dir + "/empty.pcd", "");
   expect_file_error(dir + "/empty.pcd");
-  write_bytes(dir + "/empty.bin", "");
+  test::write_bytes(dir + "/empty.bin", "");
   expect_file_error(dir + "/empty.bin");
-  write_bytes(dir + "/odd.bin", std::string(25, '\0'));
+  test::write_bytes(dir + "/odd.bin", std::string(25, '\0'));
   expect_file_error(dir + "/odd.bin");
-  write_bytes(dir + "/x.xyz", "1 2 3\n");
+  test::write_bytes(dir + "/x.xyz", "1 2 3\n");
   expect_file_error(dir + "/x.xyz");
-  write_bytes(dir + "/junk.pcd", "hello world\n");
+  test::write_bytes(dir + "/junk.pcd", "hello world\n");
   expect_file_error(dir + "/junk.pcd");
-  write_bytes(dir + "/junk.ply", "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nend_header\n1\n");
+  test::write_bytes(dir + "/junk.ply", "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nend_header\n1\n");
   expect_file_error(dir + "/junk.ply");
   const float nan = std::nanf("");
   const float all_nan[] = {nan, nan, nan, 0.f, 0.f, 0.f};
-  write_bytes(dir + "/nan.bin", std::string(reinterpret_cast<const char*>(all_nan), sizeof all_nan));
+  test::write_bytes(dir + "/nan.bin", std::string(reinterpret_cast<const char*>(all_nan), sizeof all_nan));
   expect_file_error(dir + "/nan.bin");
   // A binary PCD cut in the middle of its data.
   write_cloud(dir + "/whole.pcd", sample_cloud());
   const std::string whole = read_bytes(dir + "/whole.pcd");
   const std::size_t data_at = whole.find("DATA binary\n") + 12;  // PCL pads the file after the data
-  write_bytes(dir + "/cut.pcd", whole.substr(0, data_at + 500));
+  test::write_bytes(dir + "/cut.pcd", whole.substr(0, data_at + 500));
   expect_file_error(dir + "/cut.pcd");
   // No points at all is an error on reading (a detector cannot use it) but a valid file to write.
   write_cloud(dir + "/none.pcd", cloud::PointCloud{});

@@ -11,7 +11,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-std::string error_of(const std::string& text) {
+std::string truth_error_of(const std::string& text) {
   try {
     (void)parse_groundtruth_csv(text, "groundtruth/data.csv");
   } catch (const Error& e) {
@@ -53,12 +53,14 @@ TEST(GroundtruthCsv, ReadsEurocStateGroundtruthWith17Columns) {
 }
 
 TEST(GroundtruthCsv, BadInputNamesFileLineAndProblem) {
-  EXPECT_THAT(error_of(""), HasSubstr("groundtruth/data.csv: no ground-truth states"));
-  EXPECT_THAT(error_of("1,0,0,0,1,0,0,0,0,0\n"), HasSubstr("groundtruth/data.csv:1: expected at least 11 columns"));
-  EXPECT_THAT(error_of("1,0,0,0,1,0,0,0,0,0,nan\n"), HasSubstr("groundtruth/data.csv:1: field 11"));
-  EXPECT_THAT(error_of("5,0,0,0,1,0,0,0,0,0,0\n5,0,0,0,1,0,0,0,0,0,0\n"), HasSubstr("data.csv:2: duplicate timestamp"));
-  EXPECT_THAT(error_of("5,0,0,0,1,0,0,0,0,0,0\n4,0,0,0,1,0,0,0,0,0,0\n"), HasSubstr("data.csv:2: timestamp"));
-  EXPECT_THAT(error_of("5,0,0,0,0,0,0,0,0,0,0\n"), HasSubstr("data.csv:1: quaternion"));
+  EXPECT_THAT(truth_error_of(""), HasSubstr("groundtruth/data.csv: no ground-truth states"));
+  EXPECT_THAT(truth_error_of("1,0,0,0,1,0,0,0,0,0\n"),
+              HasSubstr("groundtruth/data.csv:1: expected at least 11 columns"));
+  EXPECT_THAT(truth_error_of("1,0,0,0,1,0,0,0,0,0,nan\n"), HasSubstr("groundtruth/data.csv:1: field 11"));
+  EXPECT_THAT(truth_error_of("5,0,0,0,1,0,0,0,0,0,0\n5,0,0,0,1,0,0,0,0,0,0\n"),
+              HasSubstr("data.csv:2: duplicate timestamp"));
+  EXPECT_THAT(truth_error_of("5,0,0,0,1,0,0,0,0,0,0\n4,0,0,0,1,0,0,0,0,0,0\n"), HasSubstr("data.csv:2: timestamp"));
+  EXPECT_THAT(truth_error_of("5,0,0,0,0,0,0,0,0,0,0\n"), HasSubstr("data.csv:1: quaternion"));
   EXPECT_THROW((void)read_groundtruth_csv("/nonexistent/data.csv"), FileError);
 }
 

@@ -11,7 +11,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-std::string error_of(const std::string& text) {
+std::string imu_error_of(const std::string& text) {
   try {
     (void)parse_imu_csv(text, "imu.csv");
   } catch (const Error& e) {
@@ -38,13 +38,13 @@ TEST(ImuCsv, ParsesAndRoundTrips) {
 }
 
 TEST(ImuCsv, BadInputNamesFileAndLine) {
-  EXPECT_THAT(error_of(""), HasSubstr("imu.csv: no IMU samples"));
-  EXPECT_THAT(error_of("1,2,3\n"), HasSubstr("imu.csv:1: expected 7 columns"));
-  EXPECT_THAT(error_of("#h\n1,0,0,0,0,0,nan\n"), HasSubstr("imu.csv:2: field 7"));
-  EXPECT_THAT(error_of("1,0,0,0,0,0,abc\n"), HasSubstr("'abc' is not a number"));
-  EXPECT_THAT(error_of("2,0,0,0,0,0,0\n1,0,0,0,0,0,0\n"), HasSubstr("imu.csv:2: timestamp 1 goes back in time"));
-  EXPECT_THAT(error_of("2,0,0,0,0,0,0\n2,0,0,0,0,0,0\n"), HasSubstr("imu.csv:2: duplicate timestamp"));
-  EXPECT_THAT(error_of("1.5,0,0,0,0,0,0\n"), HasSubstr("not an integer number of nanoseconds"));
+  EXPECT_THAT(imu_error_of(""), HasSubstr("imu.csv: no IMU samples"));
+  EXPECT_THAT(imu_error_of("1,2,3\n"), HasSubstr("imu.csv:1: expected 7 columns"));
+  EXPECT_THAT(imu_error_of("#h\n1,0,0,0,0,0,nan\n"), HasSubstr("imu.csv:2: field 7"));
+  EXPECT_THAT(imu_error_of("1,0,0,0,0,0,abc\n"), HasSubstr("'abc' is not a number"));
+  EXPECT_THAT(imu_error_of("2,0,0,0,0,0,0\n1,0,0,0,0,0,0\n"), HasSubstr("imu.csv:2: timestamp 1 goes back in time"));
+  EXPECT_THAT(imu_error_of("2,0,0,0,0,0,0\n2,0,0,0,0,0,0\n"), HasSubstr("imu.csv:2: duplicate timestamp"));
+  EXPECT_THAT(imu_error_of("1.5,0,0,0,0,0,0\n"), HasSubstr("not an integer number of nanoseconds"));
   EXPECT_THROW((void)read_imu_csv("/nonexistent/imu.csv"), FileError);
 }
 

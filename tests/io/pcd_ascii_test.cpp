@@ -21,11 +21,6 @@ const std::string kHeader =
     "SIZE 4 4 4 4 2 4\nTYPE F F F F U F\nCOUNT 1 1 1 1 1 1\nWIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\n"
     "DATA ascii\n";  // 11 lines: the first record is on line 12
 
-void write_bytes(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out << bytes;
-}
-
 cloud::PointCloud three_points() {
   cloud::PointCloud c;
   c.points = {{1.5, -2.25, 3.1}, {0.1, 0.2, 0.3}, {-40.7, 12.0, 1e-3}};
@@ -38,7 +33,7 @@ cloud::PointCloud three_points() {
 /// The error read_cloud_file throws for `bytes` written to `dir`/`name`.
 std::string error_of(const std::string& dir, const std::string& name, const std::string& bytes) {
   const std::string path = dir + "/" + name;
-  write_bytes(path, bytes);
+  test::write_bytes(path, bytes);
   try {
     (void)read_cloud_file(path);
   } catch (const FileError& e) {
@@ -52,8 +47,8 @@ std::string error_of(const std::string& dir, const std::string& name, const std:
 TEST(PcdAscii, SameCloudAsTheBinaryPathFloatsRoundedAlike) {
   const std::string dir = test::scratch_dir("pcd_ascii_same");
   write_cloud(dir + "/b.pcd", three_points());
-  write_bytes(dir + "/a.pcd",
-              kHeader + "1.5 -2.25 3.1 0.5 0 0\n\n0.1 0.2 0.3 7 15 0.05\r\n-40.7\t12 +1e-3 255 7 0.0999\n");
+  test::write_bytes(dir + "/a.pcd",
+                    kHeader + "1.5 -2.25 3.1 0.5 0 0\n\n0.1 0.2 0.3 7 15 0.05\r\n-40.7\t12 +1e-3 255 7 0.0999\n");
   const CloudReadResult a = read_cloud_file(dir + "/a.pcd");
   const CloudReadResult b = read_cloud_file(dir + "/b.pcd");
   ASSERT_EQ(a.cloud.size(), 3u);
@@ -72,7 +67,8 @@ TEST(PcdAscii, NanPointsAreKeptByReadPcdAndDroppedByReadCloudFileLikeBinary) {
   cloud::PointCloud c = three_points();
   c.points[1] = {std::nan(""), std::nan(""), std::nan("")};
   write_cloud(dir + "/b.pcd", c);
-  write_bytes(dir + "/a.pcd", kHeader + "1.5 -2.25 3.1 0.5 0 0\nnan NaN -nan 7 15 0.05\n-40.7 12 1e-3 255 7 inf\n");
+  test::write_bytes(dir + "/a.pcd",
+                    kHeader + "1.5 -2.25 3.1 0.5 0 0\nnan NaN -nan 7 15 0.05\n-40.7 12 1e-3 255 7 inf\n");
   EXPECT_EQ(read_pcd(dir + "/a.pcd").size(), 3u);
   EXPECT_EQ(read_pcd(dir + "/b.pcd").size(), 3u);
   const CloudReadResult a = read_cloud_file(dir + "/a.pcd");
@@ -86,9 +82,9 @@ TEST(PcdAscii, NanPointsAreKeptByReadPcdAndDroppedByReadCloudFileLikeBinary) {
 
 TEST(PcdAscii, IntegerFieldsAndCountAboveOne) {
   const std::string dir = test::scratch_dir("pcd_ascii_int");
-  write_bytes(dir + "/a.pcd",
-              "VERSION 0.7\nFIELDS x y z rgb normal ring\nSIZE 8 8 8 4 4 1\nTYPE F F F U F I\nCOUNT 1 1 1 1 3 1\n"
-              "WIDTH 2\nHEIGHT 1\nDATA ascii\n1 2 3 4294967295 0 0 1 3\n4 5 6 0 1 0 0 127\n");
+  test::write_bytes(dir + "/a.pcd",
+                    "VERSION 0.7\nFIELDS x y z rgb normal ring\nSIZE 8 8 8 4 4 1\nTYPE F F F U F I\nCOUNT 1 1 1 1 3 1\n"
+                    "WIDTH 2\nHEIGHT 1\nDATA ascii\n1 2 3 4294967295 0 0 1 3\n4 5 6 0 1 0 0 127\n");
   const cloud::PointCloud c = read_cloud(dir + "/a.pcd");
   ASSERT_EQ(c.size(), 2u);
   EXPECT_EQ(c.rings[0], 3);
@@ -101,7 +97,7 @@ TEST(PcdAscii, MalformedRecordsNameTheFileAndLine) {
   const std::string dir = test::scratch_dir("pcd_ascii_bad");
   const auto line_of = [&](const std::string& name, const std::string& records) {
     const std::string path = dir + "/" + name;
-    write_bytes(path, kHeader + records);
+    test::write_bytes(path, kHeader + records);
     try {
       (void)read_cloud_file(path);
     } catch (const ParseError& e) {
@@ -155,7 +151,7 @@ TEST(PcdBinary, CorruptCompressedBlocksAreRefused) {
   };
   // A literal run of 24 bytes: a valid block of 2 points.
   const std::string literal = std::string(1, '\x17') + std::string(24, '\0');
-  write_bytes(dir + "/ok.pcd", header + sizes(25, 24) + literal);
+  test::write_bytes(dir + "/ok.pcd", header + sizes(25, 24) + literal);
   EXPECT_EQ(read_pcd(dir + "/ok.pcd").size(), 2u);
   // Back reference before the start of the output.
   EXPECT_NE(error_of(dir, "ref.pcd", header + sizes(2, 24) + "\x20\x05").find("decompress"), std::string::npos);

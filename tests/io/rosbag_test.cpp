@@ -42,7 +42,7 @@ using ::testing::HasSubstr;
     if (!rosbag_supported()) GTEST_SKIP() << "fednav was built without ROS 1 bag support"; \
   } while (0)
 
-TEST(Rosbag, WithoutRosSupportABagIsAClearError) {
+TEST(NoRosbagSupport, ABagIsAClearError) {
   if (rosbag_supported()) GTEST_SKIP() << "built with ROS 1 bag support";
   const std::string dir = test::scratch_dir("rosbag_without");
   const std::string bag = dir + "/x.bag";

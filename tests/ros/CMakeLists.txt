@@ -3,7 +3,7 @@
 # (run_node_test.sh, compared with `fednav run` on the same bag) is a CI step of its own,
 # `make ros-test`: it runs alone, at real-time rate, for about a minute.
 add_executable(fednav_node_tests ${CMAKE_CURRENT_LIST_DIR}/message_checks_test.cpp)
-target_link_libraries(fednav_node_tests PRIVATE fednav_node_core GTest::gtest GTest::gtest_main GTest::gmock)
+target_link_libraries(fednav_node_tests PRIVATE fednav_node_core fednav_test_main GTest::gmock)
 set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/message_checks_test.cpp PROPERTIES COMPILE_OPTIONS
                                                                                     "${FEDNAV_ROSBAG_CXX_OPTIONS}")
-gtest_discover_tests(fednav_node_tests DISCOVERY_TIMEOUT 60)
+fednav_add_test_suites(fednav_node_tests PREFIX node)
