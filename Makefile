@@ -32,7 +32,7 @@ demo: build
 
 asan: deps
 	@cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFEDNAV_SANITIZE=ON \
-	  -DFEDNAV_UNITY_BUILD=OFF -DFEDNAV_BUILD_BENCH=OFF -DFEDNAV_BUILD_APPS=OFF >/dev/null
+	  -DFEDNAV_BUILD_BENCH=OFF -DFEDNAV_BUILD_APPS=OFF >/dev/null
 	@cmake --build build-asan -j $(JOBS)
 	@cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --output-on-failure -j $(JOBS)

@@ -13,8 +13,11 @@ if(FEDNAV_UNITY_BUILD)
   target_compile_options(fednav_options INTERFACE -Wno-subobject-linkage -Wno-maybe-uninitialized)
 endif()
 if(FEDNAV_SANITIZE)
-  target_compile_options(fednav_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
-                                                  -fno-sanitize-recover=undefined)
+  # Line tables (-g1) are all a sanitizer's stack trace needs, and compile in two thirds of -g's time.
+  # UBSan's alignment check doubles the compile time of Eigen-heavy files: the fuzz build keeps it,
+  # over the file parsers, the code that could read misaligned data.
+  target_compile_options(fednav_options INTERFACE -fsanitize=address,undefined -fno-sanitize=alignment -g1
+                                                  -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(fednav_options INTERFACE -fsanitize=address,undefined)
 endif()
 if(FEDNAV_FUZZ)

@@ -29,7 +29,7 @@ struct CliRun {
 };
 
 CliRun run(const std::string& args) {
-  // CTest runs each test case as its own process, in parallel: the folder is named after the case.
+  // CTest runs test suites in parallel processes: the folder is named after the case.
   static int counter = 0;
   const std::string dir =
       test::scratch_dir(std::string("eval_cli_") + ::testing::UnitTest::GetInstance()->current_test_info()->name() +

@@ -22,7 +22,7 @@ inline const io::Dataset& small_office() {
     sim.sensors.camera.width = 160, sim.sensors.camera.height = 120;  // a small camera keeps it fast
     sim.sensors.camera.fx = sim.sensors.camera.fy = 115.0;
     sim.sensors.camera.cx = 80.0, sim.sensors.camera.cy = 60.0;
-    // One folder per test process: CTest runs the tests that share it in parallel processes.
+    // One folder per test process: CTest runs the suites that share it in parallel processes.
     const std::string dir = test::scratch_dir("small_office_" + std::to_string(::getpid()));
     (void)sim::simulate(sim, dir);
     return io::Dataset::open(dir);
