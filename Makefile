@@ -4,7 +4,7 @@
 #   make deps   install the missing Debian packages, nothing else
 #   make build  configure and build (Release) into build/: library, CLI, examples, tests
 #   make asan   build and run the tests under AddressSanitizer + UBSan, in build-asan/
-#   make fuzz   build the libFuzzer targets with clang and run each for FUZZ_SECONDS
+#   make fuzz   build the libFuzzer targets with clang and run each for FUZZ_SECONDS, JOBS at a time
 #   make bench  build with the benchmarks and run them
 #   make ros-test  replay a simulated bag into fednav_node under a private roscore (needs ROS 1)
 #   make package  install into a temporary prefix and build examples/external against the package
@@ -42,7 +42,7 @@ fuzz: deps
 	  -DCMAKE_CXX_COMPILER=clang++ -DFEDNAV_FUZZ=ON -DFEDNAV_PRECOMPILE_HEADERS=OFF -DFEDNAV_UNITY_BUILD=OFF -DFEDNAV_BUILD_TESTS=OFF -DFEDNAV_BUILD_BENCH=OFF \
 	  -DFEDNAV_BUILD_APPS=OFF >/dev/null
 	@cmake --build build-fuzz -j $(JOBS) --target fuzzers
-	@bash scripts/run_fuzzers.sh build-fuzz $(FUZZ_SECONDS)
+	@bash scripts/run_fuzzers.sh build-fuzz $(FUZZ_SECONDS) $(JOBS)
 
 bench: deps
 	@cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DFEDNAV_BUILD_BENCH=ON $(CMAKE_FLAGS) >/dev/null

@@ -1,6 +1,7 @@
 # Script mode (cmake -P), run after a test program is built (cmake/FednavTestSuites.cmake): writes
 # SUITES_FILE with one CTest entry per test suite that TEST_EXECUTABLE lists.
-# In: TEST_EXECUTABLE, TEST_PREFIX, TEST_TIMEOUT, WORKING_DIRECTORY, SUITES_FILE.
+# In: TEST_EXECUTABLE, TEST_PREFIX, TEST_TIMEOUT, WORKING_DIRECTORY, SUITES_FILE, and SLOW_SUITES
+# (comma-separated, longest first).
 execute_process(
   COMMAND "${TEST_EXECUTABLE}" --gtest_list_tests
   WORKING_DIRECTORY "${WORKING_DIRECTORY}"
@@ -19,6 +20,7 @@ string(REGEX REPLACE "\n  [^\n]*" "" suite_lines "\n${listing}")
 string(REGEX REPLACE "  #[^\n]*" "" suite_lines "${suite_lines}")
 string(REGEX MATCHALL "[^\n]+" lines "${suite_lines}")
 
+string(REPLACE "," ";" slow_suites "${SLOW_SUITES}")
 set(entries "")
 foreach(line IN LISTS lines)
   if(NOT line MATCHES "^([A-Za-z_][A-Za-z0-9_/]*)\\.$")
@@ -26,10 +28,16 @@ foreach(line IN LISTS lines)
   endif()
   set(suite "${CMAKE_MATCH_1}")
   set(name "${TEST_PREFIX}.${suite}")
+  list(FIND slow_suites "${suite}" rank)
+  set(cost "")
+  if(rank GREATER_EQUAL 0)
+    math(EXPR cost_value "1000 - 10 * ${rank}")
+    set(cost " COST ${cost_value}")
+  endif()
   string(APPEND entries
          "add_test([==[${name}]==] [==[${TEST_EXECUTABLE}]==] [==[--gtest_filter=${suite}.*]==])\n"
          "set_tests_properties([==[${name}]==] PROPERTIES TIMEOUT ${TEST_TIMEOUT} SKIP_RETURN_CODE 77"
-         " WORKING_DIRECTORY [==[${WORKING_DIRECTORY}]==])\n")
+         " WORKING_DIRECTORY [==[${WORKING_DIRECTORY}]==]${cost})\n")
 endforeach()
 if(entries STREQUAL "")
   message(FATAL_ERROR "${TEST_EXECUTABLE} lists no test suite")

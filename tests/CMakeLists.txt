@@ -3,6 +3,8 @@
 # ../shared/data skip with a message when they are absent, and CTest lists their suite as skipped.
 include(FednavTestSuites)
 # GoogleTest's main, with the exit status that marks a suite with a skipped test (support/main.cpp).
+# The suites that take longest (tens of seconds, minutes under the sanitizers): started first.
+set(slow_suites DirectScale Navigator RosbagRun OnlineNavigator Run Vision/Odometry RealKeyframes EurocRealImu)
 add_library(fednav_test_main STATIC "${CMAKE_CURRENT_SOURCE_DIR}/support/main.cpp")
 target_link_libraries(fednav_test_main PUBLIC GTest::gtest PRIVATE fednav_options)
 
@@ -39,7 +41,7 @@ foreach(dir IN LISTS test_dirs)
   else()
     fednav_speed_up(${target} PCH_FROM ${first_suite})
   endif()
-  fednav_add_test_suites(${target} PREFIX ${module})
+  fednav_add_test_suites(${target} PREFIX ${module} SLOW ${slow_suites})
 endforeach()
 if(FEDNAV_HAVE_ROS)
   include("${CMAKE_CURRENT_SOURCE_DIR}/ros/CMakeLists.txt")
