@@ -14,6 +14,9 @@
 JOBS ?= $(shell nproc)
 FUZZ_SECONDS ?= 45
 CMAKE_FLAGS ?=
+# build/ is compiled with clang: it builds this tree in two thirds of GCC's CPU time, and runs it as
+# fast with the same results (docs/design.md, "Set-up"). The sanitizer build uses GCC.
+COMPILERS ?= -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++
 
 .PHONY: demo test deps build asan fuzz bench clean format format-check package ros-test
 
@@ -21,7 +24,7 @@ deps:
 	@bash scripts/install_deps.sh
 
 build: deps
-	@cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DFEDNAV_BUILD_BENCH=OFF $(CMAKE_FLAGS) >/dev/null
+	@cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release $(COMPILERS) -DFEDNAV_BUILD_BENCH=OFF $(CMAKE_FLAGS) >/dev/null
 	@cmake --build build -j $(JOBS)
 
 test: build
@@ -45,7 +48,7 @@ fuzz: deps
 	@bash scripts/run_fuzzers.sh build-fuzz $(FUZZ_SECONDS) $(JOBS)
 
 bench: deps
-	@cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DFEDNAV_BUILD_BENCH=ON $(CMAKE_FLAGS) >/dev/null
+	@cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release $(COMPILERS) -DFEDNAV_BUILD_BENCH=ON $(CMAKE_FLAGS) >/dev/null
 	@cmake --build build -j $(JOBS)
 	@bash scripts/run_benchmarks.sh build
 

@@ -5,7 +5,7 @@ target_compile_options(fednav_options INTERFACE -Wall -Wextra -Wpedantic)
 if(FEDNAV_WERROR)
   target_compile_options(fednav_options INTERFACE -Werror)
 endif()
-if(FEDNAV_UNITY_BUILD)
+if(FEDNAV_UNITY_BUILD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # A unity source includes the .cpp files, so GCC takes each for a header and warns about its
   # classes that use the file's anonymous namespace; in a .cpp of its own that is correct. GCC's
   # maybe-uninitialized depends on what gets inlined, and a batch inlines across files: it flags

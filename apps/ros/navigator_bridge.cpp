@@ -114,7 +114,7 @@ void NavigatorBridge::Impl::on_output(const pipeline::NavigatorOutput& out) cons
   r.angular_velocity_body = out.state.angular_velocity_body;
   const Eigen::MatrixXd& P = out.covariance;
   if (P.rows() >= layout.size) {
-    auto at = [this](const std::vector<int>& v, std::size_t k) { return k < v.size() ? v[k] : -1; };
+    auto at = [](const std::vector<int>& v, std::size_t k) { return k < v.size() ? v[k] : -1; };
     fill(r.pose_covariance, P,
          {at(layout.position, 0), at(layout.position, 1), at(layout.position, 2), layout.attitude, layout.attitude + 1,
           layout.attitude + 2},

@@ -124,7 +124,11 @@ TextureBank::TextureBank(const World& world, std::uint64_t seed) {
     const Material& m = world.materials[static_cast<std::size_t>(f.material)];
     face_kind_.push_back(static_cast<int>(m.texture));
     face_albedo_.push_back(static_cast<float>(m.albedo));
-    face_offset_.emplace_back(static_cast<float>(rng.uniform() * 10.0), static_cast<float>(rng.uniform() * 10.0));
+    // Two statements: the order of the draws must not be left to the compiler (a seed gives the
+    // same images with any compiler).
+    const auto v = static_cast<float>(rng.uniform() * 10.0);
+    const auto u = static_cast<float>(rng.uniform() * 10.0);
+    face_offset_.emplace_back(u, v);
   }
 }
 

@@ -6,6 +6,7 @@
 // 15-state model (the MAV flies in 3D). The errors must stay near the fix noise and the NEES
 // reasonable, although the IMU's real errors (biases of up to 0.08 rad/s, vibration) are not
 // simulated ones.
+#include "support/random.hpp"
 #include "support/test_data.hpp"
 
 #include <fednav/core/error.hpp>
@@ -107,7 +108,7 @@ EurocResult run_euroc(MainFilterMode mode, double seconds) {
   constexpr double kPosNoise = 0.02, kVelNoise = 0.05, kAttNoise = 0.01, kVoNoise = 0.05, kScale = 0.05;
   std::mt19937_64 rng(5);
   std::normal_distribution<double> N(0.0, 1.0);
-  auto randn3 = [&] { return Eigen::Vector3d(N(rng), N(rng), N(rng)); };
+  auto randn3 = [&] { return test::draw3(N, rng); };
   FederatedNavigator nav(config, initial);
   EurocResult out;
   double sum_p2 = 0.0, sum_h2 = 0.0, sum_nees = 0.0;

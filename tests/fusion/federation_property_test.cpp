@@ -6,6 +6,8 @@
 #include <fednav/fusion/main_filter.hpp>
 #include <fednav/fusion/sub_filter.hpp>
 
+#include "support/random.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
@@ -51,7 +53,7 @@ void run_comparison(bool process_noise, bool reset, double tolerance, bool expec
     for (std::size_t i = 0; i < local.size(); ++i) local[i].predict(sys.Phi, sys.Q, 1.0 / beta[i], 0.1);
     std::vector<LinearMeasurement> meas;
     for (int i = 0; i < 2; ++i) {
-      const Eigen::Vector2d noise(N(rng), N(rng));
+      const Eigen::Vector2d noise = test::draw2(N, rng);
       meas.push_back({sys.H[i] * truth + sys.R[i].llt().matrixL() * noise, sys.H[i], sys.R[i]});
       central.update(meas.back(), 0.0);
       local[i].update(meas.back(), 0.0);

@@ -3,6 +3,7 @@
 // factor converging to an injected one, GNSS fixes bounding the drift, a GNSS fault excluded and
 // re-admitted, and bad input refused.
 #include "fusion/synthetic_scenario.hpp"
+#include "support/random.hpp"
 
 #include <fednav/core/error.hpp>
 
@@ -58,7 +59,7 @@ Outcome run_aided(const synthetic::Scenario& sc, const NavigatorConfig& nc, cons
   FederatedNavigator nav(nc, sc.initial);
   std::mt19937_64 rng(a.seed);
   std::normal_distribution<double> N(0.0, 1.0);
-  const auto randn3 = [&] { return Eigen::Vector3d(N(rng), N(rng), N(rng)); };
+  const auto randn3 = [&] { return test::draw3(N, rng); };
   Outcome out;
   for (std::size_t k = 0; k < sc.imu.size(); ++k) {
     nav.add_imu(sc.imu[k]);

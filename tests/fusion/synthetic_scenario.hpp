@@ -23,6 +23,8 @@
 #include <fednav/ins/imu_noise.hpp>
 #include <fednav/ins/ins_state.hpp>
 
+#include "support/random.hpp"
+
 #include <Eigen/Core>
 
 #include <algorithm>
@@ -138,7 +140,7 @@ inline Scenario make_scenario(const Config& c) {
   Scenario out;
   std::mt19937_64 rng(c.seed);
   std::normal_distribution<double> N(0.0, 1.0);
-  auto randn3 = [&] { return Eigen::Vector3d(N(rng), N(rng), N(rng)); };
+  auto randn3 = [&] { return test::draw3(N, rng); };
   const double dt = 1.0 / c.imu_rate;
   const int samples = static_cast<int>(std::lround(c.duration * c.imu_rate)) + 1;
   Eigen::Vector3d ba = c.imu_noise ? Eigen::Vector3d(c.accel_turn_on * randn3()) : Eigen::Vector3d::Zero();
@@ -192,7 +194,7 @@ inline Scenario make_scenario(const Config& c) {
         const double ds = step.head<2>().norm();
         heading_drift += c.odometry_heading_walk * std::sqrt(ds) * N(rng);
         odometry_p += SO3::rot_z(heading_drift) * step;
-        odometry_p.head<2>() += c.odometry_position_walk * std::sqrt(ds) * Eigen::Vector2d(N(rng), N(rng));
+        odometry_p.head<2>() += c.odometry_position_walk * std::sqrt(ds) * test::draw2(N, rng);
         if (degenerate) odometry_p.x() += 0.2 * lidar_dt;  // the registration slides along the corridor, for good
         fix.p_nav = odometry_p + c.lidar_pos_noise * randn3();
         fix.v_nav = SO3::rot_z(heading_drift) * sf.v + c.lidar_vel_noise * randn3();

@@ -241,7 +241,8 @@ TEST(ErrorModel, GaussMarkovBiasDecays) {
   // Stationary variance σ² τ / 2 · (1 − e^{−2Δt/τ}).
   const double s2 = noise.accel_bias_random_walk * noise.accel_bias_random_walk;
   EXPECT_NEAR(d.Qd(err15::kAccBias, err15::kAccBias), s2 * 50.0 * (1.0 - std::exp(-0.2)), 1e-12 * s2);
-  EXPECT_THROW(discretize_van_loan(make_error_model(ErrorModelKind::k15, InsState{}, ImuSample{}, noise), -1.0), Error);
+  EXPECT_THROW((void)discretize_van_loan(make_error_model(ErrorModelKind::k15, InsState{}, ImuSample{}, noise), -1.0),
+               Error);
 }
 
 TEST(ErrorModel, TwelveStateCorrectionRotatesNavBiasesIntoBodyAxes) {

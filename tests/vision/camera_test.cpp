@@ -39,8 +39,8 @@ TEST(Camera, BadIntrinsicsAreErrors) {
   EXPECT_THROW(validate(c), Error);
   c = good_camera();
   c.fx = -460;
-  EXPECT_THROW(make_direct_odometry(c), Error);
-  EXPECT_THROW(make_orb_odometry(c), Error);
+  EXPECT_THROW((void)make_direct_odometry(c), Error);
+  EXPECT_THROW((void)make_orb_odometry(c), Error);
 }
 
 TEST(Camera, FrameOfTheWrongSizeIsAnError) {
