@@ -1,5 +1,6 @@
 # bench_lidar_odometry: KISS-ICP's C++ core as an optional peer, built OUTSIDE this tree
-# (../peers/kiss-build beside the checkout, see docs/lidar.md). Without it the benchmark builds and skips its rows.
+# (../peers/kiss-build beside the checkout, see docs/lidar.md). Without it the benchmark builds and
+# skips its rows.
 set(FEDNAV_KISS_ICP_PEER "${PROJECT_SOURCE_DIR}/../peers/kiss-build" CACHE PATH "KISS-ICP peer build (optional)")
 find_package(TBB QUIET)
 if(EXISTS "${FEDNAV_KISS_ICP_PEER}/build/libkiss_icp_peer.a" AND TBB_FOUND)
