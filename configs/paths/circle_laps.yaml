@@ -1,5 +1,5 @@
 # 70 laps of the built-in circle path (same circle, speed and limits), about 61 min: long enough
-# to simulate recordings of different lengths on one path (`--duration`), e.g. for measuring that
+# to simulate recordings of different lengths on one path (`--duration`), e.g. for measuring
 # how `fednav run`'s memory depends on the recording's length (docs/io.md).
 name: circle_laps
 circle: {center: [32, 5], radius: 2.5, start_angle_deg: -90, laps: 70}
