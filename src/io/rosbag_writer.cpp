@@ -19,6 +19,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
+#include <variant>
+#include <vector>
 #endif
 
 namespace fednav::io {
@@ -180,20 +183,54 @@ Time first_time(const Dataset& d) {
   return std::isfinite(t) ? t : 0.0;
 }
 
+// The magnetometer and the ground truth, written into the stream's gaps. Every message goes into
+// the bag in time order across topics: a reader that walks the bag in time order (rosbag::View)
+// then decompresses each chunk once, where a topic written whole before the others would make it
+// decompress a chunk per message.
+class SideTopics {
+ public:
+  SideTopics(rosbag::Bag& bag, const Dataset& dataset, const SE3& T_body_imu, const RosbagWriteOptions& o)
+      : bag_(bag), mag_(dataset.magnetometer()), truth_(dataset.groundtruth()), T_body_imu_(T_body_imu), o_(o) {}
+
+  /// Writes the messages stamped at or before `until` not written yet, in time order.
+  void write_until(Time until) {
+    while (next_mag_ < mag_.size() || next_truth_ < truth_.size()) {
+      const Time t_mag = next_mag_ < mag_.size() ? mag_[next_mag_].time : kNever;
+      const Time t_truth = next_truth_ < truth_.size() ? truth_[next_truth_].time : kNever;
+      if (std::min(t_mag, t_truth) > until) return;
+      if (t_mag <= t_truth) {
+        bag_.write(o_.mag_topic, received(t_mag), mag_message(mag_[next_mag_++], o_.body_frame));
+      } else {
+        bag_.write(o_.groundtruth_topic, received(t_truth),
+                   groundtruth_message(truth_[next_truth_++], T_body_imu_, o_));
+      }
+    }
+  }
+
+ private:
+  static constexpr Time kNever = std::numeric_limits<double>::infinity();
+  rosbag::Bag& bag_;
+  const std::vector<MagnetometerSample>& mag_;
+  const std::vector<NavState>& truth_;
+  SE3 T_body_imu_;
+  const RosbagWriteOptions& o_;
+  std::size_t next_mag_ = 0, next_truth_ = 0;
+};
+
+Time stream_time(const Measurement& m) {
+  return std::visit([](const auto& x) { return x.time; }, m);
+}
+
 void write_all(rosbag::Bag& bag, const Dataset& dataset, const RosbagWriteOptions& o, RosbagWriteResult& r) {
   const SensorsInfo& sensors = dataset.sensors();
   const SE3 T_body_imu = sensors.imu ? sensors.imu->T_body_sensor : SE3();
   const Time t0 = first_time(dataset);
   bag.write("/tf_static", received(t0), static_transforms(sensors, T_body_imu.inverse(), t0, o));
-  for (const MagnetometerSample& s : dataset.magnetometer())
-    bag.write(o.mag_topic, received(s.time), mag_message(s, o.body_frame));
-  r.mag = dataset.magnetometer().size();
-  for (const NavState& s : dataset.groundtruth())
-    bag.write(o.groundtruth_topic, received(s.time), groundtruth_message(s, T_body_imu, o));
-  r.groundtruth = dataset.groundtruth().size();
-  // The bag's index orders messages by receive time; the stream is read once, a scan or image at a time.
+  SideTopics side(bag, dataset, T_body_imu, o);
+  // The stream is read once, a scan or image at a time.
   DatasetStream stream = dataset.stream();
   while (auto m = stream.next()) {
+    side.write_until(stream_time(*m));
     if (const auto* imu = std::get_if<ImuSample>(&*m)) {
       bag.write(o.imu_topic, received(imu->time), imu_message(*imu, o.body_frame));
       ++r.imu;
@@ -208,6 +245,9 @@ void write_all(rosbag::Bag& bag, const Dataset& dataset, const RosbagWriteOption
       ++r.camera;
     }
   }
+  side.write_until(std::numeric_limits<double>::infinity());
+  r.mag = dataset.magnetometer().size();
+  r.groundtruth = dataset.groundtruth().size();
 }
 
 }  // namespace
