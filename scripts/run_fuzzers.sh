@@ -29,12 +29,14 @@ fuzz_one() {
     >"$work.log" 2>&1
 }
 
-# report PID STATUS: the result of the target that process ran; fails the script on a finding.
-declare -A target_of
-report() {
-  local name
-  name=$(basename "${target_of[$1]}")
-  if [[ $2 -ne 0 ]]; then
+# reap_one: waits for one running target to end and reports it; fails the script on a finding.
+declare -A target_of=()
+reap_one() {
+  local finished status=0 name
+  wait -n -p finished "${!target_of[@]}" || status=$?
+  name=$(basename "${target_of[$finished]}")
+  unset "target_of[$finished]"
+  if [[ $status -ne 0 ]]; then
     tail -40 "$work_root/$name.log"
     echo "fuzz: $name FAILED" >&2
     exit 1
@@ -42,23 +44,11 @@ report() {
   echo "fuzz: $name ran ${seconds}s: $(grep -E "^#[0-9]+.*DONE" "$work_root/$name.log" | tail -1 || true)"
 }
 
-running=0
 for target in "${targets[@]}"; do
-  if ((running >= jobs)); then
-    status=0
-    wait -n -p finished "${!target_of[@]}" || status=$?
-    report "$finished" "$status"
-    unset "target_of[$finished]"
-    running=$((running - 1))
-  fi
+  ((${#target_of[@]} < jobs)) || reap_one
   fuzz_one "$target" &
   target_of[$!]=$target
-  running=$((running + 1))
 done
-while ((running > 0)); do
-  status=0
-  wait -n -p finished "${!target_of[@]}" || status=$?
-  report "$finished" "$status"
-  unset "target_of[$finished]"
-  running=$((running - 1))
+while ((${#target_of[@]} > 0)); do
+  reap_one
 done
