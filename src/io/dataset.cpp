@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <limits>
+#include <utility>
 
 namespace fs = std::filesystem;
 
@@ -159,14 +160,17 @@ LidarScan Dataset::load_lidar_scan(std::size_t i) const {
 
 DatasetStream Dataset::stream() const { return DatasetStream(*this); }
 
+DatasetStream::DatasetStream(const Dataset& dataset)
+    : dataset_(&dataset), imu_reader_(dataset.imu_series().reader()), imu_(imu_reader_->next()) {}
+
 std::optional<Measurement> DatasetStream::next() {
   constexpr double kEnd = std::numeric_limits<double>::infinity();
   const Dataset& d = *dataset_;
-  const double t_imu = imu_ < d.imu().size() ? d.imu()[imu_].time : kEnd;
+  const double t_imu = imu_ ? imu_->time : kEnd;
   const double t_lidar = lidar_ < d.lidar_index().size() ? d.lidar_index()[lidar_].time : kEnd;
   const double t_camera = camera_ < d.camera_index().size() ? d.camera_index()[camera_].time : kEnd;
   if (t_imu == kEnd && t_lidar == kEnd && t_camera == kEnd) return std::nullopt;
-  if (t_imu <= t_lidar && t_imu <= t_camera) return d.imu()[imu_++];
+  if (t_imu <= t_lidar && t_imu <= t_camera) return std::exchange(imu_, imu_reader_->next());
   if (t_lidar <= t_camera) return d.load_lidar_scan(lidar_++);
   return d.load_camera_frame(camera_++);
 }

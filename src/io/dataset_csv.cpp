@@ -2,6 +2,8 @@
 #include <fednav/io/dataset_csv.hpp>
 #include <fednav/io/text_table.hpp>
 
+#include "io/csv_rows.hpp"
+
 #include <fmt/format.h>
 
 #include <fstream>
@@ -57,23 +59,33 @@ void write_file_list_csv(const std::string& path, const std::vector<FileEntry>& 
   if (!out) throw FileError(path, "write error");
 }
 
+namespace detail {
+
+MagnetometerSample MagRows::operator()(const TableRow& row, const std::string& source) {
+  if (row.values.size() != 4) {
+    throw ParseError(source, row.line,
+                     "expected 4 columns (timestamp ns, m_x, m_y, m_z), got " + std::to_string(row.values.size()));
+  }
+  const long long ns = parse_integer_field(row.first, source, row.line);
+  check_increasing(ns, previous_ns_.value_or(0), !previous_ns_, source, row.line);
+  previous_ns_ = ns;
+  return {from_nanoseconds(ns), {row.values[1], row.values[2], row.values[3]}};
+}
+
+}  // namespace detail
+
 std::vector<MagnetometerSample> read_mag_csv(const std::string& path) {
   const std::string text = read_text_file(path);  // the rows' string_views point into it
   const std::vector<TableRow> rows = parse_numeric_table(text, path);
   std::vector<MagnetometerSample> samples;
   samples.reserve(rows.size());
-  long long previous = 0;
-  for (const TableRow& row : rows) {
-    if (row.values.size() != 4) {
-      throw ParseError(path, row.line,
-                       "expected 4 columns (timestamp ns, m_x, m_y, m_z), got " + std::to_string(row.values.size()));
-    }
-    const long long ns = parse_integer_field(row.first, path, row.line);
-    check_increasing(ns, previous, samples.empty(), path, row.line);
-    previous = ns;
-    samples.push_back({from_nanoseconds(ns), {row.values[1], row.values[2], row.values[3]}});
-  }
+  detail::MagRows convert;
+  for (const TableRow& row : rows) samples.push_back(convert(row, path));
   return samples;
+}
+
+SampleSeries<MagnetometerSample> open_mag_csv(const std::string& path) {
+  return detail::csv_series<MagnetometerSample, detail::MagRows>(path, nullptr);
 }
 
 void write_mag_csv(const std::string& path, const std::vector<MagnetometerSample>& samples) {

@@ -24,7 +24,7 @@ DatasetContents read_euroc_folder(const std::string& mav0) {
       c.sensors.imu = ImuInfo{};
       c.notes.push_back(mav0 + ": imu0/ has no sensor.yaml: default IMU figures, T_body_sensor = identity");
     }
-    c.imu = read_imu_csv((m / "imu0" / "data.csv").string());
+    c.imu = open_imu_csv((m / "imu0" / "data.csv").string());
   } else {
     c.notes.push_back(mav0 + ": no imu0/data.csv: no IMU");
   }
@@ -37,7 +37,7 @@ DatasetContents read_euroc_folder(const std::string& mav0) {
   }
   const fs::path gt = m / "state_groundtruth_estimate0" / "data.csv";
   if (fs::exists(gt)) {
-    c.groundtruth = read_groundtruth_csv(gt.string());
+    c.groundtruth = open_groundtruth_csv(gt.string());
   } else {
     c.notes.push_back(mav0 + ": no state_groundtruth_estimate0/data.csv: no ground truth");
   }

@@ -18,15 +18,15 @@ DatasetContents read_fednav_folder(const std::string& root_dir) {
   const fs::path root(root_dir);
   c.sensors = read_sensors_yaml((root / "sensors.yaml").string());
   if (fs::exists(root / "imu0" / "data.csv")) {
-    c.imu = read_imu_csv((root / "imu0" / "data.csv").string());
+    c.imu = open_imu_csv((root / "imu0" / "data.csv").string());
   } else {
     c.notes.push_back(root_dir + ": no imu0/data.csv");
   }
-  if (fs::exists(root / "mag0" / "data.csv")) c.mag = read_mag_csv((root / "mag0" / "data.csv").string());
+  if (fs::exists(root / "mag0" / "data.csv")) c.mag = open_mag_csv((root / "mag0" / "data.csv").string());
   if (fs::exists(root / "cam0" / "data.csv")) c.camera = index_listed_files((root / "cam0").string(), c.notes);
   if (fs::exists(root / "lidar0" / "data.csv")) c.lidar = index_listed_files((root / "lidar0").string(), c.notes);
   if (fs::exists(root / "groundtruth" / "data.csv")) {
-    c.groundtruth = read_groundtruth_csv((root / "groundtruth" / "data.csv").string());
+    c.groundtruth = open_groundtruth_csv((root / "groundtruth" / "data.csv").string());
   } else {
     c.notes.push_back(root_dir + ": no groundtruth/data.csv");
   }

@@ -2,41 +2,57 @@
 #include <fednav/io/imu_csv.hpp>
 #include <fednav/io/text_table.hpp>
 
+#include "io/csv_rows.hpp"
+
 #include <fmt/format.h>
 
 #include <fstream>
 
 namespace fednav::io {
 
+namespace detail {
+
+ImuSample ImuRows::operator()(const TableRow& row, const std::string& source) {
+  if (row.values.size() != 7) {
+    throw ParseError(
+        source, row.line,
+        "expected 7 columns (timestamp ns, w_x, w_y, w_z, a_x, a_y, a_z), got " + std::to_string(row.values.size()));
+  }
+  const long long ns = parse_integer_field(row.first, source, row.line);
+  if (previous_ns_ && ns <= *previous_ns_) {
+    throw ParseError(source, row.line,
+                     ns == *previous_ns_ ? "duplicate timestamp " + std::to_string(ns)
+                                         : "timestamp " + std::to_string(ns) + " goes back in time");
+  }
+  previous_ns_ = ns;
+  ImuSample s;
+  s.time = from_nanoseconds(ns);
+  s.angular_velocity = {row.values[1], row.values[2], row.values[3]};
+  s.specific_force = {row.values[4], row.values[5], row.values[6]};
+  return s;
+}
+
+}  // namespace detail
+
+namespace {
+constexpr const char* kNoSamples = "no IMU samples (empty file or only comments)";
+}  // namespace
+
 std::vector<ImuSample> parse_imu_csv(const std::string& text, const std::string& source) {
   const std::vector<TableRow> rows = parse_numeric_table(text, source);
-  if (rows.empty()) throw FileError(source, "no IMU samples (empty file or only comments)");
+  if (rows.empty()) throw FileError(source, kNoSamples);
   std::vector<ImuSample> samples;
   samples.reserve(rows.size());
-  long long previous_ns = 0;
-  for (const TableRow& row : rows) {
-    if (row.values.size() != 7) {
-      throw ParseError(
-          source, row.line,
-          "expected 7 columns (timestamp ns, w_x, w_y, w_z, a_x, a_y, a_z), got " + std::to_string(row.values.size()));
-    }
-    const long long ns = parse_integer_field(row.first, source, row.line);
-    if (!samples.empty() && ns <= previous_ns) {
-      throw ParseError(source, row.line,
-                       ns == previous_ns ? "duplicate timestamp " + std::to_string(ns)
-                                         : "timestamp " + std::to_string(ns) + " goes back in time");
-    }
-    previous_ns = ns;
-    ImuSample s;
-    s.time = from_nanoseconds(ns);
-    s.angular_velocity = {row.values[1], row.values[2], row.values[3]};
-    s.specific_force = {row.values[4], row.values[5], row.values[6]};
-    samples.push_back(s);
-  }
+  detail::ImuRows convert;
+  for (const TableRow& row : rows) samples.push_back(convert(row, source));
   return samples;
 }
 
 std::vector<ImuSample> read_imu_csv(const std::string& path) { return parse_imu_csv(read_text_file(path), path); }
+
+SampleSeries<ImuSample> open_imu_csv(const std::string& path) {
+  return detail::csv_series<ImuSample, detail::ImuRows>(path, kNoSamples);
+}
 
 void write_imu_csv(const std::string& path, const std::vector<ImuSample>& samples) {
   std::ofstream out(path);

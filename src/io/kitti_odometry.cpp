@@ -109,7 +109,7 @@ void add_poses(const fs::path& root, const std::vector<Time>& times, bool body_i
                       "no ground truth");
     return;
   }
-  c.groundtruth = states_from_pose_rows(times, matrices);
+  c.groundtruth = SampleSeries(states_from_pose_rows(times, matrices));
 }
 
 }  // namespace

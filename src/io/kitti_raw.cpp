@@ -59,12 +59,14 @@ void add_oxts(const fs::path& root, DatasetContents& c) {
   }
   std::vector<OxtsRecord> records;
   std::vector<Time> times;
+  std::vector<ImuSample> samples;
   for (const FileEntry& f : files) {
     records.push_back(read_oxts_file(f.filename));
     times.push_back(f.time);
-    c.imu.push_back(oxts_imu_sample(records.back(), f.time));
+    samples.push_back(oxts_imu_sample(records.back(), f.time));
   }
-  c.groundtruth = oxts_states(records, times);
+  c.imu = SampleSeries(std::move(samples));
+  c.groundtruth = SampleSeries(oxts_states(records, times));
   ImuInfo imu;
   imu.rate_hz = median_rate_hz(times, 10.0);
   imu.model = "OXTS RT3003";

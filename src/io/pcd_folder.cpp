@@ -33,7 +33,7 @@ void add_poses(const fs::path& root, const std::vector<Time>& times, DatasetCont
     throw FileError(path.string(), "has " + std::to_string(matrices.size()) + " poses but times.txt has " +
                                        std::to_string(times.size()) + " times: the counts must match");
   }
-  c.groundtruth = states_from_pose_rows(times, matrices);
+  c.groundtruth = SampleSeries(states_from_pose_rows(times, matrices));
 }
 
 }  // namespace

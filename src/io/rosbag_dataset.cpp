@@ -253,6 +253,8 @@ NavState state_from_pose(Time t, const SE3& T_world_body) {
 struct PassState {
   TopicClock imu, lidar, camera, odometry, groundtruth, gnss;
   StaticFrames frames;
+  std::vector<ImuSample> imu_samples;
+  std::vector<NavState> groundtruth_states;
   std::optional<sensor_msgs::CameraInfo> camera_info;
   std::optional<sensor_msgs::PointCloud2> first_cloud;
   std::optional<CameraFrame> first_image;
@@ -323,7 +325,7 @@ void read_scan_or_image(const rosbag::MessageInstance& m, bool lidar, const std:
 void read_imu(const rosbag::MessageInstance& m, const std::string& path, PassState& p, DatasetContents& c) {
   const auto msg = instantiate<sensor_msgs::Imu>(m, path);
   if (!p.imu.accept(msg->header, path)) return;
-  c.imu.push_back({to_seconds(msg->header.stamp), vec(msg->angular_velocity), vec(msg->linear_acceleration)});
+  p.imu_samples.push_back({to_seconds(msg->header.stamp), vec(msg->angular_velocity), vec(msg->linear_acceleration)});
   add_imu_orientation(*msg, c);
   add_imu_covariances(*msg, p);
 }
@@ -343,18 +345,18 @@ void read_odometry(const rosbag::MessageInstance& m, const std::string& path, Pa
 }
 
 // Ground truth as a PoseStamped, a TransformStamped or an Odometry (which adds the velocities).
-void read_groundtruth(const rosbag::MessageInstance& m, const std::string& path, PassState& p, DatasetContents& c) {
+void read_groundtruth(const rosbag::MessageInstance& m, const std::string& path, PassState& p) {
   p.groundtruth_type = m.getDataType();
   if (m.getDataType() == kPose) {
     const auto msg = instantiate<geometry_msgs::PoseStamped>(m, path);
     if (!p.groundtruth.accept(msg->header, path)) return;
-    c.groundtruth.push_back(
+    p.groundtruth_states.push_back(
         state_from_pose(to_seconds(msg->header.stamp),
                         SE3(SO3(quaternion(msg->pose.orientation, p.bad_quaternions)), vec(msg->pose.position))));
   } else if (m.getDataType() == kTransform) {
     const auto msg = instantiate<geometry_msgs::TransformStamped>(m, path);
     if (!p.groundtruth.accept(msg->header, path)) return;
-    c.groundtruth.push_back(state_from_pose(
+    p.groundtruth_states.push_back(state_from_pose(
         to_seconds(msg->header.stamp),
         SE3(SO3(quaternion(msg->transform.rotation, p.bad_quaternions)), vec(msg->transform.translation))));
   } else {
@@ -365,7 +367,7 @@ void read_groundtruth(const rosbag::MessageInstance& m, const std::string& path,
         SE3(SO3(quaternion(msg->pose.pose.orientation, p.bad_quaternions)), vec(msg->pose.pose.position)));
     s.v_world = s.T_world_body.rotation().matrix() * vec(msg->twist.twist.linear);  // twist is in the child frame
     s.angular_velocity_body = vec(msg->twist.twist.angular);
-    c.groundtruth.push_back(s);
+    p.groundtruth_states.push_back(s);
   }
 }
 
@@ -401,7 +403,7 @@ void read_message(const rosbag::MessageInstance& m, const ChosenTopics& t, const
   } else if (topic == t.odometry) {
     read_odometry(m, path, p, c);
   } else if (topic == t.groundtruth) {
-    read_groundtruth(m, path, p, c);
+    read_groundtruth(m, path, p);
   } else if (topic == t.gnss) {
     read_gnss(m, path, p, c);
   } else if (topic == t.camera_info) {
@@ -536,8 +538,8 @@ void place_sensors(const std::string& path, const std::string& sensors_file, con
                     " messages)");
   if (!c.imu.empty()) {
     ImuInfo info = yaml && yaml->imu ? *yaml->imu : ImuInfo{};
-    std::vector<Time> times(c.imu.size());
-    for (std::size_t k = 0; k < c.imu.size(); ++k) times[k] = c.imu[k].time;
+    std::vector<Time> times;
+    for (const ImuSample& s : c.imu.all()) times.push_back(s.time);
     info.rate_hz = median_rate_hz(times, info.rate_hz);
     info.T_body_sensor = SE3();
     if (!(yaml && yaml->imu)) noise_from_covariances(p, info, c.notes);
@@ -629,6 +631,8 @@ DatasetContents read_rosbag(const std::string& path, const DatasetOptions& optio
   p.imu.topic = t.imu, p.lidar.topic = t.lidar, p.camera.topic = t.camera, p.odometry.topic = t.odometry;
   p.groundtruth.topic = t.groundtruth, p.gnss.topic = t.gnss;
   read_messages(bag, t, path, *source, p, c);
+  c.imu = SampleSeries(std::move(p.imu_samples));
+  c.groundtruth = SampleSeries(std::move(p.groundtruth_states));
   add_notes(t, p, c);
   place_sensors(path, options.sensors_file, p, c);
   c.bag = std::move(source);

@@ -20,6 +20,8 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <variant>
 #include <vector>
 #endif
@@ -177,7 +179,7 @@ tf2_msgs::TFMessage static_transforms(const SensorsInfo& s, const SE3& T_imu_bod
 
 Time first_time(const Dataset& d) {
   Time t = std::numeric_limits<double>::infinity();
-  if (!d.imu().empty()) t = std::min(t, d.imu().front().time);
+  if (!d.imu_series().empty()) t = std::min(t, d.imu_series().first_time());
   if (!d.lidar_index().empty()) t = std::min(t, d.lidar_index().front().time);
   if (!d.camera_index().empty()) t = std::min(t, d.camera_index().front().time);
   return std::isfinite(t) ? t : 0.0;
@@ -190,19 +192,26 @@ Time first_time(const Dataset& d) {
 class SideTopics {
  public:
   SideTopics(rosbag::Bag& bag, const Dataset& dataset, const SE3& T_body_imu, const RosbagWriteOptions& o)
-      : bag_(bag), mag_(dataset.magnetometer()), truth_(dataset.groundtruth()), T_body_imu_(T_body_imu), o_(o) {}
+      : bag_(bag),
+        mag_reader_(dataset.magnetometer_series().reader()),
+        truth_reader_(dataset.groundtruth_series().reader()),
+        mag_(mag_reader_->next()),
+        truth_(truth_reader_->next()),
+        T_body_imu_(T_body_imu),
+        o_(o) {}
 
   /// Writes the messages stamped at or before `until` not written yet, in time order.
   void write_until(Time until) {
-    while (next_mag_ < mag_.size() || next_truth_ < truth_.size()) {
-      const Time t_mag = next_mag_ < mag_.size() ? mag_[next_mag_].time : kNever;
-      const Time t_truth = next_truth_ < truth_.size() ? truth_[next_truth_].time : kNever;
+    while (mag_ || truth_) {
+      const Time t_mag = mag_ ? mag_->time : kNever;
+      const Time t_truth = truth_ ? truth_->time : kNever;
       if (std::min(t_mag, t_truth) > until) return;
       if (t_mag <= t_truth) {
-        bag_.write(o_.mag_topic, received(t_mag), mag_message(mag_[next_mag_++], o_.body_frame));
+        bag_.write(o_.mag_topic, received(t_mag), mag_message(*mag_, o_.body_frame));
+        mag_ = mag_reader_->next();
       } else {
-        bag_.write(o_.groundtruth_topic, received(t_truth),
-                   groundtruth_message(truth_[next_truth_++], T_body_imu_, o_));
+        bag_.write(o_.groundtruth_topic, received(t_truth), groundtruth_message(*truth_, T_body_imu_, o_));
+        truth_ = truth_reader_->next();
       }
     }
   }
@@ -210,11 +219,12 @@ class SideTopics {
  private:
   static constexpr Time kNever = std::numeric_limits<double>::infinity();
   rosbag::Bag& bag_;
-  const std::vector<MagnetometerSample>& mag_;
-  const std::vector<NavState>& truth_;
+  std::unique_ptr<SampleReader<MagnetometerSample>> mag_reader_;
+  std::unique_ptr<SampleReader<NavState>> truth_reader_;
+  std::optional<MagnetometerSample> mag_;  // the next sample of each, read ahead
+  std::optional<NavState> truth_;
   SE3 T_body_imu_;
   const RosbagWriteOptions& o_;
-  std::size_t next_mag_ = 0, next_truth_ = 0;
 };
 
 Time stream_time(const Measurement& m) {
@@ -246,8 +256,8 @@ void write_all(rosbag::Bag& bag, const Dataset& dataset, const RosbagWriteOption
     }
   }
   side.write_until(std::numeric_limits<double>::infinity());
-  r.mag = dataset.magnetometer().size();
-  r.groundtruth = dataset.groundtruth().size();
+  r.mag = dataset.magnetometer_series().size();
+  r.groundtruth = dataset.groundtruth_series().size();
 }
 
 }  // namespace

@@ -116,7 +116,7 @@ void add_groundtruth(const fs::path& root, DatasetContents& c) {
     c.notes.push_back(path.string() + ": " + std::to_string(poses.size() - kept.size()) +
                       " poses repeat a timestamp; the first of each is kept");
   }
-  c.groundtruth = states_from_poses(kept);
+  c.groundtruth = SampleSeries(states_from_poses(kept));
 }
 
 }  // namespace

@@ -30,6 +30,20 @@ std::optional<NavState> groundtruth_at(const io::Dataset& dataset, Time t) {
 
 namespace {
 
+// groundtruth_at without holding the ground truth: the two states around t, read from the front
+// (the start of a run is near the front).
+std::optional<NavState> start_groundtruth_at(const io::Dataset& dataset, Time t) {
+  const io::SampleSeries<NavState>& series = dataset.groundtruth_series();
+  if (series.empty() || t < series.first_time() || t > series.last_time()) return std::nullopt;
+  const auto reader = series.reader();
+  std::optional<NavState> before;
+  while (std::optional<NavState> after = reader->next()) {
+    if (after->time >= t) return before ? state_at({*before, *after}, t) : after;
+    before = after;
+  }
+  return std::nullopt;
+}
+
 // Without an IMU: the pose of the ground truth (else the origin) just before the first scan or
 // image, which the odometries then start from.
 InitialState start_without_imu(const io::Dataset& dataset) {
@@ -42,9 +56,9 @@ InitialState start_without_imu(const io::Dataset& dataset) {
   out.heading_source = "none (yaw 0)";
   out.position_source = "origin";
   out.kind = StartKind::kNoImu;
-  if (!dataset.groundtruth().empty()) {
-    const auto gt = groundtruth_at(dataset, *first);
-    const NavState start = gt ? *gt : dataset.groundtruth().front();
+  if (!dataset.groundtruth_series().empty()) {
+    const auto gt = start_groundtruth_at(dataset, *first);
+    const NavState start = gt ? *gt : *dataset.groundtruth_series().first();
     out.state.R_nav_body = start.T_world_body.rotation();
     out.state.p_nav = start.T_world_body.translation();
     out.heading_source = out.position_source = "groundtruth";
@@ -71,9 +85,9 @@ std::optional<Eigen::Vector3d> odometry_velocity_at(const io::Dataset& dataset, 
 // With ground truth the start is known: its yaw (roll and pitch stay the levelling's or the
 // AHRS's) and its position at the start time.
 void start_at_groundtruth(const io::Dataset& dataset, InitialState& out) {
-  if (dataset.groundtruth().empty()) return;
-  const auto gt = groundtruth_at(dataset, out.state.time);
-  const NavState start = gt ? *gt : dataset.groundtruth().front();
+  if (dataset.groundtruth_series().empty()) return;
+  const auto gt = start_groundtruth_at(dataset, out.state.time);
+  const NavState start = gt ? *gt : *dataset.groundtruth_series().first();
   EulerZYX angles = to_euler_zyx(out.state.R_nav_body);
   angles.yaw = to_euler_zyx(start.T_world_body.rotation()).yaw;
   const SO3 R = from_euler_zyx(angles);
@@ -93,8 +107,8 @@ void place_origin(const io::Dataset& dataset, InitialState& out) {
 }
 
 // Rules 1 and 2 of initial_state.hpp, at the first IMU sample.
-InitialState moving_start(const io::Dataset& dataset, const StartOptions& options, const std::string& why) {
-  const auto& imu = dataset.imu();
+InitialState moving_start(const io::Dataset& dataset, const std::vector<ImuSample>& imu, const StartOptions& options,
+                          const std::string& why) {
   InitialState out;
   out.state.time = imu.front().time;
   out.position_source = "origin";
@@ -139,23 +153,27 @@ fusion::InitialUncertainty moving_start_uncertainty(const InitialState& start, b
 }
 
 InitialState initial_state(const io::Dataset& dataset, const StartOptions& options) {
-  if (dataset.imu().empty()) return start_without_imu(dataset);
+  if (dataset.imu_series().empty()) return start_without_imu(dataset);
+  if (!(options.still_search > 0.0)) throw Error("initial state: still_search must be > 0");
   ins::AlignmentConfig config;
   config.still = options.still;
   if (dataset.sensors().imu) config.still.gravity = dataset.sensors().imu->gravity;
-  const bool have_gt = !dataset.groundtruth().empty();
+  const bool have_gt = !dataset.groundtruth_series().empty();
   // The heading is known at the start when there is ground truth; without it the magnetometer
   // gives it (and with neither, yaw 0 defines the navigation frame).
   config.initial_yaw = std::nullopt;
-  if (have_gt || dataset.magnetometer().empty()) config.initial_yaw = 0.0;
+  if (have_gt || dataset.magnetometer_series().empty()) config.initial_yaw = 0.0;
 
+  const Time t0 = dataset.imu_series().first_time();
+  const Time search_end = t0 + options.still_search;
+  const std::vector<ImuSample> imu = io::samples_between(dataset.imu_series(), t0, search_end);
   ins::AlignmentResult aligned;
   try {
-    aligned = ins::align_static(dataset.imu(), dataset.magnetometer(), config);
+    aligned = ins::align_static(imu, io::samples_between(dataset.magnetometer_series(), t0, search_end), config);
   } catch (const Error& e) {
     if (options.moving_start == MovingStart::kRefuse)
       throw Error(dataset.root() + ": static alignment failed: " + e.what());
-    return moving_start(dataset, options, e.what());
+    return moving_start(dataset, imu, options, e.what());
   }
   InitialState out;
   out.state = aligned.state;

@@ -12,11 +12,13 @@ struct Paired {
   std::vector<SE3> truth, estimate;
 };
 
-Paired pair_up(const std::vector<NavState>& groundtruth, const Trajectory& estimate, double rate) {
+Paired pair_up(const io::SampleSeries<NavState>& groundtruth, const Trajectory& estimate, double rate) {
   Paired p;
   if (estimate.empty()) return p;
   Time last = -1e300;
-  for (const NavState& gt : groundtruth) {
+  const auto reader = groundtruth.reader();
+  while (const std::optional<NavState> state = reader->next()) {
+    const NavState& gt = *state;
     if (gt.time - last < 1.0 / rate - 1e-9) continue;
     const auto T = estimate.interpolate(gt.time);
     if (!T) continue;
@@ -41,7 +43,7 @@ std::vector<eval::TimedPose> timed(const std::vector<Time>& times, const std::ve
 
 std::vector<std::pair<Time, double>> horizontal_errors(const std::vector<NavState>& groundtruth,
                                                        const Trajectory& estimate, double rate) {
-  const Paired p = pair_up(groundtruth, estimate, rate);
+  const Paired p = pair_up(io::SampleSeries(groundtruth), estimate, rate);
   std::vector<std::pair<Time, double>> out(p.times.size());
   for (std::size_t i = 0; i < p.times.size(); ++i)
     out[i] = {p.times[i], (p.estimate[i].translation() - p.truth[i].translation()).head<2>().norm()};
@@ -49,6 +51,11 @@ std::vector<std::pair<Time, double>> horizontal_errors(const std::vector<NavStat
 }
 
 MethodMetrics compute_metrics(const std::vector<NavState>& groundtruth, const Trajectory& estimate, bool sim3,
+                              double rate) {
+  return compute_metrics(io::SampleSeries(groundtruth), estimate, sim3, rate);
+}
+
+MethodMetrics compute_metrics(const io::SampleSeries<NavState>& groundtruth, const Trajectory& estimate, bool sim3,
                               double rate) {
   const Paired p = pair_up(groundtruth, estimate, rate);
   if (p.times.size() < 3)
@@ -60,7 +67,7 @@ MethodMetrics compute_metrics(const std::vector<NavState>& groundtruth, const Tr
   MethodMetrics m;
   m.horizontal = eval::compute_statistics(errors);
   m.final_horizontal = errors.back();
-  const double span = groundtruth.back().time - groundtruth.front().time;
+  const double span = groundtruth.last_time() - groundtruth.first_time();
   m.coverage = span > 0.0 ? (p.times.back() - p.times.front()) / span : 0.0;
 
   eval::EvaluationConfig config;

@@ -49,7 +49,8 @@ namespace {
 
 // Seconds of recording: the IMU's span, else the longest span of the scans or images.
 double dataset_duration(const io::Dataset& dataset) {
-  if (dataset.imu().size() >= 2) return dataset.imu().back().time - dataset.imu().front().time;
+  const io::SampleSeries<ImuSample>& imu = dataset.imu_series();
+  if (imu.size() >= 2) return imu.last_time() - imu.first_time();
   double span = 0.0;
   for (const auto* index : {&dataset.lidar_index(), &dataset.camera_index()})
     if (index->size() >= 2) span = std::max(span, index->back().time - index->front().time);
@@ -206,10 +207,10 @@ void stream_dataset(const io::Dataset& dataset, Time start, double duration, std
 }
 
 void evaluate(const io::Dataset& dataset, const RunConfig& config, MethodRun& r) {
-  if (dataset.groundtruth().empty() || r.trajectory.size() < 3) return;
+  if (dataset.groundtruth_series().empty() || r.trajectory.size() < 3) return;
   const bool sim3 = r.method == Method::kVisual || r.method == Method::kVisualOrb;
   try {
-    r.metrics = compute_metrics(dataset.groundtruth(), r.trajectory, sim3, config.metrics_rate);
+    r.metrics = compute_metrics(dataset.groundtruth_series(), r.trajectory, sim3, config.metrics_rate);
   } catch (const Error& e) {
     r.note += std::string("; no error figures: ") + e.what();
   }
@@ -240,7 +241,7 @@ SensorRig sensor_rig(const io::Dataset& dataset) {
 
 AvailableSensors available_sensors(const io::Dataset& dataset) {
   AvailableSensors have;
-  have.imu = !dataset.imu().empty();
+  have.imu = !dataset.imu_series().empty();
   have.lidar = dataset.sensors().lidar && !dataset.lidar_index().empty();
   have.camera = dataset.sensors().camera && !dataset.camera_index().empty();
   have.odometry = !dataset.odometry().empty();
@@ -328,7 +329,7 @@ void add_start_notes(const io::Dataset& dataset, const InitialState& init, const
   if (!have.imu) notes.push_back("no IMU samples: inertial methods skipped, the odometries run alone");
   if (!have.lidar) notes.push_back("no LiDAR scans: LiDAR methods skipped, filters run without sub-filter 1");
   if (!have.camera) notes.push_back("no camera frames: visual methods skipped, filters run without sub-filter 2");
-  if (dataset.groundtruth().empty()) notes.push_back("no ground truth: trajectories only, no error figures");
+  if (dataset.groundtruth_series().empty()) notes.push_back("no ground truth: trajectories only, no error figures");
 }
 
 // The navigators of the requested methods that the dataset's sensors allow, each recording its

@@ -15,15 +15,19 @@
 /// Any subset of a layout's sensors loads; sensors a folder lacks are simply absent (SensorsInfo's
 /// optionals) and named in `notes()`.
 ///
-/// IMU, magnetometer, odometry, GNSS fixes and ground truth are small and loaded at once; images and
-/// scans are only listed (for a bag: by their position in the bag) and loaded on demand (`load_camera_frame`,
-/// `load_lidar_scan`, or through `DatasetStream`). Files a list names but that are missing are left out of the index
-/// and reported in `notes()`.
+/// The IMU, magnetometer and ground truth are series (sample_series.hpp): from the CSV files of the
+/// fednav and EuRoC layouts they are checked at open and then read from the file at each pass, so a
+/// run over a long recording holds a few samples of them, not the recording; the other layouts hold
+/// them in memory. Odometry and GNSS fixes are small and loaded at once. Images and scans are only
+/// listed (for a bag: by their position in the bag) and loaded on demand (`load_camera_frame`,
+/// `load_lidar_scan`, or through `DatasetStream`). Files a list names but that are missing are left
+/// out of the index and reported in `notes()`.
 
 #include <fednav/core/nav_state.hpp>
 #include <fednav/core/sensor_data.hpp>
 #include <fednav/io/dataset_csv.hpp>
 #include <fednav/io/odometry_gnss.hpp>
+#include <fednav/io/sample_series.hpp>
 #include <fednav/io/sensors_yaml.hpp>
 
 #include <cstddef>
@@ -90,9 +94,9 @@ struct BagSource;
 struct DatasetContents {
   DatasetLayout layout = DatasetLayout::fednav;
   SensorsInfo sensors;
-  std::vector<ImuSample> imu;
-  std::vector<MagnetometerSample> mag;
-  std::vector<NavState> groundtruth;
+  SampleSeries<ImuSample> imu;
+  SampleSeries<MagnetometerSample> mag;
+  SampleSeries<NavState> groundtruth;
   std::vector<OdometrySample> odometry;
   std::vector<GnssFix> gnss;
   std::vector<ImuOrientation> imu_orientation;
@@ -118,10 +122,16 @@ class Dataset {
   [[nodiscard]] DatasetLayout layout() const { return c_.layout; }
   /// The sensors present, each with T_body_sensor into the layout's body frame (docs/io.md).
   [[nodiscard]] const SensorsInfo& sensors() const { return c_.sensors; }
-  [[nodiscard]] const std::vector<ImuSample>& imu() const { return c_.imu; }
-  [[nodiscard]] const std::vector<MagnetometerSample>& magnetometer() const { return c_.mag; }
+  /// The IMU samples, as a series to walk (`reader()`) or to ask its size and span.
+  [[nodiscard]] const SampleSeries<ImuSample>& imu_series() const { return c_.imu; }
+  [[nodiscard]] const SampleSeries<MagnetometerSample>& magnetometer_series() const { return c_.mag; }
   /// Ground truth of the body frame in the world frame; empty when the folder has none.
-  [[nodiscard]] const std::vector<NavState>& groundtruth() const { return c_.groundtruth; }
+  [[nodiscard]] const SampleSeries<NavState>& groundtruth_series() const { return c_.groundtruth; }
+  /// The same series whole in memory (read from the file on the first call, then held: for tools
+  /// and tests; `fednav run` walks the series instead).
+  [[nodiscard]] const std::vector<ImuSample>& imu() const { return c_.imu.all(); }
+  [[nodiscard]] const std::vector<MagnetometerSample>& magnetometer() const { return c_.mag.all(); }
+  [[nodiscard]] const std::vector<NavState>& groundtruth() const { return c_.groundtruth.all(); }
   /// Odometry messages (wheel odometry of a bag's nav_msgs/Odometry topic), in time order; empty
   /// when the dataset has none. Not part of stream().
   [[nodiscard]] const std::vector<OdometrySample>& odometry() const { return c_.odometry; }
@@ -159,13 +169,15 @@ class Dataset {
 /// they are reached. The dataset must outlive the stream.
 class DatasetStream {
  public:
-  explicit DatasetStream(const Dataset& dataset) : dataset_(&dataset) {}
+  explicit DatasetStream(const Dataset& dataset);
   /// The next measurement, or nothing at the end.
   [[nodiscard]] std::optional<Measurement> next();
 
  private:
   const Dataset* dataset_;
-  std::size_t imu_ = 0, lidar_ = 0, camera_ = 0;
+  std::unique_ptr<SampleReader<ImuSample>> imu_reader_;
+  std::optional<ImuSample> imu_;  // the next IMU sample, read ahead
+  std::size_t lidar_ = 0, camera_ = 0;
 };
 
 }  // namespace fednav::io

@@ -6,6 +6,7 @@
 
 #include <fednav/core/sensor_data.hpp>
 #include <fednav/core/time.hpp>
+#include <fednav/io/sample_series.hpp>
 
 #include <string>
 #include <vector>
@@ -26,6 +27,9 @@ void write_file_list_csv(const std::string& path, const std::vector<FileEntry>& 
 
 /// Reads a magnetometer CSV (4 columns). Throws ParseError as read_imu_csv does.
 [[nodiscard]] std::vector<MagnetometerSample> read_mag_csv(const std::string& path);
+/// The magnetometer CSV as a series read from the file at each pass (checked whole here; an empty
+/// file is an empty series).
+[[nodiscard]] SampleSeries<MagnetometerSample> open_mag_csv(const std::string& path);
 /// Writes a magnetometer CSV.
 void write_mag_csv(const std::string& path, const std::vector<MagnetometerSample>& samples);
 

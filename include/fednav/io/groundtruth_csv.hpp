@@ -7,6 +7,7 @@
 /// ignored.
 
 #include <fednav/core/nav_state.hpp>
+#include <fednav/io/sample_series.hpp>
 
 #include <string>
 #include <vector>
@@ -18,6 +19,10 @@ namespace fednav::io {
 /// non-number, NaN/inf, a timestamp that is not an integer or does not increase, a zero quaternion.
 /// Only the time, pose and velocity of each NavState are set.
 [[nodiscard]] std::vector<NavState> read_groundtruth_csv(const std::string& path);
+
+/// The ground-truth CSV as a series read from the file at each pass: the whole file is checked here
+/// (the errors of read_groundtruth_csv), and only its count and time span are kept.
+[[nodiscard]] SampleSeries<NavState> open_groundtruth_csv(const std::string& path);
 
 /// Parses ground-truth CSV text; `source` names it in errors (used by the reader and the fuzzer).
 [[nodiscard]] std::vector<NavState> parse_groundtruth_csv(const std::string& text, const std::string& source);

@@ -51,6 +51,9 @@ struct StartOptions {
   ins::StillDetectorConfig still;  ///< the still detector of static alignment
   MovingStart moving_start = MovingStart::kFallback;
   double levelling_window = 1.0;  ///< s of specific force averaged by rule 2 (> 0)
+  /// s of IMU data, from the first sample, searched for the still window: the start of a recording,
+  /// read without holding the rest of it.
+  double still_search = 300.0;
 };
 
 /// The start of every method.
@@ -63,8 +66,8 @@ struct InitialState {
   std::string note;  ///< why a moving start was taken, what it used
 };
 
-/// Aligns on the dataset's IMU. Without an IMU, the start is the ground truth's pose (else the
-/// origin, yaw 0) just before the first scan or image. Throws fednav::Error (naming the dataset
+/// Aligns on the dataset's IMU (its first StartOptions::still_search seconds). Without an IMU, the start is the ground
+/// truth's pose (else the origin, yaw 0) just before the first scan or image. Throws fednav::Error (naming the dataset
 /// folder) when it has no sensor data at all, or an IMU without a still interval and
 /// MovingStart::kRefuse.
 [[nodiscard]] InitialState initial_state(const io::Dataset& dataset, const StartOptions& options = {});
@@ -81,7 +84,8 @@ struct InitialState {
 /// velocity linearly; nothing outside their span.
 [[nodiscard]] std::optional<NavState> state_at(const std::vector<NavState>& states, Time t);
 
-/// Interpolated ground-truth pose at `t` (nothing outside its span or without ground truth).
+/// Interpolated ground-truth pose at `t` (nothing outside its span or without ground truth). Holds the
+/// dataset's ground truth in memory (Dataset::groundtruth()), for tools and tests.
 [[nodiscard]] std::optional<NavState> groundtruth_at(const io::Dataset& dataset, Time t);
 
 }  // namespace fednav::pipeline

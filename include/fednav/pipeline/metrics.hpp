@@ -7,6 +7,7 @@
 #include <fednav/core/nav_state.hpp>
 #include <fednav/core/trajectory.hpp>
 #include <fednav/eval/statistics.hpp>
+#include <fednav/io/sample_series.hpp>
 
 #include <optional>
 #include <string>
@@ -28,6 +29,9 @@ struct MethodMetrics {
 /// `rate` (Hz), inside the estimate's time span (interpolated on SE(3)). Throws fednav::Error when
 /// they share fewer than 3 instants.
 [[nodiscard]] MethodMetrics compute_metrics(const std::vector<NavState>& groundtruth, const Trajectory& estimate,
+                                            bool sim3, double rate = 10.0);
+/// The same, walking a ground-truth series once (holding only the compared instants).
+[[nodiscard]] MethodMetrics compute_metrics(const io::SampleSeries<NavState>& groundtruth, const Trajectory& estimate,
                                             bool sim3, double rate = 10.0);
 
 /// The horizontal errors themselves, at the same instants (for plots): pairs (t, error).
