@@ -80,7 +80,8 @@ if(FEDNAV_WITH_ROSBAG)
     # files that include them are compiled as C++17 (their code and fednav's headers allow it).
     set(FEDNAV_ROSBAG_CXX_OPTIONS -std=c++17)
     set_source_files_properties(${PROJECT_SOURCE_DIR}/src/io/rosbag_dataset.cpp ${PROJECT_SOURCE_DIR}/src/io/rosbag_decode.cpp
-                                ${PROJECT_SOURCE_DIR}/src/io/rosbag_load.cpp ${PROJECT_SOURCE_DIR}/src/io/rosbag_writer.cpp
+                                ${PROJECT_SOURCE_DIR}/src/io/rosbag_load.cpp ${PROJECT_SOURCE_DIR}/src/io/rosbag_series.cpp
+                                ${PROJECT_SOURCE_DIR}/src/io/rosbag_writer.cpp
                                 PROPERTIES COMPILE_OPTIONS "${FEDNAV_ROSBAG_CXX_OPTIONS}" SKIP_PRECOMPILE_HEADERS ON)
     message(STATUS "fednav: ROS 1 bags supported")
   endif()

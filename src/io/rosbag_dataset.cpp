@@ -9,6 +9,7 @@
 
 #include "io/dataset_readers.hpp"
 #include "io/rosbag_reader.hpp"
+#include "io/rosbag_series.hpp"
 #include "io/rosbag_source.hpp"
 
 #include <geometry_msgs/PoseStamped.h>
@@ -48,6 +49,9 @@ const std::string kPose = "geometry_msgs/PoseStamped";
 const std::string kTransform = "geometry_msgs/TransformStamped";
 const std::string kFix = "sensor_msgs/NavSatFix";
 const std::string kTf = "tf2_msgs/TFMessage";
+// The IMU rate is the median interval of the first messages: enough for a median, and a long bag's
+// stamps are not held.
+constexpr std::size_t kRateMessages = 100000;
 
 using TopicTypes = std::map<std::string, std::string>;  // topic → message type, in name order
 
@@ -55,12 +59,6 @@ std::string join(const std::vector<std::string>& items) {
   std::string s;
   for (const std::string& item : items) s += (s.empty() ? "" : ", ") + item;
   return s;
-}
-
-std::string seconds(Time t) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9f", t);
-  return buf;
 }
 
 bool is_groundtruth_name(const std::string& topic) {
@@ -135,23 +133,6 @@ ChosenTopics choose_topics(const TopicTypes& types, const RosbagTopics& wanted, 
   return t;
 }
 
-Eigen::Quaterniond quaternion(const geometry_msgs::Quaternion& q, std::size_t& bad) {
-  const Eigen::Quaterniond e(q.w, q.x, q.y, q.z);
-  if (!(e.norm() > 1e-6)) {  // an unset orientation (all zero): identity, counted
-    ++bad;
-    return Eigen::Quaterniond::Identity();
-  }
-  return e.normalized();
-}
-
-Eigen::Vector3d vec(const geometry_msgs::Vector3& v) { return {v.x, v.y, v.z}; }
-Eigen::Vector3d vec(const geometry_msgs::Point& v) { return {v.x, v.y, v.z}; }
-
-std::string frame_name(std::string frame) {
-  if (!frame.empty() && frame.front() == '/') frame.erase(0, 1);
-  return frame;
-}
-
 // The static transforms of /tf_static as a graph; T_a_b between any two connected frames.
 class StaticFrames {
  public:
@@ -190,35 +171,6 @@ class StaticFrames {
   std::map<std::string, std::vector<Edge>> edges_;
 };
 
-// Stamps of one topic must not go back; a repeated stamp is dropped (and counted).
-struct TopicClock {
-  std::string topic;
-  Time last = -std::numeric_limits<double>::infinity();
-  std::size_t messages = 0, repeats = 0;
-  std::string frame;  ///< the frame_id of the first message
-
-  bool accept(const std_msgs::Header& h, const std::string& path) {
-    const Time t = to_seconds(h.stamp);
-    if (messages++ == 0) frame = frame_name(h.frame_id);
-    if (t < last) {
-      throw FileError(path, "topic " + topic + ": header stamps go back at message " + std::to_string(messages - 1) +
-                                " (" + seconds(t) + " s after " + seconds(last) + " s)");
-    }
-    if (t == last) {
-      ++repeats;
-      return false;
-    }
-    last = t;
-    return true;
-  }
-  void note_repeats(std::vector<std::string>& notes) const {
-    if (repeats > 0) {
-      notes.push_back("topic " + topic + ": " + std::to_string(repeats) +
-                      " messages repeat the previous header stamp and are left out");
-    }
-  }
-};
-
 // The header of a message, without decoding the rest (std_msgs/Header is the first field of
 // every stamped message).
 std_msgs::Header read_header(const rosbag::MessageInstance& m) {
@@ -231,30 +183,12 @@ std_msgs::Header read_header(const rosbag::MessageInstance& m) {
   return header;
 }
 
-template <typename Message>
-boost::shared_ptr<Message> instantiate(const rosbag::MessageInstance& m, const std::string& path) {
-  boost::shared_ptr<Message> msg = m.instantiate<Message>();
-  if (!msg) {
-    throw FileError(path, "topic " + m.getTopic() + ": a " + m.getDataType() + " message does not match the " +
-                              ros::message_traits::DataType<Message>::value() + " definition (MD5 " + m.getMD5Sum() +
-                              ")");
-  }
-  return msg;
-}
-
-NavState state_from_pose(Time t, const SE3& T_world_body) {
-  NavState s;
-  s.time = t;
-  s.T_world_body = T_world_body;
-  return s;
-}
-
 // Everything the pass over the bag collects besides DatasetContents.
 struct PassState {
   TopicClock imu, lidar, camera, odometry, groundtruth, gnss;
   StaticFrames frames;
-  std::vector<ImuSample> imu_samples;
-  std::vector<NavState> groundtruth_states;
+  BagSpan imu_span, orientation_span, odometry_span, groundtruth_span, gnss_span;
+  std::vector<Time> imu_times;  ///< of the first kRateMessages IMU messages, for the rate
   std::optional<sensor_msgs::CameraInfo> camera_info;
   std::optional<sensor_msgs::PointCloud2> first_cloud;
   std::optional<CameraFrame> first_image;
@@ -277,19 +211,6 @@ void add_imu_covariances(const sensor_msgs::Imu& msg, PassState& p) {
     p.accel_variance += mean_diagonal(msg.linear_acceleration_covariance);
     ++p.accel_covariances;
   }
-}
-
-// The orientation of an Imu message, when it has one (REP 145: covariance[0] = −1 says none; an
-// all-zero quaternion is unset).
-void add_imu_orientation(const sensor_msgs::Imu& msg, DatasetContents& c) {
-  const auto& q = msg.orientation;
-  const Eigen::Quaterniond e(q.w, q.x, q.y, q.z);
-  if (msg.orientation_covariance[0] == -1.0 || !(e.norm() > 1e-6) || !e.coeffs().allFinite()) return;
-  ImuOrientation o;
-  o.time = to_seconds(msg.header.stamp);
-  o.R_ref_imu = SO3(e.normalized());
-  o.covariance = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(msg.orientation_covariance.data());
-  c.imu_orientation.push_back(o);
 }
 
 BagMessageRef bag_ref(PassState& p, const rosbag::MessageInstance& m) {
@@ -322,74 +243,37 @@ void read_scan_or_image(const rosbag::MessageInstance& m, bool lidar, const std:
   }
 }
 
-void read_imu(const rosbag::MessageInstance& m, const std::string& path, PassState& p, DatasetContents& c) {
+void read_imu(const rosbag::MessageInstance& m, const std::string& path, PassState& p) {
   const auto msg = instantiate<sensor_msgs::Imu>(m, path);
   if (!p.imu.accept(msg->header, path)) return;
-  p.imu_samples.push_back({to_seconds(msg->header.stamp), vec(msg->angular_velocity), vec(msg->linear_acceleration)});
-  add_imu_orientation(*msg, c);
+  const Time t = imu_sample(*msg).time;
+  p.imu_span.add(t);
+  if (p.imu_times.size() < kRateMessages) p.imu_times.push_back(t);
+  if (imu_orientation(*msg)) p.orientation_span.add(t);
   add_imu_covariances(*msg, p);
 }
 
-void read_odometry(const rosbag::MessageInstance& m, const std::string& path, PassState& p, DatasetContents& c) {
+void read_odometry(const rosbag::MessageInstance& m, const std::string& path, PassState& p) {
   const auto msg = instantiate<nav_msgs::Odometry>(m, path);
   if (!p.odometry.accept(msg->header, path)) return;
   if (p.odometry_child.empty()) p.odometry_child = frame_name(msg->child_frame_id);
-  OdometrySample o;
-  o.time = to_seconds(msg->header.stamp);
-  o.T_odom_child = SE3(SO3(quaternion(msg->pose.pose.orientation, p.bad_quaternions)), vec(msg->pose.pose.position));
-  o.linear_velocity = vec(msg->twist.twist.linear);
-  o.angular_velocity = vec(msg->twist.twist.angular);
-  o.pose_covariance = Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(msg->pose.covariance.data());
-  o.twist_covariance = Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(msg->twist.covariance.data());
-  c.odometry.push_back(o);
+  p.odometry_span.add(odometry_sample(*msg, p.bad_quaternions).time);
 }
 
-// Ground truth as a PoseStamped, a TransformStamped or an Odometry (which adds the velocities).
 void read_groundtruth(const rosbag::MessageInstance& m, const std::string& path, PassState& p) {
   p.groundtruth_type = m.getDataType();
-  if (m.getDataType() == kPose) {
-    const auto msg = instantiate<geometry_msgs::PoseStamped>(m, path);
-    if (!p.groundtruth.accept(msg->header, path)) return;
-    p.groundtruth_states.push_back(
-        state_from_pose(to_seconds(msg->header.stamp),
-                        SE3(SO3(quaternion(msg->pose.orientation, p.bad_quaternions)), vec(msg->pose.position))));
-  } else if (m.getDataType() == kTransform) {
-    const auto msg = instantiate<geometry_msgs::TransformStamped>(m, path);
-    if (!p.groundtruth.accept(msg->header, path)) return;
-    p.groundtruth_states.push_back(state_from_pose(
-        to_seconds(msg->header.stamp),
-        SE3(SO3(quaternion(msg->transform.rotation, p.bad_quaternions)), vec(msg->transform.translation))));
-  } else {
-    const auto msg = instantiate<nav_msgs::Odometry>(m, path);
-    if (!p.groundtruth.accept(msg->header, path)) return;
-    NavState s = state_from_pose(
-        to_seconds(msg->header.stamp),
-        SE3(SO3(quaternion(msg->pose.pose.orientation, p.bad_quaternions)), vec(msg->pose.pose.position)));
-    s.v_world = s.T_world_body.rotation().matrix() * vec(msg->twist.twist.linear);  // twist is in the child frame
-    s.angular_velocity_body = vec(msg->twist.twist.angular);
-    p.groundtruth_states.push_back(s);
-  }
+  if (const auto state = groundtruth_state(m, path, p.groundtruth, p.bad_quaternions))
+    p.groundtruth_span.add(state->time);
 }
 
-// A NavSatFix without a fix (status below STATUS_FIX, or no latitude/longitude) is counted and left out.
-void read_gnss(const rosbag::MessageInstance& m, const std::string& path, PassState& p, DatasetContents& c) {
+void read_gnss(const rosbag::MessageInstance& m, const std::string& path, PassState& p) {
   const auto msg = instantiate<sensor_msgs::NavSatFix>(m, path);
   if (!p.gnss.accept(msg->header, path)) return;
-  if (msg->status.status < sensor_msgs::NavSatStatus::STATUS_FIX || !std::isfinite(msg->latitude) ||
-      !std::isfinite(msg->longitude)) {
+  if (const auto fix = gnss_fix(*msg)) {
+    p.gnss_span.add(fix->time);
+  } else {
     ++p.fixes_without_fix;
-    return;
   }
-  GnssFix f;
-  f.time = to_seconds(msg->header.stamp);
-  f.latitude_deg = msg->latitude;
-  f.longitude_deg = msg->longitude;
-  f.altitude_m = msg->altitude;
-  f.status = static_cast<GnssFix::Status>(std::min<int>(msg->status.status, 2));
-  f.position_covariance =
-      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(msg->position_covariance.data());
-  f.covariance_type = static_cast<GnssFix::CovarianceType>(std::min<int>(msg->position_covariance_type, 3));
-  c.gnss.push_back(f);
 }
 
 // One message of a chosen topic, to the reader of its kind.
@@ -399,13 +283,13 @@ void read_message(const rosbag::MessageInstance& m, const ChosenTopics& t, const
   if (topic == t.lidar || topic == t.camera) {
     read_scan_or_image(m, topic == t.lidar, path, source, p, c);
   } else if (topic == t.imu) {
-    read_imu(m, path, p, c);
+    read_imu(m, path, p);
   } else if (topic == t.odometry) {
-    read_odometry(m, path, p, c);
+    read_odometry(m, path, p);
   } else if (topic == t.groundtruth) {
     read_groundtruth(m, path, p);
   } else if (topic == t.gnss) {
-    read_gnss(m, path, p, c);
+    read_gnss(m, path, p);
   } else if (topic == t.camera_info) {
     if (!p.camera_info) p.camera_info = *instantiate<sensor_msgs::CameraInfo>(m, path);
   } else if (topic == t.tf_static) {
@@ -438,7 +322,7 @@ void read_messages(rosbag::Bag& bag, const ChosenTopics& t, const std::string& p
     throw;
   } catch (const std::exception& e) {
     if (read == 0) throw FileError(path, std::string("cannot read the bag's messages: ") + e.what());
-    c.notes.push_back(path + ": damaged after bag time " + seconds(to_seconds(reached)) + " s (" + e.what() +
+    c.notes.push_back(path + ": damaged after bag time " + bag_seconds(to_seconds(reached)) + " s (" + e.what() +
                       "): the " + std::to_string(read) + " messages before it are used, the rest is left out");
   }
 }
@@ -538,9 +422,7 @@ void place_sensors(const std::string& path, const std::string& sensors_file, con
                     " messages)");
   if (!c.imu.empty()) {
     ImuInfo info = yaml && yaml->imu ? *yaml->imu : ImuInfo{};
-    std::vector<Time> times;
-    for (const ImuSample& s : c.imu.all()) times.push_back(s.time);
-    info.rate_hz = median_rate_hz(times, info.rate_hz);
+    info.rate_hz = median_rate_hz(p.imu_times, info.rate_hz);
     info.T_body_sensor = SE3();
     if (!(yaml && yaml->imu)) noise_from_covariances(p, info, c.notes);
     c.sensors.imu = info;
@@ -631,8 +513,11 @@ DatasetContents read_rosbag(const std::string& path, const DatasetOptions& optio
   p.imu.topic = t.imu, p.lidar.topic = t.lidar, p.camera.topic = t.camera, p.odometry.topic = t.odometry;
   p.groundtruth.topic = t.groundtruth, p.gnss.topic = t.gnss;
   read_messages(bag, t, path, *source, p, c);
-  c.imu = SampleSeries(std::move(p.imu_samples));
-  c.groundtruth = SampleSeries(std::move(p.groundtruth_states));
+  c.imu = bag_imu_series(source, t.imu, p.imu_span);
+  c.imu_orientation = bag_imu_orientation_series(source, t.imu, p.orientation_span);
+  c.odometry = bag_odometry_series(source, t.odometry, p.odometry_span);
+  c.groundtruth = bag_groundtruth_series(source, t.groundtruth, p.groundtruth_span);
+  c.gnss = bag_gnss_series(source, t.gnss, p.gnss_span);
   add_notes(t, p, c);
   place_sensors(path, options.sensors_file, p, c);
   c.bag = std::move(source);

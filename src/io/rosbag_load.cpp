@@ -18,11 +18,7 @@ boost::shared_ptr<Message> read_message(const BagSource& s, const std::string& t
                                         const std::string& where) {
   std::lock_guard<std::mutex> lock(s.mutex);
   try {
-    if (!s.is_open) {
-      s.bag.open(s.path, rosbag::bagmode::Read);
-      s.is_open = true;
-    }
-    rosbag::View view(s.bag, rosbag::TopicQuery(topic), ref.bag_time, ref.bag_time);
+    rosbag::View view(opened_bag(s), rosbag::TopicQuery(topic), ref.bag_time, ref.bag_time);
     std::uint32_t rank = 0;
     for (const rosbag::MessageInstance& m : view) {
       if (rank++ != ref.rank) continue;
@@ -37,6 +33,18 @@ boost::shared_ptr<Message> read_message(const BagSource& s, const std::string& t
 }
 
 }  // namespace
+
+rosbag::Bag& opened_bag(const BagSource& s) {
+  if (!s.is_open) {
+    try {
+      s.bag.open(s.path, rosbag::bagmode::Read);
+    } catch (const ros::Exception& e) {
+      throw FileError(s.path, std::string("cannot open the ROS 1 bag again: ") + e.what());
+    }
+    s.is_open = true;
+  }
+  return s.bag;
+}
 
 LidarScan load_bag_scan(const BagSource& s, std::size_t i) {
   if (i >= s.lidar.size()) throw Error(s.path + ": LiDAR scan " + std::to_string(i) + " out of range");

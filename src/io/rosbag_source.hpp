@@ -1,7 +1,7 @@
 #pragma once
 // What the bag reader keeps of a bag after Dataset::open: where each scan and image is, and the
-// open bag they are read from (the decoders are in ros_decode.hpp). ROS headers: include only
-// from src/io/rosbag_*.cpp.
+// open bag they and the small topics' series (rosbag_series.hpp) are read from (the decoders are in ros_decode.hpp).
+// ROS headers: include only from src/io/rosbag_*.cpp.
 
 #include <fednav/core/sensor_data.hpp>
 #include <fednav/io/dataset.hpp>
@@ -34,5 +34,8 @@ struct BagSource {
   mutable rosbag::Bag bag;
   mutable bool is_open = false;
 };
+
+/// The bag of `source`, opened on first use; the caller holds source.mutex. Throws FileError.
+rosbag::Bag& opened_bag(const BagSource& source);
 
 }  // namespace fednav::io::detail

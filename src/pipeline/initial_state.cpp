@@ -69,15 +69,11 @@ InitialState start_without_imu(const io::Dataset& dataset) {
 // The wheel odometry's velocity at t in body axes (its mounting from the dataset, identity when
 // unknown), from the message nearest t within 0.2 s; nothing without one.
 std::optional<Eigen::Vector3d> odometry_velocity_at(const io::Dataset& dataset, Time t) {
-  const auto& odo = dataset.odometry();
-  if (odo.empty()) return std::nullopt;
-  const auto after =
-      std::lower_bound(odo.begin(), odo.end(), t, [](const io::OdometrySample& s, Time x) { return s.time < x; });
+  const std::vector<io::OdometrySample> odo = io::samples_between(dataset.odometry_series(), t - 0.2, t + 0.2);
   const io::OdometrySample* best = nullptr;
-  for (auto it : {after, after == odo.begin() ? after : after - 1}) {
-    if (it != odo.end() && (!best || std::abs(it->time - t) < std::abs(best->time - t))) best = &*it;
-  }
-  if (!best || std::abs(best->time - t) > 0.2 || !best->linear_velocity.allFinite()) return std::nullopt;
+  for (const io::OdometrySample& s : odo)  // the later of two equally near
+    if (!best || std::abs(s.time - t) <= std::abs(best->time - t)) best = &s;
+  if (!best || !best->linear_velocity.allFinite()) return std::nullopt;
   const SO3 R_body_odo = dataset.sensors().odometry ? dataset.sensors().odometry->T_body_sensor.rotation() : SO3();
   return R_body_odo * best->linear_velocity;
 }
@@ -112,10 +108,10 @@ InitialState moving_start(const io::Dataset& dataset, const std::vector<ImuSampl
   InitialState out;
   out.state.time = imu.front().time;
   out.position_source = "origin";
-  const auto& orientation = dataset.imu_orientation();
-  if (!orientation.empty() && orientation.front().time - imu.front().time < 1.0) {
+  const std::optional<io::ImuOrientation> orientation = dataset.imu_orientation_series().first();
+  if (orientation && orientation->time - imu.front().time < 1.0) {
     out.kind = StartKind::kImuOrientation;
-    out.state.R_nav_body = orientation.front().R_ref_imu;
+    out.state.R_nav_body = orientation->R_ref_imu;
     out.heading_source = "imu orientation";
     out.note = why + ": moving start, attitude from the IMU's own orientation (navigation frame = its reference)";
   } else {

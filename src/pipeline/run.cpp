@@ -161,23 +161,38 @@ void feed(std::vector<MethodState>& methods, const M& measurement, Sensor sensor
   }
 }
 
+// One series outside DatasetStream, read ahead by one sample.
+template <class T>
+struct SideSeries {
+  std::unique_ptr<io::SampleReader<T>> reader;
+  std::optional<T> next;
+  explicit SideSeries(const io::SampleSeries<T>& series) : reader(series.reader()), next(reader->next()) {}
+
+  // Feeds the samples stamped after `start` and up to `t`.
+  void feed_until(std::vector<MethodState>& methods, Time start, Time t, Sensor sensor) {
+    for (; next && next->time <= t; next = reader->next())
+      if (next->time > start) feed(methods, *next, sensor);
+  }
+};
+
 // The measurements outside DatasetStream (wheel odometry, GNSS, the IMU's orientation), merged
 // into it by time: everything up to `t` is fed before the stream's item at t.
 struct SideStreams {
-  const io::Dataset& dataset;
   Time start;
-  std::size_t odometry = 0, gnss = 0, orientation = 0;
+  SideSeries<io::OdometrySample> odometry;
+  SideSeries<io::GnssFix> gnss;
+  SideSeries<io::ImuOrientation> orientation;
+
+  SideStreams(const io::Dataset& dataset, Time start_time)
+      : start(start_time),
+        odometry(dataset.odometry_series()),
+        gnss(dataset.gnss_series()),
+        orientation(dataset.imu_orientation_series()) {}
 
   void feed_until(std::vector<MethodState>& methods, Time t) {
-    const auto& o = dataset.odometry();
-    const auto& g = dataset.gnss();
-    const auto& q = dataset.imu_orientation();
-    for (; odometry < o.size() && o[odometry].time <= t; ++odometry)
-      if (o[odometry].time > start) feed(methods, o[odometry], Sensor::kOdometry);
-    for (; gnss < g.size() && g[gnss].time <= t; ++gnss)
-      if (g[gnss].time > start) feed(methods, g[gnss], Sensor::kGnss);
-    for (; orientation < q.size() && q[orientation].time <= t; ++orientation)
-      if (q[orientation].time > start) feed(methods, q[orientation], Sensor::kImu);
+    odometry.feed_until(methods, start, t, Sensor::kOdometry);
+    gnss.feed_until(methods, start, t, Sensor::kGnss);
+    orientation.feed_until(methods, start, t, Sensor::kImu);
   }
 };
 
@@ -244,8 +259,8 @@ AvailableSensors available_sensors(const io::Dataset& dataset) {
   have.imu = !dataset.imu_series().empty();
   have.lidar = dataset.sensors().lidar && !dataset.lidar_index().empty();
   have.camera = dataset.sensors().camera && !dataset.camera_index().empty();
-  have.odometry = !dataset.odometry().empty();
-  have.gnss = !dataset.gnss().empty();
+  have.odometry = !dataset.odometry_series().empty();
+  have.gnss = !dataset.gnss_series().empty();
   return have;
 }
 

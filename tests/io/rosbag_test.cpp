@@ -28,6 +28,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <variant>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -330,11 +332,19 @@ TEST(Rosbag, WrittenBagReadsBackExactly) {
     ASSERT_EQ(d.groundtruth().size(), 1U);
     EXPECT_EQ(d.groundtruth()[0].T_world_body.translation(), Eigen::Vector3d(0.0, 0.0, 1.25));
 
-    // The stream merges IMU, scans and the image by time.
-    auto stream = d.stream();
+    // The stream merges IMU, scans and the image by time; its IMU is read from the bag again, through
+    // the bag the scans are read from, interleaved with them.
+    const Dataset fresh = Dataset::open(path);
+    auto stream = fresh.stream();
     std::size_t items = 0;
-    while (stream.next()) ++items;
+    std::vector<ImuSample> streamed;
+    while (const auto m = stream.next()) {
+      ++items;
+      if (const auto* imu = std::get_if<ImuSample>(&*m)) streamed.push_back(*imu);
+    }
     EXPECT_EQ(items, 5U + 2U + 1U);
+    ASSERT_EQ(streamed.size(), d.imu().size());
+    for (std::size_t k = 0; k < streamed.size(); ++k) EXPECT_EQ(streamed[k].specific_force, d.imu()[k].specific_force);
   }
 }
 
@@ -451,6 +461,7 @@ TEST(Rosbag, TruncatedBagIsAClearErrorOrAReadablePrefix) {
     const Dataset d = Dataset::open(path);
     EXPECT_THAT(d.notes(), Contains(HasSubstr("damaged")));
     EXPECT_LT(d.imu().size(), 11865U);
+    EXPECT_EQ(d.imu().size(), d.imu_series().size()) << "a pass ends where the pass at open ended";
   } catch (const FileError& e) {
     EXPECT_THAT(e.what(), HasSubstr(path));
   }

@@ -15,10 +15,11 @@
 /// Any subset of a layout's sensors loads; sensors a folder lacks are simply absent (SensorsInfo's
 /// optionals) and named in `notes()`.
 ///
-/// The IMU, magnetometer and ground truth are series (sample_series.hpp): from the CSV files of the
-/// fednav and EuRoC layouts they are checked at open and then read from the file at each pass, so a
-/// run over a long recording holds a few samples of them, not the recording; the other layouts hold
-/// them in memory. Odometry and GNSS fixes are small and loaded at once. Images and scans are only
+/// The IMU, magnetometer, ground truth, odometry, GNSS fixes and IMU orientation are series
+/// (sample_series.hpp): from the CSV files of the fednav and EuRoC layouts and from a bag's topics
+/// they are checked at open and then read from the file at each pass, so a run over a long
+/// recording holds a few samples of them, not the recording; the other layouts (KITTI, TUM, PCD
+/// folders: one file per sample, or short logs) hold them in memory. Images and scans are only
 /// listed (for a bag: by their position in the bag) and loaded on demand (`load_camera_frame`,
 /// `load_lidar_scan`, or through `DatasetStream`). Files a list names but that are missing are left
 /// out of the index and reported in `notes()`.
@@ -97,9 +98,9 @@ struct DatasetContents {
   SampleSeries<ImuSample> imu;
   SampleSeries<MagnetometerSample> mag;
   SampleSeries<NavState> groundtruth;
-  std::vector<OdometrySample> odometry;
-  std::vector<GnssFix> gnss;
-  std::vector<ImuOrientation> imu_orientation;
+  SampleSeries<OdometrySample> odometry;
+  SampleSeries<GnssFix> gnss;
+  SampleSeries<ImuOrientation> imu_orientation;
   std::vector<FileEntry> camera;
   std::vector<FileEntry> lidar;
   ScanFormat lidar_format = ScanFormat::fednav_bin;
@@ -134,14 +135,18 @@ class Dataset {
   [[nodiscard]] const std::vector<NavState>& groundtruth() const { return c_.groundtruth.all(); }
   /// Odometry messages (wheel odometry of a bag's nav_msgs/Odometry topic), in time order; empty
   /// when the dataset has none. Not part of stream().
-  [[nodiscard]] const std::vector<OdometrySample>& odometry() const { return c_.odometry; }
+  [[nodiscard]] const SampleSeries<OdometrySample>& odometry_series() const { return c_.odometry; }
   /// Satellite fixes (a bag's sensor_msgs/NavSatFix topic), in time order; empty when none. Not
   /// part of stream().
-  [[nodiscard]] const std::vector<GnssFix>& gnss() const { return c_.gnss; }
+  [[nodiscard]] const SampleSeries<GnssFix>& gnss_series() const { return c_.gnss; }
   /// The IMU's own orientation (a bag's sensor_msgs/Imu messages that carry one: orientation
   /// covariance[0] ≠ −1 and a non-zero quaternion), in time order; empty when none. Not part of
   /// stream().
-  [[nodiscard]] const std::vector<ImuOrientation>& imu_orientation() const { return c_.imu_orientation; }
+  [[nodiscard]] const SampleSeries<ImuOrientation>& imu_orientation_series() const { return c_.imu_orientation; }
+  /// The same series whole in memory (as imu()).
+  [[nodiscard]] const std::vector<OdometrySample>& odometry() const { return c_.odometry.all(); }
+  [[nodiscard]] const std::vector<GnssFix>& gnss() const { return c_.gnss.all(); }
+  [[nodiscard]] const std::vector<ImuOrientation>& imu_orientation() const { return c_.imu_orientation.all(); }
   /// Images present on disk, in time order (absolute paths in `filename`; for a bag, the bag's
   /// path and the topic, `X.bag:/topic`).
   [[nodiscard]] const std::vector<FileEntry>& camera_index() const { return c_.camera; }

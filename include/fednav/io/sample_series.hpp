@@ -50,17 +50,25 @@ class SampleSeries {
   /// (the parser's errors are thrown from here) and counts the samples; nothing is kept but the
   /// count and the time span.
   [[nodiscard]] static SampleSeries from_reader(ReaderFactory open_reader) {
-    SampleSeries series;
-    State& s = *series.state_;
-    std::unique_ptr<SampleReader<T>> reader = open_reader();
+    std::size_t count = 0;
+    Time first = 0.0, last = 0.0;
+    const std::unique_ptr<SampleReader<T>> reader = open_reader();
     while (std::optional<T> sample = reader->next()) {
-      if (s.count == 0) s.first = sample->time;
-      s.last = sample->time;
-      ++s.count;
+      if (count++ == 0) first = sample->time;
+      last = sample->time;
     }
+    return SampleSeries(std::move(open_reader), count, first, last);
+  }
+
+  /// Samples read through `open_reader` from a file whose samples were checked and counted already
+  /// (a bag's topic, by the pass at open): `count` samples from `first` to `last`.
+  SampleSeries(ReaderFactory open_reader, std::size_t count, Time first, Time last) : SampleSeries() {
+    State& s = *state_;
     s.open = std::move(open_reader);
     s.loaded = false;
-    return series;
+    s.count = count;
+    s.first = first;
+    s.last = last;
   }
 
   [[nodiscard]] std::size_t size() const { return state_->count; }
