@@ -29,7 +29,7 @@ struct RunOptions {
 };
 
 void print_summary(const pipeline::RunResult& result) {
-  std::cerr << fmt::format("fednav run: {} ({:.1f} s of IMU data)\n", result.dataset, result.duration);
+  std::cerr << fmt::format("fednav run: {} ({:.1f} s of recording)\n", result.dataset, result.duration);
   for (const std::string& note : result.notes) std::cerr << "  note: " << note << "\n";
   std::cerr << fmt::format("  {:<20} {:>9} {:>9} {:>9} {:>10} {:>8}\n", "method", "mean [m]", "p95 [m]", "ATE [m]",
                            "align", "CPU [s]");

@@ -327,19 +327,26 @@ std::optional<NavigatorConfig> method_config(Method method, const RunConfig& con
 
 namespace {
 
+// Seconds for a note, to the millisecond, without the sign of a time that rounds to zero (a start
+// just before a first scan at t = 0).
+std::string note_seconds(Time t) {
+  const std::string text = fmt::format("{:.3f}", t);
+  return text == "-0.000" ? "0.000" : text;
+}
+
 // Where the run starts and which sensors (and ground truth) the dataset lacks, for the report.
 void add_start_notes(const io::Dataset& dataset, const InitialState& init, const AvailableSensors& have,
                      std::vector<std::string>& notes) {
-  if (init.kind == StartKind::kStaticAlignment || init.kind == StartKind::kNoImu) {
+  const std::string where = fmt::format("heading from {}, position from {}", init.heading_source, init.position_source);
+  if (init.kind == StartKind::kStaticAlignment) {
+    notes.push_back(fmt::format("start at t = {} s after a still window of {:.1f} s; {}", note_seconds(init.state.time),
+                                init.still_window.duration(), where));
+  } else if (init.kind == StartKind::kNoImu) {
     notes.push_back(
-        fmt::format("start at t = {:.3f} s after a still window of {:.1f} s; heading from {}, "
-                    "position from {}",
-                    init.state.time, init.still_window.duration(), init.heading_source, init.position_source));
+        fmt::format("start at t = {} s, at the first scan or image; {}", note_seconds(init.state.time), where));
   } else {
-    notes.push_back(
-        fmt::format("start at t = {:.3f} s without a still window ({}); heading from {}, "
-                    "position from {}",
-                    init.state.time, init.note, init.heading_source, init.position_source));
+    notes.push_back(fmt::format("start at t = {} s without a still window ({}); {}", note_seconds(init.state.time),
+                                init.note, where));
   }
   if (!have.imu) notes.push_back("no IMU samples: inertial methods skipped, the odometries run alone");
   if (!have.lidar) notes.push_back("no LiDAR scans: LiDAR methods skipped, filters run without sub-filter 1");

@@ -80,7 +80,7 @@ struct RunResult {
   std::string dataset;             ///< the folder
   std::vector<MethodRun> methods;  ///< in the requested order
   std::vector<std::string> notes;  ///< about the dataset (missing files, absent sensors, alignment)
-  double duration = 0.0;           ///< s of IMU data
+  double duration = 0.0;           ///< s of recording: the IMU's span, else the longest of the scans' or images'
   /// The settings the run was given (before the dataset's IMU figures): OUT/config.yaml and the
   /// "config" entry of metrics.json.
   RunConfig config;
