@@ -74,6 +74,7 @@ NodeSettings read_settings(const ros::NodeHandle& p) {
   double max_latency = 0.06;
   p.param("max_latency", max_latency, max_latency);
   s.navigator.max_latency = max_latency;
+  p.param("sensors_in_order", s.navigator.sensors_in_order, true);
   p.param<std::string>("start_topic", s.start_topic, "");
   p.param<std::string>("imu_topic", s.imu_topic, s.imu_topic);
   p.param<std::string>("lidar_topic", s.lidar_topic, s.lidar_topic);

@@ -47,6 +47,7 @@ pipeline::OnlineNavigatorConfig online_config(const BridgeSettings& b, const io:
   c.navigator = *navigator;
   c.navigator.output_covariance = true;
   if (b.max_latency) c.navigator.max_latency = *b.max_latency;
+  c.navigator.sensors_in_order = b.sensors_in_order;
   c.still.gravity = sensors.imu->gravity;
   c.start_position = b.start_position;
   c.start_yaw = b.start_yaw;

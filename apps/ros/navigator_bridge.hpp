@@ -29,6 +29,9 @@ struct BridgeSettings {
   double start_yaw = 0.0;                                    ///< rad
   double tie_window = 0.01;                                  ///< s (pipeline::OnlineNavigatorConfig)
   std::optional<double> max_latency;                         ///< s; overrides the YAML's navigator.max_latency
+  /// Each topic's messages come in stamp order: process a measurement once every sensor has passed
+  /// it (pipeline::NavigatorConfig::sensors_in_order).
+  bool sensors_in_order = true;
 };
 
 /// One sensor's health as /diagnostics shows it.

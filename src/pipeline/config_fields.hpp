@@ -401,6 +401,7 @@ void describe(V& v, NavigatorConfig& c) {
   v("nonholonomic_rate", c.nonholonomic_rate, at_least(0));
   v("closed_loop", c.closed_loop);
   v("max_latency", c.max_latency, at_least(0));
+  v("sensors_in_order", c.sensors_in_order);
   v("silence_timeout", c.silence_timeout, above(0));
   v("gnss_silence_timeout", c.gnss_silence_timeout, above(0));
   v("output_covariance", c.output_covariance);

@@ -217,6 +217,11 @@ Navigator::Impl::Impl(const NavigatorConfig& c, const SensorRig& r, const Naviga
   // the wheel odometry and the GNSS aid only the fused pose (sub-filters 3 and 4)
   if (c.use_odometry && filter) latest.health[index(Sensor::kOdometry)].state = SensorState::kWaiting;
   if (c.use_gnss && filter) latest.health[index(Sensor::kGnss)].state = SensorState::kWaiting;
+  if (c.sensors_in_order) {
+    std::vector<bool> expected(kAllSensors.size());
+    for (Sensor s : kAllSensors) expected[index(s)] = latest.health[index(s)].state != SensorState::kUnused;
+    buffer = MeasurementBuffer(c.max_latency, std::move(expected));
+  }
 }
 
 AddResult Navigator::Impl::offer(Sensor sensor, Time key, BufferedMeasurement m) {
@@ -232,7 +237,7 @@ AddResult Navigator::Impl::offer(Sensor sensor, Time key, BufferedMeasurement m)
     return refuse(AddOutcome::kTooLate, "time " + std::to_string(key) + " s is older than the data already used (" +
                                             std::to_string(*buffer.released()) + " s, max_latency " +
                                             std::to_string(config.max_latency) + " s)");
-  buffer.push(key, std::move(m));
+  buffer.push(key, std::move(m), index(sensor));
   drain(false);
   return {};
 }

@@ -42,6 +42,26 @@ TEST(MeasurementBuffer, ReleasesInTimeOrderAfterTheLatencyAndRefusesTheOld) {
   EXPECT_EQ(out.back(), 0.125);
 }
 
+TEST(MeasurementBuffer, ReleasesOnceEveryExpectedStreamHasPassed) {
+  MeasurementBuffer buffer(0.1, {true, true, false});  // streams 0 and 1 in order; 2 not waited for
+  const auto released = [&buffer] {
+    std::vector<Time> out;
+    while (auto b = buffer.pop()) out.push_back(b->key);
+    return out;
+  };
+  buffer.push(0.00, still_sample(0.00), 0);
+  buffer.push(0.01, still_sample(0.01), 0);
+  EXPECT_TRUE(released().empty()) << "stream 1 has sent nothing: the latency rule holds";
+  buffer.push(0.005, still_sample(0.005), 1);
+  EXPECT_EQ(released(), (std::vector<Time>{0.00, 0.005})) << "both streams are past 0.005, not past 0.01";
+  buffer.push(0.02, still_sample(0.02), 2);
+  EXPECT_TRUE(released().empty()) << "a stream not expected moves nothing";
+  buffer.push(0.03, still_sample(0.03), 1);
+  EXPECT_EQ(released(), (std::vector<Time>{0.01}));
+  buffer.push(0.15, still_sample(0.15), 1);  // stream 0 silent: 0.1 s after the newest, all goes
+  EXPECT_EQ(released(), (std::vector<Time>{0.02, 0.03}));
+}
+
 // An IMU-only navigator standing still: outputs at every sample, in order, each only from the data
 // up to its time; late, unused and malformed data refused with the sensor named.
 TEST(Navigator, StreamsAnImuOnlyStateAndRefusesWhatItCannotUse) {

@@ -47,7 +47,11 @@ std::vector<Measurement> arrivals(const io::Dataset& d) {
   return ordered;
 }
 
-TEST(OnlineNavigator, GivesTheSamePosesAsTheOfflineRun) {
+// Run with each release rule: after max_latency, and as soon as every sensor's stream has passed a
+// measurement (sensors_in_order); the order, and so every pose, is the same.
+class OnlineNavigatorRelease : public ::testing::TestWithParam<bool> {};
+
+TEST_P(OnlineNavigatorRelease, GivesTheSamePosesAsTheOfflineRun) {
   const io::Dataset& d = test_support::small_office();
   const RunConfig run_config = test_support::federated_only();
   const RunResult& offline = test_support::small_office_federated_run();
@@ -61,6 +65,7 @@ TEST(OnlineNavigator, GivesTheSamePosesAsTheOfflineRun) {
   apply_imu_info(*d.sensors().imu, with_imu.navigator.filter);
   config.navigator = *method_config(Method::kFederated, with_imu, true, true, true, why);
   config.navigator.max_latency = 0.06;  // shorter than fednav run's: changes when, not what
+  config.navigator.sensors_in_order = GetParam();
   config.still.gravity = d.sensors().imu->gravity;
   const InitialState init = initial_state(d);
   OnlineNavigator online(config, sensor_rig(d));
@@ -91,6 +96,9 @@ TEST(OnlineNavigator, GivesTheSamePosesAsTheOfflineRun) {
     ASSERT_EQ(got.pose(i).translation(), expected.pose(i).translation()) << i;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Rules, OnlineNavigatorRelease, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& p) { return p.param ? "InOrder" : "Latency"; });
 
 TEST(OnlineNavigator, WaitsWhileTheRobotNeverStandsStill) {
   OnlineNavigatorConfig config;

@@ -155,6 +155,13 @@ struct NavigatorConfig {
   /// s a measurement may arrive after a later one and still be used; everything is processed
   /// this long after the newest time seen (≥ 0). Older data is refused with a reason.
   double max_latency = 0.1;
+  /// Each sensor's messages arrive in stamp order (a ROS topic from one publisher): a measurement
+  /// is then processed as soon as every sensor in use has sent one at least as new, not
+  /// max_latency after the newest, in the same order (a lower latency, the same result). Data
+  /// older than its own sensor's last message is then refused; between sensors any order within
+  /// max_latency still holds, and a sensor that has sent nothing yet, or is silent, holds the rest
+  /// to max_latency.
+  bool sensors_in_order = false;
   /// s without data after which a started sensor is reported silent (> 0).
   double silence_timeout = 0.5;
   /// s without a fix after which the GNSS is reported silent (> 0): receivers give 1–10 Hz.
