@@ -386,6 +386,8 @@ Time Odometry::reference_time(const LidarScan& scan) const {
   return scan.time + impl_->config.reference_fraction * sweep_span(scan).value_or(impl_->span);
 }
 
+Time Odometry::sweep_end(const LidarScan& scan) const { return scan.time + sweep_span(scan).value_or(impl_->span); }
+
 std::vector<Eigen::Vector3d> Odometry::map_points() const { return impl_->map.points(); }
 const OdometryConfig& Odometry::config() const { return impl_->config; }
 

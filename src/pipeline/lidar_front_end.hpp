@@ -28,6 +28,7 @@ class LidarFrontEnd {
 
   /// The instant the result for `scan` will refer to.
   [[nodiscard]] Time reference_time(const LidarScan& scan) const { return odometry_.reference_time(scan); }
+  [[nodiscard]] Time sweep_end(const LidarScan& scan) const { return odometry_.sweep_end(scan); }
   /// Registers one scan, from `prediction` when given (else the odometry's constant velocity).
   LidarStep process(const LidarScan& scan, const std::optional<lidar::MotionPrediction>& prediction);
 

@@ -7,9 +7,11 @@ namespace fednav::pipeline {
 MeasurementBuffer::MeasurementBuffer(double latency, std::vector<bool> expected)
     : latency_(latency), expected_(std::move(expected)), last_(expected_.size()) {}
 
-void MeasurementBuffer::push(Time key, BufferedMeasurement measurement, std::size_t stream) {
+void MeasurementBuffer::push(Time key, BufferedMeasurement measurement, std::size_t stream,
+                             std::optional<Time> passed) {
   newest_ = std::max(newest_.value_or(key), key);
-  if (stream < last_.size()) last_[stream] = std::max(last_[stream].value_or(key), key);
+  const Time mark = std::max(key, passed.value_or(key));
+  if (stream < last_.size()) last_[stream] = std::max(last_[stream].value_or(mark), mark);
   queue_.emplace(Key{key, sequence_++}, std::move(measurement));
 }
 

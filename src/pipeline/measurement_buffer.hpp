@@ -43,8 +43,10 @@ class MeasurementBuffer {
 
   /// False when `key` is older than what was already released.
   [[nodiscard]] bool accepts(Time key) const { return !released_ || key >= *released_; }
-  /// Buffers a measurement of `stream` (the caller checked accepts()).
-  void push(Time key, BufferedMeasurement measurement, std::size_t stream = 0);
+  /// Buffers a measurement of `stream` (the caller checked accepts()); the stream sends nothing
+  /// keyed before `passed` after it (a scan: the end of its sweep; by default `key`).
+  void push(Time key, BufferedMeasurement measurement, std::size_t stream = 0,
+            std::optional<Time> passed = std::nullopt);
   /// The next measurement that is due (all of them with `flush`), or nothing.
   [[nodiscard]] std::optional<Buffered> pop(bool flush = false);
   /// The key of the last released measurement.
@@ -57,7 +59,7 @@ class MeasurementBuffer {
 
   double latency_;
   std::vector<bool> expected_;             // per stream; empty: the latency rule alone
-  std::vector<std::optional<Time>> last_;  // per stream: its newest key
+  std::vector<std::optional<Time>> last_;  // per stream: the newest time it has passed
   std::map<Key, BufferedMeasurement> queue_;
   std::optional<Time> newest_;
   std::optional<Time> released_;

@@ -169,7 +169,8 @@ struct Navigator::Impl {
 
   Impl(const NavigatorConfig& c, const SensorRig& r, const NavigatorStart& start);
 
-  AddResult offer(Sensor sensor, Time key, BufferedMeasurement m);
+  // `passed`: the sensor sends nothing older after this (≥ key; key when not given).
+  AddResult offer(Sensor sensor, Time key, BufferedMeasurement m, std::optional<Time> passed = std::nullopt);
   void drain(bool flush);
   void process(const Buffered& b);
   void process_imu(const ImuSample& sample);
@@ -224,7 +225,7 @@ Navigator::Impl::Impl(const NavigatorConfig& c, const SensorRig& r, const Naviga
   }
 }
 
-AddResult Navigator::Impl::offer(Sensor sensor, Time key, BufferedMeasurement m) {
+AddResult Navigator::Impl::offer(Sensor sensor, Time key, BufferedMeasurement m, std::optional<Time> passed) {
   SensorHealth& h = latest.health[index(sensor)];
   ++h.received;
   auto refuse = [&](AddOutcome outcome, std::string why) {
@@ -237,7 +238,7 @@ AddResult Navigator::Impl::offer(Sensor sensor, Time key, BufferedMeasurement m)
     return refuse(AddOutcome::kTooLate, "time " + std::to_string(key) + " s is older than the data already used (" +
                                             std::to_string(*buffer.released()) + " s, max_latency " +
                                             std::to_string(config.max_latency) + " s)");
-  buffer.push(key, std::move(m), index(sensor));
+  buffer.push(key, std::move(m), index(sensor), passed.value_or(key));
   drain(false);
   return {};
 }
@@ -529,7 +530,9 @@ AddResult Navigator::add(const ImuSample& sample) {
 AddResult Navigator::add(LidarScan scan) {
   const double cpu0 = thread_cpu_seconds();
   const Time key = impl_->lidar ? impl_->lidar->reference_time(scan) : scan.time;
-  AddResult r = impl_->offer(Sensor::kLidar, key, std::move(scan));
+  // the next scan's sweep starts after this one's ends: the LiDAR has passed its end
+  const Time passed = impl_->lidar ? impl_->lidar->sweep_end(scan) : key;
+  AddResult r = impl_->offer(Sensor::kLidar, key, std::move(scan), passed);
   impl_->stats.seconds += thread_cpu_seconds() - cpu0;
   return r;
 }

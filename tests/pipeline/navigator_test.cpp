@@ -60,6 +60,12 @@ TEST(MeasurementBuffer, ReleasesOnceEveryExpectedStreamHasPassed) {
   EXPECT_EQ(released(), (std::vector<Time>{0.01}));
   buffer.push(0.15, still_sample(0.15), 1);  // stream 0 silent: 0.1 s after the newest, all goes
   EXPECT_EQ(released(), (std::vector<Time>{0.02, 0.03}));
+  buffer.push(0.16, still_sample(0.16), 0);
+  EXPECT_EQ(released(), (std::vector<Time>{0.15}));
+  buffer.push(0.17, still_sample(0.17), 1, 0.30);  // a scan keyed at mid-sweep, its sweep ending at 0.30
+  EXPECT_EQ(released(), (std::vector<Time>{0.16}));
+  buffer.push(0.29, still_sample(0.29), 0);
+  EXPECT_EQ(released(), (std::vector<Time>{0.17, 0.29})) << "stream 1 has passed 0.30";
 }
 
 // An IMU-only navigator standing still: outputs at every sample, in order, each only from the data

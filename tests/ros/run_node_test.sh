@@ -9,7 +9,7 @@
 # published after it, and the node's default 0.06 s would refuse it); FEDNAV_ROS_LATENCY_P99_MS (the
 # latency bound, default (max_latency - 0.05 s) / rate + 100 ms: the scan is taken at mid-sweep and
 # processed max_latency of data time after that, which the player stretches by 1 / rate, plus the
-# processing).
+# processing); FEDNAV_ROS_SENSORS_IN_ORDER (the node's sensors_in_order, default true).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 build=$(cd "$1" && pwd)
@@ -49,6 +49,7 @@ rosparam set /use_sim_time true
 # The known start: the ground truth's pose at the alignment's end, as fednav run takes it.
 "$build/fednav_node" __name:=fednav_node _sensors:="$work/sim.sensors.yaml" _start_topic:=/ground_truth/odom \
   _imu_frame:=imu_link _lidar_frame:=velodyne _camera_frame:=camera _max_latency:="$max_latency" _max_age:=3 _idle_flush:=6 \
+  _sensors_in_order:="${FEDNAV_ROS_SENSORS_IN_ORDER:-true}" \
   _stats_file:="$work/node_stats.json" >"$work/node.log" 2>&1 &
 node=$!
 pids+=($node)

@@ -196,6 +196,9 @@ class Odometry {
   /// The instant a result for `scan` refers to: scan.time + reference_fraction × the sweep's span
   /// (the span of the previous scans when this one has no points).
   [[nodiscard]] Time reference_time(const LidarScan& scan) const;
+  /// The end of the scan's sweep, scan.time + its span as reference_time takes it: sweeps follow
+  /// each other, so the next scan's reference time is later.
+  [[nodiscard]] Time sweep_end(const LidarScan& scan) const;
 
   /// The local map's points (world frame).
   [[nodiscard]] std::vector<Eigen::Vector3d> map_points() const;

@@ -155,8 +155,9 @@ struct NavigatorConfig {
   /// s a measurement may arrive after a later one and still be used; everything is processed
   /// this long after the newest time seen (≥ 0). Older data is refused with a reason.
   double max_latency = 0.1;
-  /// Each sensor's messages arrive in stamp order (a ROS topic from one publisher): a measurement
-  /// is then processed as soon as every sensor in use has sent one at least as new, not
+  /// Each sensor's messages arrive in stamp order (a ROS topic from one publisher), and a LiDAR's
+  /// sweeps follow each other: a measurement is then processed as soon as every sensor in use has
+  /// passed it (an IMU sample or image by its stamp, a scan by the end of its sweep), not
   /// max_latency after the newest, in the same order (a lower latency, the same result). Data
   /// older than its own sensor's last message is then refused; between sensors any order within
   /// max_latency still holds, and a sensor that has sent nothing yet, or is silent, holds the rest
