@@ -187,7 +187,11 @@ std_msgs::Header read_header(const rosbag::MessageInstance& m) {
 struct PassState {
   TopicClock imu, lidar, camera, odometry, groundtruth, gnss;
   StaticFrames frames;
-  BagSpan imu_span, orientation_span, odometry_span, groundtruth_span, gnss_span;
+  BagSamples<ImuSample> imu_samples;
+  BagSamples<ImuOrientation> orientations;
+  BagSamples<OdometrySample> odometry_samples;
+  BagSamples<NavState> groundtruth_states;
+  BagSamples<GnssFix> fixes;
   std::vector<Time> imu_times;  ///< of the first kRateMessages IMU messages, for the rate
   std::optional<sensor_msgs::CameraInfo> camera_info;
   std::optional<sensor_msgs::PointCloud2> first_cloud;
@@ -246,10 +250,10 @@ void read_scan_or_image(const rosbag::MessageInstance& m, bool lidar, const std:
 void read_imu(const rosbag::MessageInstance& m, const std::string& path, PassState& p) {
   const auto msg = instantiate<sensor_msgs::Imu>(m, path);
   if (!p.imu.accept(msg->header, path)) return;
-  const Time t = imu_sample(*msg).time;
-  p.imu_span.add(t);
-  if (p.imu_times.size() < kRateMessages) p.imu_times.push_back(t);
-  if (imu_orientation(*msg)) p.orientation_span.add(t);
+  const ImuSample sample = imu_sample(*msg);
+  p.imu_samples.add(sample);
+  if (p.imu_times.size() < kRateMessages) p.imu_times.push_back(sample.time);
+  if (const auto orientation = imu_orientation(*msg)) p.orientations.add(*orientation);
   add_imu_covariances(*msg, p);
 }
 
@@ -257,20 +261,19 @@ void read_odometry(const rosbag::MessageInstance& m, const std::string& path, Pa
   const auto msg = instantiate<nav_msgs::Odometry>(m, path);
   if (!p.odometry.accept(msg->header, path)) return;
   if (p.odometry_child.empty()) p.odometry_child = frame_name(msg->child_frame_id);
-  p.odometry_span.add(odometry_sample(*msg, p.bad_quaternions).time);
+  p.odometry_samples.add(odometry_sample(*msg, p.bad_quaternions));
 }
 
 void read_groundtruth(const rosbag::MessageInstance& m, const std::string& path, PassState& p) {
   p.groundtruth_type = m.getDataType();
-  if (const auto state = groundtruth_state(m, path, p.groundtruth, p.bad_quaternions))
-    p.groundtruth_span.add(state->time);
+  if (const auto state = groundtruth_state(m, path, p.groundtruth, p.bad_quaternions)) p.groundtruth_states.add(*state);
 }
 
 void read_gnss(const rosbag::MessageInstance& m, const std::string& path, PassState& p) {
   const auto msg = instantiate<sensor_msgs::NavSatFix>(m, path);
   if (!p.gnss.accept(msg->header, path)) return;
   if (const auto fix = gnss_fix(*msg)) {
-    p.gnss_span.add(fix->time);
+    p.fixes.add(*fix);
   } else {
     ++p.fixes_without_fix;
   }
@@ -510,14 +513,16 @@ DatasetContents read_rosbag(const std::string& path, const DatasetOptions& optio
   source->camera_compressed = !t.camera.empty() && types.at(t.camera) == kCompressed;
 
   PassState p;
+  p.imu_samples.held_bytes = p.orientations.held_bytes = p.odometry_samples.held_bytes = options.bag_held_bytes;
+  p.groundtruth_states.held_bytes = p.fixes.held_bytes = options.bag_held_bytes;
   p.imu.topic = t.imu, p.lidar.topic = t.lidar, p.camera.topic = t.camera, p.odometry.topic = t.odometry;
   p.groundtruth.topic = t.groundtruth, p.gnss.topic = t.gnss;
   read_messages(bag, t, path, *source, p, c);
-  c.imu = bag_imu_series(source, t.imu, p.imu_span);
-  c.imu_orientation = bag_imu_orientation_series(source, t.imu, p.orientation_span);
-  c.odometry = bag_odometry_series(source, t.odometry, p.odometry_span);
-  c.groundtruth = bag_groundtruth_series(source, t.groundtruth, p.groundtruth_span);
-  c.gnss = bag_gnss_series(source, t.gnss, p.gnss_span);
+  c.imu = bag_imu_series(source, t.imu, std::move(p.imu_samples));
+  c.imu_orientation = bag_imu_orientation_series(source, t.imu, std::move(p.orientations));
+  c.odometry = bag_odometry_series(source, t.odometry, std::move(p.odometry_samples));
+  c.groundtruth = bag_groundtruth_series(source, t.groundtruth, std::move(p.groundtruth_states));
+  c.gnss = bag_gnss_series(source, t.gnss, std::move(p.fixes));
   add_notes(t, p, c);
   place_sensors(path, options.sensors_file, p, c);
   c.bag = std::move(source);

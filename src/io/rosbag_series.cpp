@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <deque>
 #include <functional>
 #include <mutex>
 #include <utility>
@@ -136,11 +137,14 @@ std::optional<NavState> groundtruth_state(const rosbag::MessageInstance& m, cons
 namespace {
 
 // One pass over a topic through the bag the scans and images are read from (one index in memory
-// for all of them). Stops after the samples the pass at open counted.
+// for all of them). Stops after the samples the pass at open counted. The bag keeps one chunk
+// decompressed: samples are read kBatch at a time, so that a pass and the scans and images read
+// between its samples do not take turns decompressing the same chunks again and again.
 template <class T>
 class BagTopicReader final : public SampleReader<T> {
  public:
   using Decode = std::function<std::optional<T>(const rosbag::MessageInstance&, TopicClock&)>;
+  static constexpr std::size_t kBatch = 1024;
 
   BagTopicReader(std::shared_ptr<const BagSource> source, std::string topic, std::size_t count, Decode decode)
       : source_(std::move(source)), count_(count), decode_(std::move(decode)) {
@@ -148,53 +152,61 @@ class BagTopicReader final : public SampleReader<T> {
   }
 
   std::optional<T> next() override {
+    if (ahead_.empty()) read_batch();
+    if (ahead_.empty()) return std::nullopt;
+    std::optional<T> sample = std::move(ahead_.front());
+    ahead_.pop_front();
+    return sample;
+  }
+
+ private:
+  void read_batch() {
     const std::lock_guard lock(source_->mutex);
     try {
       if (!view_) {
         view_ = std::make_unique<rosbag::View>(opened_bag(*source_), rosbag::TopicQuery(clock_.topic));
         it_ = view_->begin();
       } else if (given_ < count_ && it_ != view_->end()) {
-        ++it_;  // past the message given last, only when another is wanted: a damaged bag ends after it
+        ++it_;  // past the message taken last, only when another is wanted: a damaged bag ends after it
       }
       for (; given_ < count_ && it_ != view_->end(); ++it_) {
         if (std::optional<T> sample = decode_(*it_, clock_)) {
-          ++given_;
-          return sample;
+          ahead_.push_back(std::move(*sample));
+          if (++given_ == count_ || ahead_.size() == kBatch) return;
         }
       }
     } catch (const ros::Exception& e) {
       throw FileError(source_->path, "topic " + clock_.topic + ": cannot read the message after " +
                                          std::to_string(given_) + " (was the file changed?): " + e.what());
     }
-    return std::nullopt;
   }
 
- private:
   std::shared_ptr<const BagSource> source_;
   std::size_t count_, given_ = 0;
   Decode decode_;
   TopicClock clock_;
   std::unique_ptr<rosbag::View> view_;
-  rosbag::View::iterator it_;
+  rosbag::View::iterator it_;  // at the message taken last
+  std::deque<T> ahead_;
 };
 
 template <class T>
 SampleSeries<T> bag_series(const std::shared_ptr<const BagSource>& source, const std::string& topic,
-                           const BagSpan& span, typename BagTopicReader<T>::Decode decode) {
-  if (span.count == 0) return {};
-  auto open = [source, topic, count = span.count, decode = std::move(decode)] {
+                           BagSamples<T> samples, typename BagTopicReader<T>::Decode decode) {
+  if (!samples.streamed) return SampleSeries<T>(std::move(samples.held));
+  auto open = [source, topic, count = samples.count, decode = std::move(decode)] {
     return std::make_unique<BagTopicReader<T>>(source, topic, count, decode);
   };
-  return SampleSeries<T>(std::move(open), span.count, span.first, span.last);
+  return SampleSeries<T>(std::move(open), samples.count, samples.first, samples.last);
 }
 
 // The series of a topic of `Message`s, each converted by `convert` (nothing: left out), a message
 // with a repeated stamp left out first.
 template <typename Message, class T, class Convert>
 SampleSeries<T> message_series(const std::shared_ptr<const BagSource>& source, const std::string& topic,
-                               const BagSpan& span, Convert convert) {
+                               BagSamples<T> samples, Convert convert) {
   const std::string path = source->path;
-  return bag_series<T>(source, topic, span,
+  return bag_series<T>(source, topic, std::move(samples),
                        [path, convert](const rosbag::MessageInstance& m, TopicClock& clock) -> std::optional<T> {
                          const auto msg = instantiate<Message>(m, path);
                          if (!clock.accept(msg->header, path)) return std::nullopt;
@@ -205,36 +217,39 @@ SampleSeries<T> message_series(const std::shared_ptr<const BagSource>& source, c
 }  // namespace
 
 SampleSeries<ImuSample> bag_imu_series(const std::shared_ptr<const BagSource>& source, const std::string& topic,
-                                       const BagSpan& span) {
+                                       BagSamples<ImuSample> samples) {
   return message_series<sensor_msgs::Imu, ImuSample>(
-      source, topic, span, [](const sensor_msgs::Imu& msg) { return std::optional<ImuSample>(imu_sample(msg)); });
+      source, topic, std::move(samples),
+      [](const sensor_msgs::Imu& msg) { return std::optional<ImuSample>(imu_sample(msg)); });
 }
 
 SampleSeries<ImuOrientation> bag_imu_orientation_series(const std::shared_ptr<const BagSource>& source,
-                                                        const std::string& topic, const BagSpan& span) {
-  return message_series<sensor_msgs::Imu, ImuOrientation>(source, topic, span, imu_orientation);
+                                                        const std::string& topic, BagSamples<ImuOrientation> samples) {
+  return message_series<sensor_msgs::Imu, ImuOrientation>(source, topic, std::move(samples), imu_orientation);
 }
 
 SampleSeries<OdometrySample> bag_odometry_series(const std::shared_ptr<const BagSource>& source,
-                                                 const std::string& topic, const BagSpan& span) {
-  return message_series<nav_msgs::Odometry, OdometrySample>(source, topic, span, [](const nav_msgs::Odometry& msg) {
-    std::size_t bad = 0;  // counted by the pass at open
-    return std::optional<OdometrySample>(odometry_sample(msg, bad));
-  });
+                                                 const std::string& topic, BagSamples<OdometrySample> samples) {
+  return message_series<nav_msgs::Odometry, OdometrySample>(
+      source, topic, std::move(samples), [](const nav_msgs::Odometry& msg) {
+        std::size_t bad = 0;  // counted by the pass at open
+        return std::optional<OdometrySample>(odometry_sample(msg, bad));
+      });
 }
 
 SampleSeries<GnssFix> bag_gnss_series(const std::shared_ptr<const BagSource>& source, const std::string& topic,
-                                      const BagSpan& span) {
-  return message_series<sensor_msgs::NavSatFix, GnssFix>(source, topic, span, gnss_fix);
+                                      BagSamples<GnssFix> samples) {
+  return message_series<sensor_msgs::NavSatFix, GnssFix>(source, topic, std::move(samples), gnss_fix);
 }
 
 SampleSeries<NavState> bag_groundtruth_series(const std::shared_ptr<const BagSource>& source, const std::string& topic,
-                                              const BagSpan& span) {
+                                              BagSamples<NavState> samples) {
   const std::string path = source->path;
-  return bag_series<NavState>(source, topic, span, [path](const rosbag::MessageInstance& m, TopicClock& clock) {
-    std::size_t bad = 0;  // counted by the pass at open
-    return groundtruth_state(m, path, clock, bad);
-  });
+  return bag_series<NavState>(source, topic, std::move(samples),
+                              [path](const rosbag::MessageInstance& m, TopicClock& clock) {
+                                std::size_t bad = 0;  // counted by the pass at open
+                                return groundtruth_state(m, path, clock, bad);
+                              });
 }
 
 }  // namespace fednav::io::detail

@@ -78,27 +78,43 @@ std::optional<GnssFix> gnss_fix(const sensor_msgs::NavSatFix& msg);
 std::optional<NavState> groundtruth_state(const rosbag::MessageInstance& m, const std::string& path, TopicClock& clock,
                                           std::size_t& bad_quaternions);
 
-/// Count and time span of a topic's samples, as the pass at open found them.
-struct BagSpan {
+/// A topic's samples as the pass at open found them: their count and time span, and the samples
+/// themselves while they take at most `held_bytes` (DatasetOptions::bag_held_bytes). Held, a series
+/// costs its memory; read from the bag at each pass, it costs decompressing the chunks again (a
+/// second time while the scans and images are read): a short recording is held, a long one streams.
+template <class T>
+struct BagSamples {
+  std::size_t held_bytes = 0;
   std::size_t count = 0;
   Time first = 0.0, last = 0.0;
-  void add(Time t) {
-    if (count++ == 0) first = t;
-    last = t;
+  std::vector<T> held;
+  bool streamed = false;  // more than held_bytes: nothing held
+
+  void add(const T& sample) {
+    if (count++ == 0) first = sample.time;
+    last = sample.time;
+    if (streamed) return;
+    if ((held.size() + 1) * sizeof(T) > held_bytes) {
+      streamed = true;
+      held = {};
+      return;
+    }
+    held.push_back(sample);
   }
 };
 
-/// The samples of `topic` in the bag of `source`, decoded again at each pass with the pass at
-/// open's checks; `span` is what that pass found (a damaged bag's series ends where it ended).
+/// The samples of `topic` in the bag of `source`: the held ones, or decoded again at each pass with
+/// the pass at open's checks, ending after as many as that pass counted (a damaged bag's series
+/// ends where its readable part does).
 SampleSeries<ImuSample> bag_imu_series(const std::shared_ptr<const BagSource>& source, const std::string& topic,
-                                       const BagSpan& span);
+                                       BagSamples<ImuSample> samples);
 SampleSeries<ImuOrientation> bag_imu_orientation_series(const std::shared_ptr<const BagSource>& source,
-                                                        const std::string& topic, const BagSpan& span);
+                                                        const std::string& topic, BagSamples<ImuOrientation> samples);
 SampleSeries<OdometrySample> bag_odometry_series(const std::shared_ptr<const BagSource>& source,
-                                                 const std::string& topic, const BagSpan& span);
+                                                 const std::string& topic, BagSamples<OdometrySample> samples);
 SampleSeries<NavState> bag_groundtruth_series(const std::shared_ptr<const BagSource>& source, const std::string& topic,
-                                              const BagSpan& span);
+                                              BagSamples<NavState> samples);
 SampleSeries<GnssFix> bag_gnss_series(const std::shared_ptr<const BagSource>& source, const std::string& topic,
-                                      const BagSpan& span);
+                                      BagSamples<GnssFix> samples);
 
 }  // namespace fednav::io::detail

@@ -334,7 +334,9 @@ TEST(Rosbag, WrittenBagReadsBackExactly) {
 
     // The stream merges IMU, scans and the image by time; its IMU is read from the bag again, through
     // the bag the scans are read from, interleaved with them.
-    const Dataset fresh = Dataset::open(path);
+    DatasetOptions options;
+    options.bag_held_bytes = 0;  // the IMU read from the bag at each pass
+    const Dataset fresh = Dataset::open(path, options);
     auto stream = fresh.stream();
     std::size_t items = 0;
     std::vector<ImuSample> streamed;
@@ -346,6 +348,43 @@ TEST(Rosbag, WrittenBagReadsBackExactly) {
     ASSERT_EQ(streamed.size(), d.imu().size());
     for (std::size_t k = 0; k < streamed.size(); ++k) EXPECT_EQ(streamed[k].specific_force, d.imu()[k].specific_force);
   }
+}
+
+// Every small topic of the real Husky bag read from the bag at each pass (nothing held) gives the
+// samples the held series give, pass after pass, interleaved with each other.
+TEST(Rosbag, StreamedSeriesEqualTheHeldOnes) {
+  FEDNAV_REQUIRE_ROSBAG();
+  FEDNAV_REQUIRE_SHARED_DATA(kHusky);
+  const Dataset held = Dataset::open(test::shared_data(kHusky));
+  DatasetOptions options;
+  options.bag_held_bytes = 0;
+  const Dataset streamed = Dataset::open(test::shared_data(kHusky), options);
+  ASSERT_EQ(streamed.imu_series().size(), held.imu().size());
+  ASSERT_EQ(streamed.odometry_series().size(), held.odometry().size());
+  ASSERT_EQ(streamed.gnss_series().size(), held.gnss().size());
+  ASSERT_EQ(streamed.imu_orientation_series().size(), held.imu_orientation().size());
+  for (int pass = 0; pass < 2; ++pass) {
+    const auto imu = streamed.imu_series().reader();
+    const auto odometry = streamed.odometry_series().reader();
+    const auto gnss = streamed.gnss_series().reader();
+    std::size_t k = 0;
+    for (const ImuSample& expected : held.imu()) {
+      const std::optional<ImuSample> got = imu->next();
+      ASSERT_TRUE(got) << k;
+      ASSERT_EQ(got->time, expected.time) << k;
+      ASSERT_EQ(got->specific_force, expected.specific_force) << k;
+      if (k < held.odometry().size()) {
+        ASSERT_EQ(odometry->next()->linear_velocity, held.odometry()[k].linear_velocity);
+      }
+      if (k < held.gnss().size()) {
+        ASSERT_EQ(gnss->next()->latitude_deg, held.gnss()[k].latitude_deg);
+      }
+      ++k;
+    }
+    EXPECT_FALSE(imu->next());
+  }
+  EXPECT_EQ(streamed.imu_orientation_series().first()->R_ref_imu.quaternion().coeffs(),
+            held.imu_orientation().front().R_ref_imu.quaternion().coeffs());
 }
 
 TEST(Rosbag, TopicsOptionChoosesTheOusterCloud) {
@@ -461,7 +500,11 @@ TEST(Rosbag, TruncatedBagIsAClearErrorOrAReadablePrefix) {
     const Dataset d = Dataset::open(path);
     EXPECT_THAT(d.notes(), Contains(HasSubstr("damaged")));
     EXPECT_LT(d.imu().size(), 11865U);
-    EXPECT_EQ(d.imu().size(), d.imu_series().size()) << "a pass ends where the pass at open ended";
+    DatasetOptions streamed;
+    streamed.bag_held_bytes = 0;
+    const Dataset s = Dataset::open(path, streamed);
+    EXPECT_EQ(s.imu().size(), d.imu().size()) << "a pass ends where the pass at open ended";
+    EXPECT_EQ(s.odometry().size(), d.odometry().size());
   } catch (const FileError& e) {
     EXPECT_THAT(e.what(), HasSubstr(path));
   }

@@ -77,6 +77,11 @@ struct DatasetOptions {
   /// ROS bags only: a sensors.yaml (sensors_yaml.hpp) read instead of one beside the bag, for the
   /// mountings /tf_static does not give. Empty: the one beside the bag, if any.
   std::string sensors_file;
+  /// ROS bags only: bytes up to which each small topic's samples (IMU, its orientation, odometry,
+  /// ground truth, GNSS) are held in memory after open; a topic with more is read from the bag
+  /// again at each pass, which decompresses its chunks again (docs/io.md, "ROS 1 bags"). 4 MiB:
+  /// 6 minutes of 200 Hz IMU.
+  std::size_t bag_held_bytes = std::size_t{4} << 20;
 };
 
 /// True when fednav was built with ROS 1 bag support (cmake/FednavDependencies.cmake).
