@@ -18,6 +18,7 @@ void check(const ScanToMapConfig& c, double distance) {
   if (!(c.translation_epsilon > 0.0) || !(c.rotation_epsilon > 0.0)) fail("the epsilons must be positive");
   if (!(c.kernel_factor > 0.0)) fail("kernel_factor must be positive");
   if (c.min_correspondences < 6) fail("min_correspondences must be at least 6");
+  if (!(c.noise_floor_step >= 0.0)) fail("noise_floor_step must be >= 0");
   if (!(distance > 0.0) || !std::isfinite(distance)) {
     fail("the correspondence distance must be a positive finite number, got " + std::to_string(distance));
   }
@@ -100,6 +101,14 @@ Matrix6d conditioning_matrix(const Normal& n, std::size_t min_pairs) {
   return n.H / n.weight_sum;
 }
 
+// The step meets the epsilons, or is within the noise (ScanToMapConfig::noise_floor_step).
+bool small_step(const Vector6d& delta, const Normal& n, const ScanToMapConfig& config) {
+  if (delta.head<3>().norm() < config.translation_epsilon && delta.tail<3>().norm() < config.rotation_epsilon)
+    return true;
+  const double variance = n.weighted_squares / (n.weight_sum - 6.0);
+  return delta.dot(n.H * delta) < config.noise_floor_step * variance;
+}
+
 }  // namespace
 
 ScanToMapResult register_scan(const std::vector<Eigen::Vector3d>& points_body, const VoxelMap& map,
@@ -142,7 +151,7 @@ ScanToMapResult register_scan(const std::vector<Eigen::Vector3d>& points_body, c
     }
     T = SE3(SO3::exp(delta.tail<3>()) * T.rotation(), T.translation() + delta.head<3>());
     result.iterations = it + 1;
-    if (delta.head<3>().norm() < config.translation_epsilon && delta.tail<3>().norm() < config.rotation_epsilon) {
+    if (small_step(delta, n, config)) {
       result.converged = true;
       break;
     }

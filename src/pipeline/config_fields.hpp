@@ -141,6 +141,7 @@ void describe(V& v, lidar::ScanToMapConfig& c) {
   v("max_iterations", c.max_iterations, at_least(1));
   v("translation_epsilon", c.translation_epsilon, at_least(0));
   v("rotation_epsilon", c.rotation_epsilon, at_least(0));
+  v("noise_floor_step", c.noise_floor_step, at_least(0));
   v("kernel_factor", c.kernel_factor, above(0));
   v("point_to_point_fallback", c.point_to_point_fallback);
   v("min_correspondences", c.min_correspondences, at_least(6));
