@@ -1,6 +1,7 @@
 #include "lidar/relocalise.hpp"
 
 #include <fednav/cloud/point_cloud.hpp>
+#include <fednav/lidar/scan_points.hpp>
 #include <fednav/registration/icp.hpp>
 #include <fednav/registration/pipeline.hpp>
 
@@ -13,9 +14,9 @@ namespace fednav::lidar {
 namespace {
 
 // Coarse stage of the wide search: point-to-plane ICP with k-d tree pairs against the map's
-// points, the correspondence distance shrinking with the residual from `search_distance` to
-// `final_distance`. The voxel map's own nearest-neighbour search only looks one voxel around a
-// point, too short for a guess metres off.
+// subsampled points, the correspondence distance shrinking with the residual from
+// `search_distance` to `final_distance`. The voxel map's own nearest-neighbour search only looks
+// one voxel around a point, too short for a guess metres off.
 std::optional<SE3> coarse_search(const std::vector<Eigen::Vector3d>& source, const registration::IcpTarget& target,
                                  const SE3& guess, double search_distance, double final_distance) {
   registration::IcpConfig icp;
@@ -62,7 +63,11 @@ Relocalisation relocalise(const std::vector<Eigen::Vector3d>& source, const Voxe
                           double tracking_distance, const OdometryConfig& config) {
   Relocalisation out;
   const std::vector<Eigen::Vector3d> map_points = map.points();
-  const registration::IcpTarget target{cloud::PointCloud{map_points, {}, {}, {}}, 10};
+  // The wide search pairs the scan with the map at the scan's own resolution: the k-d tree and the
+  // normals over the map, which dominated a re-localisation, cost a fraction (MulRan keyframes:
+  // a fifth of the points); the fine stage registers against the full map.
+  const registration::IcpTarget target{
+      cloud::PointCloud{voxel_subsample(map_points, config.registration_voxel_size), {}, {}, {}}, 10};
   auto refine = [&](const SE3& start) {
     ScanToMapResult r = register_scan(source, map, start, tracking_distance, config.icp);
     return r.ok && r.fitness >= config.relocalisation.min_fitness ? std::optional(std::move(r)) : std::nullopt;

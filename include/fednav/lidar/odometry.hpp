@@ -29,9 +29,10 @@ namespace fednav::lidar {
 /// after a scan that failed its checks, or when the caller's prediction says its position is
 /// uncertain. Stages, each tried when the one before fails:
 ///  1. a wide search from the prediction: point-to-plane ICP with k-d tree correspondences against
-///     the local map's points, starting with pairs up to `sigma_factor` × the prediction's
-///     uncertainty apart and shrinking with the residual (coarse to fine), then the scan-to-map
-///     registration at the tracking threshold;
+///     the local map's points subsampled at `registration_voxel_size` (the scan's resolution),
+///     starting with pairs up to `sigma_factor` × the prediction's uncertainty apart and shrinking
+///     with the residual (coarse to fine), then the scan-to-map registration at the tracking
+///     threshold;
 ///  2. global registration against the local map by the paper's Fig. 2 pipeline (Voxel-SIFT
 ///     keypoints, descriptor matching, RANSAC, keypoint and fine ICP), which ignores the
 ///     prediction; its result is kept only when it lies within `max_global_offset` of it.
