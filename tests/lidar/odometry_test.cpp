@@ -238,5 +238,12 @@ TEST(Odometry, RejectsBadConfiguration) {
   EXPECT_THROW(Odometry{c}, Error);
 }
 
+TEST(ScanToMap, RejectsANegativeNoiseFloor) {
+  ScanToMapConfig c;
+  c.noise_floor_step = -1.0;
+  const VoxelMap map;
+  EXPECT_THROW((void)register_scan({Eigen::Vector3d::Zero()}, map, SE3(), 1.0, c), Error);
+}
+
 }  // namespace
 }  // namespace fednav::lidar
