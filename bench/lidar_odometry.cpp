@@ -124,9 +124,6 @@ Run run_fednav(const io::Dataset& data, std::size_t scans, const SE3& T_bl, cons
     run.poses.push_back(r.T_world_body);
     run.failures += r.valid ? 0 : 1;
     run.degenerate += r.degenerate ? 1 : 0;
-    std::fprintf(stderr, "%zu %d pairs %zu/%zu it %d ms %.0f p %.2f %.2f %.2f %s\n", run.poses.size(), (int)r.outcome,
-                 r.correspondences, r.registered_points, r.iterations, run.ms.back(), r.T_world_body.translation().x(),
-                 r.T_world_body.translation().y(), r.T_world_body.translation().z(), r.status.substr(0, 40).c_str());
   });
   return run;
 }

@@ -105,6 +105,7 @@ Matrix6d conditioning_matrix(const Normal& n, std::size_t min_pairs) {
 bool small_step(const Vector6d& delta, const Normal& n, const ScanToMapConfig& config) {
   if (delta.head<3>().norm() < config.translation_epsilon && delta.tail<3>().norm() < config.rotation_epsilon)
     return true;
+  if (!(n.weight_sum > 6.0)) return false;  // no residual variance from six weights or fewer
   const double variance = n.weighted_squares / (n.weight_sum - 6.0);
   return delta.dot(n.H * delta) < config.noise_floor_step * variance;
 }
