@@ -31,12 +31,13 @@ struct ScanToMapConfig {
   /// ... and turns less than this (rad).
   double rotation_epsilon = 1e-4;
   /// Also converged when the step is within the noise: δᵀHδ < noise_floor_step · σ² (H the normal
-  /// equations, σ² the robust residual variance), i.e. the step is shorter than about one standard
-  /// deviation of the estimate (covariance σ² H⁻¹), so further steps would move it by less than its
-  /// own uncertainty. On real scans a few pairs switch back and forth between iterations and the
-  /// steps cycle at a few mm without meeting the epsilons (MulRan keyframes: 48 of 99 registrations
-  /// ran into the iteration cap without it). ≥ 0; 0 → epsilons only; higher → earlier stop.
-  double noise_floor_step = 1.0;
+  /// equations, σ² the robust residual variance), i.e. the step is shorter than √noise_floor_step
+  /// standard deviations of the estimate (covariance σ² H⁻¹; 0.3: about half of one), so further
+  /// steps would move it by less than its own uncertainty. On real scans a few pairs switch back and
+  /// forth between iterations and the steps cycle at a few mm without meeting the epsilons (MulRan
+  /// keyframes: 48 of 99 registrations ran into the iteration cap without it). ≥ 0; 0 → epsilons
+  /// only; higher → earlier stop (1: the office zigzag's mean error 1 mm higher).
+  double noise_floor_step = 0.3;
   /// Kernel width κ as a fraction of the correspondence distance τ. > 0; lower → more robust.
   double kernel_factor = 1.0 / 3.0;
   /// Pairs without a map plane use point-to-point residuals; false → they are dropped. Off by
