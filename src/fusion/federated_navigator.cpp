@@ -63,6 +63,17 @@ void validate(const NavigatorConfig& config) {
     throw Error("navigator: gnss.axes 'all' needs the 15-state error model (k12 has no vertical channel)");
   }
   if (!(config.attitude_sigma > 0.0)) throw Error("navigator: attitude_sigma must be > 0");
+  if (config.role != FederationRole::kWhole) {
+    if (config.mode == MainFilterMode::kCentralized) {
+      throw Error("navigator: the centralised EKF is one filter: it cannot be spread over a federation");
+    }
+    if (!(config.remote_horizon > 0.0)) throw Error("navigator: remote_horizon must be > 0");
+  }
+  const int sensors = int{config.use_lidar} + int{config.use_visual} + int{config.use_odometry} + int{config.use_gnss};
+  if (config.role == FederationRole::kSubFilter && sensors != 1) {
+    throw Error("navigator: a sub-filter of a federation takes exactly one sensor (" + std::to_string(sensors) +
+                " enabled)");
+  }
 }
 
 // νᵣᵀ S_rr⁻¹ νᵣ over the rows r of an innovation: the NIS of those rows alone (χ² with |r| dof for
@@ -121,6 +132,7 @@ FederatedNavigator::FederatedNavigator(const NavigatorConfig& config, const ins:
   Phi_acc_ = Eigen::MatrixXd::Identity(n, n);
   Q_acc_ = Eigen::MatrixXd::Zero(n, n);
   epoch_time_ = initial.time;
+  if (config_.role == FederationRole::kMainFilter) queue_reset();  // the start: every sub-filter takes it
 }
 
 FederatedNavigator::~FederatedNavigator() = default;
@@ -131,6 +143,7 @@ ins::StepStatus FederatedNavigator::add_imu(const ImuSample& sample) {
   if (status.outcome == ins::StepOutcome::kStarted) {
     started_ = true;
     epoch_time_ = ins_.state().time;
+    keep_step(sample, {});
   }
   if (!status.ok()) {
     if (status.outcome != ins::StepOutcome::kStarted) ++stats_.imu_refused;
@@ -144,10 +157,15 @@ ins::StepStatus FederatedNavigator::add_imu(const ImuSample& sample) {
                                            : ins::discretize_first_order(model, status.dt);
   Phi_acc_ = step.Phi * Phi_acc_;
   Q_acc_ = step.Phi * Q_acc_ * step.Phi.transpose() + step.Qd;
+  keep_step(sample, step);
   const Eigen::Vector3d v = ins_.state().v_nav;
   if (v.allFinite()) {
     epoch_displacement_ += v * status.dt;
     epoch_distance_ += v.norm() * status.dt;
+  }
+  while (!resets_due_.empty() && resets_due_.front().time <= ins_.state().time) {
+    apply_reset(resets_due_.front());
+    resets_due_.pop_front();
   }
   if (config_.record_history) history_.push_back(state());
   return status;
@@ -219,14 +237,17 @@ void FederatedNavigator::feed_back_centralized() {
 std::vector<LocalEstimate> FederatedNavigator::fusion_inputs() const {
   std::vector<LocalEstimate> inputs;
   for (SubFilterKind kind : kSubFilterKinds) {
-    const HealthMonitor& m = monitor(kind);
-    if (!m.healthy()) continue;
+    if (health(kind) != Health::kHealthy) continue;
     const SubFilter& f = filters_[index(kind)];
     // the hybrid mode inflates a sub-filter whose recent innovations are larger than it claims
-    const double scale = config_.mode == MainFilterMode::kHybrid
-                             ? m.innovation_scale(config_.main.wls_decay, config_.main.hybrid_consistency_probability)
-                             : 1.0;
-    inputs.push_back({kind, f.common_x(), f.common_P(), m.innovation_ratio(), scale});
+    const bool remote = config_.role == FederationRole::kMainFilter;
+    const HealthMonitor& m = monitor(kind);
+    const RemoteState& r = remote_[index(kind)];
+    const double scale = config_.mode != MainFilterMode::kHybrid ? 1.0
+                         : remote
+                             ? r.innovation_scale
+                             : m.innovation_scale(config_.main.wls_decay, config_.main.hybrid_consistency_probability);
+    inputs.push_back({kind, f.common_x(), f.common_P(), remote ? r.innovation_ratio : m.innovation_ratio(), scale});
   }
   return inputs;
 }
@@ -240,7 +261,7 @@ bool FederatedNavigator::add_returned_shares(std::vector<LocalEstimate>& inputs)
   if (!by_information || inputs.empty()) return false;
   bool returned = false;
   for (SubFilterKind kind : kSubFilterKinds) {
-    if (!fused_last_[index(kind)] || monitor(kind).health() != Health::kFlagged) continue;
+    if (!fused_last_[index(kind)] || health(kind) != Health::kFlagged) continue;
     // its prior at this epoch, P_g/β_i (it was reset to that and has not been fused since)
     inputs.push_back({kind, Eigen::VectorXd::Zero(layout_.size), P_global_ / share(kind), 1.0, 1.0});
     returned = true;
@@ -260,10 +281,11 @@ FederatedNavigator::Fusion FederatedNavigator::run_main_filter(const std::vector
   P_global_ = fused.P;
   count_repair(make_positive_definite(P_global_, 1e-14));
   out.reset = fused.reset;
+  last_fusion_reset_ = fused.reset;
   // the healthy sub-filters come first in `inputs`, in id order
   std::size_t k = 0;
   for (SubFilterKind kind : kSubFilterKinds) {
-    if (monitor(kind).healthy()) out.beta[index(kind)] = fused.beta[k++];
+    if (health(kind) == Health::kHealthy) out.beta[index(kind)] = fused.beta[k++];
   }
   if (shares_returned) out.beta = shares_after_exclusion(out.beta);
   ++stats_.fusions;
@@ -274,7 +296,7 @@ void FederatedNavigator::return_fusion(const Fusion& fusion) {
   for (SubFilterKind kind : kSubFilterKinds) {
     const std::size_t i = index(kind);
     SubFilter& f = filters_[i];
-    const bool fused = monitor(kind).healthy();
+    const bool fused = health(kind) == Health::kHealthy;
     beta_[i] = fused ? fusion.beta[i] : main_->nominal_beta(kind);  // share() below reads it
     fused_last_[i] = fused;
     if (fused && !fusion.reset) {
@@ -299,11 +321,11 @@ void FederatedNavigator::return_fusion(const Fusion& fusion) {
 FederatedNavigator::Shares FederatedNavigator::shares_after_exclusion(const Shares& beta) const {
   // the fused filters share the whole prior from now on; the excluded ones are resynchronised
   double fused = 0.0;
-  for (SubFilterKind kind : kSubFilterKinds) fused += monitor(kind).healthy() ? beta[index(kind)] : 0.0;
+  for (SubFilterKind kind : kSubFilterKinds) fused += health(kind) == Health::kHealthy ? beta[index(kind)] : 0.0;
   Shares out{};
   for (SubFilterKind kind : kSubFilterKinds) {
     const std::size_t i = index(kind);
-    out[i] = monitor(kind).healthy() && fused > 0.0 ? beta[i] / fused : main_->nominal_beta(kind);
+    out[i] = health(kind) == Health::kHealthy && fused > 0.0 ? beta[i] / fused : main_->nominal_beta(kind);
   }
   return out;
 }
@@ -342,6 +364,7 @@ FixReport FederatedNavigator::process_fix(SubFilterKind sensor, Time time, FixSc
   last_fix_time_[i] = time;
   monitor.set_sensor_flag(screening == FixScreening::kValid);
   predict_to_ins_time();
+  note_prior();
   SubFilter& f = filter_of(sensor);
   // before the flag test: a flagged sensor's own errors still evolve (a degenerate LiDAR slides)
   if (prepare) prepare(f);
@@ -360,7 +383,7 @@ FixReport FederatedNavigator::process_fix(SubFilterKind sensor, Time time, FixSc
     // An update that made the sub-filter fail its windowed test is kept out of the fusion: the
     // filter is resynchronised to the global solution below.
   }
-  fuse_and_feed_back();
+  finish_epoch(sensor);
   report.health = monitor.health();
   return report;
 }
@@ -410,12 +433,13 @@ bool FederatedNavigator::enabled(SubFilterKind sensor) const {
 }
 
 bool FederatedNavigator::any_healthy() const {
-  return std::any_of(monitors_.begin(), monitors_.end(), [](const HealthMonitor& m) { return m.healthy(); });
+  return std::any_of(kSubFilterKinds.begin(), kSubFilterKinds.end(),
+                     [this](SubFilterKind kind) { return health(kind) == Health::kHealthy; });
 }
 
 bool FederatedNavigator::other_healthy(SubFilterKind sensor) const {
   for (SubFilterKind kind : kSubFilterKinds) {
-    if (kind != sensor && monitor(kind).healthy()) return true;
+    if (kind != sensor && health(kind) == Health::kHealthy) return true;
   }
   return false;
 }
@@ -656,9 +680,14 @@ FixReport FederatedNavigator::update_common_states(
   }
   last_time = time;
   predict_to_ins_time();
+  note_prior();
   const ins::InsState ins = ins_state_at(time);
   const bool any_fused = centralized() || any_healthy();
-  if (!any_fused) return update_fused_solution(build(ins, layout_.size));
+  if (!any_fused) {
+    FixReport report = update_fused_solution(build(ins, layout_.size));
+    if (config_.role == FederationRole::kMainFilter) queue_reset();
+    return report;
+  }
   for (std::size_t i = 0; i < filters_.size(); ++i) {
     SubFilter& f = filters_[i];
     LinearMeasurement meas = build(ins, f.size());
@@ -674,7 +703,7 @@ FixReport FederatedNavigator::update_common_states(
       report.dof = static_cast<int>(meas.z.size());
     }
   }
-  fuse_and_feed_back();
+  finish_epoch(std::nullopt);
   return report;
 }
 

@@ -198,4 +198,15 @@ Eigen::Matrix<double, 15, 1> error_state_between(const InsState& ins, const InsS
   return dx;
 }
 
+Eigen::VectorXd error_state_between(ErrorModelKind kind, const InsState& ins, const InsState& truth) {
+  const Eigen::Matrix<double, 15, 1> e = error_state_between(ins, truth);
+  if (kind == ErrorModelKind::k15) return e;
+  const Matrix3d C = ins.R_nav_body.matrix();
+  const Eigen::Vector3d accel_nav = C * e.segment<3>(err15::kAccBias);
+  const Eigen::Vector3d gyro_nav = C * e.segment<3>(err15::kGyroBias);
+  Eigen::VectorXd dx(err12::kSize);
+  dx << e.segment<2>(err15::kPos), e.segment<2>(err15::kVel), e.segment<3>(err15::kAtt), accel_nav.head<2>(), gyro_nav;
+  return dx;
+}
+
 }  // namespace fednav::ins

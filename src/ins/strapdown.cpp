@@ -183,16 +183,21 @@ void Strapdown::integrate(const Polynomial& m, double T) {
   }
 }
 
+InsState corrected(InsState s, const ErrorCorrection& c) {
+  s.p_nav -= c.delta_p_nav;
+  s.v_nav -= c.delta_v_nav;
+  s.R_nav_body = SO3::exp(c.phi_nav) * s.R_nav_body;  // R_true ≈ exp(φ) R_ins
+  s.accel_bias += c.accel_bias_body;                  // ∇ = f_ins − f_true = b − b̂
+  s.gyro_bias += c.gyro_bias_body;
+  return s;
+}
+
 void Strapdown::apply_correction(const ErrorCorrection& c) {
   if (!c.delta_p_nav.allFinite() || !c.delta_v_nav.allFinite() || !c.phi_nav.allFinite() ||
       !c.accel_bias_body.allFinite() || !c.gyro_bias_body.allFinite()) {
     throw Error("strapdown: correction is not finite");
   }
-  state_.p_nav -= c.delta_p_nav;
-  state_.v_nav -= c.delta_v_nav;
-  state_.R_nav_body = SO3::exp(c.phi_nav) * state_.R_nav_body;  // R_true ≈ exp(φ) R_ins
-  state_.accel_bias += c.accel_bias_body;                       // ∇ = f_ins − f_true = b − b̂
-  state_.gyro_bias += c.gyro_bias_body;
+  state_ = corrected(state_, c);
   if (config_.hold_vertical) {
     state_.v_nav.z() = 0.0;
     state_.p_nav.z() = initial_height_;

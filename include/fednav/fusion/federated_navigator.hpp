@@ -22,6 +22,7 @@
 #include <fednav/core/nav_state.hpp>
 #include <fednav/core/sensor_data.hpp>
 #include <fednav/core/trajectory.hpp>
+#include <fednav/fusion/federation.hpp>
 #include <fednav/fusion/fixes.hpp>
 #include <fednav/fusion/health_monitor.hpp>
 #include <fednav/fusion/main_filter.hpp>
@@ -93,6 +94,12 @@ struct NavigatorConfig {
   double nonholonomic_sigma = 0.1;
   bool van_loan_every_step = false;  ///< discretise every IMU step by Van Loan (default: first order)
   bool record_history = true;        ///< keep the state after every IMU sample (history(), trajectory())
+  /// Which part of a federation this navigator is (federation.hpp). kSubFilter needs exactly one
+  /// of use_lidar, use_visual, use_odometry, use_gnss; not with the centralised mode.
+  FederationRole role = FederationRole::kWhole;
+  /// s of IMU steps kept to take a LocalSolution or FusionReset that arrives after the INS has
+  /// moved past its time (kSubFilter, kMainFilter); older ones are refused (> 0).
+  double remote_horizon = 1.0;
 };
 
 /// What happened to one fix.
@@ -165,6 +172,20 @@ class FederatedNavigator {
   /// of the common INS states like add_zero_velocity; refused the same way.
   FixReport add_nonholonomic(Time time);
 
+  /// kMainFilter: a sub-filter's solution (federation.hpp), fused at once; the reset that answers it
+  /// is then in take_fusion_resets(). Refused like a fix: its sensor switched off, non-finite
+  /// values or a covariance of the wrong size, older than its sub-filter's previous one or than
+  /// remote_horizon, later than the INS. Throws fednav::Error in another role.
+  FixReport add_local_solution(const LocalSolution& solution);
+  /// kMainFilter: the resets of the fusions since the last call (the first one, at the start).
+  [[nodiscard]] std::vector<FusionReset> take_fusion_resets();
+  /// kSubFilter: the main filter's reset, applied at the IMU sample of its time (at once when the
+  /// INS is there or past it). Returns false, ignoring it, when it is older than remote_horizon,
+  /// not finite, or of the wrong size. Throws fednav::Error in another role.
+  bool add_fusion_reset(const FusionReset& reset);
+  /// kSubFilter: the solutions of the updates since the last call.
+  [[nodiscard]] std::vector<LocalSolution> take_local_solutions();
+
   /// The fused navigation state (the corrected INS).
   [[nodiscard]] NavState state() const;
   [[nodiscard]] const ins::InsState& ins_state() const;
@@ -179,8 +200,9 @@ class FederatedNavigator {
   [[nodiscard]] const std::vector<NavState>& history() const { return history_; }
   /// The history as a trajectory.
   [[nodiscard]] Trajectory trajectory() const;
-  /// Health of sub-filter `sensor`.
-  [[nodiscard]] Health health(SubFilterKind sensor) const { return monitor(sensor).health(); }
+  /// Health of sub-filter `sensor`: its monitor's; a remote sub-filter's as it reported it
+  /// (kMainFilter) or as the last reset gave it (the others of a kSubFilter).
+  [[nodiscard]] Health health(SubFilterKind sensor) const;
   [[nodiscard]] const HealthMonitor& monitor(SubFilterKind sensor) const { return monitors_[index(sensor)]; }
   /// β of the last fusion, per sub-filter by index(SubFilterKind) (0 when not fused).
   [[nodiscard]] const std::array<double, kSubFilterCount>& beta() const { return beta_; }
@@ -282,6 +304,24 @@ class FederatedNavigator {
   // every row (VO: the LiDAR measures velocity too; federated modes: see the docs).
   [[nodiscard]] std::vector<int> cross_checked_rows(SubFilterKind sensor, int m) const;
   void count_repair(const CovarianceCheck& check);
+  // After an epoch's updates: fuse and feed back (kWhole), and send the reset (kMainFilter), or
+  // send the solution of `sensor` (kSubFilter).
+  void finish_epoch(std::optional<SubFilterKind> sensor);
+  [[nodiscard]] LocalSolution local_solution(SubFilterKind sensor) const;
+  // kSubFilter: its common block just before the update of the epoch in progress.
+  void note_prior();
+  // `solution` (and its prior) at `time`, in this INS's errors at the INS time.
+  [[nodiscard]] std::pair<Eigen::VectorXd, Eigen::MatrixXd> remote_block(const ins::InsState& solution,
+                                                                         const Eigen::MatrixXd& P, Time time,
+                                                                         double beta) const;
+  void queue_reset();
+  void apply_reset(const FusionReset& reset);
+  // `state` at `time` (at most the INS time) moved to the INS time over the kept IMU samples.
+  [[nodiscard]] ins::InsState advance(const ins::InsState& state, Time time) const;
+  // `P` (common states, sub-filter share β) at `time` propagated to the INS time over the kept steps.
+  [[nodiscard]] Eigen::MatrixXd advance_covariance(Eigen::MatrixXd P, Time time, double beta) const;
+  void keep_step(const ImuSample& sample, const ins::DiscreteErrorModel& step);
+  [[nodiscard]] bool remote_time_kept(Time time) const;
   // β_i of a federated mode (Q_i = Q/β_i, P_i = P/β_i), 1 for the centralised EKF.
   [[nodiscard]] double share(SubFilterKind kind) const;
 
@@ -315,6 +355,23 @@ class FederatedNavigator {
   bool started_ = false;
   std::vector<NavState> history_;
   NavigatorStats stats_;
+  // federation (kSubFilter, kMainFilter)
+  struct KeptStep {
+    ImuSample sample;
+    Eigen::MatrixXd Phi, Qd;  // of the step that ended at the sample (empty for the first)
+  };
+  std::deque<KeptStep> kept_steps_;  // the last remote_horizon s of IMU samples
+  struct RemoteState {
+    Health health = Health::kNotStarted;
+    double innovation_ratio = 1.0, innovation_scale = 1.0;
+  };
+  std::array<RemoteState, kSubFilterCount> remote_{};  // sub-filters known from messages only
+  std::vector<FusionReset> resets_out_;
+  std::vector<LocalSolution> solutions_out_;
+  std::optional<std::pair<Eigen::VectorXd, Eigen::MatrixXd>> prior_;  // kSubFilter: of the epoch in progress
+  std::deque<FusionReset> resets_due_;                                // kSubFilter: resets for INS times still to come
+  std::uint64_t reset_sequence_ = 0;  // the last reset sent (kMainFilter) or applied (kSubFilter)
+  bool last_fusion_reset_ = true;     // the last fusion reset the sub-filters' covariances
 };
 
 }  // namespace fednav::fusion

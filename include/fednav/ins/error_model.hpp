@@ -121,5 +121,10 @@ struct DiscreteErrorModel {
 /// ins.accel_bias, ε = truth.gyro_bias − ins.gyro_bias (the truth's biases are the sensor's real
 /// ones). For tests and evaluation.
 [[nodiscard]] Eigen::Matrix<double, 15, 1> error_state_between(const InsState& ins, const InsState& truth);
+/// The same in the layout of `kind`: for k12 the horizontal components of δp and δv, and the bias
+/// errors rotated into navigation axes with R_ins (the vertical accelerometer error dropped), the
+/// inverse of correction_from_error_state: applying correction_from_error_state(kind, dx, ins) to
+/// `ins` gives `truth` (its vertical channel aside for k12).
+[[nodiscard]] Eigen::VectorXd error_state_between(ErrorModelKind kind, const InsState& ins, const InsState& truth);
 
 }  // namespace fednav::ins

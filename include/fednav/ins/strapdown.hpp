@@ -85,6 +85,10 @@ struct ErrorCorrection {
   Eigen::Vector3d gyro_bias_body = Eigen::Vector3d::Zero();   ///< ε = ω_ins − ω_true, rad/s (body)
 };
 
+/// Applies `correction` to a state as Strapdown::apply_correction does, without the vertical
+/// hold: p −= δp, v −= δv, R ← exp(φ) R, accel_bias += ∇, gyro_bias += ε.
+[[nodiscard]] InsState corrected(InsState state, const ErrorCorrection& correction);
+
 /// The strapdown INS.
 class Strapdown {
  public:
