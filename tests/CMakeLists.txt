@@ -3,7 +3,7 @@
 # ../shared/data skip with a message when they are absent, and CTest lists their suite as skipped.
 include(FednavTestSuites)
 # The suites that take longest (tens of seconds, minutes under the sanitizers): started first.
-set(slow_suites DirectScale Navigator RosbagRun Rules/OnlineNavigatorRelease Run Vision/Odometry RealKeyframes EurocRealImu)
+set(slow_suites DirectScale Navigator FederationMembers RosbagRun Rules/OnlineNavigatorRelease Run Vision/Odometry RealKeyframes EurocRealImu)
 # GoogleTest's main, with the exit status that marks a suite with a skipped test (support/main.cpp).
 add_library(fednav_test_main STATIC "${CMAKE_CURRENT_SOURCE_DIR}/support/main.cpp")
 target_link_libraries(fednav_test_main PUBLIC GTest::gtest PRIVATE fednav_options)

@@ -163,10 +163,7 @@ ins::StepStatus FederatedNavigator::add_imu(const ImuSample& sample) {
     epoch_displacement_ += v * status.dt;
     epoch_distance_ += v.norm() * status.dt;
   }
-  while (!resets_due_.empty() && resets_due_.front().time <= ins_.state().time) {
-    apply_reset(resets_due_.front());
-    resets_due_.pop_front();
-  }
+  take_due_messages();
   if (config_.record_history) history_.push_back(state());
   return status;
 }

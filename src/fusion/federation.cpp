@@ -102,6 +102,14 @@ LocalSolution FederatedNavigator::local_solution(SubFilterKind sensor) const {
   return s;
 }
 
+ins::InsState FederatedNavigator::estimate_at(Time time) const {
+  const ins::InsState s = ins_state_at(time);
+  if (config_.role != FederationRole::kSubFilter) return s;
+  const Eigen::VectorXd x = filters_[index(own_sensor(config_))].common_x();
+  if (!x.allFinite() || x.isZero(0.0)) return s;
+  return ins::corrected(s, ins::correction_from_error_state(config_.error_model, x, s));
+}
+
 void FederatedNavigator::note_prior() {
   if (config_.role != FederationRole::kSubFilter) return;
   const SubFilter& f = filters_[index(own_sensor(config_))];
@@ -195,10 +203,22 @@ FixReport FederatedNavigator::add_local_solution(const LocalSolution& s) {
   }
   if (!finite(s.state) || !square_of(s.P, layout_.size)) return refuse(s.id, report, FixOutcome::kRefusedNonFinite);
   if (!started_ || ins_.stats().propagated == 0) return refuse(s.id, report, FixOutcome::kRefusedNoImu);
-  if ((last_fix_time_[i] && s.time <= *last_fix_time_[i]) || !remote_time_kept(s.time)) {
+  if ((last_fix_time_[i] && s.time <= *last_fix_time_[i]) ||
+      (s.time <= ins_.state().time && !remote_time_kept(s.time))) {
     return refuse(s.id, report, FixOutcome::kRefusedTime);
   }
   last_fix_time_[i] = s.time;
+  if (s.time > ins_.state().time) {
+    solutions_due_.push_back(s);
+    report.outcome = FixOutcome::kQueued;
+    return report;
+  }
+  return fuse_local_solution(s);
+}
+
+FixReport FederatedNavigator::fuse_local_solution(const LocalSolution& s) {
+  const std::size_t i = index(s.id);
+  FixReport report;
   predict_to_ins_time();
   SubFilter& f = filters_[i];
   const auto [x, P] = remote_block(s.state, s.P, s.time, share(s.id));
@@ -216,6 +236,18 @@ FixReport FederatedNavigator::add_local_solution(const LocalSolution& s) {
   finish_epoch(s.id);
   report.health = health(s.id);
   return report;
+}
+
+void FederatedNavigator::take_due_messages() {
+  const Time t = ins_.state().time;
+  while (!resets_due_.empty() && resets_due_.front().time <= t) {
+    apply_reset(resets_due_.front());
+    resets_due_.pop_front();
+  }
+  while (!solutions_due_.empty() && solutions_due_.front().time <= t) {
+    (void)fuse_local_solution(solutions_due_.front());
+    solutions_due_.pop_front();
+  }
 }
 
 std::vector<FusionReset> FederatedNavigator::take_fusion_resets() { return std::exchange(resets_out_, {}); }

@@ -65,6 +65,27 @@ fusion::NavigatorConfig NavigatorConfig::default_filter_config() {
   return c;
 }
 
+NavigatorConfig federation_member(const NavigatorConfig& whole, fusion::FederationRole role, Sensor sensor) {
+  NavigatorConfig c = whole;
+  c.filter.role = role;
+  c.output = PoseSource::kFused;
+  if (role == fusion::FederationRole::kMainFilter) {
+    c.filter.use_lidar = whole.use_lidar;
+    c.filter.use_visual = whole.use_camera;
+    c.filter.use_odometry = c.filter.use_gnss = false;
+    c.use_lidar = c.use_camera = c.use_odometry = c.use_gnss = false;
+    return c;
+  }
+  if (role != fusion::FederationRole::kSubFilter || (sensor != Sensor::kLidar && sensor != Sensor::kCamera))
+    throw Error("navigator: a federation member is the main filter or the LiDAR's or camera's sub-filter");
+  c.use_lidar = sensor == Sensor::kLidar;
+  c.use_camera = sensor == Sensor::kCamera;
+  c.use_odometry = c.use_gnss = false;
+  c.nonholonomic_rate = 0.0;  // the main filter's
+  c.imu_orientation = ImuOrientationUse::kUnused;
+  return c;
+}
+
 namespace {
 
 void check(const NavigatorConfig& c, const SensorRig& rig) {
@@ -81,6 +102,15 @@ void check(const NavigatorConfig& c, const SensorRig& rig) {
   if (!(c.imu_orientation_rate > 0.0)) fail("imu_orientation_rate must be positive");
   if (!(c.gnss_alignment_distance > 0.0)) fail("gnss_alignment_distance must be positive");
   if (!(c.gnss_silence_timeout > 0.0)) fail("gnss_silence_timeout must be positive");
+  const bool any_sensor = c.use_lidar || c.use_camera || c.use_odometry || c.use_gnss;
+  if (c.filter.role != fusion::FederationRole::kWhole && c.output != PoseSource::kFused)
+    fail("a member of a federation gives the fused pose (output fused)");
+  if (c.filter.role == fusion::FederationRole::kMainFilter && any_sensor)
+    fail("the main filter of a federation takes the IMU only: its sensors are the sub-filters'");
+  // the common-state measurements are the main filter's: a sub-filter's would be counted twice
+  if (c.filter.role == fusion::FederationRole::kSubFilter &&
+      (c.nonholonomic_rate > 0.0 || c.imu_orientation != ImuOrientationUse::kUnused))
+    fail("a sub-filter of a federation applies no non-holonomic constraint or IMU orientation (the main filter does)");
 }
 
 // The sub-filter of a sensor; none for the IMU (the common reference, not a sub-filter).
@@ -120,6 +150,8 @@ const char* outcome_text(fusion::FixOutcome outcome) {
       return "refused: not finite";
     case fusion::FixOutcome::kRefusedNumerics:
       return "refused: numerics";
+    case fusion::FixOutcome::kQueued:
+      return "held until the INS reaches its time";
   }
   return "?";
 }
@@ -201,10 +233,12 @@ Navigator::Impl::Impl(const NavigatorConfig& c, const SensorRig& r, const Naviga
   const SE3 T_nav_body0(start.state.R_nav_body, start.state.p_nav);
   if (c.output == PoseSource::kFused) {
     fusion::NavigatorConfig fc = c.filter;
-    fc.use_lidar = c.use_lidar;
-    fc.use_visual = c.use_camera;
-    fc.use_odometry = c.use_odometry;
-    fc.use_gnss = c.use_gnss;
+    if (fc.role != fusion::FederationRole::kMainFilter) {  // the main filter's sub-filters are remote
+      fc.use_lidar = c.use_lidar;
+      fc.use_visual = c.use_camera;
+      fc.use_odometry = c.use_odometry;
+      fc.use_gnss = c.use_gnss;
+    }
     filter = std::make_unique<fusion::FederatedNavigator>(fc, start.state);
   }
   if (c.use_lidar) lidar.emplace(c.lidar, *r.T_body_lidar, T_nav_body0);
@@ -307,7 +341,7 @@ std::pair<double, double> Navigator::Impl::fused_sigmas() const {
 // which sets the width of a re-localisation (seconds of dead reckoning after a gap).
 std::optional<lidar::MotionPrediction> Navigator::Impl::predict_scan(Time t) const {
   if (!filter || !config.closed_loop || !last_imu || !scan_anchor) return std::nullopt;
-  const ins::InsState s = filter->ins_state_at(t);
+  const ins::InsState s = filter->estimate_at(t);
   const SE3 T_nav_body(s.R_nav_body, s.p_nav);
   lidar::MotionPrediction p;
   p.T_world_body = scan_anchor->T_odometry * scan_anchor->T_ins.inverse() * T_nav_body;
@@ -323,7 +357,7 @@ std::optional<lidar::MotionPrediction> Navigator::Impl::predict_scan(Time t) con
 // After a scan: the odometry's pose and the fused INS (after the scan's update) at its time.
 void Navigator::Impl::anchor_scan(const lidar::OdometryResult& r) {
   if (!filter || !last_imu) return;
-  const ins::InsState s = filter->ins_state_at(r.time);
+  const ins::InsState s = filter->estimate_at(r.time);
   const auto [sigma_p, sigma_r] = fused_sigmas();
   scan_anchor = ScanAnchor{r.T_world_body, SE3(s.R_nav_body, s.p_nav), sigma_p * sigma_p, sigma_r * sigma_r};
 }
@@ -362,7 +396,7 @@ std::optional<SO3> Navigator::Impl::camera_rotation(Time t) {
   const SO3 R_bc = rig.T_body_camera->rotation();
   std::optional<SO3> out;
   if (filter) {
-    const SO3 R_nav_cam = filter->ins_state_at(t).R_nav_body * R_bc;
+    const SO3 R_nav_cam = filter->estimate_at(t).R_nav_body * R_bc;
     if (R_nav_cam_previous) out = R_nav_cam_previous->inverse() * R_nav_cam;
     R_nav_cam_previous = R_nav_cam;
   } else {
@@ -376,7 +410,7 @@ std::optional<SO3> Navigator::Impl::camera_rotation(Time t) {
 // two results, else nothing.
 std::optional<SE3> Navigator::Impl::metric_reference(Time t) const {
   if (filter) {
-    const ins::InsState s = filter->ins_state_at(t);
+    const ins::InsState s = filter->estimate_at(t);
     return SE3(s.R_nav_body, s.p_nav);
   }
   if (!last_lidar) return std::nullopt;
@@ -602,6 +636,44 @@ AddResult Navigator::add(const io::ImuOrientation& orientation) {
   }
   impl_->stats.seconds += thread_cpu_seconds() - cpu0;
   return r;
+}
+
+AddResult Navigator::add(const fusion::LocalSolution& solution) {
+  const double cpu0 = thread_cpu_seconds();
+  AddResult r;
+  fusion::FederatedNavigator* filter = impl_->filter.get();
+  if (!filter || filter->config().role != fusion::FederationRole::kMainFilter) {
+    r = AddResult{AddOutcome::kUnusedSensor, "local solution: this navigator is not a federation's main filter"};
+  } else if (const fusion::FixReport report = filter->add_local_solution(solution);
+             report.outcome != fusion::FixOutcome::kUpdated && report.outcome != fusion::FixOutcome::kMonitored &&
+             report.outcome != fusion::FixOutcome::kQueued) {
+    r = AddResult{AddOutcome::kBadData, std::string("local solution of ") + fusion::to_string(solution.id) + ": " +
+                                            outcome_text(report.outcome)};
+  }
+  impl_->stats.seconds += thread_cpu_seconds() - cpu0;
+  return r;
+}
+
+AddResult Navigator::add(const fusion::FusionReset& reset) {
+  const double cpu0 = thread_cpu_seconds();
+  AddResult r;
+  fusion::FederatedNavigator* filter = impl_->filter.get();
+  if (!filter || filter->config().role != fusion::FederationRole::kSubFilter) {
+    r = AddResult{AddOutcome::kUnusedSensor, "fusion reset: this navigator is not a federation's sub-filter"};
+  } else if (!filter->add_fusion_reset(reset)) {
+    r = AddResult{AddOutcome::kBadData, "fusion reset " + std::to_string(reset.sequence) +
+                                            ": not finite, already applied, or older than remote_horizon"};
+  }
+  impl_->stats.seconds += thread_cpu_seconds() - cpu0;
+  return r;
+}
+
+std::vector<fusion::FusionReset> Navigator::take_fusion_resets() {
+  return impl_->filter ? impl_->filter->take_fusion_resets() : std::vector<fusion::FusionReset>{};
+}
+
+std::vector<fusion::LocalSolution> Navigator::take_local_solutions() {
+  return impl_->filter ? impl_->filter->take_local_solutions() : std::vector<fusion::LocalSolution>{};
 }
 
 void Navigator::flush() {

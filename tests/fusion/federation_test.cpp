@@ -259,8 +259,9 @@ TEST(Federation, RolesRefuseWhatIsNotTheirs) {
   s.P = Eigen::MatrixXd::Identity(15, 15) * 1e-4;
   s.time = sc.imu[0].time - 2.0;  // older than the kept IMU steps
   EXPECT_EQ(main.add_local_solution(s).outcome, FixOutcome::kRefusedTime);
-  s.time = main.ins_state().time + 0.1;  // ahead of the INS
-  EXPECT_EQ(main.add_local_solution(s).outcome, FixOutcome::kRefusedTime);
+  s.time = main.ins_state().time + 0.1;  // ahead of the INS: held until the INS is there
+  EXPECT_EQ(main.add_local_solution(s).outcome, FixOutcome::kQueued);
+  EXPECT_EQ(main.add_local_solution(s).outcome, FixOutcome::kRefusedTime) << "not newer than the one held";
 
   FusionReset r = main.take_fusion_resets().at(0);
   EXPECT_FALSE(lidar.add_fusion_reset(r)) << "the start's reset is older than the kept IMU steps";

@@ -113,6 +113,7 @@ enum class FixOutcome {
   kRefusedTime,       ///< out of order, duplicate, or farther than max_fix_latency from the INS time
   kRefusedNonFinite,  ///< NaN or infinite value in the fix
   kRefusedNumerics,   ///< the innovation covariance was not PD or the update was not finite
+  kQueued,            ///< a LocalSolution ahead of the INS: taken at the IMU sample of its time
 };
 
 /// The report of one fix.
@@ -172,10 +173,11 @@ class FederatedNavigator {
   /// of the common INS states like add_zero_velocity; refused the same way.
   FixReport add_nonholonomic(Time time);
 
-  /// kMainFilter: a sub-filter's solution (federation.hpp), fused at once; the reset that answers it
-  /// is then in take_fusion_resets(). Refused like a fix: its sensor switched off, non-finite
-  /// values or a covariance of the wrong size, older than its sub-filter's previous one or than
-  /// remote_horizon, later than the INS. Throws fednav::Error in another role.
+  /// kMainFilter: a sub-filter's solution (federation.hpp), fused at once, or at the IMU sample of
+  /// its time when that is still to come (kQueued); the reset that answers it is then in
+  /// take_fusion_resets(). Refused like a fix: its sensor switched off, non-finite values or a
+  /// covariance of the wrong size, older than its sub-filter's previous one or than
+  /// remote_horizon. Throws fednav::Error in another role.
   FixReport add_local_solution(const LocalSolution& solution);
   /// kMainFilter: the resets of the fusions since the last call (the first one, at the start).
   [[nodiscard]] std::vector<FusionReset> take_fusion_resets();
@@ -193,6 +195,10 @@ class FederatedNavigator {
   /// sample's rates: a fix between IMU samples is compared with the INS at its own time, and a
   /// front end predicts with it.
   [[nodiscard]] ins::InsState ins_state_at(Time time) const;
+  /// The navigator's best estimate at `time`: ins_state_at(time), and for a sub-filter (kSubFilter)
+  /// that corrected by its estimate of the common states since the last reset (its INS is only
+  /// corrected by the main filter's resets). What the front ends are predicted from.
+  [[nodiscard]] ins::InsState estimate_at(Time time) const;
   /// Covariance of the INS errors after the last epoch (n_ins square), propagated to the INS
   /// time: the filter's claim about state() − truth.
   [[nodiscard]] Eigen::MatrixXd covariance() const;
@@ -316,6 +322,9 @@ class FederatedNavigator {
                                                                          double beta) const;
   void queue_reset();
   void apply_reset(const FusionReset& reset);
+  FixReport fuse_local_solution(const LocalSolution& solution);
+  // The resets (kSubFilter) and solutions (kMainFilter) whose time the INS has reached.
+  void take_due_messages();
   // `state` at `time` (at most the INS time) moved to the INS time over the kept IMU samples.
   [[nodiscard]] ins::InsState advance(const ins::InsState& state, Time time) const;
   // `P` (common states, sub-filter share β) at `time` propagated to the INS time over the kept steps.
@@ -370,8 +379,9 @@ class FederatedNavigator {
   std::vector<LocalSolution> solutions_out_;
   std::optional<std::pair<Eigen::VectorXd, Eigen::MatrixXd>> prior_;  // kSubFilter: of the epoch in progress
   std::deque<FusionReset> resets_due_;                                // kSubFilter: resets for INS times still to come
-  std::uint64_t reset_sequence_ = 0;  // the last reset sent (kMainFilter) or applied (kSubFilter)
-  bool last_fusion_reset_ = true;     // the last fusion reset the sub-filters' covariances
+  std::deque<LocalSolution> solutions_due_;  // kMainFilter: solutions for INS times still to come
+  std::uint64_t reset_sequence_ = 0;         // the last reset sent (kMainFilter) or applied (kSubFilter)
+  bool last_fusion_reset_ = true;            // the last fusion reset the sub-filters' covariances
 };
 
 }  // namespace fednav::fusion

@@ -174,6 +174,14 @@ struct NavigatorConfig {
   [[nodiscard]] static fusion::NavigatorConfig default_filter_config();
 };
 
+/// One member of the federation spread over processes (fusion/federation.hpp), from the
+/// configuration `whole` of the one-process federated navigator: the main filter (kMainFilter:
+/// the IMU alone and the common-state measurements, its sub-filters those `whole` uses), or the
+/// sub-filter of `sensor` (kSubFilter: kLidar or kCamera, that sensor with its front end). Throws
+/// fednav::Error for another role or sensor.
+[[nodiscard]] NavigatorConfig federation_member(const NavigatorConfig& whole, fusion::FederationRole role,
+                                                Sensor sensor = Sensor::kImu);
+
 /// Where the sensors sit on the body and what the camera is.
 struct SensorRig {
   std::optional<SE3> T_body_lidar;              ///< the LiDAR's mounting (none: no LiDAR)
@@ -278,6 +286,17 @@ class Navigator {
   AddResult add(const io::GnssFix& fix);
   /// The IMU's own orientation (ImuOrientationUse). Refused (kBadData) when not finite.
   AddResult add(const io::ImuOrientation& orientation);
+  /// The federation over processes (fusion/federation.hpp), with filter.role set:
+  /// kMainFilter (the pipeline's own sensors all off but the IMU): a sub-filter's solution, fused
+  /// at once at the INS time (or at the IMU sample of its time, still to come). kSubFilter (one
+  /// sensor, no common-state constraints: nonholonomic_rate 0, imu_orientation kUnused): the main
+  /// filter's reset, applied at the IMU sample of its time. Refused (kUnusedSensor) in another
+  /// role, kBadData when the filter refuses it (its message says why).
+  AddResult add(const fusion::LocalSolution& solution);
+  AddResult add(const fusion::FusionReset& reset);
+  /// The messages to send since the last call: the main filter's resets, a sub-filter's solutions.
+  [[nodiscard]] std::vector<fusion::FusionReset> take_fusion_resets();
+  [[nodiscard]] std::vector<fusion::LocalSolution> take_local_solutions();
   /// Processes everything still buffered (end of a recording).
   void flush();
 
