@@ -43,7 +43,7 @@ fednav_module(ins      PUBLIC fednav_core)
 fednav_module(fusion   PUBLIC fednav_ins)
 fednav_module(eval     PUBLIC fednav_core)
 fednav_module(pipeline PUBLIC fednav_io fednav_lidar fednav_vision fednav_fusion fednav_eval
-                PRIVATE fmt::fmt nlohmann_json::nlohmann_json yaml-cpp)
+                PRIVATE fmt::fmt nlohmann_json::nlohmann_json yaml-cpp opencv_core opencv_imgproc)
 
 if(FEDNAV_BUILD_APPS)
   add_subdirectory(apps/fednav)

@@ -1,11 +1,11 @@
 // fednav demo: simulates the built-in office on the paper's two paths, runs every method, prints
-// the paper's Tables 2–3 beside ours and writes a report with the trajectory plots (Figs. 11–12).
+// the paper's Tables 2–3 beside ours and writes a report with the trajectory plots (Figs. 11–12)
+// and the error plots.
 #include "command.hpp"
 #include "progress.hpp"
 
 #include <fednav/core/error.hpp>
 #include <fednav/io/dataset.hpp>
-#include <fednav/io/image_png.hpp>
 #include <fednav/pipeline/config_yaml.hpp>
 #include <fednav/pipeline/report.hpp>
 #include <fednav/pipeline/run.hpp>
@@ -40,10 +40,6 @@ std::vector<std::string> split(const std::string& list) {
   return items;
 }
 
-// The methods drawn in the figures: the paper's three plus the optimal reference.
-const std::vector<pipeline::Method> kPlotted = {pipeline::Method::kVisual, pipeline::Method::kLidar,
-                                                pipeline::Method::kFederated, pipeline::Method::kCentralized};
-
 std::string report(const DemoOptions& o, const std::vector<pipeline::NamedRun>& runs) {
   std::string text = fmt::format(
       "# fednav demo\n\nThe built-in office world, simulated with seed {} on the paper's paths, every method run on "
@@ -51,13 +47,12 @@ std::string report(const DemoOptions& o, const std::vector<pipeline::NamedRun>& 
       "truth, no alignment (the robot starts at a known pose); the paper's printed values (Tables 2–3) beside.\n\n",
       o.seed, o.out, o.seed);
   text += pipeline::results_table(runs);
-  text += "\nFigures: ground truth black, start green disc, end blue square;";
-  for (pipeline::Method m : kPlotted)
-    text += " " + pipeline::to_string(m) + " " + pipeline::method_colour_name(m) + ",";
-  text.back() = '.';
-  text += "\n\n";
+  text +=
+      "\nPer path: the trajectories seen from above over the ground truth, and the horizontal error of each "
+      "method over time.\n\n";
   for (const auto& r : runs) {
-    text += fmt::format("## {}\n\n![{} trajectories]({}/trajectories.png)\n\n", r.path, r.path, r.path);
+    text +=
+        fmt::format("## {0}\n\n![{0} trajectories]({0}/trajectories.png)\n\n![{0} errors]({0}/errors.png)\n\n", r.path);
     for (const std::string& note : r.result->notes) text += "- " + note + "\n";
     for (const auto& m : r.result->methods) text += "- " + pipeline::to_string(m.method) + ": " + m.note + "\n";
     text += "\n";
@@ -91,8 +86,7 @@ int run(const DemoOptions& o) {
     results.push_back(pipeline::run(dataset, run_config, bar));
     const std::string out_dir = o.out + "/" + path;
     pipeline::write_run(results.back(), out_dir);
-    io::write_png(out_dir + "/trajectories.png",
-                  pipeline::plot_trajectories(dataset.groundtruth(), results.back(), kPlotted), false);
+    pipeline::write_figures(dataset.groundtruth_series(), results.back(), out_dir);
     runs.push_back({path, &results.back()});
   }
   const std::string table = pipeline::results_table(runs);
@@ -112,7 +106,7 @@ void add_demo_command(CLI::App& app) {
   add_command(
       app, "demo",
       "Simulate the built-in office on the paper's zigzag and circle paths, run every method, print the paper's\n"
-      "Tables 2-3 beside ours and write OUT/report.md with the trajectory plots (Figs. 11-12).",
+      "Tables 2-3 beside ours and write OUT/report.md with the trajectory plots (Figs. 11-12) and the error plots.",
       [options](CLI::App& sub) {
         sub.add_option("--out", options->out, "output folder (created)")->capture_default_str();
         sub.add_option("--seed", options->seed, "simulation seed")->capture_default_str();

@@ -1,4 +1,4 @@
-// fednav run: every method on one dataset (fednav layout, EuRoC MAV), trajectories + metrics
+// fednav run: every method on one dataset (fednav layout, EuRoC MAV), trajectories, metrics and figures
 // (docs/design.md, "Command line").
 #include "command.hpp"
 #include "progress.hpp"
@@ -6,6 +6,7 @@
 #include <fednav/io/dataset.hpp>
 #include <fednav/io/rosbag_writer.hpp>
 #include <fednav/pipeline/config_yaml.hpp>
+#include <fednav/pipeline/report.hpp>
 #include <fednav/pipeline/run.hpp>
 
 #include <fmt/format.h>
@@ -81,9 +82,12 @@ int run(const RunOptions& o) {
   const pipeline::RunResult result = pipeline::run(dataset, config, stage_progress());
   pipeline::write_run(result, o.out);
   const std::string bag = io::rosbag_supported() ? ", " + write_trajectories_bag(result, o.out) : std::string();
+  std::string figures;
+  for (const std::string& path : pipeline::write_figures(dataset.groundtruth_series(), result, o.out))
+    figures += ", " + path;
   print_summary(result);
-  std::cerr << "  wrote " << o.out << "/<method>.tum, " << o.out << "/metrics.json" << bag << " and " << o.out
-            << "/config.yaml\n";
+  std::cerr << "  wrote " << o.out << "/<method>.tum, " << o.out << "/metrics.json" << bag << figures << " and "
+            << o.out << "/config.yaml\n";
   if (o.json) std::cout << pipeline::metrics_json(result) << "\n";
   return 0;
 }
@@ -96,7 +100,8 @@ void add_run_command(CLI::App& app) {
       app, "run",
       "Run every positioning method on one dataset (fednav layout or EuRoC MAV): free INS, LiDAR odometry,\n"
       "direct and ORB visual odometry, INS/LiDAR, the federated filters and the centralised EKF. Writes\n"
-      "OUT/<method>.tum, OUT/metrics.json (horizontal error without alignment, ATE after SE(3)/Sim(3)) and\n"
+      "OUT/<method>.tum, OUT/metrics.json (horizontal error without alignment, ATE after SE(3)/Sim(3)),\n"
+      "OUT/trajectories.png (top view), OUT/errors.png (error over time, with ground truth) and\n"
       "OUT/config.yaml (the settings used, also in metrics.json under \"config\").",
       [options](CLI::App& sub) {
         sub.add_option("--dataset", options->dataset, "dataset folder")->required();

@@ -43,7 +43,12 @@ std::vector<eval::TimedPose> timed(const std::vector<Time>& times, const std::ve
 
 std::vector<std::pair<Time, double>> horizontal_errors(const std::vector<NavState>& groundtruth,
                                                        const Trajectory& estimate, double rate) {
-  const Paired p = pair_up(io::SampleSeries(groundtruth), estimate, rate);
+  return horizontal_errors(io::SampleSeries(groundtruth), estimate, rate);
+}
+
+std::vector<std::pair<Time, double>> horizontal_errors(const io::SampleSeries<NavState>& groundtruth,
+                                                       const Trajectory& estimate, double rate) {
+  const Paired p = pair_up(groundtruth, estimate, rate);
   std::vector<std::pair<Time, double>> out(p.times.size());
   for (std::size_t i = 0; i < p.times.size(); ++i)
     out[i] = {p.times[i], (p.estimate[i].translation() - p.truth[i].translation()).head<2>().norm()};

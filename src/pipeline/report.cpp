@@ -1,10 +1,12 @@
 #include <fednav/pipeline/report.hpp>
 
+#include "pipeline/chart.hpp"
+
 #include <fmt/format.h>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <map>
 
 namespace fednav::pipeline {
@@ -34,34 +36,68 @@ std::string figure(const MethodRun* m, bool p95) {
   return fmt::format("{:.3f}", p95 ? m->metrics->horizontal.p95 : m->metrics->horizontal.mean);
 }
 
-// A canvas with a world-to-pixel map that keeps the aspect ratio.
-struct Canvas {
-  io::Image8 image;
-  double min_x = 0, min_y = 0, scale = 1;
-  int margin = 20;
-  [[nodiscard]] Eigen::Vector2i pixel(const Eigen::Vector3d& p) const {
-    return {margin + static_cast<int>(std::lround((p.x() - min_x) * scale)),
-            image.height - 1 - margin - static_cast<int>(std::lround((p.y() - min_y) * scale))};
-  }
-  void put(int x, int y, const std::array<std::uint8_t, 3>& c) {
-    if (x < 0 || y < 0 || x >= image.width || y >= image.height) return;
-    auto* px = &image.pixels[3 * (static_cast<std::size_t>(y) * image.width + x)];
-    std::copy(c.begin(), c.end(), px);
-  }
-  void line(Eigen::Vector2i a, const Eigen::Vector2i& b, const std::array<std::uint8_t, 3>& c, int width = 1) {
-    const int steps = std::max({std::abs(b.x() - a.x()), std::abs(b.y() - a.y()), 1});
-    for (int s = 0; s <= steps; ++s) {
-      const int x = a.x() + (b.x() - a.x()) * s / steps, y = a.y() + (b.y() - a.y()) * s / steps;
-      for (int dx = -(width / 2); dx <= width / 2; ++dx)
-        for (int dy = -(width / 2); dy <= width / 2; ++dy) put(x + dx, y + dy, c);
-    }
-  }
-  void disc(const Eigen::Vector2i& c, int r, const std::array<std::uint8_t, 3>& colour, bool square) {
-    for (int dx = -r; dx <= r; ++dx)
-      for (int dy = -r; dy <= r; ++dy)
-        if (square || dx * dx + dy * dy <= r * r) put(c.x() + dx, c.y() + dy, colour);
-  }
-};
+// Ground truth thin and black, drawn over the estimates so that it stays visible where they agree;
+// its start and end marks black too, so that no method's colour is mistaken for them.
+const Rgb kTruth{0, 0, 0};
+
+std::vector<Eigen::Vector2d> horizontal(const std::vector<SE3>& poses) {
+  std::vector<Eigen::Vector2d> points(poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) points[i] = poses[i].translation().head<2>();
+  return points;
+}
+std::vector<Eigen::Vector2d> horizontal(const io::SampleSeries<NavState>& states) {
+  std::vector<Eigen::Vector2d> points;
+  points.reserve(states.size());
+  const auto reader = states.reader();
+  while (const std::optional<NavState> state = reader->next())
+    points.push_back(state->T_world_body.translation().head<2>());
+  return points;
+}
+
+// The runs of `methods` that produced a trajectory, in the order of `methods`.
+std::vector<const MethodRun*> drawn(const RunResult& result, const std::vector<Method>& methods) {
+  std::vector<const MethodRun*> runs;
+  for (Method method : methods)
+    if (const MethodRun* m = find(result, method); m && m->ran && !m->trajectory.empty()) runs.push_back(m);
+  return runs;
+}
+
+std::vector<LegendEntry> method_legend(const std::vector<const MethodRun*>& runs) {
+  std::vector<LegendEntry> legend;
+  for (const MethodRun* m : runs) legend.push_back({to_string(m->method), method_colour(m->method)});
+  return legend;
+}
+
+// The top view frames the ground truth with a margin (estimates that leave it are clipped, so that a
+// diverged method does not shrink the others); without ground truth it frames the estimates.
+ChartSpec trajectory_spec(const std::vector<Eigen::Vector2d>& truth, const std::vector<const MethodRun*>& runs,
+                          int size) {
+  Eigen::AlignedBox2d box;
+  for (const Eigen::Vector2d& p : truth) box.extend(p);
+  if (truth.empty())
+    for (const MethodRun* m : runs)
+      for (const Eigen::Vector2d& p : horizontal(m->trajectory.poses())) box.extend(p);
+  if (box.isEmpty()) box.extend(Eigen::Vector2d(0, 0));
+  const double pad = 1.0 + 0.05 * box.sizes().maxCoeff();
+  return {size,
+          size,
+          "Trajectories, top view",
+          "x [m]",
+          "y [m]",
+          box.min().x() - pad,
+          box.max().x() + pad,
+          box.min().y() - pad,
+          box.max().y() + pad,
+          true};
+}
+
+// The methods of the figures: the paper's three and the centralised EKF (the optimal reference)
+// when they ran, otherwise every method that ran.
+std::vector<Method> figure_methods(const RunResult& result) {
+  const std::vector<Method> paper = {Method::kVisual, Method::kLidar, Method::kFederated, Method::kCentralized};
+  if (!drawn(result, paper).empty()) return paper;
+  return all_methods();
+}
 
 }  // namespace
 
@@ -91,34 +127,6 @@ std::array<std::uint8_t, 3> method_colour(Method method) {
       return {230, 0, 120};
   }
   return {0, 0, 0};
-}
-
-std::string method_colour_name(Method method) {
-  switch (method) {
-    case Method::kIns:
-      return "grey";
-    case Method::kLidar:
-      return "blue";
-    case Method::kVisual:
-      return "orange";
-    case Method::kVisualOrb:
-      return "yellow";
-    case Method::kLidarIns:
-      return "cyan";
-    case Method::kFederated:
-      return "red";
-    case Method::kFederatedClassic:
-      return "purple";
-    case Method::kFederatedAdaptive:
-      return "brown";
-    case Method::kCentralized:
-      return "green";
-    case Method::kOdometryIns:
-      return "dark grey";
-    case Method::kOdometryGnssIns:
-      return "pink";
-  }
-  return "black";
 }
 
 std::string results_table(const std::vector<NamedRun>& runs) {
@@ -151,47 +159,69 @@ std::string results_table(const std::vector<NamedRun>& runs) {
   return header + rule + rows;
 }
 
-io::Image8 plot_trajectories(const std::vector<NavState>& groundtruth, const RunResult& result,
+Chart trajectory_chart(const io::SampleSeries<NavState>& groundtruth, const RunResult& result,
+                       const std::vector<Method>& methods, int size) {
+  const std::vector<const MethodRun*> runs = drawn(result, methods);
+  const std::vector<Eigen::Vector2d> truth = horizontal(groundtruth);
+  std::vector<LegendEntry> legend = method_legend(runs);
+  if (!truth.empty())
+    legend.insert(legend.begin(),
+                  {{"ground truth", kTruth}, {"start", kTruth, Marker::kRing}, {"end", kTruth, Marker::kSquare}});
+  Chart chart(trajectory_spec(truth, runs, size), legend);
+  for (const MethodRun* m : runs) chart.polyline(horizontal(m->trajectory.poses()), method_colour(m->method), 2);
+  if (!truth.empty()) {
+    chart.polyline(truth, kTruth, 1);
+    chart.marker(truth.front(), Marker::kRing, kTruth);
+    chart.marker(truth.back(), Marker::kSquare, kTruth);
+  }
+  return chart;
+}
+
+Chart error_chart(const io::SampleSeries<NavState>& groundtruth, const RunResult& result,
+                  const std::vector<Method>& methods, int width, int height) {
+  std::vector<const MethodRun*> runs = drawn(result, methods);
+  std::erase_if(runs, [](const MethodRun* m) { return !m->metrics; });
+  const Time start = groundtruth.first_time();
+  std::vector<std::vector<Eigen::Vector2d>> curves;
+  double highest = 0.0;
+  for (const MethodRun* m : runs) {
+    curves.emplace_back();
+    for (const auto& [t, e] : horizontal_errors(groundtruth, m->trajectory, result.config.metrics_rate)) {
+      curves.back().emplace_back(t - start, e);
+      highest = std::max(highest, e);
+    }
+  }
+  const double span = groundtruth.empty() ? 1.0 : groundtruth.last_time() - start;
+  // 5 % headroom keeps the highest curve off the frame's top edge.
+  Chart chart({width, height, "Horizontal position error, no alignment", "time [s]", "error [m]", 0.0, span, 0.0,
+               std::max(1.05 * highest, 0.01), false},
+              method_legend(runs));
+  for (std::size_t i = 0; i < runs.size(); ++i) chart.polyline(curves[i], method_colour(runs[i]->method), 2);
+  return chart;
+}
+
+io::Image8 plot_trajectories(const io::SampleSeries<NavState>& groundtruth, const RunResult& result,
                              const std::vector<Method>& methods, int size) {
-  Canvas canvas;
-  canvas.image.width = size;
-  canvas.image.height = size;
-  canvas.image.channels = 3;
-  canvas.image.pixels.assign(static_cast<std::size_t>(size) * size * 3, 255);
-  double lo_x = std::numeric_limits<double>::max(), lo_y = lo_x, hi_x = -lo_x, hi_y = -lo_x;
-  for (const NavState& s : groundtruth) {
-    const Eigen::Vector3d p = s.T_world_body.translation();
-    lo_x = std::min(lo_x, p.x()), hi_x = std::max(hi_x, p.x()), lo_y = std::min(lo_y, p.y()),
-    hi_y = std::max(hi_y, p.y());
+  return trajectory_chart(groundtruth, result, methods, size).image();
+}
+
+io::Image8 plot_errors(const io::SampleSeries<NavState>& groundtruth, const RunResult& result,
+                       const std::vector<Method>& methods, int width, int height) {
+  return error_chart(groundtruth, result, methods, width, height).image();
+}
+
+std::vector<std::string> write_figures(const io::SampleSeries<NavState>& groundtruth, const RunResult& result,
+                                       const std::string& out_dir) {
+  const std::vector<Method> methods = figure_methods(result);
+  std::vector<std::string> written = {out_dir + "/trajectories.png"};
+  io::write_png(written.back(), plot_trajectories(groundtruth, result, methods), false);
+  const bool errors = std::any_of(result.methods.begin(), result.methods.end(),
+                                  [](const MethodRun& m) { return m.metrics.has_value(); });
+  if (errors && !groundtruth.empty()) {
+    written.push_back(out_dir + "/errors.png");
+    io::write_png(written.back(), plot_errors(groundtruth, result, methods), false);
   }
-  if (groundtruth.empty()) lo_x = lo_y = -1, hi_x = hi_y = 1;
-  const double pad = 2.0;  // m around the ground truth; estimates beyond it are clipped
-  canvas.min_x = lo_x - pad;
-  canvas.min_y = lo_y - pad;
-  canvas.scale = (size - 2 * canvas.margin) / std::max(hi_x - lo_x + 2 * pad, hi_y - lo_y + 2 * pad);
-  const std::array<std::uint8_t, 3> grid{225, 225, 225};
-  for (double x = std::floor(canvas.min_x); x < canvas.min_x + size / canvas.scale; x += 1.0)
-    canvas.line(canvas.pixel({x, canvas.min_y - 50, 0}), canvas.pixel({x, canvas.min_y + 50 + size / canvas.scale, 0}),
-                grid);
-  for (double y = std::floor(canvas.min_y); y < canvas.min_y + size / canvas.scale; y += 1.0)
-    canvas.line(canvas.pixel({canvas.min_x - 50, y, 0}), canvas.pixel({canvas.min_x + 50 + size / canvas.scale, y, 0}),
-                grid);
-  for (Method method : methods) {
-    const MethodRun* m = find(result, method);
-    if (!m || !m->ran) continue;
-    const auto& poses = m->trajectory.poses();
-    for (std::size_t i = 1; i < poses.size(); ++i)
-      canvas.line(canvas.pixel(poses[i - 1].translation()), canvas.pixel(poses[i].translation()), method_colour(method),
-                  2);
-  }
-  for (std::size_t i = 1; i < groundtruth.size(); ++i)
-    canvas.line(canvas.pixel(groundtruth[i - 1].T_world_body.translation()),
-                canvas.pixel(groundtruth[i].T_world_body.translation()), {0, 0, 0}, 1);
-  if (!groundtruth.empty()) {
-    canvas.disc(canvas.pixel(groundtruth.front().T_world_body.translation()), 7, {0, 180, 0}, false);
-    canvas.disc(canvas.pixel(groundtruth.back().T_world_body.translation()), 5, {0, 0, 220}, true);
-  }
-  return canvas.image;
+  return written;
 }
 
 }  // namespace fednav::pipeline

@@ -37,5 +37,8 @@ struct MethodMetrics {
 /// The horizontal errors themselves, at the same instants (for plots): pairs (t, error).
 [[nodiscard]] std::vector<std::pair<Time, double>> horizontal_errors(const std::vector<NavState>& groundtruth,
                                                                      const Trajectory& estimate, double rate = 10.0);
+/// The same, walking a ground-truth series once.
+[[nodiscard]] std::vector<std::pair<Time, double>> horizontal_errors(const io::SampleSeries<NavState>& groundtruth,
+                                                                     const Trajectory& estimate, double rate = 10.0);
 
 }  // namespace fednav::pipeline
