@@ -7,6 +7,7 @@
 #   make fuzz   build the libFuzzer targets with clang and run each for FUZZ_SECONDS, JOBS at a time
 #   make bench  build with the benchmarks and run them
 #   make ros-test  replay a simulated bag into fednav_node under a private roscore (needs ROS 1)
+#   make ros-federation-test  the same into the federation's three nodes, one killed and restarted
 #   make package  install into a temporary prefix and build examples/external against the package
 #   make format        rewrite the C++ files in the style of .clang-format
 #   make format-check  fail, naming the files, when one differs from that style
@@ -18,7 +19,7 @@ CMAKE_FLAGS ?=
 # fast with the same results (docs/design.md, "Set-up"). The sanitizer build uses GCC.
 COMPILERS ?= -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++
 
-.PHONY: demo test deps build asan fuzz bench clean format format-check package ros-test
+.PHONY: demo test deps build asan fuzz bench clean format format-check package ros-test ros-federation-test
 
 deps:
 	@bash scripts/install_deps.sh
@@ -54,6 +55,9 @@ bench: deps
 
 ros-test: build
 	@bash tests/ros/run_node_test.sh build
+
+ros-federation-test: build
+	@bash tests/ros/run_federation_test.sh build
 
 package: build
 	@bash scripts/check_package.sh build

@@ -19,6 +19,8 @@ packages=(
   # the ROS 1 node (optional in CMake): roscpp, tf2_ros, diagnostics; roscore, rosbag play/record
   # and the Python message modules for its integration test (tests/ros/run_node_test.sh)
   libroscpp-dev libtf2-ros-dev libdiagnostic-msgs-dev ros-core python3-rosbag python3-rospy python3-sensor-msgs
+  # the messages of the federation's three nodes (apps/ros/msg), generated at build time
+  python3-gencpp python3-genmsg
 )
 if [[ "${1:-}" == "--with-peers" ]]; then
   packages+=(libopen3d-dev python3-matplotlib)

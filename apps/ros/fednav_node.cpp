@@ -10,6 +10,8 @@
 #include <fednav/core/error.hpp>
 
 #include <diagnostic_msgs/DiagnosticArray.h>
+#include <fednav/FusionReset.h>
+#include <fednav/LocalSolution.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
@@ -54,6 +56,8 @@ struct NodeSettings {
   double silence_warning = 2.0;  ///< wall s without a message on a used topic before it is reported
   std::string stats_file;        ///< where to write the counters and latencies at shutdown (JSON)
   int worker_nice = 0;           ///< the worker thread's nice above the node's (receiving first)
+  /// The federation's topics (role main, lidar, camera): sub-filters' solutions, the main filter's resets.
+  std::string solution_topic = "/fednav/local_solutions", reset_topic = "/fednav/fusion_resets";
 };
 
 NodeSettings read_settings(const ros::NodeHandle& p) {
@@ -87,12 +91,17 @@ NodeSettings read_settings(const ros::NodeHandle& p) {
   p.param("max_age", s.checks.max_age, s.checks.max_age);
   p.param<std::string>("odom_frame", s.odom_frame, s.odom_frame);
   p.param<std::string>("base_frame", s.base_frame, s.base_frame);
-  p.param("publish_tf", s.publish_tf, true);
   p.param("path_rate", s.path_rate, s.path_rate);
   p.param("idle_flush", s.idle_flush, s.idle_flush);
   p.param("silence_warning", s.silence_warning, s.silence_warning);
   p.param<std::string>("stats_file", s.stats_file, "");
   p.param("worker_nice", s.worker_nice, s.worker_nice);
+  p.param<std::string>("role", s.navigator.role, "whole");
+  p.param<std::string>("solution_topic", s.solution_topic, s.solution_topic);
+  p.param<std::string>("reset_topic", s.reset_topic, s.reset_topic);
+  // only the main filter's pose is the robot's (a sub-filter's is its own INS, kept near the fused
+  // one by the resets)
+  p.param("publish_tf", s.publish_tf, s.navigator.role == "whole" || s.navigator.role == "main");
   return s;
 }
 
@@ -111,7 +120,85 @@ struct StartReference {
 };
 struct Flush {};   // the topics are idle: process what the latency window holds
 struct Report {};  // publish /diagnostics and the path
-using Work = std::variant<ImuSample, LidarScan, CameraFrame, StartReference, Flush, Report>;
+using Work =
+    std::variant<ImuSample, LidarScan, CameraFrame, StartReference, Flush, Report, LocalSolutionData, FusionResetData>;
+
+NavigationStateData data_of(const fednav::NavigationState& m) {
+  NavigationStateData d;
+  d.time = m.time;
+  std::copy(m.position.begin(), m.position.end(), d.position.begin());
+  std::copy(m.velocity.begin(), m.velocity.end(), d.velocity.begin());
+  std::copy(m.orientation.begin(), m.orientation.end(), d.orientation.begin());
+  std::copy(m.accel_bias.begin(), m.accel_bias.end(), d.accel_bias.begin());
+  std::copy(m.gyro_bias.begin(), m.gyro_bias.end(), d.gyro_bias.begin());
+  return d;
+}
+
+fednav::NavigationState message_of(const NavigationStateData& d) {
+  fednav::NavigationState m;
+  m.time = d.time;
+  std::copy(d.position.begin(), d.position.end(), m.position.begin());
+  std::copy(d.velocity.begin(), d.velocity.end(), m.velocity.begin());
+  std::copy(d.orientation.begin(), d.orientation.end(), m.orientation.begin());
+  std::copy(d.accel_bias.begin(), d.accel_bias.end(), m.accel_bias.begin());
+  std::copy(d.gyro_bias.begin(), d.gyro_bias.end(), m.gyro_bias.begin());
+  return m;
+}
+
+LocalSolutionData data_of(const fednav::LocalSolution& m) {
+  LocalSolutionData d;
+  d.sub_filter = m.sub_filter;
+  d.time = m.time;
+  d.state = data_of(m.state), d.prior_state = data_of(m.prior_state);
+  d.covariance = m.covariance, d.prior_covariance = m.prior_covariance;
+  d.innovation_ratio = m.innovation_ratio, d.innovation_scale = m.innovation_scale;
+  d.health = m.health;
+  d.last_reset = m.last_reset;
+  return d;
+}
+
+fednav::LocalSolution message_of(const LocalSolutionData& d) {
+  fednav::LocalSolution m;
+  m.sub_filter = static_cast<std::uint8_t>(d.sub_filter);
+  m.time = d.time;
+  m.state = message_of(d.state), m.prior_state = message_of(d.prior_state);
+  m.covariance = d.covariance, m.prior_covariance = d.prior_covariance;
+  m.innovation_ratio = d.innovation_ratio, m.innovation_scale = d.innovation_scale;
+  m.health = static_cast<std::uint8_t>(d.health);
+  m.last_reset = d.last_reset;
+  return m;
+}
+
+FusionResetData data_of(const fednav::FusionReset& m) {
+  FusionResetData d;
+  d.sequence = m.sequence;
+  d.time = m.time;
+  d.state = data_of(m.state);
+  d.covariance = m.covariance;
+  std::copy(m.beta.begin(), m.beta.end(), d.beta.begin());
+  std::copy(m.health.begin(), m.health.end(), d.health.begin());
+  d.reset = m.reset;
+  return d;
+}
+
+fednav::FusionReset message_of(const FusionResetData& d) {
+  fednav::FusionReset m;
+  m.sequence = d.sequence;
+  m.time = d.time;
+  m.state = message_of(d.state);
+  m.covariance = d.covariance;
+  std::copy(d.beta.begin(), d.beta.end(), m.beta.begin());
+  for (std::size_t k = 0; k < d.health.size(); ++k) m.health[k] = static_cast<std::uint8_t>(d.health[k]);
+  m.reset = d.reset;
+  return m;
+}
+
+// What the main filter saw of one sub-filter's solutions (its stats_file).
+struct SolutionLog {
+  std::size_t count = 0;
+  std::optional<double> last;  // data s
+  double largest_gap = 0.0;    // data s between consecutive solutions
+};
 
 class FednavNode {
  public:
@@ -142,6 +229,9 @@ class FednavNode {
   void on_cloud(const sensor_msgs::PointCloud2::ConstPtr& msg);
   void on_image(const sensor_msgs::Image::ConstPtr& msg);
   void on_compressed(const sensor_msgs::CompressedImage::ConstPtr& msg);
+  void on_solution(const fednav::LocalSolution::ConstPtr& msg);
+  void on_reset(const fednav::FusionReset::ConstPtr& msg);
+  void advertise_federation(ros::NodeHandle& nh);
   bool header_ok(int sensor, const std::string& topic, const std_msgs::Header& h, const std::string& frame);
   void on_output(const PoseReport& r);
   void publish_odometry(const PoseReport& r);
@@ -151,7 +241,8 @@ class FednavNode {
   NodeSettings s_;
   NavigatorBridge bridge_;
   DropLog drops_;
-  ros::Publisher odom_pub_, path_pub_, diag_pub_;
+  ros::Publisher odom_pub_, path_pub_, diag_pub_, federation_pub_;
+  std::array<SolutionLog, 2> solutions_;  // role main: by sub-filter (0 LiDAR, 1 VO)
   tf2_ros::TransformBroadcaster tf_;
   std::vector<ros::Subscriber> subs_;
   ros::Subscriber start_sub_;
@@ -185,7 +276,8 @@ class FednavNode {
 
 FednavNode::FednavNode(ros::NodeHandle& nh, const NodeSettings& s) : s_(s), bridge_(s.navigator) {
   ros::NodeHandle pn("~");
-  odom_pub_ = pn.advertise<nav_msgs::Odometry>("odom", 200);
+  // the start's backlog comes out in one burst (seconds of IMU samples, a main filter's fast)
+  odom_pub_ = pn.advertise<nav_msgs::Odometry>("odom", 2000);
   path_pub_ = pn.advertise<nav_msgs::Path>("path", 2);
   diag_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
   path_.header.frame_id = s.odom_frame;
@@ -193,14 +285,17 @@ FednavNode::FednavNode(ros::NodeHandle& nh, const NodeSettings& s) : s_(s), brid
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
   // Queues long enough for a few seconds of each sensor: a slow step delays, it does not drop.
   subs_.push_back(nh.subscribe(s.imu_topic, 2000, &FednavNode::on_imu, this, hints));
-  used_[1] = s.navigator.use_lidar && bridge_.sensors().lidar.has_value();
-  used_[2] = s.navigator.use_camera && bridge_.sensors().camera.has_value();
+  // a member of the federation subscribes to its own sensor only
+  const std::string& role = s.navigator.role;
+  used_[1] = s.navigator.use_lidar && bridge_.sensors().lidar.has_value() && (role == "whole" || role == "lidar");
+  used_[2] = s.navigator.use_camera && bridge_.sensors().camera.has_value() && (role == "whole" || role == "camera");
   if (used_[1]) subs_.push_back(nh.subscribe(s.lidar_topic, 50, &FednavNode::on_cloud, this, hints));
   if (used_[2] && s.camera_compressed)
     subs_.push_back(nh.subscribe(s.camera_topic, 150, &FednavNode::on_compressed, this, hints));
   else if (used_[2])
     subs_.push_back(nh.subscribe(s.camera_topic, 150, &FednavNode::on_image, this, hints));
   if (!s.start_topic.empty()) start_sub_ = nh.subscribe(s.start_topic, 2000, &FednavNode::on_start_pose, this, hints);
+  advertise_federation(nh);
   bridge_.set_output([this](const PoseReport& r) { on_output(r); });
   bridge_.set_refusal([this](int sensor, const std::string& why) {
     drop(topics_[static_cast<std::size_t>(sensor)], {"refused by the navigator", why});
@@ -213,6 +308,27 @@ FednavNode::FednavNode(ros::NodeHandle& nh, const NodeSettings& s) : s_(s), brid
   worker_ = std::thread([this] { work(); });  // from here on only the worker touches bridge_
   timer_ = nh.createWallTimer(ros::WallDuration(0.25), &FednavNode::on_timer, this);
 }
+
+// The main filter takes solutions and sends resets, latched: a sub-filter node (re)started later
+// gets the latest at once. A sub-filter does the opposite.
+void FednavNode::advertise_federation(ros::NodeHandle& nh) {
+  const std::string& role = s_.navigator.role;
+  if (role == "whole") return;
+  const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+  if (role == "main") {
+    federation_pub_ = nh.advertise<fednav::FusionReset>(s_.reset_topic, 100, true);
+    subs_.push_back(nh.subscribe(s_.solution_topic, 100, &FednavNode::on_solution, this, hints));
+  } else {
+    federation_pub_ = nh.advertise<fednav::LocalSolution>(s_.solution_topic, 100);
+    subs_.push_back(nh.subscribe(s_.reset_topic, 200, &FednavNode::on_reset, this, hints));
+  }
+  bridge_.set_federation_output([this](const LocalSolutionData& d) { federation_pub_.publish(message_of(d)); },
+                                [this](const FusionResetData& d) { federation_pub_.publish(message_of(d)); });
+}
+
+void FednavNode::on_solution(const fednav::LocalSolution::ConstPtr& msg) { queue(data_of(*msg)); }
+
+void FednavNode::on_reset(const fednav::FusionReset::ConstPtr& msg) { queue(data_of(*msg)); }
 
 FednavNode::~FednavNode() {
   if (worker_.joinable()) stop_worker();
@@ -296,6 +412,21 @@ void FednavNode::handle(Work& w, double arrival) {
   if (auto* frame = std::get_if<CameraFrame>(&w)) return take(2, std::move(*frame), arrival);
   if (auto* ref = std::get_if<StartReference>(&w)) {
     if (!bridge_.running()) bridge_.add_start_reference(ref->time, ref->position, ref->orientation);
+    return;
+  }
+  if (auto* solution = std::get_if<LocalSolutionData>(&w)) {
+    if (const auto why = bridge_.add(*solution)) return drop(s_.solution_topic, {"refused by the main filter", *why});
+    if (solution->sub_filter < 0 || solution->sub_filter > 1) return;
+    SolutionLog& log = solutions_[static_cast<std::size_t>(solution->sub_filter)];
+    if (log.last) log.largest_gap = std::max(log.largest_gap, solution->time - *log.last);
+    log.last = solution->time;
+    ++log.count;
+    return;
+  }
+  if (auto* reset = std::get_if<FusionResetData>(&w)) {
+    // before the start, resets the IMU held does not cover yet are expected: not logged
+    if (const auto why = bridge_.add(*reset); why && bridge_.running())
+      drop(s_.reset_topic, {"refused by the sub-filter", *why});
     return;
   }
   if (std::holds_alternative<Flush>(w)) {
@@ -488,7 +619,20 @@ void FednavNode::write_stats() const {
   json += ",\n  \"lidar_latency_ms\": {\"count\": " + std::to_string(latencies_.size()) +
           ", \"p50\": " + std::to_string(1e3 * percentile(latencies_, 0.5)) +
           ", \"p99\": " + std::to_string(1e3 * percentile(latencies_, 0.99)) +
-          ", \"max\": " + std::to_string(1e3 * percentile(latencies_, 1.0)) + "}\n}\n";
+          ", \"max\": " + std::to_string(1e3 * percentile(latencies_, 1.0)) + "}";
+  if (s_.navigator.role == "main") {
+    const std::array<SensorReport, 3> health = bridge_.health();
+    json += ",\n  \"sub_filters\": {";
+    for (std::size_t k = 0; k < 2; ++k) {
+      const SolutionLog& log = solutions_[k];
+      json += std::string(k ? ", " : "") + "\"" + names[k + 1] + "\": {\"solutions\": " + std::to_string(log.count) +
+              ", \"largest_gap_s\": " + std::to_string(log.largest_gap) +
+              ", \"last_s\": " + (log.last ? std::to_string(*log.last) : std::string("null")) + ", \"state\": \"" +
+              health[k + 1].state + "\"}";
+    }
+    json += "}";
+  }
+  json += "\n}\n";
   ROS_INFO_STREAM("fednav_node: " << json);
   if (s_.stats_file.empty()) return;
   // Written whole, then renamed: a reader never sees half a file.

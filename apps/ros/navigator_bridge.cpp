@@ -9,6 +9,9 @@
 #include <fednav/pipeline/online_navigator.hpp>
 #include <fednav/pipeline/run.hpp>
 
+#include <cmath>
+#include <limits>
+
 namespace fednav::ros_node {
 namespace {
 
@@ -31,6 +34,20 @@ pipeline::SensorRig rig_of(const io::SensorsInfo& s) {
   return rig;
 }
 
+// The node's part of the federation (BridgeSettings::role) of the one-process configuration.
+pipeline::NavigatorConfig member_config(const pipeline::NavigatorConfig& whole, const std::string& role) {
+  using fusion::FederationRole;
+  if (role == "whole") return whole;
+  if (whole.filter.mode == fusion::MainFilterMode::kCentralized)
+    throw Error("role '" + role + "': the centralised EKF is one filter, it runs as role whole");
+  if (role == "main") return pipeline::federation_member(whole, FederationRole::kMainFilter);
+  if (role == "lidar" && whole.use_lidar)
+    return pipeline::federation_member(whole, FederationRole::kSubFilter, pipeline::Sensor::kLidar);
+  if (role == "camera" && whole.use_camera)
+    return pipeline::federation_member(whole, FederationRole::kSubFilter, pipeline::Sensor::kCamera);
+  throw Error("role '" + role + "': one of whole, main, lidar, camera, with that sensor in the sensors file and used");
+}
+
 pipeline::OnlineNavigatorConfig online_config(const BridgeSettings& b, const io::SensorsInfo& sensors) {
   if (!sensors.imu) throw Error(b.sensors_file + ": no imu0 entry (the node needs the IMU)");
   pipeline::RunConfig run = b.config_file.empty() ? pipeline::RunConfig{} : pipeline::read_run_config(b.config_file);
@@ -44,7 +61,7 @@ pipeline::OnlineNavigatorConfig online_config(const BridgeSettings& b, const io:
   const auto navigator = pipeline::method_config(method, run, true, lidar, camera, why);
   if (!navigator) throw Error("method '" + b.method + "' cannot run: " + why);
   pipeline::OnlineNavigatorConfig c;
-  c.navigator = *navigator;
+  c.navigator = member_config(*navigator, b.role);
   c.navigator.output_covariance = true;
   if (b.max_latency) c.navigator.max_latency = *b.max_latency;
   c.navigator.sensors_in_order = b.sensors_in_order;
@@ -92,6 +109,103 @@ void fill(std::array<double, 36>& out, const Eigen::MatrixXd& P, const std::arra
     for (int j = 0; j < 6; ++j) out[static_cast<std::size_t>(6 * i + j)] = C(i, j);
 }
 
+NavigationStateData data_of(const ins::InsState& s) {
+  NavigationStateData d;
+  d.time = s.time;
+  const Eigen::Quaterniond q = s.R_nav_body.quaternion();
+  for (int k = 0; k < 3; ++k) {
+    d.position[k] = s.p_nav[k], d.velocity[k] = s.v_nav[k];
+    d.accel_bias[k] = s.accel_bias[k], d.gyro_bias[k] = s.gyro_bias[k];
+  }
+  d.orientation = {q.x(), q.y(), q.z(), q.w()};
+  return d;
+}
+
+// Not normalised: a bad quaternion stays bad, and the filter refuses the state as not finite.
+ins::InsState state_of(const NavigationStateData& d) {
+  ins::InsState s;
+  s.time = d.time;
+  s.p_nav = Eigen::Vector3d(d.position.data());
+  s.v_nav = Eigen::Vector3d(d.velocity.data());
+  s.accel_bias = Eigen::Vector3d(d.accel_bias.data());
+  s.gyro_bias = Eigen::Vector3d(d.gyro_bias.data());
+  const Eigen::Quaterniond q(d.orientation[3], d.orientation[0], d.orientation[1], d.orientation[2]);
+  const double norm = q.norm();
+  s.R_nav_body = std::isfinite(norm) && norm > 0.5 && norm < 1.5
+                     ? SO3(q.normalized())
+                     : SO3(Eigen::Quaterniond(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0, 0.0));
+  return s;
+}
+
+std::vector<double> row_major(const Eigen::MatrixXd& P) {
+  std::vector<double> out(static_cast<std::size_t>(P.size()));
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(out.data(), P.rows(), P.cols()) =
+      P;
+  return out;
+}
+
+// A square matrix from its rows; empty when the size is not a square's.
+Eigen::MatrixXd matrix_of(const std::vector<double>& v) {
+  const auto n = static_cast<Eigen::Index>(std::llround(std::sqrt(static_cast<double>(v.size()))));
+  if (n * n != static_cast<Eigen::Index>(v.size())) return {};
+  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(v.data(), n, n);
+}
+
+LocalSolutionData data_of(const fusion::LocalSolution& s) {
+  LocalSolutionData d;
+  d.sub_filter = static_cast<int>(fusion::index(s.id));
+  d.time = s.time;
+  d.state = data_of(s.state), d.prior_state = data_of(s.prior_state);
+  d.covariance = row_major(s.P), d.prior_covariance = row_major(s.prior_P);
+  d.innovation_ratio = s.innovation_ratio, d.innovation_scale = s.innovation_scale;
+  d.health = static_cast<int>(s.health);
+  d.last_reset = s.last_reset;
+  return d;
+}
+
+std::optional<fusion::LocalSolution> solution_of(const LocalSolutionData& d) {
+  if (d.sub_filter < 0 || d.sub_filter >= static_cast<int>(fusion::kSubFilterCount) || d.health < 0 || d.health > 3)
+    return std::nullopt;
+  fusion::LocalSolution s;
+  s.id = fusion::kSubFilterKinds[static_cast<std::size_t>(d.sub_filter)];
+  s.time = d.time;
+  s.state = state_of(d.state), s.prior_state = state_of(d.prior_state);
+  s.P = matrix_of(d.covariance), s.prior_P = matrix_of(d.prior_covariance);
+  s.innovation_ratio = d.innovation_ratio, s.innovation_scale = d.innovation_scale;
+  s.health = static_cast<fusion::Health>(d.health);
+  s.last_reset = d.last_reset;
+  return s;
+}
+
+FusionResetData data_of(const fusion::FusionReset& r) {
+  FusionResetData d;
+  d.sequence = r.sequence;
+  d.time = r.time;
+  d.state = data_of(r.state);
+  d.covariance = row_major(r.P);
+  for (std::size_t k = 0; k < fusion::kSubFilterCount; ++k) {
+    d.beta[k] = r.beta[k];
+    d.health[k] = static_cast<int>(r.health[k]);
+  }
+  d.reset = r.reset;
+  return d;
+}
+
+std::optional<fusion::FusionReset> reset_of(const FusionResetData& d) {
+  fusion::FusionReset r;
+  r.sequence = d.sequence;
+  r.time = d.time;
+  r.state = state_of(d.state);
+  r.P = matrix_of(d.covariance);
+  for (std::size_t k = 0; k < fusion::kSubFilterCount; ++k) {
+    if (d.health[k] < 0 || d.health[k] > 3) return std::nullopt;
+    r.beta[k] = d.beta[k];
+    r.health[k] = static_cast<fusion::Health>(d.health[k]);
+  }
+  r.reset = d.reset;
+  return r;
+}
+
 }  // namespace
 
 struct NavigatorBridge::Impl {
@@ -99,11 +213,46 @@ struct NavigatorBridge::Impl {
   fusion::InsLayout layout;
   std::unique_ptr<pipeline::OnlineNavigator> online;
   std::function<void(const PoseReport&)> output;
+  std::function<void(const LocalSolutionData&)> solutions_out;
+  std::function<void(const FusionResetData&)> resets_out;
+  bool main_filter = false;
+  std::array<std::optional<double>, 2> last_solution;  // main filter: data s of each sub-filter's latest
+  std::array<std::size_t, 2> solutions{};
+  double latest_output = 0.0;  // data s
 
-  void on_output(const pipeline::NavigatorOutput& out) const;
+  // The main filter's view of a remote sub-filter (0 LiDAR, 1 VO) as a sensor report.
+  [[nodiscard]] SensorReport remote_report(std::size_t k) const;
+
+  void on_output(const pipeline::NavigatorOutput& out);
+  // Hands on the federation's messages made by the last call.
+  void forward();
 };
 
-void NavigatorBridge::Impl::on_output(const pipeline::NavigatorOutput& out) const {
+SensorReport NavigatorBridge::Impl::remote_report(std::size_t k) const {
+  SensorReport r;
+  r.name = k == 0 ? "lidar" : "camera";
+  r.received = solutions[k];
+  r.last_time = last_solution[k];
+  const pipeline::Navigator* nav = online->navigator();
+  const fusion::Health h = nav ? nav->filter()->health(fusion::kSubFilterKinds[k]) : fusion::Health::kNotStarted;
+  // silent: no solution for a second of data while the main filter runs on
+  constexpr double kSilence = 1.0;
+  const bool silent = last_solution[k] && latest_output - *last_solution[k] > kSilence;
+  r.state = !last_solution[k] ? "waiting" : silent ? "silent" : h == fusion::Health::kHealthy ? "healthy" : "excluded";
+  r.level = r.state == "healthy" ? 0 : r.state == "excluded" ? 2 : 1;
+  r.message = "sub-filter " + fusion::to_string(h) + ", " + std::to_string(solutions[k]) + " solutions";
+  return r;
+}
+
+void NavigatorBridge::Impl::forward() {
+  for (const fusion::LocalSolution& s : online->take_local_solutions())
+    if (solutions_out) solutions_out(data_of(s));
+  for (const fusion::FusionReset& r : online->take_fusion_resets())
+    if (resets_out) resets_out(data_of(r));
+}
+
+void NavigatorBridge::Impl::on_output(const pipeline::NavigatorOutput& out) {
+  latest_output = out.time;
   if (!output) return;
   PoseReport r;
   r.time = out.time;
@@ -125,7 +274,7 @@ void NavigatorBridge::Impl::on_output(const pipeline::NavigatorOutput& out) cons
   }
   for (std::size_t k = 0; k < kNodeSensors.size(); ++k) {
     const pipeline::Sensor s = kNodeSensors[k];
-    r.sensors[k] = report_of(s, out.health[pipeline::index(s)]);
+    r.sensors[k] = k > 0 && main_filter ? remote_report(k - 1) : report_of(s, out.health[pipeline::index(s)]);
   }
   output(r);
 }
@@ -136,6 +285,7 @@ NavigatorBridge::NavigatorBridge(const BridgeSettings& settings) : impl_(std::ma
   impl_->sensors = io::read_sensors_yaml(settings.sensors_file);
   const pipeline::OnlineNavigatorConfig config = online_config(settings, impl_->sensors);
   impl_->layout = fusion::make_ins_layout(config.navigator.filter.error_model);
+  impl_->main_filter = config.navigator.filter.role == fusion::FederationRole::kMainFilter;
   impl_->online = std::make_unique<pipeline::OnlineNavigator>(config, rig_of(impl_->sensors));
   impl_->online->set_output([impl = impl_.get()](const pipeline::NavigatorOutput& out) { impl->on_output(out); });
 }
@@ -149,10 +299,45 @@ std::optional<std::string> reason(const pipeline::AddResult& r) {
 }
 }  // namespace
 
-std::optional<std::string> NavigatorBridge::add(const ImuSample& sample) { return reason(impl_->online->add(sample)); }
-std::optional<std::string> NavigatorBridge::add(LidarScan scan) { return reason(impl_->online->add(std::move(scan))); }
+std::optional<std::string> NavigatorBridge::add(const ImuSample& sample) {
+  const auto r = reason(impl_->online->add(sample));
+  impl_->forward();
+  return r;
+}
+std::optional<std::string> NavigatorBridge::add(LidarScan scan) {
+  const auto r = reason(impl_->online->add(std::move(scan)));
+  impl_->forward();
+  return r;
+}
 std::optional<std::string> NavigatorBridge::add(CameraFrame frame) {
-  return reason(impl_->online->add(std::move(frame)));
+  const auto r = reason(impl_->online->add(std::move(frame)));
+  impl_->forward();
+  return r;
+}
+std::optional<std::string> NavigatorBridge::add(const LocalSolutionData& solution) {
+  const std::optional<fusion::LocalSolution> s = solution_of(solution);
+  if (!s) return "local solution: unknown sub-filter or health";
+  const auto r = reason(impl_->online->add(*s));
+  if (!r && solution.sub_filter < 2) {
+    const auto k = static_cast<std::size_t>(solution.sub_filter);
+    ++impl_->solutions[k];
+    impl_->last_solution[k] = solution.time;
+  }
+  impl_->forward();
+  return r;
+}
+std::optional<std::string> NavigatorBridge::add(const FusionResetData& reset) {
+  const std::optional<fusion::FusionReset> f = reset_of(reset);
+  if (!f) return "fusion reset: unknown health";
+  const auto r = reason(impl_->online->add(*f));
+  impl_->forward();
+  return r;
+}
+
+void NavigatorBridge::set_federation_output(std::function<void(const LocalSolutionData&)> solutions,
+                                            std::function<void(const FusionResetData&)> resets) {
+  impl_->solutions_out = std::move(solutions);
+  impl_->resets_out = std::move(resets);
 }
 void NavigatorBridge::add_start_reference(double time, const Eigen::Vector3d& position,
                                           const Eigen::Quaterniond& orientation) {
@@ -162,7 +347,10 @@ void NavigatorBridge::add_start_reference(double time, const Eigen::Vector3d& po
   impl_->online->add_start_reference(s);
 }
 
-void NavigatorBridge::flush() { impl_->online->flush(); }
+void NavigatorBridge::flush() {
+  impl_->online->flush();
+  impl_->forward();
+}
 
 void NavigatorBridge::set_output(std::function<void(const PoseReport&)> callback) {
   impl_->output = std::move(callback);
@@ -184,7 +372,8 @@ std::array<SensorReport, 3> NavigatorBridge::health() const {
   for (std::size_t k = 0; k < kNodeSensors.size(); ++k) {
     pipeline::SensorHealth h;
     h.state = pipeline::SensorState::kWaiting;
-    out[k] = report_of(kNodeSensors[k], nav ? nav->health(kNodeSensors[k]) : h);
+    out[k] = k > 0 && impl_->main_filter ? impl_->remote_report(k - 1)
+                                         : report_of(kNodeSensors[k], nav ? nav->health(kNodeSensors[k]) : h);
   }
   return out;
 }

@@ -11,10 +11,12 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace fednav::ros_node {
 
@@ -32,6 +34,40 @@ struct BridgeSettings {
   /// Each topic's messages come in stamp order: process a measurement once every sensor has passed
   /// it (pipeline::NavigatorConfig::sensors_in_order).
   bool sensors_in_order = true;
+  /// The node's part (docs/ros.md, "The federation over three nodes"): "whole" (the whole
+  /// navigator), "main" (the main filter: IMU only, the sub-filters' solutions in, resets out),
+  /// "lidar" or "camera" (that sensor's sub-filter with its front end: resets in, solutions out).
+  std::string role = "whole";
+};
+
+/// An INS state as the federation's messages carry it (fednav/NavigationState.msg).
+struct NavigationStateData {
+  double time = 0.0;
+  std::array<double, 3> position{}, velocity{};
+  std::array<double, 4> orientation{0.0, 0.0, 0.0, 1.0};  ///< x, y, z, w
+  std::array<double, 3> accel_bias{}, gyro_bias{};
+};
+
+/// fusion::LocalSolution (fednav/LocalSolution.msg).
+struct LocalSolutionData {
+  int sub_filter = 0;  ///< fusion::SubFilterKind: 0 LiDAR, 1 VO
+  double time = 0.0;
+  NavigationStateData state, prior_state;
+  std::vector<double> covariance, prior_covariance;  ///< n x n, row-major
+  double innovation_ratio = 1.0, innovation_scale = 1.0;
+  int health = 0;  ///< fusion::Health
+  std::uint64_t last_reset = 0;
+};
+
+/// fusion::FusionReset (fednav/FusionReset.msg).
+struct FusionResetData {
+  std::uint64_t sequence = 0;
+  double time = 0.0;
+  NavigationStateData state;
+  std::vector<double> covariance;  ///< n x n, row-major
+  std::array<double, 4> beta{};
+  std::array<int, 4> health{};
+  bool reset = true;
 };
 
 /// One sensor's health as /diagnostics shows it.
@@ -75,6 +111,12 @@ class NavigatorBridge {
   /// (pipeline::OnlineNavigator::add_start_reference).
   void add_start_reference(double time, const Eigen::Vector3d& position, const Eigen::Quaterniond& orientation);
   void flush();
+  /// The federation's messages (BridgeSettings::role): taken, the reason when refused.
+  std::optional<std::string> add(const LocalSolutionData& solution);
+  std::optional<std::string> add(const FusionResetData& reset);
+  /// Called with each message to send, after the call that made it.
+  void set_federation_output(std::function<void(const LocalSolutionData&)> solutions,
+                             std::function<void(const FusionResetData&)> resets);
 
   void set_output(std::function<void(const PoseReport&)> callback);
   /// A measurement the navigator refused later (too late, an image that does not fit the camera);

@@ -76,6 +76,7 @@ void FederatedNavigator::finish_epoch(std::optional<SubFilterKind> sensor) {
       return;
     case FederationRole::kSubFilter:
       solutions_out_.push_back(local_solution(sensor.value_or(own_sensor(config_))));
+      last_solution_time_ = ins_.state().time;
       return;
   }
 }
@@ -132,13 +133,15 @@ void FederatedNavigator::queue_reset() {
 // one process: δ, the fused estimate of this INS's errors, is the error of the INS relative to
 // the fused state.
 void FederatedNavigator::apply_reset(const FusionReset& r) {
-  predict_to_ins_time();
-  const Eigen::VectorXd dx = ins::error_state_between(config_.error_model, ins_.state(), advance(r.state, r.time));
+  predict_to_ins_time();  // with the shares before this fusion, as in one process
   const SubFilterKind own = own_sensor(config_);
   for (SubFilterKind kind : kSubFilterKinds) {
     if (kind != own) remote_[index(kind)].health = r.health[index(kind)];
   }
   beta_ = r.beta;  // share() reads it
+  reset_sequence_ = r.sequence;
+  if (last_solution_time_ && r.time < *last_solution_time_) return;  // made without the latest solution
+  const Eigen::VectorXd dx = ins::error_state_between(config_.error_model, ins_.state(), advance(r.state, r.time));
   P_global_ = r.P;
   SubFilter& f = filters_[index(own)];
   const bool fused = r.health[index(own)] == Health::kHealthy;
@@ -152,7 +155,6 @@ void FederatedNavigator::apply_reset(const FusionReset& r) {
   f.shift_common(dx);
   feed_back(dx);
   fused_last_[index(own)] = fused;
-  reset_sequence_ = r.sequence;
 }
 
 ins::InsState FederatedNavigator::advance(const ins::InsState& state, Time time) const {
@@ -202,13 +204,13 @@ FixReport FederatedNavigator::add_local_solution(const LocalSolution& s) {
     return report;
   }
   if (!finite(s.state) || !square_of(s.P, layout_.size)) return refuse(s.id, report, FixOutcome::kRefusedNonFinite);
-  if (!started_ || ins_.stats().propagated == 0) return refuse(s.id, report, FixOutcome::kRefusedNoImu);
-  if ((last_fix_time_[i] && s.time <= *last_fix_time_[i]) ||
-      (s.time <= ins_.state().time && !remote_time_kept(s.time))) {
+  const bool ahead = s.time > ins_.state().time;
+  if (!ahead && (!started_ || ins_.stats().propagated == 0)) return refuse(s.id, report, FixOutcome::kRefusedNoImu);
+  if ((last_fix_time_[i] && s.time <= *last_fix_time_[i]) || (!ahead && !remote_time_kept(s.time))) {
     return refuse(s.id, report, FixOutcome::kRefusedTime);
   }
   last_fix_time_[i] = s.time;
-  if (s.time > ins_.state().time) {
+  if (ahead) {
     solutions_due_.push_back(s);
     report.outcome = FixOutcome::kQueued;
     return report;

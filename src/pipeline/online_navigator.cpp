@@ -6,8 +6,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <deque>
 #include <numeric>
+#include <utility>
 
 namespace fednav::pipeline {
 namespace {
@@ -43,6 +46,11 @@ struct OnlineNavigator::Impl {
   std::optional<ins::InsState> start;
   std::function<void(const NavigatorOutput&)> output;
   std::function<void(Sensor, const AddResult&)> refusal;
+  // A federation's main filter, from its start until every sub-filter has sent a solution: the
+  // IMU samples held, and each sub-filter's latest solution time.
+  bool gating = false;
+  std::deque<ImuSample> gated;
+  std::array<std::optional<Time>, fusion::kSubFilterCount> solved;
 
   AddResult add(Measurement m);
   void release(bool all);
@@ -50,6 +58,11 @@ struct OnlineNavigator::Impl {
   void feed(Measurement m);
   void try_start();
   void begin(const ins::AlignmentResult& aligned);
+  void begin_from(const fusion::FusionReset& reset);
+  // Main filter at its start: feeds the held IMU samples the sub-filters' solutions have passed.
+  void release_gated();
+  void run_from(const ins::InsState& state, std::optional<Time> drop_before);
+  [[nodiscard]] fusion::FederationRole role() const { return config.navigator.filter.role; }
 };
 
 AddResult OnlineNavigator::Impl::add(Measurement m) {
@@ -78,13 +91,17 @@ void OnlineNavigator::Impl::take(Measurement m) {
   if (const auto* sample = std::get_if<ImuSample>(&m)) imu.push_back(*sample);
   const bool is_imu = std::holds_alternative<ImuSample>(m);
   waiting.push_back(std::move(m));
-  if (is_imu) try_start();
+  if (is_imu && role() != fusion::FederationRole::kSubFilter) try_start();
 }
 
 void OnlineNavigator::Impl::feed(Measurement m) {
   const Sensor s = sensor_of(m);
   // As fednav run: the INS starts at the still window's end, the front ends see everything.
   if (s == Sensor::kImu && !(time_of(m) > start->time)) return;
+  if (gating && s == Sensor::kImu) {
+    gated.push_back(std::get<ImuSample>(m));
+    return release_gated();
+  }
   const AddResult r = std::visit([this](auto& x) { return navigator->add(std::move(x)); }, m);
   if (!r.accepted() && refusal) refusal(s, r);
 }
@@ -118,9 +135,45 @@ void OnlineNavigator::Impl::begin(const ins::AlignmentResult& aligned) {
     references.clear();
   }
   state.R_nav_body = from_euler_zyx(angles);
+  run_from(state, std::nullopt);
+}
+
+void OnlineNavigator::Impl::release_gated() {
+  const fusion::NavigatorConfig& f = navigator->config().filter;
+  const bool expected[fusion::kSubFilterCount] = {f.use_lidar, f.use_visual, f.use_odometry, f.use_gnss};
+  std::optional<Time> passed;  // every expected sub-filter's solutions have reached it
+  bool all_started = true;
+  for (std::size_t k = 0; k < fusion::kSubFilterCount; ++k) {
+    if (!expected[k]) continue;
+    all_started = all_started && solved[k].has_value();
+    passed = solved[k] ? std::min(passed.value_or(*solved[k]), *solved[k]) : start->time;
+  }
+  const bool waited_enough = !gated.empty() && gated.back().time - start->time > config.federation_start_wait;
+  while (!gated.empty() && (waited_enough || gated.front().time <= passed.value_or(start->time))) {
+    const ImuSample sample = gated.front();
+    gated.pop_front();
+    const AddResult r = navigator->add(sample);
+    if (!r.accepted() && refusal) refusal(Sensor::kImu, r);
+  }
+  // caught up: from here on the solutions are fused as they come
+  if (gated.empty() && (all_started || waited_enough)) gating = false;
+}
+
+void OnlineNavigator::Impl::begin_from(const fusion::FusionReset& reset) {
+  // started again, the sub-filter knows nothing of where the scans and images before it were taken
+  const bool first = reset.sequence == 1;
+  run_from(reset.state, first ? std::nullopt : std::optional<Time>(reset.time));
+  (void)navigator->add(reset);
+}
+
+void OnlineNavigator::Impl::run_from(const ins::InsState& state, std::optional<Time> drop_before) {
   start = state;
   navigator = std::make_unique<Navigator>(config.navigator, rig, NavigatorStart{state});
   if (output) navigator->set_output(output);
+  gating = config.navigator.filter.role == fusion::FederationRole::kMainFilter;
+  if (drop_before) {
+    std::erase_if(waiting, [&](const Measurement& m) { return time_of(m) < *drop_before; });
+  }
   // The recording's order: by stamp, IMU before LiDAR before camera at one stamp (indices sorted:
   // the measurements are large).
   std::vector<Measurement> buffered = std::move(waiting);
@@ -160,8 +213,45 @@ void OnlineNavigator::add_start_reference(const NavState& reference) {
   impl_->references.push_back(reference);
 }
 
+AddResult OnlineNavigator::add(const fusion::LocalSolution& solution) {
+  if (impl_->role() != fusion::FederationRole::kMainFilter)
+    return {AddOutcome::kUnusedSensor, "local solution: not a federation's main filter"};
+  Impl& i = *impl_;
+  if (!i.navigator) return {AddOutcome::kTooLate, "local solution: the main filter has not started"};
+  const AddResult r = i.navigator->add(solution);
+  if (r.accepted()) i.solved[fusion::index(solution.id)] = solution.time;
+  if (i.gating) i.release_gated();
+  return r;
+}
+
+AddResult OnlineNavigator::add(const fusion::FusionReset& reset) {
+  Impl& i = *impl_;
+  if (i.role() != fusion::FederationRole::kSubFilter)
+    return {AddOutcome::kUnusedSensor, "fusion reset: not a federation's sub-filter"};
+  if (i.navigator) return i.navigator->add(reset);
+  // the first reset that the IMU samples held cover (an INS started before them would bridge a gap)
+  const auto first_imu = std::find_if(i.waiting.begin(), i.waiting.end(),
+                                      [](const Measurement& m) { return std::holds_alternative<ImuSample>(m); });
+  if (first_imu == i.waiting.end() || time_of(*first_imu) > reset.time)
+    return {AddOutcome::kTooLate, "fusion reset: before the first IMU sample received"};
+  i.begin_from(reset);
+  return {};
+}
+
+std::vector<fusion::FusionReset> OnlineNavigator::take_fusion_resets() {
+  return impl_->navigator ? impl_->navigator->take_fusion_resets() : std::vector<fusion::FusionReset>{};
+}
+
+std::vector<fusion::LocalSolution> OnlineNavigator::take_local_solutions() {
+  return impl_->navigator ? impl_->navigator->take_local_solutions() : std::vector<fusion::LocalSolution>{};
+}
+
 void OnlineNavigator::flush() {
   impl_->release(true);
+  if (impl_->gating) {
+    impl_->gating = false;  // nothing more is coming: the held samples go in
+    for (const ImuSample& s : std::exchange(impl_->gated, {})) (void)impl_->navigator->add(s);
+  }
   if (impl_->navigator) impl_->navigator->flush();
 }
 
@@ -184,7 +274,11 @@ std::optional<ins::InsState> OnlineNavigator::start() const { return impl_->star
 
 std::string OnlineNavigator::status() const {
   const Impl& i = *impl_;
+  if (i.navigator && i.role() == fusion::FederationRole::kSubFilter)
+    return fmt::format("running since the main filter's reset at t = {:.3f} s", i.start->time);
   if (i.navigator) return fmt::format("running since the still start ended at t = {:.3f} s", i.start->time);
+  if (i.role() == fusion::FederationRole::kSubFilter)
+    return fmt::format("waiting for the main filter's first reset: {} measurements buffered", i.waiting.size());
   const double span = i.imu.size() >= 2 ? i.imu.back().time - i.imu.front().time : 0.0;
   std::string s = fmt::format("waiting for a still start followed by motion: {:.1f} s of IMU, {} measurements buffered",
                               span, i.waiting.size());

@@ -235,7 +235,7 @@ TEST(Federation, AKilledSubFilterCostsNoMoreThanItsSensorsBlackout) {
 }
 
 TEST(Federation, RolesRefuseWhatIsNotTheirs) {
-  const Case c = zigzag(2.0);
+  const Case c = zigzag(4.0);
   const Scenario sc = synthetic::make_scenario(c.scenario);
   NavigatorConfig two = role_config(c.filter, FederationRole::kSubFilter, std::nullopt);
   EXPECT_THROW(FederatedNavigator(two, sc.initial), Error);  // two sensors in one sub-filter
@@ -247,7 +247,7 @@ TEST(Federation, RolesRefuseWhatIsNotTheirs) {
   FederatedNavigator lidar(role_config(c.filter, FederationRole::kSubFilter, SubFilterKind::kLidar), sc.initial);
   EXPECT_THROW((void)main.add_fusion_reset(FusionReset{}), Error);
   EXPECT_THROW((void)lidar.add_local_solution(LocalSolution{}), Error);
-  for (int k = 0; k < 300; ++k) {  // 1.5 s: more than remote_horizon
+  for (int k = 0; k < 700; ++k) {  // 3.5 s: more than remote_horizon
     main.add_imu(sc.imu[k]);
     lidar.add_imu(sc.imu[k]);
   }

@@ -12,39 +12,18 @@
 # processing); FEDNAV_ROS_SENSORS_IN_ORDER (the node's sensors_in_order, default true).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-build=$(cd "$1" && pwd)
+source "$here/private_ros.sh" "ros test" "$1"
 seconds=${2:-10}
-if [[ ! -x "$build/fednav_node" ]]; then
-  echo "ros test: SKIPPED: $build/fednav_node was not built (ROS 1 not installed: make deps installs it)"
-  exit 0
-fi
-work="$build/test_scratch/ros_node"
-rm -rf "$work" && mkdir -p "$work"
-python=/usr/bin/python3  # the ROS 1 Python modules are Debian's
 max_latency=${FEDNAV_ROS_MAX_LATENCY:-0.2}
 rate=${FEDNAV_ROS_PLAY_RATE:-0.5}
 export FEDNAV_ROS_LATENCY_P99_MS=${FEDNAV_ROS_LATENCY_P99_MS:-$("$python" -c "print(1e3 * ($max_latency - 0.05) / $rate + 100)")}
-
-# Everything ROS of this test is private: its own master port, log folder and home.
-port=$((20000 + RANDOM % 20000))
-export ROS_MASTER_URI="http://127.0.0.1:$port" ROS_HOSTNAME=127.0.0.1 ROS_HOME="$work/ros_home" ROS_LOG_DIR="$work/log"
-pids=()
-cleanup() {
-  for pid in "${pids[@]}"; do kill -INT "$pid" 2>/dev/null || true; done
-  for pid in "${pids[@]}"; do wait "$pid" 2>/dev/null || true; done
-}
-trap cleanup EXIT
-stamp() { echo "ros test: $1 ($(date +%s.%N | cut -c1-14))"; }
 
 "$build/fednav" simulate --world office --path zigzag --seed 1 --duration "$seconds" --format rosbag \
   --out "$work/sim.bag" 2>"$work/simulate.log"
 "$build/fednav" run --dataset "$work/sim.bag" --out "$work/run" --methods federated 2>"$work/run.log"
 stamp "simulated ${seconds} s and ran fednav run"
 
-roscore -p "$port" >"$work/roscore.log" 2>&1 &
-pids+=($!)
-for _ in $(seq 100); do rosparam list >/dev/null 2>&1 && break; sleep 0.2; done
-rosparam set /use_sim_time true
+start_roscore
 
 # The known start: the ground truth's pose at the alignment's end, as fednav run takes it.
 "$build/fednav_node" __name:=fednav_node _sensors:="$work/sim.sensors.yaml" _start_topic:=/ground_truth/odom \

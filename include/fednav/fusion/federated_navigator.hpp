@@ -98,8 +98,9 @@ struct NavigatorConfig {
   /// of use_lidar, use_visual, use_odometry, use_gnss; not with the centralised mode.
   FederationRole role = FederationRole::kWhole;
   /// s of IMU steps kept to take a LocalSolution or FusionReset that arrives after the INS has
-  /// moved past its time (kSubFilter, kMainFilter); older ones are refused (> 0).
-  double remote_horizon = 1.0;
+  /// moved past its time (kSubFilter, kMainFilter); older ones are refused (> 0). Covers a node's
+  /// start, when the sub-filters work off the data they held while waiting for the main filter.
+  double remote_horizon = 3.0;
 };
 
 /// What happened to one fix.
@@ -182,8 +183,11 @@ class FederatedNavigator {
   /// kMainFilter: the resets of the fusions since the last call (the first one, at the start).
   [[nodiscard]] std::vector<FusionReset> take_fusion_resets();
   /// kSubFilter: the main filter's reset, applied at the IMU sample of its time (at once when the
-  /// INS is there or past it). Returns false, ignoring it, when it is older than remote_horizon,
-  /// not finite, or of the wrong size. Throws fednav::Error in another role.
+  /// INS is there or past it). A reset older than this sub-filter's latest update did not know
+  /// that update's solution: only its shares and the other sub-filters' health are taken (the main
+  /// filter adds the solutions' increments to what it holds, federation.hpp). Returns false,
+  /// ignoring it, when it is older than remote_horizon, not finite, or of the wrong size. Throws
+  /// fednav::Error in another role.
   bool add_fusion_reset(const FusionReset& reset);
   /// kSubFilter: the solutions of the updates since the last call.
   [[nodiscard]] std::vector<LocalSolution> take_local_solutions();
@@ -381,6 +385,7 @@ class FederatedNavigator {
   std::deque<FusionReset> resets_due_;                                // kSubFilter: resets for INS times still to come
   std::deque<LocalSolution> solutions_due_;  // kMainFilter: solutions for INS times still to come
   std::uint64_t reset_sequence_ = 0;         // the last reset sent (kMainFilter) or applied (kSubFilter)
+  std::optional<Time> last_solution_time_;   // kSubFilter: the epoch of its latest solution
   bool last_fusion_reset_ = true;            // the last fusion reset the sub-filters' covariances
 };
 

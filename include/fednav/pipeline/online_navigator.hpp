@@ -15,6 +15,9 @@
 ///               ground truth, else from `start_position` / `start_yaw`; the buffer then goes in as
 ///               `fednav run` feeds it (IMU after the still window's end, every scan and image)
 ///            ─► the Navigator (reorder buffer of max_latency, outputs after every IMU sample)
+///
+/// In a federation over processes a sub-filter starts from the main filter's reset instead of an
+/// alignment of its own (add(const fusion::FusionReset&)).
 
 #include <fednav/core/nav_state.hpp>
 #include <fednav/core/sensor_data.hpp>
@@ -53,6 +56,11 @@ struct OnlineNavigatorConfig {
   double tie_window = 0.01;
   /// s of IMU data between two looks for the still start (> 0).
   double align_check_period = 0.5;
+  /// s of IMU data a federation's main filter holds after its start until every sub-filter has sent
+  /// its first solution (> 0): the sub-filters start from the main filter's first reset and then
+  /// work off the data they held, and the main filter takes their solutions in time order with its
+  /// own backlog, as one process would, instead of running that backlog on the IMU alone.
+  double federation_start_wait = 5.0;
 };
 
 /// Where an online navigator stands.
@@ -80,6 +88,17 @@ class OnlineNavigator {
   /// ignored). The start takes its heading and position interpolated at the alignment's end, or
   /// the first reference's when that instant is outside their span.
   void add_start_reference(const NavState& reference);
+  /// The federation over processes (fusion/federation.hpp, Navigator::add). A sub-filter
+  /// (navigator.filter.role kSubFilter) does not align: it starts from the first reset that
+  /// follows its first IMU sample, at the main filter's state, and goes on as after an alignment;
+  /// a start from a later reset than the main filter's first (a sub-filter started again) drops
+  /// the scans and images older than the reset. A main filter takes solutions once running.
+  /// Refused (kUnusedSensor) in another role; kTooLate for a solution before the start.
+  AddResult add(const fusion::LocalSolution& solution);
+  AddResult add(const fusion::FusionReset& reset);
+  /// The messages to send since the last call (Navigator::take_fusion_resets, take_local_solutions).
+  [[nodiscard]] std::vector<fusion::FusionReset> take_fusion_resets();
+  [[nodiscard]] std::vector<fusion::LocalSolution> take_local_solutions();
   /// Releases everything held and processes it (end of a recording, or all sensors silent).
   void flush();
 
