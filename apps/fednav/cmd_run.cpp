@@ -105,14 +105,16 @@ void add_run_command(CLI::App& app) {
                        "settings file (sections run and navigator; fednav config prints the defaults);\n"
                        "--methods and --federated-mode override it");
         sub.add_option("--methods", options->methods,
-                       "comma-separated: all (default), ins, lidar, visual, visual-orb, lidar-ins, federated, "
-                       "federated-classic, federated-adaptive, centralized, odom-ins, odom-gnss-ins");
+                       "comma-separated: all (default), ins, lidar, lidar-paper, visual, visual-orb, lidar-ins, "
+                       "federated, federated-paper, federated-classic, federated-adaptive, centralized, odom-ins, "
+                       "odom-gnss-ins");
         sub.add_option("--sensors", options->sensors,
                        "ROS bags: a sensors.yaml giving the mountings /tf_static lacks (odometry0, gnss0, ...),\n"
                        "read instead of one beside the bag");
-        sub.add_option("--federated-mode", options->federated_mode,
-                       "main-filter mode of the 'federated' method: hybrid (default: the paper's hybrid filter,\n"
-                       "corrected), paper-wls (eqs. 18-19 as printed), classic, classic-no-reset, adaptive");
+        sub.add_option(
+            "--federated-mode", options->federated_mode,
+            "main-filter mode of 'federated' and 'federated-paper': hybrid (default: the paper's hybrid filter,\n"
+            "corrected), paper-wls (eqs. 18-19 as printed), classic, classic-no-reset, adaptive");
         sub.add_flag("--json", options->json, "print the metrics object on stdout");
       },
       [options]() { return run(*options); });

@@ -43,13 +43,6 @@ void check(const OdometryConfig& c) {
   if (!(r.min_fitness >= 0.0 && r.min_fitness <= 1.0)) fail("relocalisation: min_fitness must be in [0, 1]");
 }
 
-std::vector<Eigen::Vector3d> transformed(const std::vector<Eigen::Vector3d>& points, const SE3& T) {
-  std::vector<Eigen::Vector3d> out(points.size());
-  const Eigen::Matrix3d R = T.rotation().matrix();
-  for (std::size_t i = 0; i < points.size(); ++i) out[i] = R * points[i] + T.translation();
-  return out;
-}
-
 // The largest finite point time offset of a sweep; nothing when it has no points.
 std::optional<double> sweep_span(const LidarScan& scan) {
   std::optional<double> span;
@@ -67,8 +60,8 @@ struct PreparedScan {
   double search_distance = 0.0;         // m, the prediction's 3σ displacement at typical range
   std::vector<SE3> alternatives;        // other guesses, when the motion model cannot be trusted
   double heading_search = 0.0;          // rad, the prediction's 3σ rotation
-  std::vector<Eigen::Vector3d> frame;   // what enters the map (body frame)
-  std::vector<Eigen::Vector3d> source;  // what is registered (body frame)
+  std::vector<Eigen::Vector3d> frame;   // what enters the map (body frame; empty in the paper's mode)
+  std::vector<Eigen::Vector3d> source;  // what is registered (body frame; the paper's mode: the keyframe too)
 };
 
 // The prediction turned about the world's vertical by multiples of kHeadingStep up to ±`search`
@@ -104,6 +97,7 @@ struct Odometry::Impl {
   SE3 T_body_lidar;
   SE3 T_world_body0;
   VoxelMap map;
+  ScanToScan keyframes;  // the paper's mode
   AdaptiveThreshold threshold;
   bool started = false;  // a scan has been processed
   bool lost = false;     // the last scan with points failed to register
@@ -117,7 +111,12 @@ struct Odometry::Impl {
   SE3 last_map_pose;                    // T_world_body of the last scan added to the map
 
   Impl(const OdometryConfig& c, const SE3& T_bl, const SE3& T0)
-      : config(c), T_body_lidar(T_bl), T_world_body0(T0), map(c.map), threshold(c.threshold, c.max_range) {}
+      : config(c),
+        T_body_lidar(T_bl),
+        T_world_body0(T0),
+        map(c.map),
+        keyframes(c.scan_to_scan, c.icp.degeneracy),
+        threshold(c.threshold, c.max_range) {}
 
   OdometryResult process(const LidarScan& scan, const MotionPrediction* prediction);
 
@@ -131,8 +130,14 @@ struct Odometry::Impl {
                                      double reference_offset) const;
   [[nodiscard]] bool needs_relocalisation(const PreparedScan& scan) const;
   [[nodiscard]] bool accepted(const ScanToMapResult& reg) const;
+  [[nodiscard]] bool paper() const { return config.mode == OdometryMode::kPaper; }
+  [[nodiscard]] bool has_reference() const { return paper() ? keyframes.has_keyframe() : !map.empty(); }
+  [[nodiscard]] std::size_t reference_points() const { return paper() ? keyframes.keyframe_size() : map.num_points(); }
   void initialise_map(OdometryResult& result) const;
+  void take(const ScanToMapResult& reg, OdometryOutcome outcome, OdometryResult& result) const;
   bool register_to_map(const PreparedScan& scan, OdometryResult& result, std::string& why);
+  bool register_to_keyframe(const PreparedScan& scan, OdometryResult& result, std::string& why) const;
+  void update_reference(const PreparedScan& scan, const SE3& T_estimated);
   OdometryResult& reject(OdometryResult& result, const PreparedScan& scan, OdometryOutcome outcome,
                          const std::string& why, double cpu0);
   void accept(OdometryResult& result, const PreparedScan& scan, const SE3& T_estimated, double cpu0);
@@ -208,6 +213,10 @@ PreparedScan Odometry::Impl::prepare(const TimedPoints& points, double dt, const
   }
   const std::vector<Eigen::Vector3d> body =
       deskew(points.points, points.times, T_body_lidar, c.deskew ? s.sweep_twist : Vector6d::Zero(), reference_offset);
+  if (paper()) {
+    s.source = keyframes.downsample(body);
+    return s;
+  }
   s.frame = voxel_subsample(body, c.frame_voxel_size);
   s.source = voxel_subsample(s.frame, c.registration_voxel_size);
   return s;
@@ -232,6 +241,23 @@ void Odometry::Impl::initialise_map(OdometryResult& result) const {
   result.covariance.diagonal().head<3>().setConstant(config.min_position_sigma * config.min_position_sigma);
   result.covariance.diagonal().tail<3>().setConstant(config.min_rotation_sigma * config.min_rotation_sigma);
   result.degeneracy = 1.0;
+}
+
+// The registration's part of `result`: pose, covariance, degeneracy, counters, status.
+void Odometry::Impl::take(const ScanToMapResult& reg, OdometryOutcome outcome, OdometryResult& result) const {
+  result.outcome = outcome;
+  result.T_world_body = reg.T_world_body;
+  result.iterations = reg.iterations;
+  result.correspondences = reg.correspondences;
+  result.planar_correspondences = reg.planar;
+  result.covariance = covariance(reg);
+  result.degeneracy_detail = reg.degeneracy;
+  const Eigen::Vector3d& l = reg.degeneracy.translation_eigenvalues;
+  result.degeneracy = l(2) > 0.0 ? l(0) / l(2) : 0.0;
+  result.degenerate = !reg.degeneracy_reason.empty();
+  result.status = outcome == OdometryOutcome::kTracked ? "ok" : std::string("ok: ") + to_string(outcome);
+  if (result.degenerate) result.status += ", " + reg.degeneracy_reason;
+  if (!reg.converged) result.status += " (iteration cap reached)";
 }
 
 // Tracking from the guess, and re-localisation when tracking is not possible or fails its checks.
@@ -263,24 +289,24 @@ bool Odometry::Impl::register_to_map(const PreparedScan& scan, OdometryResult& r
     reg = std::move(*found.result);
     outcome = found.global ? OdometryOutcome::kRelocalisedGlobal : OdometryOutcome::kRelocalised;
   }
-  result.outcome = outcome;
-  result.T_world_body = reg->T_world_body;
-  result.iterations = reg->iterations;
-  result.correspondences = reg->correspondences;
-  result.planar_correspondences = reg->planar;
-  result.covariance = covariance(*reg);
-  result.degeneracy_detail = reg->degeneracy;
-  const Eigen::Vector3d& l = reg->degeneracy.translation_eigenvalues;
-  result.degeneracy = l(2) > 0.0 ? l(0) / l(2) : 0.0;
-  result.degenerate = !reg->degeneracy_reason.empty();
-  result.status = outcome == OdometryOutcome::kTracked ? "ok" : std::string("ok: ") + to_string(outcome);
-  if (result.degenerate) result.status += ", " + reg->degeneracy_reason;
-  if (!reg->converged) result.status += " (iteration cap reached)";
+  take(*reg, outcome, result);
   // Only a tracking correction measures how good the motion model is.
   if (outcome == OdometryOutcome::kTracked) {
     const double motion = started ? (last_pose.inverse() * reg->T_world_body).translation().norm() : 0.0;
     threshold.update(scan.T_predicted.inverse() * reg->T_world_body, motion);
   }
+  return true;
+}
+
+// The paper's mode: the Fig. 2 pipeline against the keyframe from the guess (scan_to_scan.hpp).
+bool Odometry::Impl::register_to_keyframe(const PreparedScan& scan, OdometryResult& result, std::string& why) const {
+  const ScanToScanResult r = keyframes.register_scan(scan.source, scan.T_predicted, scan.search_distance);
+  if (r.stage == ScanToScanStage::kFailed) {
+    why = r.registration.failure;
+    return false;
+  }
+  take(r.registration,
+       r.stage == ScanToScanStage::kKeypoints ? OdometryOutcome::kTracked : OdometryOutcome::kTrackedByIcp, result);
   return true;
 }
 
@@ -297,22 +323,30 @@ OdometryResult& Odometry::Impl::reject(OdometryResult& result, const PreparedSca
   last_pose = scan.T_predicted;
   last_time = result.time;
   started = true;
-  result.map_points = map.num_points();
+  result.map_points = reference_points();
   result.seconds = thread_cpu_seconds() - cpu0;
   return result;
 }
 
 // The map takes the scan after enough motion since the last one it took (see
-// map_update_distance); the first scan always (the map is empty then).
-void Odometry::Impl::accept(OdometryResult& result, const PreparedScan& scan, const SE3& T_estimated, double cpu0) {
-  const OdometryConfig& c = config;
+// map_update_distance); the first scan always (the map is empty then). The paper's mode: the
+// scan becomes the keyframe after enough motion since it (ScanToScanConfig).
+void Odometry::Impl::update_reference(const PreparedScan& scan, const SE3& T_estimated) {
+  if (paper()) {
+    (void)keyframes.offer_keyframe(scan.source, T_estimated);
+    return;
+  }
   const SE3 since_map = last_map_pose.inverse() * T_estimated;
-  if (map.empty() || since_map.translation().norm() >= c.map_update_distance ||
-      since_map.rotation().angle() >= c.map_update_angle) {
+  if (map.empty() || since_map.translation().norm() >= config.map_update_distance ||
+      since_map.rotation().angle() >= config.map_update_angle) {
     map.add(transformed(scan.frame, T_estimated));
     last_map_pose = T_estimated;
   }
   map.crop(T_estimated.translation());
+}
+
+void Odometry::Impl::accept(OdometryResult& result, const PreparedScan& scan, const SE3& T_estimated, double cpu0) {
+  update_reference(scan, T_estimated);
   if (started && scan.dt > 0.0) {
     twist = body_twist(last_pose, T_estimated, scan.dt);
     result.velocity_world = (T_estimated.translation() - last_pose.translation()) / scan.dt;
@@ -327,7 +361,7 @@ void Odometry::Impl::accept(OdometryResult& result, const PreparedScan& scan, co
   lost = false;
   result.T_world_body = T_estimated;
   result.valid = true;
-  result.map_points = map.num_points();
+  result.map_points = reference_points();
   result.seconds = thread_cpu_seconds() - cpu0;
 }
 
@@ -359,11 +393,11 @@ OdometryResult Odometry::Impl::process(const LidarScan& scan, const MotionPredic
   }
   result.registered_points = prepared.source.size();
   SE3 T_estimated = prepared.T_predicted;
-  if (map.empty()) {
+  if (!has_reference()) {
     initialise_map(result);
   } else {
     std::string why;
-    if (!register_to_map(prepared, result, why)) {
+    if (!(paper() ? register_to_keyframe(prepared, result, why) : register_to_map(prepared, result, why))) {
       lost = true;
       return reject(result, prepared, OdometryOutcome::kFailed, "registration failed: " + why, cpu0);
     }
@@ -412,6 +446,8 @@ const char* to_string(OdometryOutcome outcome) {
       return "relocalised";
     case OdometryOutcome::kRelocalisedGlobal:
       return "relocalised globally";
+    case OdometryOutcome::kTrackedByIcp:
+      return "tracked by ICP alone";
     case OdometryOutcome::kTooFewPoints:
       return "too few points";
     case OdometryOutcome::kNotAfterPrevious:

@@ -27,4 +27,11 @@ TimedPoints scan_points(const LidarScan& scan, double min_range, double max_rang
   return out;
 }
 
+std::vector<Eigen::Vector3d> transformed(const std::vector<Eigen::Vector3d>& points, const SE3& T) {
+  std::vector<Eigen::Vector3d> out(points.size());
+  const Eigen::Matrix3d R = T.rotation().matrix();
+  for (std::size_t i = 0; i < points.size(); ++i) out[i] = R * points[i] + T.translation();
+  return out;
+}
+
 }  // namespace fednav::lidar

@@ -84,6 +84,8 @@ FEDNAV_ENUM_NAMES(fusion::GnssAxes, {fusion::GnssAxes::kHorizontal, "horizontal"
 FEDNAV_ENUM_NAMES(ImuOrientationUse, {ImuOrientationUse::kAiding, "aiding"},
                   {ImuOrientationUse::kAidingWithoutGnss, "aiding-without-gnss"},
                   {ImuOrientationUse::kUnused, "unused"});
+FEDNAV_ENUM_NAMES(lidar::OdometryMode, {lidar::OdometryMode::kScanToMap, "scan-to-map"},
+                  {lidar::OdometryMode::kPaper, "paper"});
 FEDNAV_ENUM_NAMES(ReportedFrame, {ReportedFrame::kBody, "body"}, {ReportedFrame::kWheelBase, "wheel-base"});
 FEDNAV_ENUM_NAMES(registration::Method, {registration::Method::voxel_sift, "voxel-sift"},
                   {registration::Method::icp, "icp"}, {registration::Method::icp_plane, "icp-plane"});
@@ -110,6 +112,9 @@ struct EnumNames<Method> {
 };
 
 // --- LiDAR odometry (lidar/odometry.hpp and the headers it includes)
+
+template <class V>
+void describe(V& v, registration::PipelineConfig& c);  // below, with the registration's settings
 
 template <class V>
 void describe(V& v, registration::DegeneracyThresholds& c) {
@@ -162,7 +167,18 @@ void describe(V& v, lidar::RelocalisationConfig& c) {
 }
 
 template <class V>
+void describe(V& v, lidar::ScanToScanConfig& c) {
+  v("keyframe_distance", c.keyframe_distance, at_least(0));
+  v("keyframe_angle", c.keyframe_angle, at_least(0));
+  v("max_correction", c.max_correction, above(0));
+  v("max_correction_angle", c.max_correction_angle, above(0));
+  v("icp_fallback", c.icp_fallback);
+  v("registration", c.registration);
+}
+
+template <class V>
 void describe(V& v, lidar::OdometryConfig& c) {
+  v("mode", c.mode);
   v("min_range", c.min_range, at_least(0));
   v("max_range", c.max_range, above(0));
   v("deskew", c.deskew);
@@ -180,6 +196,7 @@ void describe(V& v, lidar::OdometryConfig& c) {
   v("min_rotation_sigma", c.min_rotation_sigma, at_least(0));
   v("degenerate_sigma", c.degenerate_sigma, above(0));
   v("relocalisation", c.relocalisation);
+  v("scan_to_scan", c.scan_to_scan);
 }
 
 // --- direct visual odometry (vision/direct_odometry.hpp, point_selection.hpp)

@@ -27,7 +27,7 @@ fusion::LidarFix LidarFrontEnd::make_fix(const lidar::OdometryResult& r) const {
     fix.covariance.block<3, 3>(3, 3).diagonal().setConstant(kNoVelocityVariance);
   }
   fix.degenerate = r.degenerate;
-  // the scan-to-map normal equations are in world (= nav) axes: so is their weakest direction
+  // the registration's normal equations are in world (= nav) axes (either mode): so is their weakest direction
   if (r.degenerate) fix.degenerate_direction = r.degeneracy_detail.weakest_translation;
   return fix;
 }

@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// The LiDAR front end of the navigator: the scan-to-map odometry and the conversion of each
+/// The LiDAR front end of the navigator: the LiDAR odometry (scan-to-map, or the paper's
+/// scan-to-keyframe Fig. 2 registration, by its mode) and the conversion of each
 /// registered scan into sub-filter 1's fix (eqs. 9–13) with its covariance. Internal to the
 /// pipeline module.
 

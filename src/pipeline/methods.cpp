@@ -12,6 +12,8 @@ std::string to_string(Method method) {
       return "ins";
     case Method::kLidar:
       return "lidar";
+    case Method::kLidarPaper:
+      return "lidar-paper";
     case Method::kVisual:
       return "visual";
     case Method::kVisualOrb:
@@ -20,6 +22,8 @@ std::string to_string(Method method) {
       return "lidar-ins";
     case Method::kFederated:
       return "federated";
+    case Method::kFederatedPaper:
+      return "federated-paper";
     case Method::kFederatedClassic:
       return "federated-classic";
     case Method::kFederatedAdaptive:
@@ -35,9 +39,19 @@ std::string to_string(Method method) {
 }
 
 std::vector<Method> all_methods() {
-  return {Method::kIns,         Method::kLidar,       Method::kVisual,           Method::kVisualOrb,
-          Method::kLidarIns,    Method::kFederated,   Method::kFederatedClassic, Method::kFederatedAdaptive,
-          Method::kCentralized, Method::kOdometryIns, Method::kOdometryGnssIns};
+  return {Method::kIns,
+          Method::kLidar,
+          Method::kLidarPaper,
+          Method::kVisual,
+          Method::kVisualOrb,
+          Method::kLidarIns,
+          Method::kFederated,
+          Method::kFederatedPaper,
+          Method::kFederatedClassic,
+          Method::kFederatedAdaptive,
+          Method::kCentralized,
+          Method::kOdometryIns,
+          Method::kOdometryGnssIns};
 }
 
 std::vector<Method> parse_methods(const std::string& list) {
@@ -60,14 +74,18 @@ std::vector<Method> parse_methods(const std::string& list) {
   return methods;
 }
 
-bool needs_lidar(Method method) { return method == Method::kLidar || method == Method::kLidarIns; }
+bool uses_paper_lidar(Method method) { return method == Method::kLidarPaper || method == Method::kFederatedPaper; }
+
+bool needs_lidar(Method method) {
+  return method == Method::kLidar || method == Method::kLidarPaper || method == Method::kLidarIns;
+}
 
 bool needs_camera(Method method) { return method == Method::kVisual || method == Method::kVisualOrb; }
 
 bool is_filter(Method method) {
-  return method == Method::kLidarIns || method == Method::kFederated || method == Method::kFederatedClassic ||
-         method == Method::kFederatedAdaptive || method == Method::kCentralized || method == Method::kOdometryIns ||
-         method == Method::kOdometryGnssIns;
+  return method == Method::kLidarIns || method == Method::kFederated || method == Method::kFederatedPaper ||
+         method == Method::kFederatedClassic || method == Method::kFederatedAdaptive ||
+         method == Method::kCentralized || method == Method::kOdometryIns || method == Method::kOdometryGnssIns;
 }
 
 }  // namespace fednav::pipeline

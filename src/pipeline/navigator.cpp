@@ -339,6 +339,7 @@ void Navigator::Impl::process_scan(const LidarScan& scan) {
   if (!r.valid) ++stats.lidar_failures;
   if (r.outcome == lidar::OdometryOutcome::kRelocalised || r.outcome == lidar::OdometryOutcome::kRelocalisedGlobal)
     ++stats.lidar_relocalisations;
+  if (r.outcome == lidar::OdometryOutcome::kTrackedByIcp) ++stats.lidar_icp_only;
   if (r.valid) {
     previous_lidar = last_lidar;
     last_lidar = r;

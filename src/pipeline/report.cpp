@@ -16,9 +16,9 @@ struct Printed {
 };
 const std::map<Method, Printed>& printed_values() {
   static const std::map<Method, Printed> values = {
-      {Method::kVisual, {2.15, 4.89, 2.62, 5.11}},
-      {Method::kLidar, {0.43, 0.78, 0.48, 0.81}},
-      {Method::kFederated, {0.21, 0.35, 0.23, 0.37}},
+      {Method::kVisual, {2.15, 4.89, 2.62, 5.11}},         {Method::kLidar, {0.43, 0.78, 0.48, 0.81}},
+      {Method::kLidarPaper, {0.43, 0.78, 0.48, 0.81}},     {Method::kFederated, {0.21, 0.35, 0.23, 0.37}},
+      {Method::kFederatedPaper, {0.21, 0.35, 0.23, 0.37}},
   };
   return values;
 }
@@ -71,6 +71,8 @@ std::array<std::uint8_t, 3> method_colour(Method method) {
       return {160, 160, 160};
     case Method::kLidar:
       return {0, 110, 230};
+    case Method::kLidarPaper:
+      return {0, 40, 120};
     case Method::kVisual:
       return {230, 140, 0};
     case Method::kVisualOrb:
@@ -79,6 +81,8 @@ std::array<std::uint8_t, 3> method_colour(Method method) {
       return {0, 170, 200};
     case Method::kFederated:
       return {220, 0, 0};
+    case Method::kFederatedPaper:
+      return {120, 0, 0};
     case Method::kFederatedClassic:
       return {170, 0, 170};
     case Method::kFederatedAdaptive:
@@ -99,6 +103,8 @@ std::string method_colour_name(Method method) {
       return "grey";
     case Method::kLidar:
       return "blue";
+    case Method::kLidarPaper:
+      return "navy";
     case Method::kVisual:
       return "orange";
     case Method::kVisualOrb:
@@ -107,6 +113,8 @@ std::string method_colour_name(Method method) {
       return "cyan";
     case Method::kFederated:
       return "red";
+    case Method::kFederatedPaper:
+      return "dark red";
     case Method::kFederatedClassic:
       return "purple";
     case Method::kFederatedAdaptive:

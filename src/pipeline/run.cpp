@@ -22,6 +22,7 @@ namespace {
 fusion::MainFilterMode filter_mode(Method method, const RunConfig& config) {
   switch (method) {
     case Method::kFederated:
+    case Method::kFederatedPaper:
       return fusion::parse_main_filter_mode(config.federated_mode);
     case Method::kFederatedAdaptive:
       return fusion::MainFilterMode::kAdaptive;
@@ -115,8 +116,12 @@ std::string method_note(const MethodState& m) {
   } else if (f) {
     add(filter_note(*f, st));
   }
-  if (c.use_lidar)
+  if (c.use_lidar && c.lidar.mode == lidar::OdometryMode::kPaper) {
+    add(fmt::format("LiDAR (paper's Fig. 2, scan to keyframe): {} scans by the final ICP alone, {} not registered",
+                    st.lidar_icp_only, st.lidar_failures));
+  } else if (c.use_lidar) {
     add(fmt::format("LiDAR: {} scans re-localised, {} not registered", st.lidar_relocalisations, st.lidar_failures));
+  }
   if (c.use_camera) {
     const auto scale = m.navigator->visual_scale();
     add(fmt::format("{} VO: {} of {} frames tracked, {} segments, scale {}",
@@ -290,6 +295,7 @@ std::optional<NavigatorConfig> method_config(Method method, const RunConfig& con
       c.output = PoseSource::kFused;
       break;
     case Method::kLidar:
+    case Method::kLidarPaper:
       if (!need(have_lidar, "LiDAR scans")) return std::nullopt;
       c.use_imu = c.use_camera = c.use_odometry = c.use_gnss = false;
       c.output = PoseSource::kLidarOdometry;
@@ -322,6 +328,7 @@ std::optional<NavigatorConfig> method_config(Method method, const RunConfig& con
       break;
   }
   c.filter.mode = filter_mode(method, config);
+  if (uses_paper_lidar(method)) c.lidar.mode = lidar::OdometryMode::kPaper;
   return c;
 }
 

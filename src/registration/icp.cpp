@@ -255,12 +255,17 @@ struct StepVerdict {
   bool nearly_done = false;
 };
 
+// σ² of one residual row: Σ w r² over the rows − 6.
+double residual_variance(const Accumulator& last, const IcpConfig& config) {
+  const double rows = static_cast<double>(last.count) * (config.method == IcpMethod::point_to_plane ? 1.0 : 3.0);
+  return last.squared_residual / std::max(1.0, rows - 6.0);
+}
+
 StepVerdict judge_step(const Vector6d& delta, const Accumulator& last, const IcpConfig& config) {
   // The noise floor: δᵀHδ is twice the cost decrease the step predicts; below σ² (the variance of
   // one residual) the step lies inside the estimate's own uncertainty ellipsoid (covariance
   // σ² H⁻¹), and further steps change the estimate by less than its noise.
-  const double residuals = static_cast<double>(last.count) * (config.method == IcpMethod::point_to_plane ? 1.0 : 3.0);
-  const double variance = last.squared_residual / std::max(1.0, residuals - 6.0);
+  const double variance = residual_variance(last, config);
   const double step_noise = delta.dot(last.H * delta);  // δᵀHδ
   const bool within_noise = config.noise_floor_step > 0.0 && step_noise < config.noise_floor_step * variance;
   StepVerdict v;
@@ -312,6 +317,7 @@ void judge_result(const Accumulator& last, const Matrix6d& H_degeneracy, std::si
   result.fitness = static_cast<double>(last.count) / static_cast<double>(source_size);
   result.rmse = std::sqrt(last.squared_distance / static_cast<double>(last.count));
   result.information = last.H;
+  result.residual_variance = residual_variance(last, config);
   result.degeneracy = analyse_degeneracy(H_degeneracy, last.count);
   if (!converged) {
     result.failure = Failure::not_converged;

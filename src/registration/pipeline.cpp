@@ -112,14 +112,16 @@ RegistrationResult register_globally(const cloud::PointCloud& source, const clou
     retry("on coarse keypoints", [&](const cloud::PointCloud& c) { return features::detect_voxel_sift(c, coarse); });
   }
   if (config.dense_retry_spacing > 0.0) {
-    const features::VoxelSiftConfig describe = scaled(config.keypoints, config.dense_retry_cell_scale);
-    retry("on dense descriptors",
-          [&](const cloud::PointCloud& c) { return dense_keypoints(c, config.dense_retry_spacing, describe); });
+    retry("on dense descriptors", [&](const cloud::PointCloud& c) { return dense_retry_keypoints(c, config); });
   }
   return result;
 }
 
 }  // namespace
+
+features::Keypoints dense_retry_keypoints(const cloud::PointCloud& cloud, const PipelineConfig& config) {
+  return dense_keypoints(cloud, config.dense_retry_spacing, scaled(config.keypoints, config.dense_retry_cell_scale));
+}
 
 const char* to_string(Method method) {
   switch (method) {

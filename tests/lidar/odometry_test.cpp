@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <functional>
+#include <iostream>
 
 namespace fednav::lidar {
 namespace {
@@ -235,6 +236,102 @@ TEST(Odometry, RejectsBadConfiguration) {
   EXPECT_THROW(Odometry{c}, Error);
   c = {};
   c.map_update_distance = -0.1;
+  EXPECT_THROW(Odometry{c}, Error);
+}
+
+OdometryConfig paper_mode() {
+  OdometryConfig c;
+  c.mode = OdometryMode::kPaper;
+  return c;
+}
+
+// The body-frame points of a scan taken standing still at T_world_body.
+std::vector<Eigen::Vector3d> still_scan(const Scene& scene, const SE3& T_world_body, unsigned seed) {
+  test::SweepConfig sweep;
+  sweep.noise = 0.02;
+  const LidarScan scan = test::sweep(
+      scene, 0.0, [&](double) { return T_world_body * mounting(); }, sweep, seed);
+  std::vector<Eigen::Vector3d> body;
+  for (const LidarPoint& p : scan.points) body.push_back(mounting() * Eigen::Vector3d(p.x, p.y, p.z));
+  return body;
+}
+
+TEST(PaperOdometry, TheFig2PipelineFindsAKnownMotionFromAnOffPrediction) {
+  ScanToScan keyframes({}, {});
+  const SE3 A(SO3::rot_z(0.4), Eigen::Vector3d(6.0, 5.0, 0.1));
+  const SE3 B = A * SE3(SO3::rot_z(0.1), Eigen::Vector3d(0.4, 0.1, 0.0));
+  ASSERT_TRUE(keyframes.offer_keyframe(keyframes.downsample(still_scan(test::office_room(), A, 1)), A));
+  const std::vector<Eigen::Vector3d> scan = keyframes.downsample(still_scan(test::office_room(), B, 2));
+  // 14 cm and 2° off, within max_correction. Measured: 1.0 cm and 0.0025 rad from the truth (the
+  // scan-to-map registration of such a pair: about 1 mm).
+  const SE3 predicted = SE3(SO3::rot_z(0.035), Eigen::Vector3d(0.1, -0.1, 0.0)) * B;
+  const ScanToScanResult r = keyframes.register_scan(scan, predicted, 0.0);
+  ASSERT_EQ(r.stage, ScanToScanStage::kKeypoints) << r.registration.failure;
+  EXPECT_LT((r.registration.T_world_body.translation() - B.translation()).norm(), 0.02);
+  EXPECT_LT((r.registration.T_world_body.rotation().inverse() * B.rotation()).angle(), 0.005);
+  EXPECT_TRUE(r.registration.degeneracy_reason.empty()) << r.registration.degeneracy_reason;
+  EXPECT_GT(r.registration.residual_variance, 0.0);
+  // 0.41 m and 0.1 rad from the keyframe: not a keyframe yet (1 m, 0.2 rad); 1.2 m on, it is.
+  EXPECT_FALSE(keyframes.offer_keyframe(scan, B));
+  EXPECT_TRUE(keyframes.offer_keyframe(scan, A * SE3(SO3(), Eigen::Vector3d(1.2, 0.0, 0.0))));
+}
+
+TEST(PaperOdometry, ChainsTheMotionThroughTheRoom) {
+  test::SweepConfig sweep;
+  sweep.noise = 0.02;
+  const Sequence seq = simulate(test::office_room(), office_path, 50, sweep);  // 5 s, 3 m, 1.5 rad
+  for (const double keyframe_distance : {0.0, 1.0}) {
+    OdometryConfig config = paper_mode();
+    config.scan_to_scan.keyframe_distance = keyframe_distance;
+    config.scan_to_scan.keyframe_angle = keyframe_distance > 0.0 ? 0.2 : 0.0;
+    Odometry odometry(config, mounting(), seq.at(0.0));
+    double worst = 0.0, worst_angle = 0.0;
+    for (std::size_t i = 0; i < seq.scans.size(); ++i) {
+      const OdometryResult r = odometry.process(seq.scans[i]);
+      ASSERT_TRUE(r.valid) << i << ": " << r.status;
+      EXPECT_FALSE(r.degenerate) << i << ": " << r.status;
+      const SE3 truth = seq.at(r.time);
+      worst = std::max(worst, (r.T_world_body.translation() - truth.translation()).norm());
+      worst_angle = std::max(worst_angle, (r.T_world_body.rotation().inverse() * truth.rotation()).angle());
+      EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix6d>(r.covariance).eigenvalues().minCoeff(), 0.0);
+      EXPECT_TRUE(odometry.map_points().empty());
+    }
+    std::cout << "keyframes " << keyframe_distance << " m apart: worst " << worst << " m, " << worst_angle << " rad\n";
+    // Measured: scan after scan 0.12 m and 0.019 rad, keyframes 1 m apart 0.068 m and 0.019 rad
+    // (the scan-to-map odometry: < 0.05 m and 0.01 rad, RecoversKnownMotionWithSmallDrift).
+    EXPECT_LT(worst, keyframe_distance > 0.0 ? 0.1 : 0.2) << "keyframes " << keyframe_distance << " m apart";
+    EXPECT_LT(worst_angle, 0.03) << "keyframes " << keyframe_distance << " m apart";
+  }
+}
+
+TEST(PaperOdometry, ReportsInWorldAxesWhereverTheWorldFrameIs) {
+  // The same two scans with the world frame moved far and turned: the pose moves with it, and the
+  // information of [position; rotation] about the body turns with it and does not change otherwise.
+  const SE3 A(SO3::rot_z(0.4), Eigen::Vector3d(6.0, 5.0, 0.1));
+  const SE3 B = A * SE3(SO3::rot_z(0.1), Eigen::Vector3d(0.4, 0.1, 0.0));
+  const SE3 W(SO3::rot_z(1.0) * SO3::rot_x(0.2), Eigen::Vector3d(100.0, -50.0, 3.0));
+  auto registered = [&](const SE3& T_world) {
+    ScanToScan keyframes({}, {});
+    (void)keyframes.offer_keyframe(keyframes.downsample(still_scan(test::office_room(), A, 1)), T_world * A);
+    const std::vector<Eigen::Vector3d> scan = keyframes.downsample(still_scan(test::office_room(), B, 2));
+    return keyframes.register_scan(scan, T_world * B, 0.0).registration;
+  };
+  const ScanToMapResult here = registered(SE3());
+  const ScanToMapResult there = registered(W);
+  ASSERT_TRUE(here.ok && there.ok) << here.failure << there.failure;
+  EXPECT_LT(((W * here.T_world_body).inverse() * there.T_world_body).log().norm(), 1e-6);
+  Matrix6d D = Matrix6d::Zero();
+  D.topLeftCorner<3, 3>() = D.bottomRightCorner<3, 3>() = W.rotation().matrix();
+  EXPECT_LT((there.information - D * here.information * D.transpose()).norm(), 1e-6 * here.information.norm());
+  EXPECT_GT(here.information.norm(), 0.0);
+}
+
+TEST(PaperOdometry, RejectsBadConfiguration) {
+  OdometryConfig c = paper_mode();
+  c.scan_to_scan.keyframe_distance = -1.0;
+  EXPECT_THROW(Odometry{c}, Error);
+  c = paper_mode();
+  c.scan_to_scan.max_correction = 0.0;
   EXPECT_THROW(Odometry{c}, Error);
 }
 

@@ -106,6 +106,23 @@ TEST(ConfigYaml, EnumsAndListsByName) {
   EXPECT_EQ(parse_config("run: {methods: all}\n", "all.yaml").run.methods, all_methods());
 }
 
+// The LiDAR odometry's mode switch: the paper's scan-to-keyframe Fig. 2 registration, its
+// keyframes and its pipeline settings, under navigator.lidar; a mode not known is refused.
+TEST(ConfigYaml, LidarOdometryModeAndItsSettings) {
+  const ConfigFile c = parse_config(
+      "navigator:\n  lidar:\n    mode: paper\n    scan_to_scan:\n      keyframe_distance: 0\n"
+      "      registration: {keypoints: {voxel_size: 0.2}, fine_icp: {max_iterations: 30}}\n",
+      "paper.yaml");
+  EXPECT_EQ(c.run.navigator.lidar.mode, lidar::OdometryMode::kPaper);
+  EXPECT_EQ(c.run.navigator.lidar.scan_to_scan.keyframe_distance, 0.0);
+  EXPECT_EQ(c.run.navigator.lidar.scan_to_scan.registration.keypoints.voxel_size, 0.2);
+  EXPECT_EQ(c.run.navigator.lidar.scan_to_scan.registration.fine_icp.max_iterations, 30);
+  EXPECT_EQ(ConfigFile{}.run.navigator.lidar.mode, lidar::OdometryMode::kScanToMap);
+  EXPECT_TRUE(contains(parse_error("navigator: {lidar: {mode: kiss}}\n"), "navigator.lidar.mode"));
+  EXPECT_TRUE(contains(parse_error("navigator: {lidar: {scan_to_scan: {max_correction: 0}}}\n"),
+                       "navigator.lidar.scan_to_scan.max_correction"));
+}
+
 TEST(ConfigYaml, EnumNamesAreTheModulesNames) {
   for (fusion::MainFilterMode mode : fusion::all_main_filter_modes()) {
     const std::string name = fusion::to_string(mode);

@@ -13,7 +13,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 namespace fednav::pipeline {
@@ -166,6 +168,38 @@ TEST(Run, LidarAndInertialMethodsEndToEnd) {
   EXPECT_NEAR(j["methods"]["lidar"]["mean"].get<double>(), lidar.metrics->horizontal.mean, 1e-12);
   EXPECT_TRUE(j["methods"]["centralized"].contains("p95"));
   EXPECT_FALSE(j["methods"]["visual"]["ran"].get<bool>());
+}
+
+// The paper's LiDAR odometry (scan to keyframe by the Fig. 2 pipeline) as a method of the run and
+// of `fednav run`, alone and under the federated filter, on 15 s of the zigzag (8 s of motion).
+TEST(Run, PaperLidarOdometryAloneAndFederated) {
+  const io::Dataset data = simulate("run_lidar_paper", 15.0, false, true);
+  RunConfig config;
+  config.methods = parse_methods("lidar-paper,federated-paper");
+  const RunResult result = run(data, config);
+  ASSERT_EQ(result.methods.size(), 2u);
+  const MethodRun& paper = result.methods[0];
+  const MethodRun& federated = result.methods[1];
+  for (const MethodRun* r : {&paper, &federated}) {
+    ASSERT_TRUE(r->ran && r->metrics) << to_string(r->method) << ": " << r->note;
+    std::cout << to_string(r->method) << ": mean " << r->metrics->horizontal.mean << " m, p95 "
+              << r->metrics->horizontal.p95 << " m; " << r->note << "\n";
+  }
+  EXPECT_NE(paper.note.find("Fig. 2"), std::string::npos) << paper.note;
+  // Measured 0.008 m mean, 0.017 m p95; every scan registered through the keypoint stages.
+  EXPECT_LT(paper.metrics->horizontal.mean, 0.03);
+  EXPECT_LT(paper.metrics->horizontal.p95, 0.06);
+  EXPECT_LT(paper.stats.lidar_icp_only, paper.stats.scan_seconds.size() / 10) << paper.note;
+  EXPECT_LT(federated.metrics->horizontal.mean, 1.1 * paper.metrics->horizontal.mean + 0.01);
+
+  const std::string out = test::scratch_dir("pipeline_run_lidar_paper_cli");
+  const std::string command = std::string(FEDNAV_BINARY_DIR) + "/fednav run --dataset " + data.root() +
+                              " --methods lidar-paper --json --out " + out + " >" + out + "/stdout 2>/dev/null";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  std::ifstream file(out + "/stdout");
+  const nlohmann::json j = nlohmann::json::parse(file);
+  EXPECT_NEAR(j["methods"]["lidar-paper"]["mean"].get<double>(), paper.metrics->horizontal.mean, 1e-9);
+  EXPECT_TRUE(std::filesystem::exists(out + "/lidar-paper.tum"));
 }
 
 }  // namespace

@@ -3,14 +3,16 @@
 /// LiDAR odometry: each scan is de-skewed and registered against a local map of the previous
 /// scans (scan-to-map), giving the pose, velocity and attitude of the body that sub-filter 1 of
 /// the federated filter takes (docs/paper.md, eqs. 9–13), with a covariance and the registration's
-/// degeneracy flag (a featureless corridor constrains nothing along it). Design and settings:
-/// docs/lidar.md.
+/// degeneracy flag (a featureless corridor constrains nothing along it). In the paper's mode
+/// (OdometryMode::kPaper) each scan is registered to a keyframe scan by the Fig. 2 pipeline
+/// instead (scan_to_scan.hpp), with the same outputs. Design and settings: docs/lidar.md.
 
 #include <fednav/core/se3.hpp>
 #include <fednav/core/sensor_data.hpp>
 #include <fednav/core/time.hpp>
 #include <fednav/lidar/adaptive_threshold.hpp>
 #include <fednav/lidar/scan_to_map.hpp>
+#include <fednav/lidar/scan_to_scan.hpp>
 #include <fednav/lidar/voxel_map.hpp>
 #include <fednav/registration/registration_result.hpp>
 
@@ -77,9 +79,10 @@ struct MotionPrediction {
 /// How a scan was used.
 enum class OdometryOutcome {
   kTracked,            ///< registered against the map from the prediction
-  kMapInitialised,     ///< the first usable scan: it defines the map at the initial pose
+  kMapInitialised,     ///< the first usable scan: it defines the map (the first keyframe) at the initial pose
   kRelocalised,        ///< registered by the wide search after a gap or a failure
   kRelocalisedGlobal,  ///< registered by the global (Fig. 2) registration
+  kTrackedByIcp,       ///< paper mode: registered by the Fig. 2 pipeline's final ICP alone, from the prediction
   kTooFewPoints,       ///< rejected: fewer than min_points returns within the range limits
   kNotAfterPrevious,   ///< rejected: its time is not after the previous scan's
   kFailed,             ///< rejected: no registration passed its checks
@@ -88,11 +91,23 @@ enum class OdometryOutcome {
 /// A short name of an outcome ("tracked", "relocalised", ...).
 [[nodiscard]] const char* to_string(OdometryOutcome outcome);
 
+/// What each scan is registered to.
+enum class OdometryMode {
+  kScanToMap,  ///< the local voxel map of the previous scans (scan_to_map.hpp)
+  kPaper,      ///< the keyframe scan, by the paper's Fig. 2 pipeline (scan_to_scan.hpp)
+};
+
 /// Settings; defaults for a 16-line LiDAR indoors at ground-robot speeds. Each scan: range filter →
 /// de-skew (constant velocity, or the given prediction) → subsample at `frame_voxel_size` (what
 /// enters the map) and at `registration_voxel_size` (what is registered) → ICP against the local
-/// map from the prediction → map update and crop.
+/// map from the prediction → map update and crop. In the paper's mode: range filter → de-skew →
+/// the Fig. 2 pipeline's downsampling → registration to the keyframe from the prediction →
+/// keyframe update; of the settings below it uses the range limits, de-skewing, reference
+/// fraction, min_points, the covariance settings, icp.degeneracy (the directions held at the
+/// prediction) and relocalisation.max_gap (no velocity after a gap), and `scan_to_scan`.
 struct OdometryConfig {
+  /// Scan-to-map (the default) or the paper's scan-to-keyframe registration.
+  OdometryMode mode = OdometryMode::kScanToMap;
   /// Returns closer than this to the LiDAR are dropped (m): the robot itself. ≥ 0.
   double min_range = 0.5;
   /// Returns farther than this are dropped (m). > min_range. Also the lever arm of the adaptive
@@ -138,6 +153,8 @@ struct OdometryConfig {
   double degenerate_sigma = 1.0;
   /// Re-localisation after a gap or a failed registration.
   RelocalisationConfig relocalisation;
+  /// The paper's mode: keyframes and the Fig. 2 pipeline.
+  ScanToScanConfig scan_to_scan;
 };
 
 /// The odometry's estimate after one scan.
@@ -167,10 +184,10 @@ struct OdometryResult {
   double correspondence_distance = 0.0;        ///< the adaptive threshold used (m)
   std::size_t input_points = 0;                ///< returns within the range limits
   std::size_t registered_points = 0;           ///< points registered after subsampling
-  std::size_t map_points = 0;                  ///< points in the local map after this scan
+  std::size_t map_points = 0;                  ///< points in the local map (paper mode: the keyframe) after this scan
 };
 
-/// Scan-to-map LiDAR odometry.
+/// LiDAR odometry, scan-to-map or in the paper's mode.
 class Odometry {
  public:
   /// `T_body_lidar`: the LiDAR's mounting; `T_world_body0`: the pose of the body at the first scan.
@@ -201,7 +218,7 @@ class Odometry {
   /// each other, so the next scan's reference time is later.
   [[nodiscard]] Time sweep_end(const LidarScan& scan) const;
 
-  /// The local map's points (world frame).
+  /// The local map's points (world frame); empty in the paper's mode.
   [[nodiscard]] std::vector<Eigen::Vector3d> map_points() const;
   [[nodiscard]] const OdometryConfig& config() const;
 

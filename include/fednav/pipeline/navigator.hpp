@@ -9,7 +9,9 @@
 ///   IMU ─► strapdown INS ─► the fused state (fusion::FederatedNavigator)
 ///   scan ─► lidar::Odometry, de-skewed with the INS twist over the sweep and registered from the
 ///           fused prediction; after a gap or a failed check it re-localises in its local map with
-///           a search as wide as the prediction's uncertainty ─► LiDAR fix ─► sub-filter 1
+///           a search as wide as the prediction's uncertainty (or, in the paper's mode,
+///           lidar.mode = kPaper, registered to its keyframe scan by the Fig. 2 pipeline)
+///           ─► LiDAR fix ─► sub-filter 1
 ///   image ─► VO tracked from the INS rotation since the previous image; each VO segment (between
 ///           initialisations) takes its metric scale from the fused path ─► velocity fix ─►
 ///           sub-filter 2
@@ -242,6 +244,7 @@ struct NavigatorStats {
   std::size_t outputs = 0;
   std::size_t lidar_relocalisations = 0;  ///< scans registered by re-localisation
   std::size_t lidar_failures = 0;         ///< scans that could not be registered
+  std::size_t lidar_icp_only = 0;         ///< paper mode: scans registered by the final ICP alone
   std::size_t visual_segments = 0;        ///< VO (re-)initialisations
   std::size_t visual_fixes = 0;           ///< velocity fixes given to the filter
   std::size_t visual_tracked = 0;         ///< frames the VO tracked

@@ -27,9 +27,9 @@ struct RunConfig {
   /// The settings every method starts from; each method then chooses its sensors, pose source,
   /// VO and main-filter mode (method_config).
   NavigatorConfig navigator;
-  /// Main-filter mode of the "federated" method: the paper's hybrid filter with its weights read as
-  /// minimum-variance matrix weights ("hybrid", fusion/main_filter.hpp); "paper-wls" is eqs. 18–19
-  /// as printed, which diverges on the office paths (docs/fusion.md).
+  /// Main-filter mode of the "federated" and "federated-paper" methods: the paper's hybrid filter with its weights read
+  /// as minimum-variance matrix weights ("hybrid", fusion/main_filter.hpp); "paper-wls" is eqs. 18–19 as printed, which
+  /// diverges on the office paths (docs/fusion.md).
   std::string federated_mode = "hybrid";
   double output_rate = 20.0;   ///< Hz of the recorded trajectories (at most)
   double metrics_rate = 10.0;  ///< Hz of the error evaluation

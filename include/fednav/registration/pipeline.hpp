@@ -102,6 +102,11 @@ struct PipelineConfig {
 [[nodiscard]] RegistrationResult register_clouds(const cloud::PointCloud& source, const cloud::PointCloud& target,
                                                  const PipelineConfig& config = {}, const SE3& initial_guess = SE3());
 
+/// The descriptors of the dense retry (PipelineConfig::dense_retry_spacing, > 0): at the centroids
+/// of a grid of that spacing over `cloud`, cells dense_retry_cell_scale times the keypoints',
+/// regions without points left out. For callers of register_keypoints that keep them.
+[[nodiscard]] features::Keypoints dense_retry_keypoints(const cloud::PointCloud& cloud, const PipelineConfig& config);
+
 /// The stages after detection, for callers that keep keypoints (the odometry's map): match →
 /// RANSAC → keypoint ICP → fine ICP of `source_points` against `target`. Timings of those stages only.
 [[nodiscard]] RegistrationResult register_keypoints(const features::Keypoints& source_keypoints,

@@ -82,6 +82,9 @@ struct RegistrationResult {
   double fitness = 0.0;
   /// Root mean square point-to-point distance of the inlier correspondences (m).
   double rmse = 0.0;
+  /// ICP: the variance of one residual of the method, Σ w r² / (residual rows − 6) (m²; a
+  /// point-to-point pair has three rows); with `information`, the covariance σ² H⁻¹. 0 otherwise.
+  double residual_variance = 0.0;
   /// The final normal-equation matrix H = Σ w Jᵀ J (not normalised), ξ = [ρ; φ] as a left
   /// perturbation in the target frame. The information of the estimate when residuals have unit
   /// variance: scale by 1/σ² for a covariance.
