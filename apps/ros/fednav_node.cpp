@@ -424,9 +424,11 @@ void FednavNode::handle(Work& w, double arrival) {
     return;
   }
   if (auto* reset = std::get_if<FusionResetData>(&w)) {
+    const bool was_running = bridge_.running();
     // before the start, resets the IMU held does not cover yet are expected: not logged
-    if (const auto why = bridge_.add(*reset); why && bridge_.running())
+    if (const auto why = bridge_.add(*reset); why && was_running)
       drop(s_.reset_topic, {"refused by the sub-filter", *why});
+    if (!was_running && bridge_.running()) running_since_ = ros::WallTime::now().toSec();
     return;
   }
   if (std::holds_alternative<Flush>(w)) {

@@ -264,12 +264,18 @@ void write_all(rosbag::Bag& bag, const Dataset& dataset, const RosbagWriteOption
 
 RosbagWriteResult write_rosbag(const Dataset& dataset, const std::string& path, const RosbagWriteOptions& options) {
   RosbagWriteResult result;
+  // When a write fails (a full disk: roslz4 then reports "compression error"), rosbag::Bag's
+  // destructor closes the bag, which writes the chunk again and throws from a destructor, ending
+  // the program. The Bag is abandoned instead (its memory and file handle are not reclaimed) and
+  // the error reported.
+  auto bag = std::make_unique<rosbag::Bag>();
   try {
-    rosbag::Bag bag(path, rosbag::bagmode::Write);
-    bag.setCompression(options.lz4 ? rosbag::compression::LZ4 : rosbag::compression::Uncompressed);
-    write_all(bag, dataset, options, result);
-    bag.close();
+    bag->open(path, rosbag::bagmode::Write);
+    bag->setCompression(options.lz4 ? rosbag::compression::LZ4 : rosbag::compression::Uncompressed);
+    write_all(*bag, dataset, options, result);
+    bag->close();
   } catch (const rosbag::BagException& e) {
+    (void)bag.release();
     throw FileError(path, std::string("cannot write the bag: ") + e.what());
   }
   result.sensors_yaml = sensors_yaml_beside(path);

@@ -7,7 +7,8 @@
 # camera blind for those 10 s (the whole run), the output through the kill, and the re-admission.
 # Usage: tests/ros/run_federation_test.sh BUILD_DIR [SECONDS]   (default 45 s of simulation)
 # Environment: FEDNAV_ROS_PLAY_RATE (default 0.5: half real time, as run_node_test.sh);
-# FEDNAV_ROS_MAX_LATENCY (the nodes' max_latency, default 0.2 s, as run_node_test.sh).
+# FEDNAV_ROS_MAX_LATENCY (the nodes' max_latency, default 0.2 s, as run_node_test.sh);
+# FEDNAV_ROS_PATH (the office path, default zigzag; circle lasts 66.8 s).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/private_ros.sh" "federation test" "$1"
@@ -18,7 +19,7 @@ kill_at=$("$python" -c "print(round(0.6 * $seconds))")  # s of bag time
 outage=10
 
 simulate() {  # OUT [FAULTS]
-  "$build/fednav" simulate --world office --path zigzag --seed 1 --duration "$seconds" --format rosbag \
+  "$build/fednav" simulate --world office --path "${FEDNAV_ROS_PATH:-zigzag}" --seed 1 --duration "$seconds" --format rosbag \
     --out "$1" ${2:+--faults "$2"} 2>"$1.log"
 }
 simulate "$work/sim.bag"
