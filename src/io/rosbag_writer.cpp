@@ -266,8 +266,8 @@ RosbagWriteResult write_rosbag(const Dataset& dataset, const std::string& path, 
   RosbagWriteResult result;
   // When a write fails (a full disk: roslz4 then reports "compression error"), rosbag::Bag's
   // destructor closes the bag, which writes the chunk again and throws from a destructor, ending
-  // the program. The Bag is abandoned instead (its memory and file handle are not reclaimed) and
-  // the error reported.
+  // the program. An open Bag is abandoned instead (its memory and file handle are not reclaimed)
+  // and the error reported.
   auto bag = std::make_unique<rosbag::Bag>();
   try {
     bag->open(path, rosbag::bagmode::Write);
@@ -275,7 +275,7 @@ RosbagWriteResult write_rosbag(const Dataset& dataset, const std::string& path, 
     write_all(*bag, dataset, options, result);
     bag->close();
   } catch (const rosbag::BagException& e) {
-    (void)bag.release();
+    if (bag->isOpen()) (void)bag.release();  // not opened: its destructor writes nothing
     throw FileError(path, std::string("cannot write the bag: ") + e.what());
   }
   result.sensors_yaml = sensors_yaml_beside(path);
