@@ -192,9 +192,12 @@ TEST(Run, PaperLidarOdometryAloneAndFederated) {
   EXPECT_LT(paper.stats.lidar_icp_only, paper.stats.scan_seconds.size() / 10) << paper.note;
   EXPECT_LT(federated.metrics->horizontal.mean, 1.1 * paper.metrics->horizontal.mean + 0.01);
 
+  // the same through the command line, when it is built (not in the sanitizer build)
+  const std::string binary = std::string(FEDNAV_BINARY_DIR) + "/fednav";
+  if (!std::filesystem::exists(binary)) GTEST_SKIP() << binary << " not built: the command-line run is not checked";
   const std::string out = test::scratch_dir("pipeline_run_lidar_paper_cli");
-  const std::string command = std::string(FEDNAV_BINARY_DIR) + "/fednav run --dataset " + data.root() +
-                              " --methods lidar-paper --json --out " + out + " >" + out + "/stdout 2>/dev/null";
+  const std::string command = binary + " run --dataset " + data.root() + " --methods lidar-paper --json --out " + out +
+                              " >" + out + "/stdout 2>/dev/null";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   std::ifstream file(out + "/stdout");
   const nlohmann::json j = nlohmann::json::parse(file);
