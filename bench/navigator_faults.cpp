@@ -148,6 +148,9 @@ void run_seed(const Options& o, int seed, const std::vector<pipeline::Method>& m
       r.final_bound.push_back(2.0 * (c.errors.empty() ? NAN : c.errors.back().second) + 0.05);
       r.mean.push_back(m.mean);
       r.clean_mean.push_back(c.mean);
+      std::fprintf(stderr, "seed %d %s %s: worst during %.3f, 5 s after %.3f (bound %.3f), final %.3f (bound %.3f)\n",
+                   seed, fault.c_str(), name.c_str(), r.in_fault.back(), r.after5.back(), r.after5_bound.back(),
+                   r.final_error.back(), r.final_bound.back());
     }
   }
 }

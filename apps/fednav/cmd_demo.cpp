@@ -46,7 +46,11 @@ std::string report(const DemoOptions& o, const std::vector<pipeline::NamedRun>& 
       "the same data (`fednav demo --out {} --seed {}`).\nHorizontal position error in metres against the ground "
       "truth, no alignment (the robot starts at a known pose); the paper's printed values (Tables 2–3) beside.\n\n",
       o.seed, o.out, o.seed);
-  text += pipeline::results_table(runs);
+  text += "The paper's table with the paper's front ends (scan-to-scan Fig. 2 LiDAR odometry):\n\n" +
+          pipeline::paper_table(runs, pipeline::FrontEnds::kPaper);
+  text += "\nThe paper's table with our front ends (scan-to-map LiDAR odometry):\n\n" +
+          pipeline::paper_table(runs, pipeline::FrontEnds::kOurs);
+  text += "\nEvery method:\n\n" + pipeline::results_table(runs);
   text +=
       "\nPer path: the trajectories seen from above over the ground truth, and the horizontal error of each "
       "method over time.\n\n";
@@ -89,8 +93,10 @@ int run(const DemoOptions& o) {
     pipeline::write_figures(dataset.groundtruth_series(), results.back(), out_dir);
     runs.push_back({path, &results.back()});
   }
-  const std::string table = pipeline::results_table(runs);
-  std::cout << "\nHorizontal position error [m], no alignment (paper: Tables 2-3)\n\n" << table << "\n";
+  std::cout << "\nHorizontal position error [m], no alignment (paper: Tables 2-3)\n\nWith the paper's front ends:\n\n"
+            << pipeline::paper_table(runs, pipeline::FrontEnds::kPaper) << "\nWith our front ends:\n\n"
+            << pipeline::paper_table(runs, pipeline::FrontEnds::kOurs) << "\nEvery method:\n\n"
+            << pipeline::results_table(runs) << "\n";
   const std::string report_path = o.out + "/report.md";
   std::ofstream file(report_path);
   file << report(o, runs);

@@ -567,6 +567,12 @@ FixReport FederatedNavigator::add_attitude(const AttitudeFix& fix) {
 bool FederatedNavigator::visual_scale_plausible(const VisualFix& fix) {
   const double r = config_.visual.max_scale_ratio;
   if (!(r > 1.0) || !started_) return true;
+  if (fix.segment != visual_segment_) {
+    visual_segment_ = fix.segment;
+    visual_speed_ratios_.clear();
+    visual_scale_fault_ = false;
+    restart_visual_scale();
+  }
   const ins::InsState ins = ins_state_at(fix.time);
   const Eigen::Vector3d v =
       fix.frame == VelocityFrame::kBody ? Eigen::Vector3d(ins.R_nav_body.inverse() * ins.v_nav) : ins.v_nav;
@@ -589,17 +595,18 @@ bool FederatedNavigator::visual_scale_plausible(const VisualFix& fix) {
   }
   if (!ok) {
     ++stats_.scale_faults;
-    if (!visual_scale_fault_) {
-      // The scale states knew a scale that is gone: when the VO comes back they learn it anew.
-      SubFilter& f = filter_of(SubFilterKind::kVisual);
-      const GaussMarkovStates prior = visual_scale_states(config_.visual);
-      f.restart_local(
-          local_column(SubFilterKind::kVisual) - f.n_ins(),
-          Eigen::Map<const Eigen::VectorXd>(prior.sigma.data(), static_cast<Eigen::Index>(prior.sigma.size())));
-    }
+    // The scale states knew a scale that is gone: when the VO comes back they learn it anew.
+    if (!visual_scale_fault_) restart_visual_scale();
   }
   visual_scale_fault_ = !ok;
   return ok;
+}
+
+void FederatedNavigator::restart_visual_scale() {
+  SubFilter& f = filter_of(SubFilterKind::kVisual);
+  const GaussMarkovStates prior = visual_scale_states(config_.visual);
+  f.restart_local(local_column(SubFilterKind::kVisual) - f.n_ins(),
+                  Eigen::Map<const Eigen::VectorXd>(prior.sigma.data(), static_cast<Eigen::Index>(prior.sigma.size())));
 }
 
 FixReport FederatedNavigator::add_zero_velocity(Time time) {

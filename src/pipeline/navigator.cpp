@@ -435,6 +435,7 @@ void Navigator::Impl::process_frame(const CameraFrame& frame) {
   if (filter && step.fix) {
     if (step.fix->tracking_ok) ++stats.visual_fixes;
     note_fix(Sensor::kCamera, filter->add_visual(*step.fix));
+    if (filter->visual_scale_failed()) visual->remeasure_scale();
   }
   stats.frame_seconds.push_back(thread_cpu_seconds() - cpu0);
   if (config.output == PoseSource::kVisualOdometry && step.T_nav_body) {

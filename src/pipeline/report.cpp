@@ -163,6 +163,32 @@ std::string results_table(const std::vector<NamedRun>& runs) {
   return header + rule + rows;
 }
 
+std::string paper_table(const std::vector<NamedRun>& runs, FrontEnds front_ends) {
+  const bool paper = front_ends == FrontEnds::kPaper;
+  const std::pair<const char*, Method> rows[] = {
+      {"VO alone", Method::kVisual},
+      {"LiDAR alone", paper ? Method::kLidarPaper : Method::kLidar},
+      {"federated filter", paper ? Method::kFederatedPaper : Method::kFederated},
+  };
+  std::string header = "| | method |", rule = "|---|---|";
+  for (const NamedRun& r : runs) {
+    header += fmt::format(" {0} mean | {0} p95 |", r.path);
+    rule += "---:|---:|";
+  }
+  std::string text = header + " paper zigzag mean / p95 | paper circle mean / p95 |\n" + rule + "---:|---:|\n";
+  for (const auto& [label, method] : rows) {
+    text += fmt::format("| {} | {} |", label, to_string(method));
+    for (const NamedRun& r : runs) {
+      const MethodRun* m = find(*r.result, method);
+      text += fmt::format(" {} | {} |", figure(m, false), figure(m, true));
+    }
+    const Printed& p = printed_values().at(method);
+    text +=
+        fmt::format(" {:.2f} / {:.2f} | {:.2f} / {:.2f} |\n", p.zigzag_mean, p.zigzag_p95, p.circle_mean, p.circle_p95);
+  }
+  return text;
+}
+
 Chart trajectory_chart(const io::SampleSeries<NavState>& groundtruth, const RunResult& result,
                        const std::vector<Method>& methods, int size) {
   const std::vector<const MethodRun*> runs = drawn(result, methods);

@@ -24,6 +24,8 @@ std::optional<double> VisualFrontEnd::scale() const { return segment_ ? segment_
 // A new segment starts where the previous one ended (the first at the known start).
 void VisualFrontEnd::start_segment(const vision::FrameResult& frame) {
   segment_ = Segment{};
+  ++segments_;
+  remeasure_ = false;
   segment_->T_world_cam_first = frame.T_world_cam;
   segment_->T_nav_cam_start = T_nav_cam_last_;
   span_start_.reset();
@@ -75,6 +77,7 @@ std::optional<fusion::VisualFix> VisualFrontEnd::velocity_fix(const vision::Fram
   fix.time = 0.5 * (f0.time + frame.time);
   fix.velocity = T_body_camera_.rotation() * v_cam - omega_body.cross(T_body_camera_.translation());
   fix.frame = fusion::VelocityFrame::kBody;
+  fix.segment = segments_;
   return fix;
 }
 
@@ -99,6 +102,10 @@ VisualStep VisualFrontEnd::process(const CameraFrame& frame, const std::optional
     lost.tracking_ok = false;
     step.fix = lost;
     return step;
+  }
+  if (remeasure_) {
+    start_segment(f);
+    step.new_segment = true;
   }
   sample_scale(f, T_nav_body_reference);
   const double scale = current_scale();

@@ -48,6 +48,12 @@ class VisualFrontEnd {
   /// Metres per VO unit of the current segment, once fixed.
   [[nodiscard]] std::optional<double> scale() const;
 
+  /// Measure the scale anew: the next tracked frame starts a new segment (placed where the VO's
+  /// path stands), whose scale is taken against the reference over min_scale_path. For a VO whose
+  /// own scale has collapsed (the filter's scale test failed), the map stays and only its units
+  /// are re-measured; its fixes resume once the new scale is known.
+  void remeasure_scale() { remeasure_ = true; }
+
  private:
   struct Segment {
     SE3 T_world_cam_first;          // VO pose at the segment's first frame
@@ -72,6 +78,8 @@ class VisualFrontEnd {
   SE3 T_nav_cam_last_;       // the latest placed camera pose
   std::optional<vision::FrameResult> span_start_;
   int span_frames_ = 0;
+  int segments_ = 0;        // segments started so far (VisualFix::segment)
+  bool remeasure_ = false;  // remeasure_scale() was asked
 };
 
 }  // namespace fednav::pipeline

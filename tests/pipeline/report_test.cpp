@@ -234,3 +234,28 @@ TEST(WriteFigures, ErrorFigureOnlyWithGroundTruth) {
 
 }  // namespace
 }  // namespace fednav::pipeline
+
+namespace fednav::pipeline {
+namespace {
+
+// The paper's rows with the paper's front ends read the lidar-paper and federated-paper runs, with
+// ours the lidar and federated runs; the VO row is the same run in both.
+TEST(PaperTable, EachFrontEndReadsItsOwnRuns) {
+  const std::vector<NavState> truth = walk({{0, 0}, {4, 0}});
+  RunResult zigzag;
+  zigzag.methods = {shifted_run(Method::kVisual, truth, {0.5, 0}), shifted_run(Method::kLidar, truth, {0.01, 0}),
+                    shifted_run(Method::kLidarPaper, truth, {0.3, 0}),
+                    shifted_run(Method::kFederated, truth, {0.02, 0})};
+  const std::vector<NamedRun> runs = {{"zigzag", &zigzag}};
+  const std::string paper = paper_table(runs, FrontEnds::kPaper);
+  const std::string ours = paper_table(runs, FrontEnds::kOurs);
+  EXPECT_NE(paper.find("| LiDAR alone | lidar-paper | 0.300 | 0.300 | 0.43 / 0.78 |"), std::string::npos) << paper;
+  EXPECT_NE(paper.find("| federated filter | federated-paper | — | — | 0.21 / 0.35 |"), std::string::npos) << paper;
+  EXPECT_NE(ours.find("| LiDAR alone | lidar | 0.010 | 0.010 |"), std::string::npos) << ours;
+  EXPECT_NE(ours.find("| federated filter | federated | 0.020 | 0.020 |"), std::string::npos) << ours;
+  for (const std::string& table : {paper, ours})
+    EXPECT_NE(table.find("| VO alone | visual | 0.500 | 0.500 | 2.15 / 4.89 |"), std::string::npos) << table;
+}
+
+}  // namespace
+}  // namespace fednav::pipeline

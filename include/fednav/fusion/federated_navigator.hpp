@@ -218,6 +218,9 @@ class FederatedNavigator {
   [[nodiscard]] const std::array<double, kSubFilterCount>& beta() const { return beta_; }
   /// Scale-error estimate δk_c + δk_m of the VO (sub-filter 2 or the centralised EKF).
   [[nodiscard]] double scale_error() const;
+  /// Did the latest VO fix fail the scale test (VisualErrorConfig::max_scale_ratio)? The VO's
+  /// front end then measures its scale anew and starts a new VisualFix::segment.
+  [[nodiscard]] bool visual_scale_failed() const { return visual_scale_fault_; }
   /// Odometer scale-error estimate δs (sub-filter 3 or the centralised EKF): v_odo = (1 + δs) v.
   [[nodiscard]] double odometry_scale_error() const;
   /// Mounting-yaw error estimate δψ_m of the odometer, rad.
@@ -267,6 +270,7 @@ class FederatedNavigator {
   // [1/max_scale_ratio, max_scale_ratio] (VisualErrorConfig); the first failure restarts the scale
   // states.
   [[nodiscard]] bool visual_scale_plausible(const VisualFix& fix);
+  void restart_visual_scale();
   FixReport update_common_states(Time time, std::optional<Time>& last_time,
                                  const std::function<LinearMeasurement(const ins::InsState&, int n_total)>& build);
   FixReport update_fused_solution(const LinearMeasurement& meas);
@@ -358,6 +362,7 @@ class FederatedNavigator {
   Eigen::Vector3d lidar_offset_ = Eigen::Vector3d::Zero();  // estimated odometry slide, nav
   std::deque<double> visual_speed_ratios_;                  // |v_VO| / |v_INS| of the latest fixes
   bool visual_scale_fault_ = false;                         // the last VO fix failed the scale test
+  int visual_segment_ = 0;                                  // VisualFix::segment of the latest fix
   Eigen::MatrixXd Phi_acc_;
   Eigen::MatrixXd Q_acc_;
   // INS motion since the last epoch, for the distance-driven LiDAR drift (LidarDriftModel)

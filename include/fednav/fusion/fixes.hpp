@@ -40,6 +40,10 @@ struct VisualFix {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< m/s up to scale: (1 + δk) · v_true
   VelocityFrame frame = VelocityFrame::kBody;          ///< axes of `velocity`
   bool tracking_ok = true;                             ///< false while the VO has lost tracking
+  /// The VO segment (a run with one scale of its own) the fix belongs to. A new one restarts
+  /// sub-filter 2's scale states and its scale test: the old segment's scale error says nothing
+  /// of the new one's.
+  int segment = 0;
   /// 3x3 covariance of the velocity's white noise, (m/s)². All zero = the configured noise.
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
 };

@@ -27,6 +27,17 @@ struct NamedRun {
 /// values (Tables 2–3) beside the three methods it reports.
 [[nodiscard]] std::string results_table(const std::vector<NamedRun>& runs);
 
+/// Which front ends a table of the paper's rows uses.
+enum class FrontEnds {
+  kPaper,  ///< the paper's: scan-to-scan Fig. 2 LiDAR odometry (lidar-paper, federated-paper)
+  kOurs,   ///< ours: scan-to-map LiDAR odometry (lidar, federated)
+};
+
+/// The paper's Tables 2–3 rebuilt with one choice of front ends: its three rows (VO alone, LiDAR
+/// alone, federated filter), mean and p95 per path, the printed values beside. The VO is the same
+/// direct odometry in both. A method that did not run shows "—".
+[[nodiscard]] std::string paper_table(const std::vector<NamedRun>& runs, FrontEnds front_ends);
+
 /// The top view (RGB, `size` × `size`) of the ground truth (thin black line, start a black ring,
 /// end a black square) and the trajectories of `methods` that ran (colours of `method_colour`):
 /// framed axes in metres at one scale on x and y, ticks, labels, a grid at the ticks, and a legend
