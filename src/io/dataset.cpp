@@ -136,6 +136,7 @@ CameraFrame Dataset::load_camera_frame(std::size_t i) const {
   frame.width = image.width;
   frame.height = image.height;
   frame.pixels = std::move(image.pixels);
+  frame.exposure = c_.camera[i].exposure;
   return frame;
 }
 

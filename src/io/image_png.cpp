@@ -5,26 +5,61 @@
 
 #include <cstdio>
 #include <cstring>
+#include <vector>
 
 namespace fednav::io {
 
-Image8 read_png_grey(const std::string& path) {
+namespace {
+
+// The simplified API's read: the header first (size and format), then the pixels in `format`.
+png_image begin_read(const std::string& path) {
   png_image png;
   std::memset(&png, 0, sizeof(png));
   png.version = PNG_IMAGE_VERSION;
   if (png_image_begin_read_from_file(&png, path.c_str()) == 0) {
     throw FileError(path, std::string("cannot read PNG: ") + png.message);
   }
-  png.format = PNG_FORMAT_GRAY;
+  return png;
+}
+
+std::vector<std::uint8_t> finish_read(png_image& png, png_uint_32 format, const std::string& path) {
+  png.format = format;
+  std::vector<std::uint8_t> buffer(PNG_IMAGE_SIZE(png));
+  if (png_image_finish_read(&png, nullptr, buffer.data(), 0, nullptr) == 0) {
+    const std::string message = png.message;
+    png_image_free(&png);
+    throw FileError(path, "cannot decode PNG: " + message);
+  }
+  return buffer;
+}
+
+}  // namespace
+
+Image8 read_png_grey(const std::string& path) {
+  png_image png = begin_read(path);
   Image8 image;
   image.width = static_cast<int>(png.width);
   image.height = static_cast<int>(png.height);
   image.channels = 1;
-  image.pixels.resize(PNG_IMAGE_SIZE(png));
-  if (png_image_finish_read(&png, nullptr, image.pixels.data(), 0, nullptr) == 0) {
-    const std::string message = png.message;
-    png_image_free(&png);
-    throw FileError(path, "cannot decode PNG: " + message);
+  image.pixels = finish_read(png, PNG_FORMAT_GRAY, path);
+  return image;
+}
+
+ImageGrey16 read_png_grey16(const std::string& path) {
+  png_image png = begin_read(path);
+  ImageGrey16 image;
+  image.width = static_cast<int>(png.width);
+  image.height = static_cast<int>(png.height);
+  // 8-bit files are read as 8-bit: asking libpng for 16 bits would also convert them from sRGB.
+  image.bit_depth = (png.format & PNG_FORMAT_FLAG_LINEAR) != 0 ? 16 : 8;
+  const std::vector<std::uint8_t> buffer =
+      finish_read(png, image.bit_depth == 16 ? PNG_FORMAT_LINEAR_Y : PNG_FORMAT_GRAY, path);
+  const std::size_t n = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
+  image.pixels.resize(n);
+  if (image.bit_depth == 16) {
+    std::memcpy(image.pixels.data(), buffer.data(), n * sizeof(std::uint16_t));
+  } else {
+    for (std::size_t i = 0; i < n; ++i) image.pixels[i] = buffer[i];
   }
   return image;
 }

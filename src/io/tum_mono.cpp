@@ -1,15 +1,19 @@
 // A TUM monoVO sequence folder (the dataset's readme, as DSO reads it): times.txt (`id time
 // exposure_ms` per frame), camera.txt (line 1 the calibration, line 2 `width height`; lines 3-4,
 // DSO's rectification target, are not used: images are given to the pipeline as recorded), images/
-// with one PNG per frame id. pcalib.txt and vignette.png are noted, not read.
+// with one PNG per frame id, and when present the photometric calibration: pcalib.txt (the inverse
+// response, 256 numbers) and vignette.png (8- or 16-bit, the images' size).
 //
 // Body frame: the camera. No ground truth (groundtruthSync.txt aligns only the loop's ends).
 #include <fednav/core/error.hpp>
+#include <fednav/io/image_png.hpp>
 #include <fednav/io/text_table.hpp>
 
 #include "io/dataset_readers.hpp"
 
+#include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -73,10 +77,16 @@ CameraInfo read_camera_txt(const std::string& path) {
   return cam;
 }
 
-/// times.txt: frame id -> time, ids and times increasing.
-std::map<std::size_t, Time> read_frame_times(const std::string& path) {
+/// One line of times.txt.
+struct FrameTime {
+  Time time = 0.0;
+  double exposure = 0.0;  // s; 0 when the column is absent
+};
+
+/// times.txt: frame id -> time and exposure, ids and times increasing, exposures positive.
+std::map<std::size_t, FrameTime> read_frame_times(const std::string& path) {
   const std::string text = read_text_file(path);
-  std::map<std::size_t, Time> times;
+  std::map<std::size_t, FrameTime> times;
   double previous = 0.0;
   for (const TableRow& row : parse_numeric_table(text, path)) {
     if (row.values.size() != 2 && row.values.size() != 3) {
@@ -86,13 +96,49 @@ std::map<std::size_t, Time> read_frame_times(const std::string& path) {
     const long long id = parse_integer_field(row.first, path, row.line);
     if (id < 0) throw ParseError(path, row.line, "negative frame id");
     if (!times.empty() && !(row.values[1] > previous)) throw ParseError(path, row.line, "time does not increase");
-    if (!times.emplace(static_cast<std::size_t>(id), row.values[1]).second) {
+    FrameTime t{row.values[1], 0.0};
+    if (row.values.size() == 3) {
+      if (!(std::isfinite(row.values[2]) && row.values[2] > 0.0))
+        throw ParseError(path, row.line, "exposure " + std::to_string(row.values[2]) + " ms is not a positive number");
+      t.exposure = 1e-3 * row.values[2];
+    }
+    if (!times.emplace(static_cast<std::size_t>(id), t).second) {
       throw ParseError(path, row.line, "frame id " + std::to_string(id) + " repeats");
     }
     previous = row.values[1];
   }
   if (times.empty()) throw FileError(path, "no frames");
   return times;
+}
+
+/// pcalib.txt: G⁻¹ of the 256 grey levels, whitespace-separated, non-decreasing and not constant.
+std::vector<double> read_inverse_response(const std::string& path) {
+  std::vector<double> g;
+  for (const TableRow& row : parse_numeric_table(read_text_file(path), path))
+    g.insert(g.end(), row.values.begin(), row.values.end());
+  if (g.size() != 256)
+    throw FileError(path, "has " + std::to_string(g.size()) + " values, expected 256 (G^-1 of each grey level)");
+  for (std::size_t i = 1; i < g.size(); ++i) {
+    if (g[i] < g[i - 1])
+      throw FileError(path, "the inverse response is not monotonic: value " + std::to_string(i) + " (" +
+                                std::to_string(g[i]) + ") < value " + std::to_string(i - 1) + " (" +
+                                std::to_string(g[i - 1]) + ")");
+  }
+  if (!(g.back() > g.front())) throw FileError(path, "the inverse response is constant");
+  return g;
+}
+
+/// vignette.png: one attenuation per pixel, the camera's size; scaled to a maximum of 1.
+std::vector<float> read_vignette(const std::string& path, const CameraInfo& cam) {
+  const ImageGrey16 v = read_png_grey16(path);
+  if (v.width != cam.width || v.height != cam.height)
+    throw FileError(path, "is " + std::to_string(v.width) + "x" + std::to_string(v.height) + ", the images are " +
+                              std::to_string(cam.width) + "x" + std::to_string(cam.height));
+  const std::uint16_t top = *std::max_element(v.pixels.begin(), v.pixels.end());
+  if (top == 0) throw FileError(path, "is black");
+  std::vector<float> out(v.pixels.size());
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = static_cast<float>(v.pixels[i]) / top;
+  return out;
 }
 
 }  // namespace
@@ -106,14 +152,14 @@ DatasetContents read_tum_mono(const std::string& root_dir) {
     const bool zipped = fs::exists(root / "images.zip");
     throw FileError(images.string(), zipped ? "missing: images.zip is not read; unzip it into images/" : "missing");
   }
-  const std::map<std::size_t, Time> times = read_frame_times((root / "times.txt").string());
+  const std::map<std::size_t, FrameTime> times = read_frame_times((root / "times.txt").string());
   std::size_t ignored = 0;
   const std::vector<NumberedFile> files = list_numbered_files(images.string(), ".png", ignored);
   if (files.empty()) throw FileError(images.string(), "no NNNNN.png images (JPEG is not read; convert to PNG)");
   for (const NumberedFile& f : files) {
     const auto it = times.find(f.index);
     if (it == times.end()) throw FileError((root / "times.txt").string(), "has no time for image " + f.path);
-    c.camera.push_back({it->second, f.path});
+    c.camera.push_back({it->second.time, f.path, it->second.exposure});
   }
   if (files.size() < times.size()) {
     c.notes.push_back(images.string() + ": " + std::to_string(times.size() - files.size()) +
@@ -121,11 +167,10 @@ DatasetContents read_tum_mono(const std::string& root_dir) {
   }
   CameraInfo cam = read_camera_txt((root / "camera.txt").string());
   cam.rate_hz = median_rate_hz(c.camera, 30.0);
+  if (fs::exists(root / "pcalib.txt")) cam.inverse_response = read_inverse_response((root / "pcalib.txt").string());
+  if (fs::exists(root / "vignette.png")) cam.vignette = read_vignette((root / "vignette.png").string(), cam);
   c.sensors.camera = cam;
-  for (const char* extra : {"pcalib.txt", "vignette.png"}) {
-    if (fs::exists(root / extra)) c.notes.push_back((root / extra).string() + ": photometric calibration not used");
-  }
-  c.notes.push_back(root_dir + ": exposure times not carried; no IMU, no LiDAR, no ground truth");
+  c.notes.push_back(root_dir + ": no IMU, no LiDAR, no ground truth");
   return c;
 }
 

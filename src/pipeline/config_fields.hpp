@@ -224,6 +224,8 @@ void describe(V& v, vision::DirectTrackingConfig& c) {
   v("min_contrast", c.min_contrast, at_least(0));
   v("rotation_prior_sigma", c.rotation_prior_sigma, Note{"<= 0: the prior only starts the rotation"});
   v("photometric_sigma", c.photometric_sigma, above(0));
+  v("covariance_min_sigma", c.covariance_min_sigma, at_least(0));
+  v("residual_correlation", c.residual_correlation, at_least(1));
 }
 
 template <class V>
@@ -397,6 +399,9 @@ void describe(V& v, VisualFrontEndConfig& c) {
   v("min_scale_path", c.min_scale_path, above(0));
   v("velocity_span", c.velocity_span, at_least(1));
   v("imu_rotation_prior", c.imu_rotation_prior);
+  v("photometric_calibration", c.photometric_calibration);
+  v("velocity_covariance", c.velocity_covariance);
+  v("velocity_sigma_floor", c.velocity_sigma_floor, at_least(0));
 }
 
 template <class V>

@@ -242,7 +242,7 @@ Navigator::Impl::Impl(const NavigatorConfig& c, const SensorRig& r, const Naviga
     filter = std::make_unique<fusion::FederatedNavigator>(fc, start.state);
   }
   if (c.use_lidar) lidar.emplace(c.lidar, *r.T_body_lidar, T_nav_body0);
-  if (c.use_camera) visual.emplace(make_vo(c, *r.camera), *r.T_body_camera, c.visual, T_nav_body0);
+  if (c.use_camera) visual.emplace(make_vo(c, *r.camera), *r.T_body_camera, c.visual, T_nav_body0, r.photometric);
   latest.time = start.state.time;
   latest.state = ins::to_nav_state(start.state);
   for (Sensor s : kAllSensors) latest.health[index(s)].state = SensorState::kUnused;

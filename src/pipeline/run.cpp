@@ -255,6 +255,8 @@ SensorRig sensor_rig(const io::Dataset& dataset) {
     camera.cy = s.camera->cy;
     camera.distortion = s.camera->distortion;
     rig.camera = camera;
+    if (!s.camera->inverse_response.empty() || !s.camera->vignette.empty())
+      rig.photometric.emplace(s.camera->inverse_response, s.camera->vignette, camera.width, camera.height);
   }
   return rig;
 }

@@ -10,13 +10,16 @@ SE3 scaled(const SE3& T, double scale) { return SE3(T.rotation(), scale * T.tran
 }  // namespace
 
 VisualFrontEnd::VisualFrontEnd(std::unique_ptr<vision::VisualOdometry> odometry, const SE3& T_body_camera,
-                               const VisualFrontEndConfig& config, const SE3& T_nav_body0)
+                               const VisualFrontEndConfig& config, const SE3& T_nav_body0,
+                               std::optional<vision::PhotometricCalibration> photometric)
     : odometry_(std::move(odometry)),
+      photometric_(photometric ? std::move(*photometric) : vision::PhotometricCalibration({}, {}, 0, 0)),
       T_body_camera_(T_body_camera),
       config_(config),
       T_nav_cam_last_(T_nav_body0 * T_body_camera) {
   if (config.velocity_span < 1) throw Error("visual front end: velocity_span must be at least 1");
   if (!(config.min_scale_path > 0.0)) throw Error("visual front end: min_scale_path must be positive");
+  if (!(config.velocity_sigma_floor >= 0.0)) throw Error("visual front end: velocity_sigma_floor must be >= 0");
 }
 
 std::optional<double> VisualFrontEnd::scale() const { return segment_ ? segment_->scale : std::nullopt; }
@@ -75,13 +78,45 @@ std::optional<fusion::VisualFix> VisualFrontEnd::velocity_fix(const vision::Fram
   fix.time = 0.5 * (f0.time + frame.time);
   fix.velocity = T_body_camera_.rotation() * v_cam - omega_body.cross(T_body_camera_.translation());
   fix.frame = fusion::VelocityFrame::kBody;
+  if (config_.velocity_covariance && !f0.covariance.isZero(0.0) && !frame.covariance.isZero(0.0))
+    fix.covariance = velocity_covariance(f0, frame, T_rel, R_half, dt);
   return fix;
+}
+
+// t_rel = R_w0ᵀ (p1 − p0) with p_i = p̂_i + R_wi ρ_i: δt_rel = R_01 ρ1 − ρ0 (rotation errors
+// move t_rel only at second order over a span of a few frames).
+Eigen::Matrix3d VisualFrontEnd::velocity_covariance(const vision::FrameResult& f0, const vision::FrameResult& f1,
+                                                    const SE3& T_rel, const SO3& R_half, double dt) const {
+  const Eigen::Matrix3d R01 = T_rel.rotation().matrix();
+  const Eigen::Matrix3d cov_t =
+      f0.covariance.topLeftCorner<3, 3>() + R01 * f1.covariance.topLeftCorner<3, 3>() * R01.transpose();
+  const double k = *segment_->scale / dt;
+  const Eigen::Matrix3d R_bc_half = (T_body_camera_.rotation() * R_half.inverse()).matrix();
+  const double floor = config_.velocity_sigma_floor * config_.velocity_sigma_floor;
+  return k * k * R_bc_half * cov_t * R_bc_half.transpose() + floor * Eigen::Matrix3d::Identity();
+}
+
+std::variant<CameraFrame, std::string> VisualFrontEnd::calibrated(const CameraFrame& frame) {
+  if (!config_.photometric_calibration ||
+      (frame.exposure == 0.0 && !photometric_.has_response() && !photometric_.has_vignette()))
+    return frame;
+  if (const auto why = photometric_.mismatch(frame)) return "photometric calibration: " + *why;
+  return photometric_.correct(frame);
 }
 
 VisualStep VisualFrontEnd::process(const CameraFrame& frame, const std::optional<SO3>& R_prevcam_cam,
                                    const std::optional<SE3>& T_nav_body_reference, const Eigen::Vector3d& omega_body) {
   VisualStep step;
-  step.frame = odometry_->track(frame, config_.imu_rotation_prior ? R_prevcam_cam : std::nullopt);
+  const auto input = calibrated(frame);
+  if (const auto* why = std::get_if<std::string>(&input)) {
+    step.frame.time = frame.time;
+    step.frame.state = vision::TrackingState::kLost;
+    step.frame.initialized = segment_.has_value();
+    step.frame.message = *why;
+  } else {
+    step.frame =
+        odometry_->track(std::get<CameraFrame>(input), config_.imu_rotation_prior ? R_prevcam_cam : std::nullopt);
+  }
   const vision::FrameResult& f = step.frame;
   if (!f.initialized) {
     segment_.reset();

@@ -11,18 +11,27 @@
 /// segment's scale until the first sample pair) and no fix is given: everything is causal.
 ///
 /// Fix: the camera's velocity over `velocity_span` frames taken to the body origin,
-/// v_b = R_bc v_c − ω_b × t_bc, in body axes, stamped at the middle of the span.
+/// v_b = R_bc v_c − ω_b × t_bc, in body axes, stamped at the middle of the span. With
+/// velocity_covariance, its covariance is that of the span's translation from the two end frames'
+/// pose covariances (taken as independent: each is against a keyframe taken as exact), times
+/// (scale / Δt)², in body axes, plus the floor.
+///
+/// Photometric calibration: each image is corrected (response, vignette, exposure) before the VO;
+/// an image the calibration does not fit is a lost frame with the reason.
 
 #include <fednav/core/se3.hpp>
 #include <fednav/core/sensor_data.hpp>
 #include <fednav/fusion/fixes.hpp>
 #include <fednav/pipeline/navigator.hpp>
+#include <fednav/vision/photometric_calibration.hpp>
 #include <fednav/vision/visual_odometry.hpp>
 
 #include <Eigen/Core>
 
 #include <memory>
 #include <optional>
+#include <string>
+#include <variant>
 
 namespace fednav::pipeline {
 
@@ -36,8 +45,10 @@ struct VisualStep {
 
 class VisualFrontEnd {
  public:
+  /// `photometric`: the camera's response and vignette (none: exposure times only).
   VisualFrontEnd(std::unique_ptr<vision::VisualOdometry> odometry, const SE3& T_body_camera,
-                 const VisualFrontEndConfig& config, const SE3& T_nav_body0);
+                 const VisualFrontEndConfig& config, const SE3& T_nav_body0,
+                 std::optional<vision::PhotometricCalibration> photometric = std::nullopt);
 
   /// Tracks one frame. `R_prevcam_cam`: the camera's rotation since the previous frame (IMU);
   /// `T_nav_body_reference`: the metric reference's body pose at the frame's time; `omega_body`:
@@ -63,8 +74,13 @@ class VisualFrontEnd {
   [[nodiscard]] double current_scale() const;
   [[nodiscard]] std::optional<fusion::VisualFix> velocity_fix(const vision::FrameResult& frame,
                                                               const Eigen::Vector3d& omega_body);
+  [[nodiscard]] Eigen::Matrix3d velocity_covariance(const vision::FrameResult& f0, const vision::FrameResult& f1,
+                                                    const SE3& T_rel, const SO3& R_half, double dt) const;
+  // The frame the VO sees (corrected), or why the calibration does not fit it.
+  [[nodiscard]] std::variant<CameraFrame, std::string> calibrated(const CameraFrame& frame);
 
   std::unique_ptr<vision::VisualOdometry> odometry_;
+  vision::PhotometricCalibration photometric_;
   SE3 T_body_camera_;
   VisualFrontEndConfig config_;
   std::optional<Segment> segment_;

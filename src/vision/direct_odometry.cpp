@@ -330,6 +330,11 @@ void DirectOdometry::step_tracking(const ImagePyramid& pyramid, const SE3& T_pre
   const SE3 T_world_cur = kf_.T_world_kf * T_cur_kf_.inverse();
   result.initialized = true;
   result.T_world_cam = T_world_cur;
+  // exp(ξ) · T_cur_kf is T_world_cur · exp(−ξ): the same covariance in camera axes, its
+  // translation lengthened with the frame's.
+  const Eigen::Matrix<double, 6, 1> units =
+      (Eigen::Matrix<double, 6, 1>() << Eigen::Vector3d::Constant(depths.scale), Eigen::Vector3d::Ones()).finished();
+  result.covariance = units.asDiagonal() * r.covariance * units.asDiagonal();
   result.state = TrackingState::kTracking;
   T_world_last_good_ = T_world_cur;
   remember_pose(T_world_cur);

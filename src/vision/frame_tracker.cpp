@@ -271,6 +271,20 @@ Evaluation optimise_level(const std::vector<LevelPoint>& pts, const PyramidLevel
   return current;
 }
 
+// Σ = σ² c H⁻¹ over the pose and the affine parameters; the pose's marginal is the top-left block
+// of the inverse (the Schur complement of the affine block in H). H is the final one at level 0,
+// with the affine and rotation priors it holds: they are information the estimate used.
+Eigen::Matrix<double, 6, 6> pose_covariance(const Evaluation& e, const DirectTrackingConfig& config) {
+  if (e.kept <= 8) return Eigen::Matrix<double, 6, 6>::Zero();
+  const double rms_sq = e.kept_sq / (e.kept - 8);  // 8 parameters fitted
+  const double sigma_sq = std::max(rms_sq, config.covariance_min_sigma * config.covariance_min_sigma);
+  const Eigen::LDLT<Matrix8d> ldlt(e.H);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return Eigen::Matrix<double, 6, 6>::Zero();
+  const Matrix8d cov = sigma_sq * std::max(config.residual_correlation, 1.0) * ldlt.solve(Matrix8d::Identity());
+  if (!cov.allFinite() || (cov.diagonal().array() <= 0.0).any()) return Eigen::Matrix<double, 6, 6>::Zero();
+  return 0.5 * (cov.topLeftCorner<6, 6>() + cov.topLeftCorner<6, 6>().transpose());
+}
+
 }  // namespace
 
 TrackResult track_frame(const std::vector<std::vector<LevelPoint>>& points, const ImagePyramid& cur,
@@ -294,6 +308,7 @@ TrackResult track_frame(const std::vector<std::vector<LevelPoint>>& points, cons
       result.points = current.points;
       result.residuals = current.kept;
       result.inlier_ratio = current.projected > 0 ? static_cast<double>(current.kept) / current.projected : 0.0;
+      result.covariance = pose_covariance(current, config);
     }
   }
   result.T_cur_kf = T;

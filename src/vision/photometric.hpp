@@ -70,6 +70,10 @@ struct TrackResult {
   int points = 0;             ///< points whose pattern centre projected inside at level 0
   int residuals = 0;          ///< residuals kept at level 0
   double inlier_ratio = 0.0;  ///< kept / projected pattern residuals at level 0
+  /// Covariance of the left perturbation ξ = [ρ; φ] of T_cur_kf (exp(ξ) · T_cur_kf), the affine
+  /// parameters marginalised out (DirectTrackingConfig::covariance_min_sigma, residual_correlation);
+  /// zero when level 0 was not optimised or H was singular.
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
 };
 
 /// Coarse-to-fine LM tracking of `cur` against the keyframe's points (SE(3) + affine). With

@@ -1,6 +1,7 @@
 // TUM RGB-D (the real fr3/teddy snippet and synthetic folders) and TUM monoVO folders.
 #include <fednav/core/error.hpp>
 #include <fednav/io/dataset.hpp>
+#include <fednav/io/image_png.hpp>
 
 #include "io/dataset_folder_support.hpp"
 #include "support/test_data.hpp"
@@ -9,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <string>
 
 namespace fs = std::filesystem;
 
@@ -114,7 +116,6 @@ fs::path write_mono(const std::string& name, const std::string& calibration) {
 
 TEST(TumMono, RoundTripRelativePinhole) {
   const fs::path dir = write_mono("tum_mono_rel", "Pinhole 0.5 0.625 0.5 0.5 0");
-  write_text(dir / "pcalib.txt", "0 1 2\n");
   const Dataset d = Dataset::open(dir.string());
   EXPECT_EQ(d.layout(), DatasetLayout::tum_mono);
   ASSERT_EQ(d.camera_index().size(), 2U);  // frame 1 has no image
@@ -126,7 +127,9 @@ TEST(TumMono, RoundTripRelativePinhole) {
   EXPECT_EQ(cam.cy, 239.5);
   EXPECT_EQ(cam.width, 640);
   EXPECT_EQ(d.load_camera_frame(1).pixels[0], 7);
-  EXPECT_THAT(d.notes(), ::testing::Contains(HasSubstr("pcalib.txt: photometric calibration not used")));
+  EXPECT_DOUBLE_EQ(d.load_camera_frame(1).exposure, 0.021);  // times.txt's third column, ms
+  EXPECT_TRUE(cam.inverse_response.empty());
+  EXPECT_TRUE(cam.vignette.empty());
   EXPECT_THAT(d.notes(), ::testing::Contains(HasSubstr("1 frames of times.txt have no image")));
 }
 
@@ -157,6 +160,75 @@ TEST(TumMono, BadInputIsAnErrorNamingTheFile) {
   write_grey_png(dir / "images" / "00007.png", 4, 4);
   EXPECT_THAT([&] { (void)Dataset::open(dir.string()); },
               ::testing::ThrowsMessage<FileError>(HasSubstr("has no time for image")));
+}
+
+// G⁻¹(I) = I² (a gamma-like response), 256 values over `lines` lines.
+std::string square_response(int count = 256) {
+  std::string text;
+  for (int i = 0; i < count; ++i) text += std::to_string(i * i) + (i % 16 == 15 ? "\n" : " ");
+  return text + "\n";
+}
+
+void write_vignette(const fs::path& path, int w, int h) {
+  Image8 image{w, h, 1, {}};
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) image.pixels.push_back(static_cast<std::uint8_t>(x == w / 2 && y == h / 2 ? 200 : 100));
+  write_png(path.string(), image);
+}
+
+TEST(TumMono, ReadsThePhotometricCalibration) {
+  const fs::path dir = write_mono("tum_mono_pcalib", "Pinhole 0.5 0.625 0.5 0.5 0");
+  write_text(dir / "pcalib.txt", square_response());
+  write_vignette(dir / "vignette.png", 640, 480);
+  const Dataset d = Dataset::open(dir.string());
+  const CameraInfo& cam = *d.sensors().camera;
+  ASSERT_EQ(cam.inverse_response.size(), 256U);
+  EXPECT_EQ(cam.inverse_response[16], 256.0);
+  EXPECT_EQ(cam.inverse_response[255], 255.0 * 255.0);
+  ASSERT_EQ(cam.vignette.size(), 640U * 480U);
+  EXPECT_FLOAT_EQ(cam.vignette[240 * 640 + 320], 1.0f);  // scaled to a maximum of 1
+  EXPECT_FLOAT_EQ(cam.vignette[0], 0.5f);
+  EXPECT_DOUBLE_EQ(d.load_camera_frame(0).exposure, 0.020);
+}
+
+TEST(TumMono, BadPhotometricCalibrationIsAnErrorNamingTheFile) {
+  fs::path dir = write_mono("tum_mono_pcalib_short", "Pinhole 0.5 0.625 0.5 0.5 0");
+  write_text(dir / "pcalib.txt", square_response(255));
+  EXPECT_THAT([&] { (void)Dataset::open(dir.string()); },
+              ::testing::ThrowsMessage<FileError>(
+                  AllOf(HasSubstr((dir / "pcalib.txt").string()), HasSubstr("255 values, expected 256"))));
+  dir = write_mono("tum_mono_pcalib_down", "Pinhole 0.5 0.625 0.5 0.5 0");
+  std::string response = square_response();
+  response.replace(response.find(" 9 "), 3, " 1 ");  // G⁻¹(3) = 1 < G⁻¹(2) = 4
+  write_text(dir / "pcalib.txt", response);
+  EXPECT_THAT([&] { (void)Dataset::open(dir.string()); },
+              ::testing::ThrowsMessage<FileError>(
+                  AllOf(HasSubstr((dir / "pcalib.txt").string()), HasSubstr("not monotonic: value 3"))));
+  dir = write_mono("tum_mono_vignette_size", "Pinhole 0.5 0.625 0.5 0.5 0");
+  write_vignette(dir / "vignette.png", 320, 240);
+  EXPECT_THAT([&] { (void)Dataset::open(dir.string()); },
+              ::testing::ThrowsMessage<FileError>(
+                  AllOf(HasSubstr((dir / "vignette.png").string()), HasSubstr("is 320x240, the images are 640x480"))));
+  dir = write_mono("tum_mono_vignette_broken", "Pinhole 0.5 0.625 0.5 0.5 0");
+  write_text(dir / "vignette.png", "not a PNG");
+  EXPECT_THAT([&] { (void)Dataset::open(dir.string()); },
+              ::testing::ThrowsMessage<FileError>(HasSubstr((dir / "vignette.png").string())));
+  for (const char* exposure : {"0", "-3"}) {
+    dir = write_mono("tum_mono_exposure", "Pinhole 0.5 0.625 0.5 0.5 0");
+    write_text(dir / "times.txt", std::string("00000 1000.25 20.0\n00002 1000.35 ") + exposure + "\n");
+    EXPECT_THAT([&] { (void)Dataset::open(dir.string()); },
+                ::testing::ThrowsMessage<ParseError>(
+                    AllOf(HasSubstr((dir / "times.txt").string() + ":2"), HasSubstr("is not a positive number"))))
+        << exposure;
+  }
+  dir = write_mono("tum_mono_exposure_nan", "Pinhole 0.5 0.625 0.5 0.5 0");
+  write_text(dir / "times.txt", "00000 1000.25 20.0\n00002 1000.35 nan\n");
+  EXPECT_THAT([&] { (void)Dataset::open(dir.string()); },
+              ::testing::ThrowsMessage<ParseError>(HasSubstr((dir / "times.txt").string() + ":2")));
+  dir = write_mono("tum_mono_same_time", "Pinhole 0.5 0.625 0.5 0.5 0");
+  write_text(dir / "times.txt", "00000 1000.25 20.0\n00002 1000.25 20.0\n");
+  EXPECT_THAT([&] { (void)Dataset::open(dir.string()); },
+              ::testing::ThrowsMessage<ParseError>(HasSubstr((dir / "times.txt").string() + ":2")));
 }
 
 }  // namespace

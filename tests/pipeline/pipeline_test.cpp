@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -66,7 +67,8 @@ TEST(InitialState, WithoutAnImuStartsAtTheGroundTruthBeforeTheFirstScan) {
 // A VO that reports the true camera poses shrunk by a factor: what run_visual must undo.
 class ShrunkTruthOdometry final : public vision::VisualOdometry {
  public:
-  ShrunkTruthOdometry(const io::Dataset& data, double shrink) : data_(data), shrink_(shrink) {}
+  ShrunkTruthOdometry(const io::Dataset& data, double shrink, double sigma = 0.0)
+      : data_(data), shrink_(shrink), sigma_(sigma) {}
   vision::FrameResult track(const CameraFrame& frame, const std::optional<SO3>&) override {
     const SE3 T_body_cam = data_.sensors().camera->T_body_sensor;
     const SE3 T_nav_cam = groundtruth_at(data_, frame.time).value().T_world_body * T_body_cam;
@@ -77,6 +79,7 @@ class ShrunkTruthOdometry final : public vision::VisualOdometry {
     r.initialized = true;
     r.state = vision::TrackingState::kTracking;
     r.T_world_cam = SE3(T_w_cam.rotation(), shrink_ * T_w_cam.translation());
+    r.covariance = sigma_ * sigma_ * Eigen::Matrix<double, 6, 6>::Identity();
     return r;
   }
   const char* name() const override { return "shrunk-truth"; }
@@ -84,6 +87,7 @@ class ShrunkTruthOdometry final : public vision::VisualOdometry {
  private:
   const io::Dataset& data_;
   double shrink_;
+  double sigma_;  // of each pose parameter, VO units
   std::optional<SE3> first_;
 };
 
@@ -121,6 +125,43 @@ TEST(VisualFrontEnd, RecoversTheScaleAndTheBodyVelocity) {
   // Once the scale is fixed the VO-alone trajectory follows the truth: the provisional scale before
   // it is the running ratio of the two paths, which is exact for a VO without noise.
   EXPECT_LT(worst_position, 1e-6);
+}
+
+// The fix's covariance: two end poses of σ 1e-3 VO units each, ×4 m per unit over the 0.1 s span,
+// plus the floor; none without the switch; a frame the photometric calibration does not fit is lost.
+TEST(VisualFrontEnd, VelocityCovarianceFromThePosesAndCalibrationMismatchIsLost) {
+  const io::Dataset data = simulate("visual_cov", 12.0, true, false);
+  const SE3 T_body_cam = data.sensors().camera->T_body_sensor;
+  const SE3 T0 = groundtruth_at(data, data.camera_index().front().time)->T_world_body;
+  VisualFrontEndConfig with;
+  with.velocity_covariance = true;
+  VisualFrontEnd on(std::make_unique<ShrunkTruthOdometry>(data, 0.25, 1e-3), T_body_cam, with, T0);
+  VisualFrontEnd off(std::make_unique<ShrunkTruthOdometry>(data, 0.25, 1e-3), T_body_cam, VisualFrontEndConfig{}, T0);
+  // A vignette for another image size: every frame is lost, saying why.
+  VisualFrontEnd mismatched(std::make_unique<ShrunkTruthOdometry>(data, 0.25), T_body_cam, VisualFrontEndConfig{}, T0,
+                            vision::PhotometricCalibration({}, std::vector<float>(64 * 48, 1.0f), 64, 48));
+  int fixes = 0;
+  for (std::size_t i = 0; i < data.camera_index().size(); ++i) {
+    const CameraFrame frame = data.load_camera_frame(i);
+    const SE3 T_ref = groundtruth_at(data, frame.time)->T_world_body;
+    const VisualStep a = on.process(frame, std::nullopt, T_ref, Eigen::Vector3d::Zero());
+    const VisualStep b = off.process(frame, std::nullopt, T_ref, Eigen::Vector3d::Zero());
+    ASSERT_EQ(a.fix.has_value(), b.fix.has_value());
+    if (a.fix) {
+      const double dt = 3.0 / data.sensors().camera->rate_hz;
+      const double expected = std::pow(4.0 / dt, 2) * 2e-6 + std::pow(with.velocity_sigma_floor, 2);
+      EXPECT_NEAR(a.fix->covariance(0, 0), expected, 1e-3 * expected);
+      EXPECT_NEAR(a.fix->covariance(2, 1), 0.0, 1e-9);
+      EXPECT_TRUE(b.fix->covariance.isZero(0.0));
+      ++fixes;
+    }
+    if (i == 0) {
+      const VisualStep c = mismatched.process(frame, std::nullopt, T_ref, Eigen::Vector3d::Zero());
+      EXPECT_FALSE(c.frame.tracking_ok());
+      EXPECT_NE(c.frame.message.find("the vignette is 64x48, the frame 160x120"), std::string::npos) << c.frame.message;
+    }
+  }
+  EXPECT_GT(fixes, 10);
 }
 
 // The whole run on 25 s of the zigzag with IMU and LiDAR (no camera): the LiDAR odometry follows

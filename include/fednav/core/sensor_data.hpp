@@ -45,6 +45,7 @@ struct CameraFrame {
   int width = 0;
   int height = 0;
   std::vector<std::uint8_t> pixels;  ///< width * height bytes
+  double exposure = 0.0;             ///< s, exposure time when the recording gives it; 0 = not given
 };
 
 }  // namespace fednav

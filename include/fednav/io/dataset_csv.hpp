@@ -17,6 +17,7 @@ namespace fednav::io {
 struct FileEntry {
   Time time = 0.0;
   std::string filename;
+  double exposure = 0.0;  ///< s, an image's exposure time when the layout gives one (TUM mono); 0 = not given
 };
 
 /// Reads a file list. Throws ParseError (file and line named) on a bad timestamp, a missing file

@@ -21,6 +21,18 @@ struct Image8 {
 /// Throws FileError when the file is missing or not a valid PNG.
 [[nodiscard]] Image8 read_png_grey(const std::string& path);
 
+/// A grey image at its file's own depth: calibration images (a vignette) whose 16 bits matter.
+struct ImageGrey16 {
+  int width = 0;
+  int height = 0;
+  int bit_depth = 8;                  ///< 8 or 16: the file's depth
+  std::vector<std::uint16_t> pixels;  ///< width * height values, 0..255 or 0..65535, unscaled
+};
+
+/// Reads a PNG as grey at its own depth (colour converted to luminance; a 16-bit file is taken as
+/// linear, libpng's rule for 16-bit data). Throws FileError as read_png_grey does.
+[[nodiscard]] ImageGrey16 read_png_grey16(const std::string& path);
+
 /// Writes a grey (channels 1) or RGB (channels 3) image; `fast` trades file size for speed
 /// (the simulator writes 1800 frames a minute). Throws FileError.
 void write_png(const std::string& path, const Image8& image, bool fast = true);

@@ -23,6 +23,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace fednav::io {
 
@@ -57,6 +58,10 @@ struct CameraInfo {
   double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;         ///< px
   std::array<double, 4> distortion{0.0, 0.0, 0.0, 0.0};  ///< k1, k2, p1, p2
   double line_delay = 0.0;  ///< s between consecutive rows (rolling shutter; 0 = global shutter)
+  /// Photometric calibration, when the recording gives one (TUM mono pcalib.txt, vignette.png;
+  /// applied by vision::PhotometricCalibration; not part of sensors.yaml):
+  std::vector<double> inverse_response;  ///< G⁻¹ of grey levels 0..255 (256 values); empty = not given
+  std::vector<float> vignette;           ///< width · height attenuations, row-major, max 1; empty = not given
 };
 
 /// Spinning multi-beam LiDAR; points follow eq. 1 (docs/paper.md §1): azimuth from the +y axis.

@@ -46,6 +46,7 @@
 #include <fednav/io/odometry_gnss.hpp>
 #include <fednav/lidar/odometry.hpp>
 #include <fednav/vision/direct_odometry.hpp>
+#include <fednav/vision/photometric_calibration.hpp>
 #include <fednav/vision/visual_odometry.hpp>
 
 #include <Eigen/Core>
@@ -113,6 +114,21 @@ struct VisualFrontEndConfig {
   /// when fusing, else the integrated gyro): the direct VO holds its rotation to it, which keeps
   /// its scale (vision/direct_odometry.hpp, rotation_prior_sigma).
   bool imu_rotation_prior = true;
+  /// Correct each image by the camera's photometric calibration (SensorRig::photometric) and its
+  /// exposure time (CameraFrame::exposure), when the recording gives them, before the VO
+  /// (vision/photometric_calibration.hpp).
+  bool photometric_calibration = true;
+  /// Give each velocity fix the covariance propagated from the VO's pose covariances
+  /// (FrameResult::covariance, the direct VO) through the span and the scale, plus the floor below;
+  /// false, or a VO without one (ORB): sub-filter 2 uses filter.visual.velocity_noise. Off: on the
+  /// simulated office (zigzag, seed 3, 140 s) it did not make the federated result better (mean /
+  /// p95 0.0133 / 0.0195 m against 0.0135 / 0.0209 m, final and ATE slightly worse; with a 0.05 m/s
+  /// floor 0.027 / 0.041 m), docs/fusion.md "Sub-filter 2's R".
+  bool velocity_covariance = false;
+  /// m/s, σ added in quadrature on each axis of a propagated velocity covariance: the errors the
+  /// tracker's normal equations do not see (keyframe depths, the scale's wander), which are about
+  /// the fixed σ of 0.15 m/s. ≥ 0.
+  double velocity_sigma_floor = 0.15;
 };
 
 /// Everything the navigator needs to know; the defaults are what `fednav run` runs for the
@@ -189,6 +205,8 @@ struct SensorRig {
   std::optional<SE3> T_body_lidar;              ///< the LiDAR's mounting (none: no LiDAR)
   std::optional<SE3> T_body_camera;             ///< the camera's mounting (none: no camera)
   std::optional<vision::PinholeCamera> camera;  ///< its intrinsics
+  /// Its response and vignette, when the recording gives them (exposure times come with each frame)
+  std::optional<vision::PhotometricCalibration> photometric;
   /// The wheel odometry's child frame (base_link) in the body frame (none: the body frame itself)
   std::optional<SE3> T_body_odometry;
   std::optional<SE3> T_body_gnss;  ///< the GNSS antenna (none: at the body origin)

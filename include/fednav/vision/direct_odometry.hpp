@@ -23,8 +23,11 @@
 /// - lost tracking (too few points, too high residual) → TrackingState::kLost with the reason, and a new
 ///   initialisation that continues from the last good pose.
 ///
-/// What DSO has and this does not: the sliding-window photometric bundle adjustment with
-/// marginalisation, photometric calibration (response, vignette), exposure times. See docs/vision.md.
+/// Each tracked frame reports its pose covariance from the tracker's normal equations
+/// (FrameResult::covariance). What DSO has and this does not: the sliding-window photometric bundle
+/// adjustment with marginalisation; the photometric calibration (response, vignette, exposure) is
+/// applied to the frames before they reach the odometry (photometric_calibration.hpp). See
+/// docs/vision.md.
 
 #include <fednav/vision/point_selection.hpp>
 #include <fednav/vision/visual_odometry.hpp>
@@ -58,6 +61,14 @@ struct DirectTrackingConfig {
   /// ≤ 0 → start only.
   double rotation_prior_sigma = 1e-5;
   double photometric_sigma = 6.0;  ///< grey levels, typical residual: the unit of the prior's weight
+  /// Pose covariance (FrameResult::covariance) = σ² · c · H⁻¹ from the final level-0 normal
+  /// equations, σ the RMS of the kept residuals, at least covariance_min_sigma (grey levels; an image
+  /// without noise does not give an exact pose: interpolation and the shared Jacobian remain).
+  double covariance_min_sigma = 2.0;
+  /// c: the 8 residuals of a pattern sample one image patch through one Jacobian (taken at the
+  /// centre) and bilinear interpolation, so their errors are strongly correlated; H counts them as
+  /// independent and overstates the information about that many times. ≥ 1.
+  double residual_correlation = 8.0;
 };
 
 /// Monocular initialisation.

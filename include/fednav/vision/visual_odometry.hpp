@@ -9,6 +9,8 @@
 #include <fednav/core/so3.hpp>
 #include <fednav/core/time.hpp>
 
+#include <Eigen/Core>
+
 #include <array>
 #include <memory>
 #include <optional>
@@ -44,6 +46,10 @@ struct FrameResult {
   double residual = 0.0;   ///< photometric RMS (direct, grey levels) or reprojection RMS (ORB, px)
   std::string message;     ///< why, when lost ("too few features (12)"); empty otherwise
   double seconds = 0.0;    ///< CPU time of this frame
+  /// 6x6 covariance of the pose's error ξ = [ρ; φ] in camera axes, T_true = T_world_cam · exp(ξ)
+  /// (ρ in the map's units, φ rad), from the tracker's normal equations (direct VO, tracked frames
+  /// against a keyframe, the keyframe taken as exact). All zero = not given (ORB, initialisation).
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
 
   [[nodiscard]] bool tracking_ok() const { return state == TrackingState::kTracking; }
   /// The state and, when lost, why: "tracking", "initialising", "lost: too few features (12)".
