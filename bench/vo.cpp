@@ -1,7 +1,9 @@
 // Monocular visual odometry: the direct sparse odometry (the paper's VO, docs/paper.md §4) against the
 // ORB feature-based baseline, run side by side on the same frames in one process.
 // Figures per sequence and method: ATE RMSE after Sim(3) alignment (the scale is unobservable),
-// share of frames tracked, CPU ms per frame (median and 95th percentile), keyframes, losses.
+// share of frames tracked, CPU ms per frame (median, 95th percentile and mean), keyframes, losses.
+// Methods: direct (with its window optimisation), direct-nowin (each keyframe keeps its tracked
+// pose: DirectWindowConfig::enabled = false), orb.
 //
 //   build/bench/bench_vo [--seconds S] [--methods direct,orb] [--csv-dir DIR] [--gyro] [--dataset DIR]...
 //       [--seed S] [--cache DIR] [--data DIR]
@@ -33,6 +35,7 @@
 #include <fstream>
 #include <functional>
 #include <memory>
+#include <numeric>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -130,7 +133,9 @@ std::vector<Run> make_runs(const Sequence& seq, const std::vector<std::string>& 
   std::vector<Run> runs;
   for (const std::string& m : methods) {
     Run r;
-    r.vo = m == "orb" ? vision::make_orb_odometry(seq.camera) : vision::make_direct_odometry(seq.camera);
+    vision::DirectConfig direct;
+    direct.window.enabled = m != "direct-nowin";
+    r.vo = m == "orb" ? vision::make_orb_odometry(seq.camera) : vision::make_direct_odometry(seq.camera, direct);
     if (!csv_dir.empty()) {
       r.csv.open(csv_dir + "/" + seq.name + "_" + m + ".csv");
       r.csv << "# time tracking_ok keyframe tracked_points residual ms x y z status\n";
@@ -182,9 +187,12 @@ void print_row(const Sequence& seq, const std::string& method, const Run& r) {
       std::fprintf(stderr, "  %s: evaluation failed: %s\n", method.c_str(), e.what());
     }
   }
-  std::printf("| %-24s | %-6s | %5zu | %5.1f %% | %8.3f | %6.2f | %6.1f | %6.1f | %4d | %3d |\n", seq.name.c_str(),
-              method.c_str(), seq.times.size(), 100.0 * r.tracked / static_cast<double>(seq.times.size()), ate, length,
-              ms_quantile(r.ms, 0.5), ms_quantile(r.ms, 0.95), r.keyframes, r.losses);
+  const double ms_mean =
+      r.ms.empty() ? 0.0 : std::accumulate(r.ms.begin(), r.ms.end(), 0.0) / static_cast<double>(r.ms.size());
+  std::printf("| %-24s | %-12s | %5zu | %5.1f %% | %8.3f | %6.2f | %6.1f | %6.1f | %6.1f | %4d | %3d |\n",
+              seq.name.c_str(), method.c_str(), seq.times.size(),
+              100.0 * r.tracked / static_cast<double>(seq.times.size()), ate, length, ms_quantile(r.ms, 0.5),
+              ms_quantile(r.ms, 0.95), ms_mean, r.keyframes, r.losses);
   std::fflush(stdout);
 }
 
@@ -221,7 +229,7 @@ int main(int argc, char** argv) {
   Options o;
   CLI::App app{"Direct sparse monocular VO against the ORB baseline on the same frames"};
   app.add_option("--seconds", o.seconds, "first seconds of each sequence")->capture_default_str();
-  app.add_option("--methods", o.methods, "comma-separated: direct, orb")->capture_default_str();
+  app.add_option("--methods", o.methods, "comma-separated: direct, direct-nowin, orb")->capture_default_str();
   app.add_option("--csv-dir", o.csv_dir, "write one CSV of frame results per sequence and method here");
   app.add_flag("--gyro", o.gyro, "rotation prior from the dataset's gyro (imu0), as fednav run does");
   app.add_option("--dataset", o.datasets,
@@ -236,8 +244,10 @@ int main(int argc, char** argv) {
   std::printf("bench_vo: first %.0f s of each sequence; ATE RMSE after Sim(3) alignment over the tracked frames\n\n",
               o.seconds);
   std::printf(
-      "| sequence                 | method | frames | tracked | ATE m    | path m | ms med | ms p95 | KFs  | lost |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+      "| sequence                 | method       | frames | tracked | ATE m    | path m | ms med | ms p95 | ms mean | "
+      "KFs  | "
+      "lost |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& dir : sequences(o)) {
     try {
       std::shared_ptr<io::Dataset> keep;

@@ -1,5 +1,6 @@
 // The direct odometry's frame loop: initialisation, tracking, depth filtering, keyframes, loss.
 #include "vision/photometric.hpp"
+#include "vision/photometric_window.hpp"
 
 #include <fednav/core/cpu_time.hpp>
 #include <fednav/core/order_statistics.hpp>
@@ -8,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <utility>
 
@@ -39,43 +41,46 @@ float median_idepth(const std::vector<KeyframePoint>& points) {
   return upper_median(std::move(d), 1.0f);
 }
 
-// The old keyframe's points in the new keyframe: a sparse inverse-depth image holding the
+// The older keyframes' points in the new keyframe: a sparse inverse-depth image holding the
 // best-informed point per pixel, and the median of the carried inverse depths.
 struct PropagatedDepths {
   std::vector<float> depth, info;
   float median = 1.0f;
 };
 
-PropagatedDepths propagate_depths(const std::vector<KeyframePoint>& old_points, const PyramidLevel& L,
-                                  const SE3& T_new_old, float info_factor) {
-  const Eigen::Matrix3f R = T_new_old.rotation().matrix().cast<float>();
-  const Eigen::Vector3f t = T_new_old.translation().cast<float>();
+PropagatedDepths propagate_depths(const std::vector<const Keyframe*>& sources, const Keyframe& kf, float info_factor) {
+  const PyramidLevel& L = kf.pyramid.levels[0];
   PropagatedDepths out;
   out.depth.assign(static_cast<std::size_t>(L.width) * L.height, -1.0f);
   out.info.assign(out.depth.size(), 0.0f);
   std::vector<float> propagated;
-  for (const KeyframePoint& p : old_points) {
-    if (p.info <= 0) {
-      continue;
+  for (const Keyframe* source : sources) {
+    const SE3 T_new_old = kf.T_world_kf.inverse() * source->T_world_kf;
+    const Eigen::Matrix3f R = T_new_old.rotation().matrix().cast<float>();
+    const Eigen::Vector3f t = T_new_old.translation().cast<float>();
+    for (const KeyframePoint& p : source->points) {
+      if (p.info <= 0) {
+        continue;
+      }
+      const Eigen::Vector3f pc = (R * p.ray + t * p.idepth) / p.idepth;  // metric point in the new frame
+      if (pc.z() <= 1e-3f) {
+        continue;
+      }
+      const int u = static_cast<int>(std::lround(L.fx * pc.x() / pc.z() + L.cx));
+      const int v = static_cast<int>(std::lround(L.fy * pc.y() / pc.z() + L.cy));
+      if (u < 0 || v < 0 || u >= L.width || v >= L.height) {
+        continue;
+      }
+      const float d_new = 1.0f / pc.z();
+      // σ scales with the inverse depth: info_new = info_old · (d_old / d_new)².
+      const float i_new = p.info * (p.idepth / d_new) * (p.idepth / d_new) * info_factor;
+      const std::size_t k = static_cast<std::size_t>(v) * L.width + u;
+      if (i_new > out.info[k]) {
+        out.info[k] = i_new;
+        out.depth[k] = d_new;
+      }
+      propagated.push_back(d_new);
     }
-    const Eigen::Vector3f pc = (R * p.ray + t * p.idepth) / p.idepth;  // metric point in the new frame
-    if (pc.z() <= 1e-3f) {
-      continue;
-    }
-    const int u = static_cast<int>(std::lround(L.fx * pc.x() / pc.z() + L.cx));
-    const int v = static_cast<int>(std::lround(L.fy * pc.y() / pc.z() + L.cy));
-    if (u < 0 || v < 0 || u >= L.width || v >= L.height) {
-      continue;
-    }
-    const float d_new = 1.0f / pc.z();
-    // σ scales with the inverse depth: info_new = info_old · (d_old / d_new)².
-    const float i_new = p.info * (p.idepth / d_new) * (p.idepth / d_new) * info_factor;
-    const std::size_t k = static_cast<std::size_t>(v) * L.width + u;
-    if (i_new > out.info[k]) {
-      out.info[k] = i_new;
-      out.depth[k] = d_new;
-    }
-    propagated.push_back(d_new);
   }
   out.median = upper_median(std::move(propagated), 1.0f);
   return out;
@@ -132,7 +137,8 @@ std::string tracking_failure(const detail::TrackResult& r, const DirectTrackingC
 
 class DirectOdometry final : public VisualOdometry {
  public:
-  DirectOdometry(const PinholeCamera& camera, const DirectConfig& config) : undistorter_(camera), config_(config) {}
+  DirectOdometry(const PinholeCamera& camera, const DirectConfig& config)
+      : undistorter_(camera), config_(config), window_(config.window, config.depth) {}
 
   FrameResult track(const CameraFrame& frame, const std::optional<SO3>& rotation_prior) override;
   [[nodiscard]] const char* name() const override { return "direct"; }
@@ -147,8 +153,11 @@ class DirectOdometry final : public VisualOdometry {
   void step_tracking(const ImagePyramid& pyramid, const SE3& T_prev_cur_guess, bool rotation_known,
                      FrameResult& result);
   [[nodiscard]] bool need_keyframe(const SE3& T_cur_kf, const Affine& affine) const;
-  // Makes the current frame the keyframe, its depths propagated from the previous one.
-  void switch_keyframe(ImagePyramid pyramid, const SE3& T_world_cur);
+  // Makes the current frame (at T_world_cur, the last pose remembered) the keyframe and returns its
+  // pose. With the window (DirectWindowConfig::enabled) it joins it, the window is optimised and
+  // old keyframes leave; its depths come from the points of every older keyframe in the window
+  // (DSO's tracking reference), otherwise from the previous keyframe's.
+  SE3 switch_keyframe(ImagePyramid pyramid, const SE3& T_world_cur);
   void remember_pose(const SE3& T_world_cur) {
     T_world_prevprev_ = T_world_prev_;
     T_world_prev_ = T_world_cur;
@@ -157,7 +166,8 @@ class DirectOdometry final : public VisualOdometry {
   Undistorter undistorter_;
   DirectConfig config_;
   State state_ = State::empty;
-  Keyframe kf_;
+  std::shared_ptr<Keyframe> kf_ = std::make_shared<Keyframe>();  // the newest keyframe: the tracking reference
+  detail::PhotometricWindow window_;
   SE3 T_cur_kf_;                         // latest estimate relative to the keyframe
   Affine affine_;                        // latest brightness relative to the keyframe
   SE3 T_world_prev_, T_world_prevprev_;  // constant-motion model
@@ -171,16 +181,16 @@ bool DirectOdometry::start_keyframe(ImagePyramid pyramid, const SE3& T_world_kf,
     why = "too little texture (" + std::to_string(pixels.size()) + " points)";
     return false;
   }
-  kf_ = Keyframe{};
-  kf_.pyramid = std::move(pyramid);
-  kf_.T_world_kf = T_world_kf;
-  const PyramidLevel& L = kf_.pyramid.levels[0];
+  kf_ = std::make_shared<Keyframe>();
+  kf_->pyramid = std::move(pyramid);
+  kf_->T_world_kf = T_world_kf;
+  const PyramidLevel& L = kf_->pyramid.levels[0];
   for (const Eigen::Vector2i& px : pixels) {
     KeyframePoint p;
     p.pixel = px.cast<float>();
     p.ray = Eigen::Vector3f((p.pixel.x() - L.cx) / L.fx, (p.pixel.y() - L.cy) / L.fy, 1.0f);
     detail::sample_reference(L, p.pixel, p.reference);
-    kf_.points.push_back(p);
+    kf_->points.push_back(p);
   }
   return true;
 }
@@ -194,19 +204,20 @@ void DirectOdometry::begin_initialisation(ImagePyramid pyramid, FrameResult& res
     return;
   }
   state_ = State::initializing;
+  window_.clear();  // a new map
   init_frames_ = 0;
   T_cur_kf_ = SE3();
   affine_ = Affine{};
   T_world_prev_ = T_world_prevprev_ = T_world_last_good_;
   result.state = TrackingState::kInitialising;
-  result.tracked_points = static_cast<int>(kf_.points.size());
+  result.tracked_points = static_cast<int>(kf_->points.size());
 }
 
 void DirectOdometry::step_initialisation(const ImagePyramid& pyramid, const SE3& T_prev_cur_guess,
                                          FrameResult& result) {
   const SE3 T_world_guess = T_world_prev_ * T_prev_cur_guess;
-  const detail::InitStep step = detail::initialise_step(kf_, pyramid, T_world_guess.inverse() * kf_.T_world_kf, affine_,
-                                                        config_.tracking, config_.init, config_.depth);
+  const detail::InitStep step = detail::initialise_step(*kf_, pyramid, T_world_guess.inverse() * kf_->T_world_kf,
+                                                        affine_, config_.tracking, config_.init, config_.depth);
   ++init_frames_;
   result.tracked_points = step.good_points;
   result.residual = step.rms;
@@ -218,20 +229,20 @@ void DirectOdometry::step_initialisation(const ImagePyramid& pyramid, const SE3&
   }
   T_cur_kf_ = step.T_cur_kf;
   affine_ = step.affine;
-  remember_pose(kf_.T_world_kf * T_cur_kf_.inverse());
+  remember_pose(kf_->T_world_kf * T_cur_kf_.inverse());
   if (init_frames_ < config_.init.min_frames || step.parallax < config_.init.min_parallax) {
     result.state = TrackingState::kInitialising;
     return;
   }
   // Accepted. Fix the scale: median inverse depth 1 (depths and the baseline scale together).
-  const float m = median_idepth(kf_.points);
-  for (KeyframePoint& p : kf_.points) {
+  const float m = median_idepth(kf_->points);
+  for (KeyframePoint& p : kf_->points) {
     p.idepth /= m;
     p.info *= m * m;
     p.anchor = detail::is_mature(p, config_.depth);
   }
   T_cur_kf_.translation() *= static_cast<double>(m);
-  const SE3 T_world_cur = kf_.T_world_kf * T_cur_kf_.inverse();
+  const SE3 T_world_cur = kf_->T_world_kf * T_cur_kf_.inverse();
   T_world_prev_ = T_world_cur;
   T_world_prevprev_ = T_world_cur;  // the motion during initialisation was at another scale
   state_ = State::tracking;
@@ -239,17 +250,17 @@ void DirectOdometry::step_initialisation(const ImagePyramid& pyramid, const SE3&
   result.T_world_cam = T_world_cur;
   result.state = TrackingState::kTracking;
   T_world_last_good_ = T_world_cur;
-  switch_keyframe(pyramid, T_world_cur);
+  result.T_world_cam = switch_keyframe(pyramid, T_world_cur);
   result.keyframe = true;
 }
 
 bool DirectOdometry::need_keyframe(const SE3& T_cur_kf, const Affine& affine) const {
-  const PyramidLevel& L = kf_.pyramid.levels[0];
+  const PyramidLevel& L = kf_->pyramid.levels[0];
   const Eigen::Matrix3f R = T_cur_kf.rotation().matrix().cast<float>();
   const Eigen::Vector3f t = T_cur_kf.translation().cast<float>();
   double flow_t = 0, flow_rt = 0;
   int visible = 0, n = 0;
-  for (const KeyframePoint& p : kf_.points) {
+  for (const KeyframePoint& p : kf_->points) {
     if (!detail::is_mature(p, config_.depth)) {
       continue;
     }
@@ -275,30 +286,46 @@ bool DirectOdometry::need_keyframe(const SE3& T_cur_kf, const Affine& affine) co
          std::abs(affine.a) > config_.keyframe.max_brightness_change;
 }
 
-void DirectOdometry::switch_keyframe(ImagePyramid pyramid, const SE3& T_world_cur) {
-  Keyframe old = std::move(kf_);
+SE3 DirectOdometry::switch_keyframe(ImagePyramid pyramid, const SE3& T_world_cur) {
+  std::shared_ptr<Keyframe> old = kf_;
   std::string why;
   if (!start_keyframe(std::move(pyramid), T_world_cur, why)) {
     kf_ = std::move(old);  // keep tracking against the old keyframe
-    return;
+    return T_world_cur;
   }
-  const PyramidLevel& L = kf_.pyramid.levels[0];
-  const PropagatedDepths carried =
-      propagate_depths(old.points, L, T_world_cur.inverse() * old.T_world_kf, config_.depth.propagated_info_factor);
-  seed_depths(kf_.points, carried, L, config_.depth);
+  // affine_ is relative to the old keyframe: I_cur ≈ e^a (e^a_old I₀ + b_old) + b.
+  kf_->brightness = {old->brightness.a + affine_.a, std::exp(affine_.a) * old->brightness.b + affine_.b};
+  std::vector<const Keyframe*> sources{old.get()};
+  if (config_.window.enabled) {
+    if (window_.size() == 0) window_.add(old);
+    window_.add(kf_);
+    (void)window_.optimise(config_.window.iterations);
+    window_.marginalise_old();
+    // DSO's tracking reference: the points of every keyframe in the window.
+    sources.clear();
+    for (std::size_t i = 0; i + 1 < window_.size(); ++i) sources.push_back(&window_.frame(i));
+  }
+  seed_depths(kf_->points, propagate_depths(sources, *kf_, config_.depth.propagated_info_factor),
+              kf_->pyramid.levels[0], config_.depth);
   T_cur_kf_ = SE3();
   affine_ = Affine{};
+  // The motion model moves with the optimised pose of this frame (the newest keyframe).
+  const SE3 correction = kf_->T_world_kf * T_world_cur.inverse();
+  T_world_prev_ = correction * T_world_prev_;
+  T_world_prevprev_ = correction * T_world_prevprev_;
+  T_world_last_good_ = kf_->T_world_kf;
+  return kf_->T_world_kf;
 }
 
 void DirectOdometry::step_tracking(const ImagePyramid& pyramid, const SE3& T_prev_cur_guess, bool rotation_known,
                                    FrameResult& result) {
-  const int levels = static_cast<int>(std::min(pyramid.levels.size(), kf_.pyramid.levels.size()));
+  const int levels = static_cast<int>(std::min(pyramid.levels.size(), kf_->pyramid.levels.size()));
   std::vector<std::vector<detail::LevelPoint>> points(static_cast<std::size_t>(levels));
   for (int l = 0; l < levels; ++l) {
-    points[static_cast<std::size_t>(l)] = detail::level_points(kf_, l, config_.depth, config_.tracking.min_points * 4);
+    points[static_cast<std::size_t>(l)] = detail::level_points(*kf_, l, config_.depth, config_.tracking.min_points * 4);
   }
   const auto failure = [&](const detail::TrackResult& r) { return tracking_failure(r, config_.tracking); };
-  const SE3 T_cur_kf_guess = (T_world_prev_ * T_prev_cur_guess).inverse() * kf_.T_world_kf;
+  const SE3 T_cur_kf_guess = (T_world_prev_ * T_prev_cur_guess).inverse() * kf_->T_world_kf;
   const std::optional<SO3> R_prior = rotation_known ? std::optional<SO3>(T_cur_kf_guess.rotation()) : std::nullopt;
   detail::TrackResult r = detail::track_frame(points, pyramid, T_cur_kf_guess, affine_, config_.tracking, R_prior);
   std::string why = failure(r);
@@ -325,16 +352,16 @@ void DirectOdometry::step_tracking(const ImagePyramid& pyramid, const SE3& T_pre
   T_cur_kf_ = r.T_cur_kf;
   affine_ = r.affine;
   // The depths measured in this frame keep the anchors' scale; the translation takes the correction.
-  const detail::DepthUpdate depths = detail::update_depths(kf_, pyramid.levels[0], T_cur_kf_, affine_, config_.depth);
+  const detail::DepthUpdate depths = detail::update_depths(*kf_, pyramid.levels[0], T_cur_kf_, affine_, config_.depth);
   T_cur_kf_.translation() *= depths.scale;
-  const SE3 T_world_cur = kf_.T_world_kf * T_cur_kf_.inverse();
+  const SE3 T_world_cur = kf_->T_world_kf * T_cur_kf_.inverse();
   result.initialized = true;
   result.T_world_cam = T_world_cur;
   result.state = TrackingState::kTracking;
   T_world_last_good_ = T_world_cur;
   remember_pose(T_world_cur);
   if (need_keyframe(T_cur_kf_, affine_)) {
-    switch_keyframe(pyramid, T_world_cur);
+    result.T_world_cam = switch_keyframe(pyramid, T_world_cur);
     result.keyframe = true;
   }
 }

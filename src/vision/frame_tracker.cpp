@@ -88,18 +88,6 @@ struct Evaluation {
   Vector8d g = Vector8d::Zero();
 };
 
-// Huber energy and IRLS weight of one residual.
-inline void huber(float r, float k, float& energy, float& weight) {
-  const float a = std::abs(r);
-  if (a <= k) {
-    energy = r * r;
-    weight = 1.0f;
-  } else {
-    energy = 2.0f * k * a - k * k;
-    weight = k / a;
-  }
-}
-
 // Per-point sums over the pattern: M = Σ w g gᵀ (2x2), ma = Σ w g J_a, mb = Σ w g J_b, and the
 // affine block and gradient terms.
 struct PatternSums {

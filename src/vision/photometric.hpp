@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -42,6 +43,7 @@ struct KeyframePoint {
 struct Keyframe {
   ImagePyramid pyramid;
   SE3 T_world_kf;
+  Affine brightness;  ///< in the window: I = e^a · I₀ + b for the first keyframe's I₀ (DSO's a_i, b_i)
   std::vector<KeyframePoint> points;
 };
 
@@ -52,6 +54,18 @@ struct LevelPoint {
   float idepth = 1.0f;
   std::array<float, kPatternSize> reference{};
 };
+
+/// Huber energy ρ(r) and IRLS weight ρ'(r)/(2r) of one residual with threshold k (DSO eq. 4's ‖·‖_γ).
+inline void huber(float r, float k, float& energy, float& weight) {
+  const float a = std::abs(r);
+  if (a <= k) {
+    energy = r * r;
+    weight = 1.0f;
+  } else {
+    energy = 2.0f * k * a - k * k;
+    weight = k / a;
+  }
+}
 
 /// Is the point's depth good enough to track against?
 [[nodiscard]] bool is_mature(const KeyframePoint& p, const DirectDepthConfig& config);

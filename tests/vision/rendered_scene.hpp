@@ -40,6 +40,16 @@ inline SE3 looking_along_x(const Eigen::Vector3d& position, double yaw) {
   return SE3(SO3::rot_z(yaw) * SO3(R_world_cam), position);
 }
 
+// The room and a ray caster over it, for the renderer and for true depths.
+inline const sim::World& room_world() {
+  static const sim::World world = sim::parse_world(kRoom, "vo_room");
+  return world;
+}
+inline const sim::RayCaster& room_caster() {
+  static const std::unique_ptr<sim::RayCaster> caster = sim::make_ray_caster(room_world());
+  return *caster;
+}
+
 struct RenderedSequence {
   PinholeCamera camera;
   std::vector<CameraFrame> frames;
@@ -48,11 +58,9 @@ struct RenderedSequence {
 
 // Renders `count` frames at 30 Hz along `path` (time → T_world_camera).
 inline RenderedSequence render_sequence(int count, const std::function<SE3(Time)>& path) {
-  static const sim::World world = sim::parse_world(kRoom, "vo_room");
-  static const std::unique_ptr<sim::RayCaster> caster = sim::make_ray_caster(world);
-  static const sim::TextureBank textures(world, 7);
+  static const sim::TextureBank textures(room_world(), 7);
   const sim::SensorSuite suite = sim::default_sensor_suite();
-  sim::CameraRenderer renderer(world, *caster, textures, suite.camera, suite.render, 3);
+  sim::CameraRenderer renderer(room_world(), room_caster(), textures, suite.camera, suite.render, 3);
   RenderedSequence seq;
   const io::CameraInfo& c = suite.camera;
   seq.camera = {c.width, c.height, c.fx, c.fy, c.cx, c.cy, c.distortion};

@@ -88,6 +88,21 @@ struct DirectKeyframeConfig {
   double max_brightness_change = 0.7;  ///< |a| (log gain) relative to the keyframe
 };
 
+/// The sliding window of keyframes optimised jointly (DSO §3.2, §4: windowed photometric bundle
+/// adjustment with marginalisation).
+struct DirectWindowConfig {
+  bool enabled = true;                 ///< off → each keyframe keeps the pose it was tracked with
+  int max_keyframes = 6;               ///< keyframes in the window (DSO: 5–7)
+  int iterations = 4;                  ///< Levenberg–Marquardt iterations after each new keyframe
+  int max_points = 2000;               ///< active points over the window (DSO preset 0: 2000); fewer → faster
+  float huber_threshold = 9.0f;        ///< grey levels (DSO: 9)
+  float gradient_weight_c = 50.0f;     ///< c of DSO's weight c²/(c² + |∇I|²); lower → edges count less
+  float outlier_threshold = 20.0f;     ///< grey levels RMS over a pattern; above → that residual is dropped
+  double min_visible_share = 0.05;     ///< a keyframe with a smaller share of its points in the newest leaves
+  double max_brightness_change = 0.7;  ///< |a| (log gain) against the newest above which a keyframe leaves
+  double first_pose_prior = 1e8;       ///< information (grey² per unit²) fixing the first keyframe: the gauge
+};
+
 /// All settings of the direct odometry.
 struct DirectConfig {
   int pyramid_levels = 4;  ///< levels; the coarsest is 640/2^(n−1) px wide
@@ -96,6 +111,7 @@ struct DirectConfig {
   DirectInitConfig init;
   DirectDepthConfig depth;
   DirectKeyframeConfig keyframe;
+  DirectWindowConfig window;
 };
 
 /// The direct sparse odometry. Throws fednav::Error for an unusable camera (validate()).

@@ -1,0 +1,90 @@
+#pragma once
+// Internal to the direct odometry: DSO's sliding window of keyframes (Engel et al. 2018, §3.2 and
+// §4.2). The poses, affine brightness parameters and the inverse depths of the active points of
+// 2–7 keyframes are optimised jointly on the photometric energy (eq. 4–5: pattern residuals, Huber
+// weights, DSO's gradient-dependent weight c²/(c² + |∇I|²)) by Levenberg–Marquardt, the depths
+// eliminated by the Schur complement (eq. 16). A keyframe that leaves the window is marginalised
+// into a Gaussian prior on the others (eq. 17), linearised where it was made (first estimates).
+//
+// Variables per keyframe: T_kf_world with the left increment exp(ξ)·T, ξ = [ρ; φ], and (a, b);
+// a point of host h seen in target t: r = I_t(π(T_th · ray/d)) − e^(a_t − a_h)(I_h − b_h) − b_t.
+// Active points: the mature points of every keyframe but the newest (whose points are still being
+// filtered), without those carried over from an older keyframe still in the window (the same 3-D
+// point twice would count twice).
+
+#include "vision/photometric.hpp"
+
+#include <fednav/vision/direct_odometry.hpp>
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <vector>
+
+namespace fednav::vision::detail {
+
+/// Outcome of one optimisation.
+struct WindowResult {
+  double energy_before = 0.0;  ///< total energy (residuals and prior) at the start
+  double energy_after = 0.0;   ///< and at the end
+  int points = 0;              ///< active points
+  int iterations = 0;          ///< accepted steps
+};
+
+class PhotometricWindow {
+ public:
+  PhotometricWindow(const DirectWindowConfig& config, const DirectDepthConfig& depth);
+
+  /// Empties the window and its prior.
+  void clear();
+  /// Adds the newest keyframe (its pose and brightness set). The first keyframe of an empty window
+  /// is held by a prior of DirectWindowConfig::first_pose_prior (the gauge: pose and brightness).
+  void add(std::shared_ptr<Keyframe> kf);
+  /// `iterations` LM steps from the current state; poses, brightness and depths are updated in place.
+  WindowResult optimise(int iterations);
+  /// DSO's choice of the keyframes to leave (§4.2 "Keyframe marginalization"): those with too few
+  /// points in the newest keyframe's view or a large brightness change, then, while the window is
+  /// larger than max_keyframes, the one maximising the distance score (keeps keyframes spread out,
+  /// denser near the newest). The newest two always stay.
+  void marginalise_old();
+  /// Marginalises keyframe `index`: the residuals of other keyframes' points into it are dropped
+  /// (DSO), its own points and then the keyframe are eliminated into the prior.
+  void marginalise(std::size_t index);
+  /// The residuals of other keyframes' points into keyframe `index` are no longer used.
+  void drop_residuals_into(std::size_t index);
+
+  /// Energy at the current state: Huber residual energy plus the prior's.
+  [[nodiscard]] double energy() const;
+  [[nodiscard]] std::size_t size() const { return frames_.size(); }
+  [[nodiscard]] const Keyframe& frame(std::size_t i) const { return *frames_[i].kf; }
+  [[nodiscard]] Keyframe& frame(std::size_t i) { return *frames_[i].kf; }
+
+ private:
+  struct Frame {
+    std::shared_ptr<Keyframe> kf;
+    SE3 T_kf_world0;  // linearisation point of the prior (first estimate)
+    Affine brightness0;
+    bool receives = true;  // other keyframes' points have residuals in it
+  };
+  struct ActivePoint {
+    std::size_t host = 0;
+    KeyframePoint* point = nullptr;
+  };
+  struct Linearisation;
+
+  [[nodiscard]] std::vector<ActivePoint> active_points(bool only_host, std::size_t host) const;
+  [[nodiscard]] Linearisation linearise(const std::vector<ActivePoint>& points, bool jacobians) const;
+  // The prior's gradient and energy at the current state (δ from the linearisation point).
+  [[nodiscard]] Eigen::VectorXd prior_delta() const;
+  [[nodiscard]] double prior_energy(const Eigen::VectorXd& delta) const;
+  void apply_step(const Eigen::VectorXd& dx);
+  [[nodiscard]] std::vector<std::size_t> frames_to_leave() const;
+
+  DirectWindowConfig config_;
+  DirectDepthConfig depth_;
+  std::vector<Frame> frames_;
+  Eigen::MatrixXd prior_H_;  // 8 per keyframe: ξ (6), a, b
+  Eigen::VectorXd prior_b_;
+};
+
+}  // namespace fednav::vision::detail
