@@ -172,6 +172,7 @@ class DirectOdometry final : public VisualOdometry {
   Affine affine_;                        // latest brightness relative to the keyframe
   SE3 T_world_prev_, T_world_prevprev_;  // constant-motion model
   SE3 T_world_last_good_;                // where a new initialisation starts
+  std::optional<SO3> R_kf_cur_prior_;    // the rotation priors chained since the keyframe (none: a frame had none)
   int init_frames_ = 0;
 };
 
@@ -205,6 +206,7 @@ void DirectOdometry::begin_initialisation(ImagePyramid pyramid, FrameResult& res
   }
   state_ = State::initializing;
   window_.clear();  // a new map
+  R_kf_cur_prior_ = SO3();
   init_frames_ = 0;
   T_cur_kf_ = SE3();
   affine_ = Affine{};
@@ -298,7 +300,8 @@ SE3 DirectOdometry::switch_keyframe(ImagePyramid pyramid, const SE3& T_world_cur
   std::vector<const Keyframe*> sources{old.get()};
   if (config_.window.enabled) {
     if (window_.size() == 0) window_.add(old);
-    window_.add(kf_);
+    const double sigma = config_.tracking.rotation_prior_sigma;
+    window_.add(kf_, R_kf_cur_prior_, sigma > 0.0 ? std::pow(config_.tracking.photometric_sigma / sigma, 2) : 0.0);
     (void)window_.optimise(config_.window.iterations);
     window_.marginalise_old();
     // DSO's tracking reference: the points of every keyframe in the window.
@@ -309,6 +312,7 @@ SE3 DirectOdometry::switch_keyframe(ImagePyramid pyramid, const SE3& T_world_cur
               kf_->pyramid.levels[0], config_.depth);
   T_cur_kf_ = SE3();
   affine_ = Affine{};
+  R_kf_cur_prior_ = SO3();
   // The motion model moves with the optimised pose of this frame (the newest keyframe).
   const SE3 correction = kf_->T_world_kf * T_world_cur.inverse();
   T_world_prev_ = correction * T_world_prev_;
@@ -379,6 +383,8 @@ FrameResult DirectOdometry::track(const CameraFrame& frame, const std::optional<
   if (rotation_prior) {
     T_prev_cur.rotation() = *rotation_prior;
   }
+  R_kf_cur_prior_ =
+      R_kf_cur_prior_ && rotation_prior ? std::optional<SO3>(*R_kf_cur_prior_ * *rotation_prior) : std::nullopt;
   const double frame_contrast = contrast(pyramid.levels.back());
   if (frame_contrast < config_.tracking.min_contrast) {
     // A blank (black, saturated, covered) frame: nothing to track; start again afterwards.

@@ -76,12 +76,17 @@ PhotometricWindow::PhotometricWindow(const DirectWindowConfig& config, const Dir
 
 void PhotometricWindow::clear() {
   frames_.clear();
+  rotation_priors_.clear();
   prior_H_.resize(0, 0);
   prior_b_.resize(0);
 }
 
-void PhotometricWindow::add(std::shared_ptr<Keyframe> kf) {
+void PhotometricWindow::add(std::shared_ptr<Keyframe> kf, const std::optional<SO3>& R_prev_new,
+                            double rotation_weight) {
   const bool first = frames_.empty();
+  if (!first && R_prev_new && rotation_weight > 0.0) {
+    rotation_priors_.push_back({frames_.back().kf.get(), kf.get(), *R_prev_new, rotation_weight});
+  }
   const SE3 T_kf_world = kf->T_world_kf.inverse();
   const Affine brightness = kf->brightness;
   frames_.push_back({std::move(kf), T_kf_world, brightness, true});
@@ -262,8 +267,36 @@ void PhotometricWindow::apply_step(const Eigen::VectorXd& dx) {
   }
 }
 
+std::size_t PhotometricWindow::index_of(const Keyframe* kf) const {
+  const auto it = std::find_if(frames_.begin(), frames_.end(), [&](const Frame& f) { return f.kf.get() == kf; });
+  return static_cast<std::size_t>(it - frames_.begin());
+}
+
+double PhotometricWindow::add_rotation_priors(Eigen::MatrixXd* H, Eigen::VectorXd* b, const Keyframe* only) const {
+  double energy = 0.0;
+  for (const RotationPrior& p : rotation_priors_) {
+    if (only != nullptr && p.a != only && p.b != only) continue;
+    const SO3 R_ab = p.a->T_world_kf.rotation().inverse() * p.b->T_world_kf.rotation();  // R_a R_b⁻¹ of T_kf_world
+    const Eigen::Vector3d r = (R_ab * p.R_ab.inverse()).log();
+    energy += p.weight * r.squaredNorm();
+    if (H == nullptr) continue;
+    // Left increments exp(φ_a) R_a, exp(φ_b) R_b move r by ≈ φ_a − R_ab φ_b (r is small).
+    const Eigen::Index ia = kFrameDim * static_cast<Eigen::Index>(index_of(p.a)) + 3;
+    const Eigen::Index ib = kFrameDim * static_cast<Eigen::Index>(index_of(p.b)) + 3;
+    const Eigen::Matrix3d Jb = -R_ab.matrix();
+    H->block<3, 3>(ia, ia).diagonal().array() += p.weight;
+    H->block<3, 3>(ia, ib) += p.weight * Jb;
+    H->block<3, 3>(ib, ia) += p.weight * Jb.transpose();
+    H->block<3, 3>(ib, ib) += p.weight * Jb.transpose() * Jb;
+    b->segment<3>(ia) += p.weight * r;
+    b->segment<3>(ib) += p.weight * Jb.transpose() * r;
+  }
+  return energy;
+}
+
 double PhotometricWindow::energy() const {
-  return linearise(active_points(false, 0), false).energy + prior_energy(prior_delta());
+  return linearise(active_points(false, 0), false).energy + prior_energy(prior_delta()) +
+         add_rotation_priors(nullptr, nullptr);
 }
 
 namespace {
@@ -284,6 +317,7 @@ WindowResult PhotometricWindow::optimise(int iterations) {
   const std::vector<ActivePoint> points = active_points(false, 0);
   result.points = static_cast<int>(points.size());
   Linearisation lin = linearise(points, true);
+  lin.energy += add_rotation_priors(&lin.H, &lin.b);
   Eigen::VectorXd delta = prior_delta();
   double energy = lin.energy + prior_energy(delta);
   result.energy_before = energy;
@@ -313,6 +347,7 @@ WindowResult PhotometricWindow::optimise(int iterations) {
       d = d + step > 1e-4f ? d + step : 0.5f * d;  // back-substitution, kept in front of the camera
     }
     Linearisation next = linearise(points, true);
+    next.energy += add_rotation_priors(&next.H, &next.b);
     const Eigen::VectorXd next_delta = prior_delta();
     const double next_energy = next.energy + prior_energy(next_delta);
     if (next_energy < energy) {
@@ -347,6 +382,10 @@ void PhotometricWindow::marginalise(std::size_t index) {
   const Linearisation lin = linearise(points, true);
   Eigen::MatrixXd H = lin.H;
   Eigen::VectorXd b = lin.b;
+  // The rotation priors on the keyframe go into the prior with it.
+  const Keyframe* leaving = frames_[index].kf.get();
+  (void)add_rotation_priors(&H, &b, leaving);
+  std::erase_if(rotation_priors_, [&](const RotationPrior& p) { return p.a == leaving || p.b == leaving; });
   if (!points.empty()) {
     const Eigen::VectorXd hdd = lin.hdd + Eigen::VectorXd::Constant(lin.hdd.size(), 1e-6);
     schur_on_depths(lin.hfd, hdd, lin.bd, H, b);

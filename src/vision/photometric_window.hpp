@@ -19,6 +19,7 @@
 #include <Eigen/Core>
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace fednav::vision::detail {
@@ -39,7 +40,11 @@ class PhotometricWindow {
   void clear();
   /// Adds the newest keyframe (its pose and brightness set). The first keyframe of an empty window
   /// is held by a prior of DirectWindowConfig::first_pose_prior (the gauge: pose and brightness).
-  void add(std::shared_ptr<Keyframe> kf);
+  /// `R_prev_new` (optional): its rotation since the previous newest keyframe (the gyro), held with
+  /// weight `rotation_weight` as the tracker holds each frame's (DirectTrackingConfig::
+  /// rotation_prior_sigma: without it the window trades yaw for sideways translation again).
+  void add(std::shared_ptr<Keyframe> kf, const std::optional<SO3>& R_prev_new = std::nullopt,
+           double rotation_weight = 0.0);
   /// `iterations` LM steps from the current state; poses, brightness and depths are updated in place.
   WindowResult optimise(int iterations);
   /// DSO's choice of the keyframes to leave (§4.2 "Keyframe marginalization"): those with too few
@@ -66,6 +71,13 @@ class PhotometricWindow {
     Affine brightness0;
     bool receives = true;  // other keyframes' points have residuals in it
   };
+  // w ‖log(R_a R_b⁻¹ R_ab⁻¹)‖² on the rotations R_i of T_kf_world of keyframes a and b.
+  struct RotationPrior {
+    const Keyframe* a = nullptr;
+    const Keyframe* b = nullptr;
+    SO3 R_ab;
+    double weight = 0.0;
+  };
   struct ActivePoint {
     std::size_t host = 0;
     KeyframePoint* point = nullptr;
@@ -79,12 +91,16 @@ class PhotometricWindow {
   [[nodiscard]] double prior_energy(const Eigen::VectorXd& delta) const;
   void apply_step(const Eigen::VectorXd& dx);
   [[nodiscard]] std::vector<std::size_t> frames_to_leave() const;
+  [[nodiscard]] std::size_t index_of(const Keyframe* kf) const;
+  // Adds the rotation priors (all, or those on keyframe `only`) to H and b; returns their energy.
+  double add_rotation_priors(Eigen::MatrixXd* H, Eigen::VectorXd* b, const Keyframe* only = nullptr) const;
 
   DirectWindowConfig config_;
   DirectDepthConfig depth_;
   std::vector<Frame> frames_;
   Eigen::MatrixXd prior_H_;  // 8 per keyframe: ξ (6), a, b
   Eigen::VectorXd prior_b_;
+  std::vector<RotationPrior> rotation_priors_;
 };
 
 }  // namespace fednav::vision::detail
