@@ -19,13 +19,15 @@ using Vector10d = Eigen::Matrix<double, 10, 1>;
 using Matrix10d = Eigen::Matrix<double, 10, 10>;
 using Matrix16x10d = Eigen::Matrix<double, 16, 10>;
 
-// A (host, target) pair: the relative pose and brightness, the map of its relative Jacobian
-// [ξ_th, a_h, b_h, a_t, b_t] to the keyframes' variables [ξ_h, a_h, b_h, ξ_t, a_t, b_t], and the
-// normal equations of its residuals in the relative variables (mapped once per pair, not per
-// residual).
+// A (host, target) pair: the relative pose (now, for the residuals, and at the keyframes'
+// linearisation points, for the geometric Jacobians: DSO's first-estimate Jacobians, so that the
+// prior and the residuals agree on what the energy cannot see — the gauge and the scale) and
+// brightness, the map of its relative Jacobian [ξ_th, a_h, b_h, a_t, b_t] to the keyframes'
+// variables [ξ_h, a_h, b_h, ξ_t, a_t, b_t], and the normal equations of its residuals in the
+// relative variables (mapped once per pair, not per residual).
 struct PairTerms {
-  Eigen::Matrix3f R;
-  Eigen::Vector3f t;
+  Eigen::Matrix3f R, R0;
+  Eigen::Vector3f t, t0;
   float ea = 1.0f;  // e^(a_t − a_h)
   float bh = 0.0f, bt = 0.0f;
   Matrix16x10d M = Matrix16x10d::Zero();
@@ -33,17 +35,21 @@ struct PairTerms {
   Vector10d b = Vector10d::Zero();
 };
 
-PairTerms pair_terms(const Keyframe& host, const Keyframe& target) {
+PairTerms pair_terms(const Keyframe& host, const Keyframe& target, const SE3& T_host_world0,
+                     const SE3& T_target_world0) {
   const SE3 T_th = target.T_world_kf.inverse() * host.T_world_kf;
+  const SE3 T_th0 = T_target_world0 * T_host_world0.inverse();
   PairTerms p;
   p.R = T_th.rotation().matrix().cast<float>();
   p.t = T_th.translation().cast<float>();
+  p.R0 = T_th0.rotation().matrix().cast<float>();
+  p.t0 = T_th0.translation().cast<float>();
   p.ea = static_cast<float>(std::exp(target.brightness.a - host.brightness.a));
   p.bh = static_cast<float>(host.brightness.b);
   p.bt = static_cast<float>(target.brightness.b);
   // T_th = T_t_w · T_h_w⁻¹: exp(ξ_t)·T_t_w moves T_th to exp(ξ_t)·T_th, exp(ξ_h)·T_h_w moves it to
   // T_th·exp(−ξ_h) = exp(−Ad(T_th) ξ_h)·T_th.
-  p.M.block<6, 6>(0, 0) = -T_th.adjoint().transpose();
+  p.M.block<6, 6>(0, 0) = -T_th0.adjoint().transpose();
   p.M(6, 6) = 1.0;
   p.M(7, 7) = 1.0;
   p.M.block<6, 6>(8, 0).setIdentity();
@@ -89,7 +95,7 @@ void PhotometricWindow::add(std::shared_ptr<Keyframe> kf, const std::optional<SO
   }
   const SE3 T_kf_world = kf->T_world_kf.inverse();
   const Affine brightness = kf->brightness;
-  frames_.push_back({std::move(kf), T_kf_world, brightness, true});
+  frames_.push_back({std::move(kf), T_kf_world, brightness, first, true});
   const Eigen::Index d = kFrameDim * static_cast<Eigen::Index>(frames_.size());
   prior_H_.conservativeResizeLike(Eigen::MatrixXd::Zero(d, d));
   prior_b_.conservativeResizeLike(Eigen::VectorXd::Zero(d));
@@ -144,7 +150,9 @@ PhotometricWindow::Linearisation PhotometricWindow::linearise(const std::vector<
   std::vector<bool> used(n * n, false);
   for (std::size_t h = 0; h < n; ++h) {
     for (std::size_t t = 0; t < n; ++t) {
-      if (h != t) pairs[h * n + t] = pair_terms(*frames_[h].kf, *frames_[t].kf);
+      if (h != t) {
+        pairs[h * n + t] = pair_terms(*frames_[h].kf, *frames_[t].kf, linearisation_pose(h), linearisation_pose(t));
+      }
     }
   }
   const float k = config_.huber_threshold, c2 = config_.gradient_weight_c * config_.gradient_weight_c;
@@ -164,8 +172,7 @@ PhotometricWindow::Linearisation PhotometricWindow::linearise(const std::vector<
         L.energy += dropped_energy;
         continue;
       }
-      const float xs = pc.x() / pc.z(), ys = pc.y() / pc.z(), iz = p.idepth / pc.z();
-      const float u = level.fx * xs + level.cx, v = level.fy * ys + level.cy;
+      const float u = level.fx * pc.x() / pc.z() + level.cx, v = level.fy * pc.y() / pc.z() + level.cy;
       if (!level.inside(u, v, kPatternMargin)) {
         L.energy += dropped_energy;
         continue;
@@ -179,18 +186,21 @@ PhotometricWindow::Linearisation PhotometricWindow::linearise(const std::vector<
         r[js] = s[js][0] - q.ea * (p.reference[js] - q.bh) - q.bt;
         ssd += r[js] * r[js];
       }
-      if (ssd > max_ssd) {
+      // d(u, v)/dξ_th at the pattern centre, shared by the pattern (DSO's approximation), and
+      // d(u, v)/dd, both at the linearisation point of the poses.
+      const Eigen::Vector3f pc0 = q.R0 * p.ray + q.t0 * p.idepth;
+      if (ssd > max_ssd || pc0.z() <= 1e-4f) {
         L.energy += dropped_energy;
         continue;
       }
       ++L.kept[static_cast<std::size_t>(i)];
       used[h * n + t] = true;
-      // d(u, v)/dξ_th at the pattern centre, shared by the pattern (DSO's approximation), and d(u, v)/dd.
+      const float xs = pc0.x() / pc0.z(), ys = pc0.y() / pc0.z(), iz = p.idepth / pc0.z();
       Eigen::Matrix<float, 6, 2> A;
       A.col(0) << level.fx * iz, 0, -level.fx * xs * iz, -level.fx * xs * ys, level.fx * (1 + xs * xs), -level.fx * ys;
       A.col(1) << 0, level.fy * iz, -level.fy * ys * iz, -level.fy * (1 + ys * ys), level.fy * xs * ys, level.fy * xs;
-      const float du_dd = level.fx * (q.t.x() - xs * q.t.z()) / pc.z();
-      const float dv_dd = level.fy * (q.t.y() - ys * q.t.z()) / pc.z();
+      const float du_dd = level.fx * (q.t0.x() - xs * q.t0.z()) / pc0.z();
+      const float dv_dd = level.fy * (q.t0.y() - ys * q.t0.z()) / pc0.z();
       PointTargetTerms m;
       for (std::size_t j = 0; j < static_cast<std::size_t>(kPatternSize); ++j) {
         const float gx = s[j][1], gy = s[j][2];
@@ -239,10 +249,15 @@ PhotometricWindow::Linearisation PhotometricWindow::linearise(const std::vector<
   return L;
 }
 
+SE3 PhotometricWindow::linearisation_pose(std::size_t i) const {
+  return frames_[i].in_prior ? frames_[i].T_kf_world0 : frames_[i].kf->T_world_kf.inverse();
+}
+
 Eigen::VectorXd PhotometricWindow::prior_delta() const {
-  Eigen::VectorXd delta(kFrameDim * static_cast<Eigen::Index>(frames_.size()));
+  Eigen::VectorXd delta = Eigen::VectorXd::Zero(kFrameDim * static_cast<Eigen::Index>(frames_.size()));
   for (std::size_t i = 0; i < frames_.size(); ++i) {
     const Frame& f = frames_[i];
+    if (!f.in_prior) continue;  // linearised where it is
     const Eigen::Index o = kFrameDim * static_cast<Eigen::Index>(i);
     delta.segment<6>(o) = (f.kf->T_world_kf.inverse() * f.T_kf_world0.inverse()).log();
     delta(o + 6) = f.kf->brightness.a - f.brightness0.a;
@@ -378,6 +393,13 @@ WindowResult PhotometricWindow::optimise(int iterations) {
 
 void PhotometricWindow::marginalise(std::size_t index) {
   drop_residuals_into(index);
+  // The keyframes that enter the prior now are linearised where they are, from now on.
+  for (Frame& f : frames_) {
+    if (f.in_prior) continue;
+    f.T_kf_world0 = f.kf->T_world_kf.inverse();
+    f.brightness0 = f.kf->brightness;
+    f.in_prior = true;
+  }
   const std::vector<ActivePoint> points = active_points(true, index);
   const Linearisation lin = linearise(points, true);
   Eigen::MatrixXd H = lin.H;
@@ -390,10 +412,11 @@ void PhotometricWindow::marginalise(std::size_t index) {
     const Eigen::VectorXd hdd = lin.hdd + Eigen::VectorXd::Constant(lin.hdd.size(), 1e-6);
     schur_on_depths(lin.hfd, hdd, lin.bd, H, b);
   }
-  // The old prior, moved to the current state (exact for a quadratic): the new one is linearised
-  // here for every keyframe, and each keyframe's linearisation point stays fixed from now on.
+  // The new terms as a quadratic in δ from the linearisation points (their gradient b is at the
+  // current δ_c: b − H δ_c at δ = 0), added to the old prior, which is one already.
+  b -= H * prior_delta();
   H += prior_H_;
-  b += prior_b_ + prior_H_ * prior_delta();
+  b += prior_b_;
   const Eigen::Index d = H.rows(), m = kFrameDim * static_cast<Eigen::Index>(index), k = d - kFrameDim;
   const auto keep = [&](Eigen::Index j) { return j < m ? j : j + kFrameDim; };
   Eigen::MatrixXd Hkk(k, k), Hkm(k, kFrameDim);
@@ -412,10 +435,6 @@ void PhotometricWindow::marginalise(std::size_t index) {
   prior_H_ = 0.5 * (prior_H_ + prior_H_.transpose()).eval();
   prior_b_ = bk - Hmm_inv_Hmk.transpose() * b.segment<kFrameDim>(m);
   frames_.erase(frames_.begin() + static_cast<std::ptrdiff_t>(index));
-  for (Frame& f : frames_) {
-    f.T_kf_world0 = f.kf->T_world_kf.inverse();
-    f.brightness0 = f.kf->brightness;
-  }
 }
 
 std::vector<std::size_t> PhotometricWindow::frames_to_leave() const {

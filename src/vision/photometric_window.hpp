@@ -4,7 +4,11 @@
 // 2–7 keyframes are optimised jointly on the photometric energy (eq. 4–5: pattern residuals, Huber
 // weights, DSO's gradient-dependent weight c²/(c² + |∇I|²)) by Levenberg–Marquardt, the depths
 // eliminated by the Schur complement (eq. 16). A keyframe that leaves the window is marginalised
-// into a Gaussian prior on the others (eq. 17), linearised where it was made (first estimates).
+// into a Gaussian prior on the others (eq. 17). A keyframe's pose is linearised where it first
+// enters the prior (first-estimate Jacobians, DSO §3.2): from then on the geometric Jacobians of all
+// its residuals are evaluated there, so that residuals and prior agree on what the energy cannot
+// see (the gauge, the scale) — with Jacobians at the current state instead, the window walks along
+// the scale (keyframe poses jumping by several frames' motion on the simulated office).
 //
 // Variables per keyframe: T_kf_world with the left increment exp(ξ)·T, ξ = [ρ; φ], and (a, b);
 // a point of host h seen in target t: r = I_t(π(T_th · ray/d)) − e^(a_t − a_h)(I_h − b_h) − b_t.
@@ -67,9 +71,10 @@ class PhotometricWindow {
  private:
   struct Frame {
     std::shared_ptr<Keyframe> kf;
-    SE3 T_kf_world0;  // linearisation point of the prior (first estimate)
+    SE3 T_kf_world0;  // linearisation point (first estimate), once in_prior
     Affine brightness0;
-    bool receives = true;  // other keyframes' points have residuals in it
+    bool in_prior = false;  // the prior involves the keyframe: its linearisation point is fixed
+    bool receives = true;   // other keyframes' points have residuals in it
   };
   // w ‖log(R_a R_b⁻¹ R_ab⁻¹)‖² on the rotations R_i of T_kf_world of keyframes a and b.
   struct RotationPrior {
@@ -92,6 +97,8 @@ class PhotometricWindow {
   void apply_step(const Eigen::VectorXd& dx);
   [[nodiscard]] std::vector<std::size_t> frames_to_leave() const;
   [[nodiscard]] std::size_t index_of(const Keyframe* kf) const;
+  // Where the keyframe's geometric Jacobians are evaluated: its first estimate once in the prior.
+  [[nodiscard]] SE3 linearisation_pose(std::size_t i) const;
   // Adds the rotation priors (all, or those on keyframe `only`) to H and b; returns their energy.
   double add_rotation_priors(Eigen::MatrixXd* H, Eigen::VectorXd* b, const Keyframe* only = nullptr) const;
 

@@ -18,13 +18,24 @@
 ///   the keyframe was made keep their median inverse depth and each frame's translation is rescaled
 ///   to match (without it tracking and depth filter feed each other a slightly short translation and
 ///   the map shrinks keyframe by keyframe);
-/// - keyframes on optical flow, lost view or brightness change; new keyframes take their depths
-///   from the previous keyframe's points;
-/// - lost tracking (too few points, too high residual) → TrackingState::kLost with the reason, and a new
-///   initialisation that continues from the last good pose.
+/// - keyframes on optical flow, lost view or brightness change;
+/// - DSO's sliding window (DirectWindowConfig): each new keyframe joins a window of up to 6; the
+///   poses, affine brightness parameters and the inverse depths of the mature points of all its
+///   keyframes are optimised jointly by Levenberg–Marquardt on the photometric energy (pattern
+///   residuals in every other keyframe, Huber and gradient-dependent weights), the depths eliminated
+///   by the Schur complement; with the gyro, consecutive keyframes' rotations are held to the chained
+///   rotation priors. Keyframes leave as DSO chooses them (out of view, brightness change, distance
+///   score) and are marginalised into a Gaussian prior on the others, linearised where it was made;
+///   the residuals of other points into a leaving keyframe are dropped, as are points no keyframe
+///   sees. The frame's pose is the optimised keyframe's; the new keyframe's depths come from the
+///   points of every keyframe in the window (DSO's tracking reference);
+/// - lost tracking (too few points, too high residual) → TrackingState::kLost with the reason, a
+///   second try from no motion since the last frame, then a new initialisation (and window) that
+///   continues from the last good pose.
 ///
-/// What DSO has and this does not: the sliding-window photometric bundle adjustment with
-/// marginalisation, photometric calibration (response, vignette), exposure times. See docs/vision.md.
+/// What DSO has and this does not: photometric calibration (response, vignette), exposure times,
+/// immature points as separate candidates (the depth filter of the newest keyframe plays their
+/// part), the window optimisation on a second thread. See docs/vision.md.
 
 #include <fednav/vision/point_selection.hpp>
 #include <fednav/vision/visual_odometry.hpp>
