@@ -25,10 +25,11 @@
 ///   residuals in every other keyframe, Huber and gradient-dependent weights), the depths eliminated
 ///   by the Schur complement; with the gyro, consecutive keyframes' rotations are held to the chained
 ///   rotation priors. Keyframes leave as DSO chooses them (out of view, brightness change, distance
-///   score) and are marginalised into a Gaussian prior on the others, linearised where it was made;
-///   the residuals of other points into a leaving keyframe are dropped, as are points no keyframe
-///   sees. The frame's pose is the optimised keyframe's; the new keyframe's depths come from the
-///   points of every keyframe in the window (DSO's tracking reference);
+///   score) and are marginalised into a Gaussian prior on the others, with first-estimate
+///   Jacobians; the residuals of other points into a leaving keyframe are dropped, as are points no
+///   keyframe sees. A keyframe's reported pose is its optimised one, later frames are tracked
+///   relative to it, and its depths come from the points of every keyframe in the window (DSO's
+///   tracking reference);
 /// - lost tracking (too few points, too high residual) → TrackingState::kLost with the reason, a
 ///   second try from no motion since the last frame, then a new initialisation (and window) that
 ///   continues from the last good pose.
