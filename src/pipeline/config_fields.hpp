@@ -254,6 +254,20 @@ void describe(V& v, vision::DirectKeyframeConfig& c) {
 }
 
 template <class V>
+void describe(V& v, vision::DirectWindowConfig& c) {
+  v("enabled", c.enabled);
+  v("max_keyframes", c.max_keyframes, at_least(2));
+  v("iterations", c.iterations, at_least(0));
+  v("max_points", c.max_points, at_least(1));
+  v("huber_threshold", c.huber_threshold, above(0));
+  v("gradient_weight_c", c.gradient_weight_c, above(0));
+  v("outlier_threshold", c.outlier_threshold, above(0));
+  v("min_visible_share", c.min_visible_share, closed(0, 1));
+  v("max_brightness_change", c.max_brightness_change, above(0));
+  v("first_pose_prior", c.first_pose_prior, above(0));
+}
+
+template <class V>
 void describe(V& v, vision::DirectConfig& c) {
   v("pyramid_levels", c.pyramid_levels, closed(1, 8));
   v("selection", c.selection);
@@ -261,6 +275,7 @@ void describe(V& v, vision::DirectConfig& c) {
   v("init", c.init);
   v("depth", c.depth);
   v("keyframe", c.keyframe);
+  v("window", c.window);
 }
 
 // --- INS and federated filter (ins/strapdown.hpp, ins/imu_noise.hpp, fusion/*.hpp)
