@@ -18,16 +18,27 @@
 ///   the keyframe was made keep their median inverse depth and each frame's translation is rescaled
 ///   to match (without it tracking and depth filter feed each other a slightly short translation and
 ///   the map shrinks keyframe by keyframe);
-/// - keyframes on optical flow, lost view or brightness change; new keyframes take their depths
-///   from the previous keyframe's points;
-/// - lost tracking (too few points, too high residual) → TrackingState::kLost with the reason, and a new
-///   initialisation that continues from the last good pose.
+/// - keyframes on optical flow, lost view or brightness change;
+/// - DSO's sliding window (DirectWindowConfig): each new keyframe joins a window of up to 6; the
+///   poses, affine brightness parameters and the inverse depths of the mature points of all its
+///   keyframes are optimised jointly by Levenberg–Marquardt on the photometric energy (pattern
+///   residuals in every other keyframe, Huber and gradient-dependent weights), the depths eliminated
+///   by the Schur complement; with the gyro, consecutive keyframes' rotations are held to the chained
+///   rotation priors. Keyframes leave as DSO chooses them (out of view, brightness change, distance
+///   score) and are marginalised into a Gaussian prior on the others, with first-estimate
+///   Jacobians; the residuals of other points into a leaving keyframe are dropped, as are points no
+///   keyframe sees. A keyframe's reported pose is its optimised one, later frames are tracked
+///   relative to it, and its depths come from the points of every keyframe in the window (DSO's
+///   tracking reference);
+/// - lost tracking (too few points, too high residual) → TrackingState::kLost with the reason, a
+///   second try from no motion since the last frame, then a new initialisation (and window) that
+///   continues from the last good pose.
 ///
 /// Each tracked frame reports its pose covariance from the tracker's normal equations
-/// (FrameResult::covariance). What DSO has and this does not: the sliding-window photometric bundle
-/// adjustment with marginalisation; the photometric calibration (response, vignette, exposure) is
-/// applied to the frames before they reach the odometry (photometric_calibration.hpp). See
-/// docs/vision.md.
+/// (FrameResult::covariance); the photometric calibration (response, vignette, exposure) is applied
+/// to the frames before they reach the odometry (photometric_calibration.hpp). What DSO has and
+/// this does not: immature points as separate candidates (the depth filter of the newest keyframe
+/// plays their part), the window optimisation on a second thread. See docs/vision.md.
 
 #include <fednav/vision/point_selection.hpp>
 #include <fednav/vision/visual_odometry.hpp>
@@ -99,6 +110,21 @@ struct DirectKeyframeConfig {
   double max_brightness_change = 0.7;  ///< |a| (log gain) relative to the keyframe
 };
 
+/// The sliding window of keyframes optimised jointly (DSO §3.2, §4: windowed photometric bundle
+/// adjustment with marginalisation).
+struct DirectWindowConfig {
+  bool enabled = true;                 ///< off → each keyframe keeps the pose it was tracked with
+  int max_keyframes = 6;               ///< keyframes in the window (DSO: 5–7)
+  int iterations = 4;                  ///< Levenberg–Marquardt iterations after each new keyframe
+  int max_points = 2000;               ///< active points over the window (DSO preset 0: 2000); fewer → faster
+  float huber_threshold = 9.0f;        ///< grey levels (DSO: 9)
+  float gradient_weight_c = 50.0f;     ///< c of DSO's weight c²/(c² + |∇I|²); lower → edges count less
+  float outlier_threshold = 20.0f;     ///< grey levels RMS over a pattern; above → that residual is dropped
+  double min_visible_share = 0.05;     ///< a keyframe with a smaller share of its points in the newest leaves
+  double max_brightness_change = 0.7;  ///< |a| (log gain) against the newest above which a keyframe leaves
+  double first_pose_prior = 1e8;       ///< information (grey² per unit²) fixing the first keyframe: the gauge
+};
+
 /// All settings of the direct odometry.
 struct DirectConfig {
   int pyramid_levels = 4;  ///< levels; the coarsest is 640/2^(n−1) px wide
@@ -107,6 +133,7 @@ struct DirectConfig {
   DirectInitConfig init;
   DirectDepthConfig depth;
   DirectKeyframeConfig keyframe;
+  DirectWindowConfig window;
 };
 
 /// The direct sparse odometry. Throws fednav::Error for an unusable camera (validate()).
