@@ -2,7 +2,8 @@
 # 36 m x 22 m floor, 3 m ceiling. South half: open-plan office (desks along the south wall,
 # shelves on the brick west wall, pillars, posters). Middle: a 32 m corridor whose stretch
 # x = 10..24.5 m is deliberately featureless (plain white walls, plain vinyl floor, no doors).
-# North half: four rooms with open doors. The east wall is a long untextured white wall.
+# North half: four rooms with open doors (one door leaf of glass). The east wall is a long
+# untextured white wall. A glass partition in the corridor's south wall looks onto the open-plan area.
 # Units: metres, degrees. World frame: x east, y north, z up; floor at z = 0.
 name: office
 materials:
@@ -15,6 +16,7 @@ materials:
   - {name: poster, texture: poster, albedo: 0.60, reflectivity: 0.60}
   - {name: concrete, texture: concrete, albedo: 0.60, reflectivity: 0.50}
   - {name: books, texture: poster, albedo: 0.45, reflectivity: 0.45}
+  - {name: glass, texture: plain, albedo: 0.30, reflectivity: 0.10, glass: true}
 floor: {min: [0, 0], max: [36, 22], material: carpet}
 ceiling: {height: 3.0, material: ceiling}
 objects:
@@ -23,9 +25,12 @@ objects:
   - {type: wall, from: [0.1, 0.2], to: [0.1, 21.8], thickness: 0.2, material: brick}
   - {type: wall, from: [0, 21.9], to: [36, 21.9], thickness: 0.2, material: white}
   - {type: wall, from: [35.9, 0.2], to: [35.9, 21.8], thickness: 0.2, material: white}
-  # Corridor y = 10..12.5 m. South wall with two wide openings to the open-plan area.
+  # Corridor y = 10..12.5 m. South wall with two wide openings to the open-plan area and a glass
+  # partition (x = 6.6..8.4 m).
   - {type: wall, from: [0.2, 10], to: [2.5, 10], thickness: 0.15, material: white}
-  - {type: wall, from: [4.5, 10], to: [30.5, 10], thickness: 0.15, material: white}
+  - {type: wall, from: [4.5, 10], to: [6.6, 10], thickness: 0.15, material: white}
+  - {type: wall, from: [6.6, 10], to: [8.4, 10], thickness: 0.02, material: glass}
+  - {type: wall, from: [8.4, 10], to: [30.5, 10], thickness: 0.15, material: white}
   - {type: wall, from: [32.5, 10], to: [35.8, 10], thickness: 0.15, material: white}
   # North corridor wall with the doors of the four rooms (1 m gaps).
   - {type: wall, from: [0.2, 12.5], to: [3, 12.5], thickness: 0.15, material: white}
@@ -35,13 +40,13 @@ objects:
   - {type: wall, from: [32, 12.5], to: [35.8, 12.5], thickness: 0.15, material: white}
   # Featureless stretch: plain vinyl over the carpet from x = 10 to 24.5 m.
   - {type: box, center: [17.25, 11.25, 0.0025], size: [14.5, 2.35, 0.005], material: vinyl}
-  # Room walls and open door leaves.
+  # Room walls and open door leaves (the one at x = 25.45 m of glass).
   - {type: wall, from: [8, 12.6], to: [8, 21.8], thickness: 0.15, material: white}
   - {type: wall, from: [16, 12.6], to: [16, 21.8], thickness: 0.15, material: brick}
   - {type: wall, from: [26, 12.6], to: [26, 21.8], thickness: 0.15, material: white}
   - {type: wall, from: [3.95, 12.6], to: [3.95, 13.5], thickness: 0.04, height: 2.1, material: wood}
   - {type: wall, from: [9.95, 12.6], to: [9.95, 13.5], thickness: 0.04, height: 2.1, material: wood}
-  - {type: wall, from: [25.45, 12.6], to: [25.45, 13.5], thickness: 0.04, height: 2.1, material: wood}
+  - {type: wall, from: [25.45, 12.6], to: [25.45, 13.5], thickness: 0.04, height: 2.1, material: glass}
   - {type: wall, from: [31.95, 12.6], to: [31.95, 13.5], thickness: 0.04, height: 2.1, material: wood}
   # Rooms: desks, a meeting table, shelves, posters.
   - {type: desk, center: [4, 18], size: [1.6, 0.8], height: 0.75, material: wood}

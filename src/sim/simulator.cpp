@@ -92,7 +92,8 @@ std::vector<Eigen::Vector2d> write_inertial(const SimulationConfig& config, cons
 LidarScan write_lidar(const SimulationConfig& config, const World& world, const RayCaster& caster,
                       const GroundTruth& truth, std::size_t n, io::DatasetWriter& writer, Progress& progress) {
   const SensorSuite& s = config.sensors;
-  LidarSimulator lidar(world, caster, s.lidar, s.lidar_model, config.seed);
+  const People people(world, config.people, config.seed);
+  LidarSimulator lidar(world, caster, s.lidar, s.lidar_model, config.seed, &people);
   const auto pose = sensor_pose(truth, s.lidar.T_body_sensor);
   LidarScan preview;
   for (std::size_t k = 0; k < n; ++k) {

@@ -197,6 +197,7 @@ World parse_world(const std::string& text, const std::string& source, const std:
     material.texture = texture_kind(m, texture);
     m.read("albedo", material.albedo);
     m.read("reflectivity", material.reflectivity);
+    m.read("glass", material.glass);
     if (material.albedo < 0.0 || material.albedo > 1.0) m.fail("albedo", "must be in [0, 1]");
     if (material.reflectivity < 0.0 || material.reflectivity > 1.0) m.fail("reflectivity", "must be in [0, 1]");
     m.reject_unknown_keys();

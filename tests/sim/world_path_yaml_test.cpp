@@ -90,6 +90,16 @@ TEST(WorldYaml, OfficeHasTheRequiredSize) {
   EXPECT_GE(office.floor_max.y() - office.floor_min.y(), 20.0);
 }
 
+TEST(WorldYaml, GlassIsAMaterialFlag) {
+  const World office = load_world("office");
+  int glass_faces = 0;
+  for (const Face& f : office.faces) glass_faces += office.materials[static_cast<std::size_t>(f.material)].glass;
+  EXPECT_TRUE(office.materials[static_cast<std::size_t>(office.material_index("glass"))].glass);
+  EXPECT_FALSE(office.materials[static_cast<std::size_t>(office.material_index("white"))].glass);
+  EXPECT_EQ(glass_faces, 12);  // the partition and the door leaf, 6 faces each
+  EXPECT_THAT(world_error("name: w\nmaterials:\n  - {name: g, glass: maybe}\n"), HasSubstr("glass"));
+}
+
 std::string path_error(const std::string& text, const std::string& world_text = kRoom) {
   try {
     const PathSpec p = parse_path(text, "bad_path.yaml");

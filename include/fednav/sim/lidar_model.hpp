@@ -8,13 +8,24 @@
 ///
 ///     d = (cos ω sin α, cos ω cos α, sin ω)
 ///
-/// A return has range R + N(0, σ²), and exists when min_range ≤ R ≤ max_range, the incidence angle
-/// is below `max_incidence_deg` and a random dropout (probability `dropout`) did not remove it.
-/// Intensity = reflectivity(material) · cos(incidence), in [0, 1].
+/// What a beam returns (each effect below has its own switch; docs/sim.md compares them with real
+/// 16-line scans):
+/// - the first surface along the beam axis, through glass panes (Material::glass) except for the
+///   `glass_return` share of beams that the pane itself returns, and through nothing else; walking
+///   people (sim/people.hpp) are surfaces too;
+/// - at a depth edge, with beam divergence, the footprint is sampled by sub-rays and the returns
+///   closer than `merge_distance` merge into one at their power-weighted mean range (a mixed point
+///   between the two surfaces); of separated returns the strongest is kept (strongest-return mode);
+/// - no return beyond `max_incidence_deg`, nor when the received power misses the detection
+///   threshold (reflectivity-dependent dropouts);
+/// - the range gets Gaussian noise of σ(R, θ) = min(max_sigma, (σ0 + per_metre · R) / cos θ), θ the
+///   incidence angle, σ0 = LidarInfo::range_noise_sigma.
+/// Intensity = reflectivity · cos(incidence), in [0, 1].
 
 #include <fednav/core/se3.hpp>
 #include <fednav/core/sensor_data.hpp>
 #include <fednav/io/sensors_yaml.hpp>
+#include <fednav/sim/people.hpp>
 #include <fednav/sim/random.hpp>
 #include <fednav/sim/ray_caster.hpp>
 #include <fednav/sim/world.hpp>
@@ -23,20 +34,62 @@
 
 namespace fednav::sim {
 
+/// Range noise growing with range and incidence. σ0 (LidarInfo::range_noise_sigma, 2 cm) is the
+/// R-Fans-16 datasheet's ±2 cm (VLP-16: ±3 cm "typical"); the datasheets give one figure over
+/// their whole range, so the growth with range is fitted to the real scans' plane residuals.
+struct LidarRangeNoise {
+  bool enabled = true;
+  double per_metre = 0.0005;  ///< m of σ per m of range
+  double max_sigma = 0.10;    ///< m: the cap at grazing incidence
+};
+
+/// Beam divergence and mixed points. Velodyne's manuals give 3.0 mrad horizontal and 1.5 mrad
+/// vertical (full angle; VLS-128 manual, Table F-1, the same optics family as the VLP-16). Only a
+/// beam whose azimuth or ring neighbour sees another surface more than `edge_jump` nearer or
+/// farther (or nothing) is sampled by sub-rays; elsewhere the footprint lies on one plane.
+struct LidarBeamDivergence {
+  bool enabled = true;
+  double horizontal_mrad = 3.0;  ///< full angle
+  double vertical_mrad = 1.5;    ///< full angle
+  int subrays = 8;               ///< rays on an ellipse at 0.7 of the footprint, besides the axis
+  double edge_jump = 0.1;        ///< m
+  /// m: returns closer than about the pulse length merge (a 905 nm spinning LiDAR's ~6 ns pulse is
+  /// 0.9 m of round trip; an assumption, no datasheet states it).
+  double merge_distance = 0.9;
+};
+
+/// Reflectivity-dependent dropouts: the received power P = ρ cos θ / R² (Lambertian target) with
+/// log-normal fluctuation (speckle) against a threshold; P(detected) = Φ(ln(P / P_min) / spread),
+/// P_min = reference_reflectivity / reference_range². The datasheets' "up to 100 m" names no
+/// reflectivity; we take it for a 0.5-reflectivity wall at normal incidence (an assumption).
+struct LidarDetection {
+  bool enabled = true;
+  double reference_range = 100.0;       ///< m: detected half the time there ...
+  double reference_reflectivity = 0.5;  ///< ... at this reflectivity, normal incidence
+  double spread = 0.5;                  ///< σ of ln P
+};
+
 /// LiDAR model settings beyond the sensor description.
 struct LidarModelConfig {
-  double dropout = 0.01;            ///< probability that a return is lost
+  LidarRangeNoise range_noise;
+  LidarBeamDivergence divergence;
+  LidarDetection detection;
+  bool glass_transmission = true;   ///< false: glass returns every beam, like any surface
+  double glass_return = 0.1;        ///< share of beams a glass pane returns (the rest pass through)
   double max_incidence_deg = 86.0;  ///< grazing returns beyond this are lost
   bool motion_distortion = true;    ///< false: the whole sweep from the start pose, t = 0 for all points
-  bool noise = true;                ///< false: exact ranges, no dropouts
+
+  /// Every effect off: exact ranges along the beam axis, a return from every surface in range
+  /// (glass is opaque); motion distortion and the incidence limit stay.
+  [[nodiscard]] static LidarModelConfig ideal();
 };
 
 /// Produces sweeps of one LiDAR.
 class LidarSimulator {
  public:
-  /// The world and caster must outlive the simulator.
+  /// The world, caster and people (optional) must outlive the simulator.
   LidarSimulator(const World& world, const RayCaster& caster, const io::LidarInfo& info, const LidarModelConfig& config,
-                 std::uint64_t seed);
+                 std::uint64_t seed, const People* people = nullptr);
 
   /// The sweep starting at t0; `T_world_sensor` gives the sensor pose at any time.
   [[nodiscard]] LidarScan scan(Time t0, const std::function<SE3(Time)>& T_world_sensor);
@@ -44,9 +97,24 @@ class LidarSimulator {
   /// Rays per sweep (beams × columns).
   [[nodiscard]] std::size_t rays_per_scan() const { return beam_dirs_.size() * columns_; }
 
+  /// σ(R, θ) of the range noise at range R (m) and incidence cosine cos θ.
+  [[nodiscard]] double range_sigma(double range, double cosine) const;
+  /// The probability that a surface of reflectivity ρ at range R and incidence cosine is detected.
+  [[nodiscard]] double detection_probability(double reflectivity, double range, double cosine) const;
+
  private:
+  struct Return;
+  struct Column;
+  [[nodiscard]] Return trace(const Column& column, const Eigen::Vector3d& d_world, double glass_draw) const;
+  [[nodiscard]] Return footprint_return(const Column& column, const Eigen::Vector3d& d_sensor, const Return& axis,
+                                        double glass_draw) const;
+  // P(detected) for a received power ρ cos θ / R² (LidarDetection).
+  [[nodiscard]] double detected_share(double power) const;
+  [[nodiscard]] bool near_edge(const std::vector<Return>& grid, int k, int ring) const;
+
   const World& world_;
   const RayCaster& caster_;
+  const People* people_;
   io::LidarInfo info_;
   LidarModelConfig config_;
   Rng rng_;

@@ -5,6 +5,7 @@
 /// camera.png, lidar_bev.png). The same configuration and seed give the same bytes.
 
 #include <fednav/sim/faults.hpp>
+#include <fednav/sim/people.hpp>
 #include <fednav/sim/sensor_suite.hpp>
 
 #include <cstdint>
@@ -23,6 +24,7 @@ struct SimulationConfig {
   std::optional<double> duration;  ///< s; default: the whole path; must not exceed it
   std::vector<Fault> faults;
   SensorSuite sensors = default_sensor_suite();
+  PeopleConfig people;   ///< people walking through the world (seen by the LiDAR)
   bool pictures = true;  ///< write OUT/preview/*.png
 };
 

@@ -25,6 +25,9 @@ struct Material {
   TextureKind texture = TextureKind::plain;
   double albedo = 0.8;        ///< mean grey reflectance seen by the camera, 0..1
   double reflectivity = 0.5;  ///< LiDAR reflectivity at normal incidence, 0..1 (intensity)
+  /// A glass pane: most LiDAR beams pass through it (LidarModelConfig::glass_return); the camera
+  /// sees it as an opaque faint pane of its albedo (no refraction or see-through rendering).
+  bool glass = false;
 };
 
 /// A planar convex face: the plane n·x = offset, texture axes in metres, a material.

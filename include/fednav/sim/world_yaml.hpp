@@ -8,6 +8,7 @@
 ///     ceiling: {height: 3.0, material: ceiling}
 ///     materials:
 ///       - {name: white, texture: plain|poster|wood|carpet|brick|concrete, albedo: 0.85, reflectivity: 0.8}
+///       - {name: pane, albedo: 0.3, reflectivity: 0.1, glass: true}   # LiDAR beams mostly pass through
 ///     objects:
 ///       - {type: wall, from: [x, y], to: [x, y], thickness: 0.2, height: 3.0, z0: 0, material: white}
 ///       - {type: box, center: [x, y, z], size: [sx, sy, sz], yaw_deg: 0, material: wood}
