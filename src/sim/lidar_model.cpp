@@ -9,11 +9,11 @@
 namespace fednav::sim {
 
 // What the beam axis (or a footprint) returns: range, incidence cosine, reflectivity, the
-// received power ρ cos θ / R² and the surface (a face, −2 − person, −1 none).
+// received power ρ cos θ / R², and the world point and surface normal it hit.
 struct LidarSimulator::Return {
   bool valid = false;
   double distance = 0.0, cosine = 0.0, reflectivity = 0.0, power = 0.0;
-  int surface = -1;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::UnitZ();
 };
 
 // One firing column: the sensor pose and the people at its time.
@@ -42,11 +42,18 @@ LidarSimulator::LidarSimulator(const World& world, const RayCaster& caster, cons
   if (config.detection.enabled && !(config.detection.reference_range > 0.0 &&
                                     config.detection.reference_reflectivity > 0.0 && config.detection.spread > 0.0))
     throw Error("LiDAR: detection needs a positive reference range, reflectivity and spread");
+  const LidarDetection& d = config.detection;
+  sure_power_ = std::exp(6.0 * d.spread) * d.reference_reflectivity / (d.reference_range * d.reference_range);
   columns_ = static_cast<int>(std::lround(360.0 / info.azimuth_step_deg));
   constexpr double deg = std::numbers::pi / 180.0;
   for (int i = 0; i < info.beams; ++i) {
     const double f = info.beams == 1 ? 0.5 : static_cast<double>(i) / (info.beams - 1);
     beam_dirs_.push_back((info.elevation_min_deg + f * (info.elevation_max_deg - info.elevation_min_deg)) * deg);
+  }
+  for (int k = 0; k < columns_; ++k) {
+    const double alpha = 2.0 * std::numbers::pi * k / columns_;  // eq. 1: from +y towards +x
+    for (const double omega : beam_dirs_)
+      directions_.emplace_back(std::cos(omega) * std::sin(alpha), std::cos(omega) * std::cos(alpha), std::sin(omega));
   }
 }
 
@@ -66,27 +73,38 @@ double LidarSimulator::detected_share(double power) const {
   return 0.5 * std::erfc(-std::log(power / threshold) / (d.spread * std::numbers::sqrt2));
 }
 
+bool LidarSimulator::detected(double power) {
+  // Far above the threshold (6 σ of the fluctuation: nearly every indoor return) no draw is needed.
+  return power > sure_power_ || rng_.uniform() < detected_share(power);
+}
+
 LidarSimulator::Return LidarSimulator::trace(const Column& column, const Eigen::Vector3d& d_world,
                                              double glass_draw) const {
   const double max_range = info_.max_range;
   const auto person = people_ ? people_->intersect(column.people, column.origin, d_world, max_range) : std::nullopt;
-  const auto make = [&](double s, const Eigen::Vector3d& normal, double reflectivity, int surface) {
-    const double cosine = std::abs(normal.dot(d_world));
-    return Return{true, s, cosine, reflectivity, reflectivity * cosine / (s * s), surface};
+  const auto make = [&](double s, const Eigen::Vector3d& normal, double reflectivity) {
+    const double along = normal.dot(d_world);  // the normal turned towards the sensor
+    const double cosine = std::abs(along);
+    return Return{true,
+                  s,
+                  cosine,
+                  reflectivity,
+                  reflectivity * cosine / (s * s),
+                  column.origin + s * d_world,
+                  along > 0.0 ? Eigen::Vector3d(-normal) : normal};
   };
   double start = 0.0;  // past the glass panes crossed so far
   for (int pane = 0; pane < 16 && start < max_range; ++pane) {
     const auto hit = caster_.intersect(column.origin + start * d_world, d_world, max_range - start);
     const double s = hit ? start + hit->distance : std::numeric_limits<double>::infinity();
-    if (person && person->distance < s)
-      return make(person->distance, person->normal, people_->config().reflectivity, -2 - person->person);
+    if (person && person->distance < s) return make(person->distance, person->normal, people_->config().reflectivity);
     if (!hit) return {};
     const Material& m = world_.materials[static_cast<std::size_t>(hit->material)];
     if (m.glass && config_.glass_transmission && glass_draw >= config_.glass_return) {
       start = s + 1e-4;
       continue;
     }
-    return make(s, hit->normal, m.reflectivity, hit->face);
+    return make(s, hit->normal, m.reflectivity);
   }
   return {};
 }
@@ -94,10 +112,13 @@ LidarSimulator::Return LidarSimulator::trace(const Column& column, const Eigen::
 bool LidarSimulator::near_edge(const std::vector<Return>& grid, int k, int ring) const {
   const int rings = static_cast<int>(beam_dirs_.size());
   const Return& c = grid[static_cast<std::size_t>(k * rings + ring)];
+  // A depth edge: one point lies behind the other's surface (an occlusion). At a concave corner
+  // (wall and floor) each point is in front of the other's surface, on one plane neither is behind.
+  const double jump = config_.divergence.edge_jump;
   const auto differs = [&](int kn, int rn) {
     const Return& n = grid[static_cast<std::size_t>(kn * rings + rn)];
     if (c.valid != n.valid) return true;
-    return c.valid && n.surface != c.surface && std::abs(n.distance - c.distance) > config_.divergence.edge_jump;
+    return c.valid && (c.normal.dot(n.point - c.point) < -jump || n.normal.dot(c.point - n.point) < -jump);
   };
   return differs((k + columns_ - 1) % columns_, ring) || differs((k + 1) % columns_, ring) ||
          (ring > 0 && differs(k, ring - 1)) || (ring + 1 < rings && differs(k, ring + 1));
@@ -140,7 +161,8 @@ LidarSimulator::Return LidarSimulator::footprint_return(const Column& column, co
       echo.cosine /= power;
       echo.reflectivity /= power;
       echo.power = power / (b.subrays + 1);
-      echo.surface = samples[i].surface;
+      echo.point = samples[i].point;
+      echo.normal = samples[i].normal;
       best = echo;
       best_power = power;
     }
@@ -157,10 +179,8 @@ LidarScan LidarSimulator::scan(Time t0, const std::function<SE3(Time)>& T_world_
   const double cos_max = std::cos(config_.max_incidence_deg * std::numbers::pi / 180.0);
   const SE3 start_pose = T_world_sensor(t0);
   const int rings = static_cast<int>(beam_dirs_.size());
-  const auto direction = [&](int k, int ring) {
-    const double alpha = 2.0 * std::numbers::pi * k / columns_;  // eq. 1: from +y towards +x
-    const double omega = beam_dirs_[static_cast<std::size_t>(ring)];
-    return Eigen::Vector3d(std::cos(omega) * std::sin(alpha), std::cos(omega) * std::cos(alpha), std::sin(omega));
+  const auto direction = [&](int k, int ring) -> const Eigen::Vector3d& {
+    return directions_[static_cast<std::size_t>(k * rings + ring)];
   };
   // First the beam axes of the whole sweep, then each beam with its neighbours known (edges).
   std::vector<Column> columns(static_cast<std::size_t>(columns_));
@@ -187,7 +207,7 @@ LidarScan LidarSimulator::scan(Time t0, const std::function<SE3(Time)>& T_world_
       Return r = axes[i];
       if (config_.divergence.enabled && near_edge(axes, k, ring)) r = footprint_return(c, d_sensor, r, glass_draws[i]);
       if (!r.valid || r.distance < info_.min_range || r.cosine < cos_max) continue;
-      if (config_.detection.enabled && rng_.uniform() >= detected_share(r.power)) continue;
+      if (config_.detection.enabled && !detected(r.power)) continue;
       double range = r.distance;
       if (config_.range_noise.enabled) range += range_sigma(range, r.cosine) * rng_.normal();
       const Eigen::Vector3f p = (range * d_sensor).cast<float>();

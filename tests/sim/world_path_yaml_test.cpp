@@ -96,7 +96,7 @@ TEST(WorldYaml, GlassIsAMaterialFlag) {
   for (const Face& f : office.faces) glass_faces += office.materials[static_cast<std::size_t>(f.material)].glass;
   EXPECT_TRUE(office.materials[static_cast<std::size_t>(office.material_index("glass"))].glass);
   EXPECT_FALSE(office.materials[static_cast<std::size_t>(office.material_index("white"))].glass);
-  EXPECT_EQ(glass_faces, 12);  // the partition and the door leaf, 6 faces each
+  EXPECT_EQ(glass_faces, 9);  // the partition's 4 sides, the door leaf's 4 and its top (walls have no bottom)
   EXPECT_THAT(world_error("name: w\nmaterials:\n  - {name: g, glass: maybe}\n"), HasSubstr("glass"));
 }
 

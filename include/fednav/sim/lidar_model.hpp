@@ -36,7 +36,8 @@ namespace fednav::sim {
 
 /// Range noise growing with range and incidence. σ0 (LidarInfo::range_noise_sigma, 2 cm) is the
 /// R-Fans-16 datasheet's ±2 cm (VLP-16: ±3 cm "typical"); the datasheets give one figure over
-/// their whole range, so the growth with range is fitted to the real scans' plane residuals.
+/// their whole range and real 16-line scans show no clear growth of plane residuals up to 40 m
+/// (docs/sim.md), so the growth with range is small.
 struct LidarRangeNoise {
   bool enabled = true;
   double per_metre = 0.0005;  ///< m of σ per m of range
@@ -45,8 +46,9 @@ struct LidarRangeNoise {
 
 /// Beam divergence and mixed points. Velodyne's manuals give 3.0 mrad horizontal and 1.5 mrad
 /// vertical (full angle; VLS-128 manual, Table F-1, the same optics family as the VLP-16). Only a
-/// beam whose azimuth or ring neighbour sees another surface more than `edge_jump` nearer or
-/// farther (or nothing) is sampled by sub-rays; elsewhere the footprint lies on one plane.
+/// beam at an occlusion is sampled by sub-rays: its azimuth or ring neighbour's point lies more than
+/// `edge_jump` behind this beam's surface, or this beam's point behind the neighbour's (or one of
+/// the two sees nothing); elsewhere the footprint lies on one surface or across a concave corner.
 struct LidarBeamDivergence {
   bool enabled = true;
   double horizontal_mrad = 3.0;  ///< full angle
@@ -108,8 +110,9 @@ class LidarSimulator {
   [[nodiscard]] Return trace(const Column& column, const Eigen::Vector3d& d_world, double glass_draw) const;
   [[nodiscard]] Return footprint_return(const Column& column, const Eigen::Vector3d& d_sensor, const Return& axis,
                                         double glass_draw) const;
-  // P(detected) for a received power ρ cos θ / R² (LidarDetection).
+  // P(detected) for a received power ρ cos θ / R² (LidarDetection), and a draw of it.
   [[nodiscard]] double detected_share(double power) const;
+  [[nodiscard]] bool detected(double power);
   [[nodiscard]] bool near_edge(const std::vector<Return>& grid, int k, int ring) const;
 
   const World& world_;
@@ -119,7 +122,9 @@ class LidarSimulator {
   LidarModelConfig config_;
   Rng rng_;
   int columns_ = 0;
-  std::vector<double> beam_dirs_;  // elevation per beam, rad
+  std::vector<double> beam_dirs_;            // elevation per beam, rad
+  std::vector<Eigen::Vector3d> directions_;  // sensor-frame ray of (column k, ring): index k · beams + ring
+  double sure_power_ = 0.0;                  // received power detected without a draw
 };
 
 }  // namespace fednav::sim
