@@ -30,7 +30,7 @@ cam0:
   intrinsics: [460, 460, 319.5, 239.5]  # fx, fy, cx, cy
   distortion_model: radial-tangential
   distortion_coefficients: [-0.12, 0.02, 0.0005, -0.0003]  # k1, k2, p1, p2
-  line_delay: 0  # s per row; 3e-05 for a rolling shutter (fednav simulate --rolling-shutter)
+  line_delay: 3e-05  # s per row: rolling shutter, 14.4 ms readout (0: global, fednav simulate --global-shutter)
 lidar0:
   # 16 beams over +-15 deg (R-Fans-16 / VLP-16), 0.45 m above the IMU, axes as the body's.
   rate_hz: 10

@@ -27,7 +27,7 @@ struct SimulateOptions {
   std::string sensors;
   std::string out;
   std::string format = "folder";
-  bool no_camera = false, no_lidar = false, no_pictures = false, rolling_shutter = false;
+  bool no_camera = false, no_lidar = false, no_pictures = false, global_shutter = false, exact_calibration = false;
   bool json = false;
 };
 
@@ -74,7 +74,8 @@ int run(const SimulateOptions& o) {
   if (!o.sensors.empty()) sim::apply(io::read_sensors_yaml(o.sensors), config.sensors);
   if (o.no_camera) config.sensors.use_camera = false;
   if (o.no_lidar) config.sensors.use_lidar = false;
-  if (o.rolling_shutter) config.sensors.camera.line_delay = 30e-6;
+  if (o.global_shutter) config.sensors.camera.line_delay = 0.0;
+  if (o.exact_calibration) config.sensors.calibration.enabled = false;
   config.pictures = !o.no_pictures && o.format == "folder";
   const sim::SimulationResult r =
       sim::simulate(config, folder, stderr_is_terminal() ? std::function<void(double)>(progress_bar) : nullptr);
@@ -118,7 +119,10 @@ void add_simulate_command(CLI::App& app) {
         sub.add_option("--sensors", options->sensors, "sensors.yaml overriding rates, intrinsics, mounting, noise");
         sub.add_flag("--no-camera", options->no_camera, "leave the camera out");
         sub.add_flag("--no-lidar", options->no_lidar, "leave the LiDAR out");
-        sub.add_flag("--rolling-shutter", options->rolling_shutter, "expose rows 30 us apart (rolling shutter)");
+        sub.add_flag("--global-shutter", options->global_shutter, "expose all rows at once (default: rolling shutter)");
+        sub.add_flag("--exact-calibration", options->exact_calibration,
+                     "make the data with the nominal extrinsics and no time offsets (default: drawn errors, "
+                     "true values in OUT/truth/calibration.yaml)");
         sub.add_flag("--no-pictures", options->no_pictures, "do not write OUT/preview/*.png");
         sub.add_option("--out", options->out, "output folder (created; an existing dataset is overwritten), or X.bag")
             ->required();

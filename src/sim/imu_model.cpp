@@ -24,6 +24,10 @@ ImuSample ideal_imu(const NavState& truth, double gravity) {
   return s;
 }
 
+double WarmUp::above_ambient(double t) const {
+  return enabled ? rise * (1.0 - std::exp(-(t + on_before) / time_constant)) : 0.0;
+}
+
 ImuSimulator::ImuSimulator(const ImuModelConfig& config, std::uint64_t seed) : config_(config), rng_(seed, 101) {
   for (auto [triad, e] : {std::pair{&gyro_, &config_.gyro}, std::pair{&accel_, &config_.accel}}) {
     for (int r = 0; r < 3; ++r)
@@ -32,15 +36,19 @@ ImuSimulator::ImuSimulator(const ImuModelConfig& config, std::uint64_t seed) : c
     triad->turn_on = e->turn_on_bias * rng_.normal3();
     triad->markov = e->bias_instability * rng_.normal3();
   }
+  // Drawn after the other errors so that switching the warm-up off leaves them as they were.
+  gyro_.temperature_coefficient = config_.gyro.temperature_coefficient * rng_.normal3();
+  accel_.temperature_coefficient = config_.accel.temperature_coefficient * rng_.normal3();
 }
 
-Eigen::Vector3d ImuSimulator::corrupt(const Eigen::Vector3d& x, const TriadErrors& e, Triad& s) {
+Eigen::Vector3d ImuSimulator::corrupt(const Eigen::Vector3d& x, const TriadErrors& e, double warming, Triad& s) {
   const double dt = 1.0 / config_.rate_hz;
   s.walk += e.random_walk * std::sqrt(dt) * rng_.normal3();
   const double phi = std::exp(-dt / e.correlation_time);
   s.markov = phi * s.markov + e.bias_instability * std::sqrt(1.0 - phi * phi) * rng_.normal3();
   const Eigen::Vector3d white = e.noise_density * std::sqrt(config_.rate_hz) * rng_.normal3();
-  return quantise(s.M * x + s.turn_on + s.walk + s.markov + white, e.quantum);
+  const Eigen::Vector3d thermal = warming * s.temperature_coefficient;
+  return quantise(s.M * x + s.turn_on + s.walk + s.markov + thermal + white, e.quantum);
 }
 
 ImuSample ImuSimulator::measure(const NavState& truth) {
@@ -51,8 +59,9 @@ ImuSample ImuSimulator::measure(const NavState& truth) {
     s.angular_velocity += truth.T_world_body.rotation().inverse() * w_ie;
   }
   if (!config_.errors) return s;
-  s.angular_velocity = corrupt(s.angular_velocity, config_.gyro, gyro_);
-  s.specific_force = corrupt(s.specific_force, config_.accel, accel_);
+  const double warming = config_.warm_up.above_ambient(truth.time) - config_.warm_up.above_ambient(0.0);
+  s.angular_velocity = corrupt(s.angular_velocity, config_.gyro, warming, gyro_);
+  s.specific_force = corrupt(s.specific_force, config_.accel, warming, accel_);
   return s;
 }
 

@@ -11,6 +11,7 @@ SensorSuite default_sensor_suite() {
   s.camera.cx = 319.5;
   s.camera.cy = 239.5;
   s.camera.distortion = {-0.12, 0.02, 0.0005, -0.0003};
+  s.camera.line_delay = 30e-6;  // rolling shutter: 14.4 ms readout, as a USB VGA camera (docs/sim.md)
   Eigen::Matrix3d R_body_camera;
   R_body_camera << 0, 0, 1, -1, 0, 0, 0, -1, 0;
   s.camera.T_body_sensor = SE3(SO3(R_body_camera), Eigen::Vector3d(0.12, 0.0, 0.20));

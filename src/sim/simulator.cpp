@@ -28,7 +28,8 @@ void prepare_output(const std::string& out) {
   if (fs::exists(root) && !fs::is_empty(root)) {
     if (!fs::exists(root / "sensors.yaml"))
       throw FileError(out, "folder is not empty and not a dataset; refusing to write into it");
-    for (const char* sub : {"imu0", "mag0", "cam0", "lidar0", "groundtruth", "preview"}) fs::remove_all(root / sub);
+    for (const char* sub : {"imu0", "mag0", "cam0", "lidar0", "groundtruth", "preview", "truth"})
+      fs::remove_all(root / sub);
   }
 }
 
@@ -48,9 +49,9 @@ double simulated_duration(const SimulationConfig& config, const PathSpec& path, 
   return *config.duration;
 }
 
-// The world pose of a sensor mounted at T_body_sensor.
-std::function<SE3(Time)> sensor_pose(const GroundTruth& truth, const SE3& T_body_sensor) {
-  return [&truth, T_body_sensor](Time t) { return truth.at(t).T_world_body * T_body_sensor; };
+// The world pose of a sensor mounted at T_body_sensor whose data stamped t are taken at t + offset.
+std::function<SE3(Time)> sensor_pose(const GroundTruth& truth, const SE3& T_body_sensor, double offset) {
+  return [&truth, T_body_sensor, offset](Time t) { return truth.at(t + offset).T_world_body * T_body_sensor; };
 }
 
 // Reports the share of the sensor work done: a LiDAR scan counts 1, a camera frame 3.
@@ -90,10 +91,11 @@ std::vector<Eigen::Vector2d> write_inertial(const SimulationConfig& config, cons
 
 // `n` LiDAR scans (those in a dropout are not written); returns the middle one for the preview.
 LidarScan write_lidar(const SimulationConfig& config, const World& world, const RayCaster& caster,
-                      const GroundTruth& truth, std::size_t n, io::DatasetWriter& writer, Progress& progress) {
+                      const GroundTruth& truth, const TrueCalibration& calibration, std::size_t n,
+                      io::DatasetWriter& writer, Progress& progress) {
   const SensorSuite& s = config.sensors;
   LidarSimulator lidar(world, caster, s.lidar, s.lidar_model, config.seed);
-  const auto pose = sensor_pose(truth, s.lidar.T_body_sensor);
+  const auto pose = sensor_pose(truth, calibration.T_body_lidar, calibration.lidar_time_offset);
   LidarScan preview;
   for (std::size_t k = 0; k < n; ++k) {
     const Time t = static_cast<double>(k) / s.lidar.rate_hz;
@@ -108,11 +110,12 @@ LidarScan write_lidar(const SimulationConfig& config, const World& world, const 
 
 // `n` camera frames, black in a blackout and repeated in a freeze; returns the middle one.
 CameraFrame write_camera(const SimulationConfig& config, const World& world, const RayCaster& caster,
-                         const GroundTruth& truth, std::size_t n, io::DatasetWriter& writer, Progress& progress) {
+                         const GroundTruth& truth, const TrueCalibration& calibration, std::size_t n,
+                         io::DatasetWriter& writer, Progress& progress) {
   const SensorSuite& s = config.sensors;
   const TextureBank textures(world, config.seed);
   CameraRenderer renderer(world, caster, textures, s.camera, s.render, config.seed);
-  const auto pose = sensor_pose(truth, s.camera.T_body_sensor);
+  const auto pose = sensor_pose(truth, calibration.T_body_camera, calibration.camera_time_offset);
   CameraFrame last_good, preview;
   for (std::size_t k = 0; k < n; ++k) {
     const Time t = static_cast<double>(k) / s.camera.rate_hz;
@@ -163,6 +166,11 @@ SimulationResult simulate(const SimulationConfig& config, const std::string& out
   SimulationResult result;
   result.out = out_dir;
   result.duration = duration;
+  const TrueCalibration calibration =
+      draw_calibration(s.calibration, s.camera.T_body_sensor, s.lidar.T_body_sensor, config.seed);
+  fs::create_directories(fs::path(out_dir) / "truth");
+  write_true_calibration((fs::path(out_dir) / "truth" / "calibration.yaml").string(), calibration,
+                         s.camera.T_body_sensor, s.lidar.T_body_sensor);
   auto t0 = Clock::now();
   const std::vector<Eigen::Vector2d> trace = write_inertial(config, truth, duration, writer);
   result.seconds_imu = since(t0);
@@ -172,13 +180,13 @@ SimulationResult simulate(const SimulationConfig& config, const std::string& out
   LidarScan preview_scan;
   if (n_lidar > 0) {
     t0 = Clock::now();
-    preview_scan = write_lidar(config, world, *caster, truth, n_lidar, writer, steps);
+    preview_scan = write_lidar(config, world, *caster, truth, calibration, n_lidar, writer, steps);
     result.seconds_lidar = since(t0);
   }
   CameraFrame preview_frame;
   if (n_camera > 0) {
     t0 = Clock::now();
-    preview_frame = write_camera(config, world, *caster, truth, n_camera, writer, steps);
+    preview_frame = write_camera(config, world, *caster, truth, calibration, n_camera, writer, steps);
     result.seconds_camera = since(t0);
   }
   writer.finish();

@@ -55,10 +55,14 @@ struct MarkerRoom : ::testing::Test {
   SE3 T_world_camera{
       SO3::rot_z(0.1) * SO3(Eigen::Matrix3d((Eigen::Matrix3d() << 0, 0, 1, -1, 0, 0, 0, -1, 0).finished())),
       Eigen::Vector3d(2.0, 2.2, 1.2)};
+  // Every image effect off (each test switches on the one it looks at), global shutter.
   MarkerRoom() {
-    config.noise_sigma = 0.0;
+    config.noise = false;
     config.exposure_variation = 0.0;
     config.vignetting = 0.0;
+    config.motion_blur = false;
+    config.auto_exposure.enabled = false;
+    info.line_delay = 0.0;
   }
   CameraFrame render(const CameraRenderConfig& c) {
     CameraRenderer renderer(world, *caster, textures, info, c, 1);
@@ -152,7 +156,7 @@ double gradient_energy(const CameraFrame& f) {
 
 TEST_F(MarkerRoom, MotionBlurSmoothsAMovingEdgeAndLeavesAStillImageAsItIs) {
   CameraRenderConfig blurred = config;
-  blurred.blur_samples = 8;
+  blurred.blur_samples = 8;  // renders averaged: the exact reference of the default blur
   blurred.exposure_time = 0.02;
   const auto still = [&](Time) { return T_world_camera; };
   // Panning at 1.5 rad/s about the camera's own vertical axis: ~14 px of smear over the exposure.
@@ -176,6 +180,180 @@ TEST_F(MarkerRoom, MotionBlurSmoothsAMovingEdgeAndLeavesAStillImageAsItIs) {
   };
   EXPECT_LE(transition(sharp_frame), 2);
   EXPECT_GE(transition(blurred_frame), 6);
+}
+
+}  // namespace
+}  // namespace fednav::sim
+
+namespace fednav::sim {
+namespace {
+
+// Mean and variance of the difference of two frames over the pixels in [u0, u1] × [v0, v1], and
+// the mean of the second frame there.
+struct PatchStats {
+  double mean = 0.0, difference_variance = 0.0;
+};
+PatchStats patch_stats(const CameraFrame& noisy, const CameraFrame& clean, const Eigen::Vector2d& a,
+                       const Eigen::Vector2d& b) {
+  double sum = 0.0, d1 = 0.0, d2 = 0.0;
+  int n = 0;
+  for (int v = static_cast<int>(std::min(a.y(), b.y())); v <= static_cast<int>(std::max(a.y(), b.y())); ++v)
+    for (int u = static_cast<int>(std::min(a.x(), b.x())); u <= static_cast<int>(std::max(a.x(), b.x())); ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * clean.width + u;
+      const double d = static_cast<double>(noisy.pixels[i]) - clean.pixels[i];
+      sum += clean.pixels[i], d1 += d, d2 += d * d, ++n;
+    }
+  return {sum / n, d2 / n - (d1 / n) * (d1 / n)};
+}
+
+double frame_mean(const CameraFrame& f) {
+  double sum = 0.0;
+  for (std::uint8_t p : f.pixels) sum += p;
+  return sum / static_cast<double>(f.pixels.size());
+}
+
+TEST_F(MarkerRoom, NoiseVarianceGrowsWithBrightnessAsShotPlusReadNoise) {
+  const PinholeRadtan camera(info);
+  const Eigen::Vector2d a = *camera.project(T_world_camera.inverse() * Eigen::Vector3d(6.0, 2.6, 2.0));
+  const Eigen::Vector2d b = *camera.project(T_world_camera.inverse() * Eigen::Vector3d(6.0, 1.8, 1.6));
+  for (double gain : {250.0, 60.0}) {
+    CameraRenderConfig clean = config, noisy = config;
+    clean.gain = noisy.gain = gain;
+    noisy.noise = true;
+    CameraRenderer renderer(world, *caster, textures, info, noisy, 1);
+    const CameraFrame with_noise = render(noisy), without = render(clean);
+    const PatchStats s = patch_stats(with_noise, without, a, b);
+    const double sigma = renderer.noise_sigma(s.mean, 1.0);
+    // Rounding adds up to 1/12 DN² on each frame.
+    EXPECT_NEAR(s.difference_variance, sigma * sigma + 1.0 / 12.0, 0.08 * sigma * sigma + 1.0 / 12.0)
+        << "gain " << gain << ", mean " << s.mean;
+    const double electrons_per_dn = noisy.full_well / 255.0;
+    EXPECT_NEAR(sigma * sigma, s.mean / electrons_per_dn + std::pow(noisy.read_noise / electrons_per_dn, 2), 1e-9);
+  }
+  CameraRenderConfig off = config;
+  CameraRenderer quiet(world, *caster, textures, info, off, 1);
+  EXPECT_EQ(quiet.noise_sigma(200.0, 1.0), 0.0);
+  // With analogue gain both parts grow: σ² = g·DN/K + (g·read/K)².
+  CameraRenderConfig on = config;
+  on.noise = true;
+  const CameraRenderer loud(world, *caster, textures, info, on, 1);
+  const double k = on.full_well / 255.0;
+  EXPECT_NEAR(std::pow(loud.noise_sigma(100.0, 4.0), 2), 4.0 * 100.0 / k + std::pow(4.0 * on.read_noise / k, 2), 1e-9);
+}
+
+TEST_F(MarkerRoom, AutoExposureBrightensADarkSceneWithinItsLag) {
+  CameraRenderConfig dark = config;
+  dark.gain = 20.0;  // 1/7 of the brightness the target needs: exposure to its longest, then gain
+  dark.auto_exposure.enabled = true;
+  const AutoExposureConfig& ae = dark.auto_exposure;
+  CameraRenderer renderer(world, *caster, textures, info, dark, 1);
+  const auto still = [&](Time) { return T_world_camera; };
+  std::vector<double> means;
+  for (int k = 0; k < 20; ++k) means.push_back(frame_mean(renderer.render(k / 30.0, still)));
+  const double target = ae.target * 255.0;
+  // The first frame is as dark as the fixed exposure makes it; the next one brightens by the
+  // share `rate` of the log error only.
+  EXPECT_LT(means[0], 0.25 * target);
+  EXPECT_NEAR(std::log(means[1] / means[0]), ae.rate * std::log(target / means[0]), 0.1);
+  EXPECT_LT(means[3], 0.8 * target);                               // still on its way after 0.1 s
+  EXPECT_NEAR(means[19], target, (ae.dead_band + 0.03) * target);  // settled within 20 frames
+  EXPECT_DOUBLE_EQ(renderer.exposure_time(), ae.max_exposure);
+  EXPECT_GT(renderer.analogue_gain(), 1.5);
+  // Off: every frame at the fixed exposure.
+  CameraRenderConfig fixed = dark;
+  fixed.auto_exposure.enabled = false;
+  CameraRenderer steady(world, *caster, textures, info, fixed, 1);
+  const CameraFrame first = steady.render(0.0, still);
+  EXPECT_EQ(steady.render(1.0, still).pixels, first.pixels);
+  EXPECT_EQ(steady.exposure_time(), fixed.exposure_time);
+  EXPECT_EQ(steady.analogue_gain(), 1.0);
+}
+
+// Sub-pixel column where a row rises through `level` going right from u0.
+double crossing(const CameraFrame& f, int row, int u0, double level) {
+  const std::size_t r = static_cast<std::size_t>(row) * f.width;
+  for (int u = u0; u + 1 < f.width; ++u) {
+    const double a = f.pixels[r + u], b = f.pixels[r + u + 1];
+    if (a < level && b >= level) return u + (level - a) / (b - a);
+  }
+  return -1.0;
+}
+
+// The 10–90 % rise of the box's right edge (black to the white wall) along the row through it.
+double rise_width(const CameraFrame& f, const Eigen::Vector2d& edge, double wall) {
+  const int row = static_cast<int>(std::lround(edge.y())), u0 = static_cast<int>(edge.x()) - 30;
+  return crossing(f, row, u0, 0.9 * wall) - crossing(f, row, u0, 0.1 * wall);
+}
+
+TEST_F(MarkerRoom, MotionBlurLengthIsExposureTimesImageSpeed) {
+  const double rate = 1.5;  // rad/s panning about the camera's vertical axis
+  const auto panning = [&](Time t) { return T_world_camera * SE3(SO3::rot_y(rate * t), Eigen::Vector3d::Zero()); };
+  const PinholeRadtan camera(info);
+  const Eigen::Vector2d edge = *camera.project(T_world_camera.inverse() * Eigen::Vector3d(5.8, 2.3, 1.0));
+  const CameraFrame sharp = CameraRenderer(world, *caster, textures, info, config, 1).render(0.0, panning);
+  const double wall = sharp.pixels[static_cast<std::size_t>(std::lround(edge.y())) * sharp.width +
+                                   static_cast<std::size_t>(edge.x()) + 25];
+  EXPECT_LT(rise_width(sharp, edge, wall), 1.0);  // off: a step
+  const double x = (edge.x() - info.cx) / info.fx;
+  for (double exposure : {0.005, 0.02}) {
+    CameraRenderConfig blurred = config;
+    blurred.motion_blur = true;
+    blurred.exposure_time = exposure;
+    const CameraFrame f = CameraRenderer(world, *caster, textures, info, blurred, 1).render(0.0, panning);
+    // A step smeared over L px rises from 10 % to 90 % over 0.8 L (plus up to a pixel of sampling).
+    const double length = info.fx * rate * (1.0 + x * x) * exposure;
+    EXPECT_NEAR(rise_width(f, edge, wall), 0.8 * length + 0.5, 1.0) << "exposure " << exposure;
+    // The same as the exact blur: renders averaged over the exposure.
+    CameraRenderConfig exact = blurred;
+    exact.blur_samples = 24;
+    const CameraFrame g = CameraRenderer(world, *caster, textures, info, exact, 1).render(0.0, panning);
+    EXPECT_NEAR(rise_width(f, edge, wall), rise_width(g, edge, wall), 1.0) << "exposure " << exposure;
+  }
+}
+
+TEST_F(MarkerRoom, RollingShutterRowDelaySkewsAMovingEdge) {
+  const double rate = 3.0;  // rad/s
+  const auto panning = [&](Time t) { return T_world_camera * SE3(SO3::rot_y(rate * t), Eigen::Vector3d::Zero()); };
+  const PinholeRadtan camera(info);
+  const Eigen::Vector2d top = *camera.project(T_world_camera.inverse() * Eigen::Vector3d(5.8, 2.3, 1.12));
+  const Eigen::Vector2d bottom = *camera.project(T_world_camera.inverse() * Eigen::Vector3d(5.8, 2.3, 0.88));
+  const auto skew = [&](const io::CameraInfo& c) {
+    const CameraFrame f = CameraRenderer(world, *caster, textures, c, config, 1).render(0.0, panning);
+    const int row_top = static_cast<int>(std::lround(top.y())), row_bottom = static_cast<int>(std::lround(bottom.y()));
+    // The rows are exposed up to 30 ms after the frame time: the edge has moved up to ~40 px left
+    // of where `top` projects; the rise is searched from the first black pixel of the box.
+    const auto edge = [&](int row) {
+      int u = static_cast<int>(top.x()) - 70;
+      while (u < top.x() + 5 && f.pixels[static_cast<std::size_t>(row) * f.width + u] >= 10) ++u;
+      return crossing(f, row, u, 100.0);
+    };
+    return std::pair{edge(row_bottom) - edge(row_top), row_bottom - row_top};
+  };
+  const auto [global_skew, rows] = skew(info);
+  io::CameraInfo rolling = info;
+  rolling.line_delay = 1e-4;
+  const double x = (top.x() - info.cx) / info.fx;
+  // Each later row sees the camera turned further: the edge shifts by fx·ω·line_delay per row.
+  const double expected = info.fx * rate * (1.0 + x * x) * rolling.line_delay * rows;
+  EXPECT_GT(expected, 3.0);
+  EXPECT_NEAR(std::abs(skew(rolling).first - global_skew), expected, 0.15 * expected + 0.3);
+}
+
+TEST_F(MarkerRoom, VignettingHasTheCos4ShapeAndTheConfiguredCornerLoss) {
+  CameraRenderConfig vignetted = config;
+  vignetted.vignetting = 0.2;
+  const CameraFrame flat = render(config), dark = render(vignetted);
+  const PinholeRadtan camera(info);
+  double corner_cos = 1.0;  // the darkest pixel is a corner
+  for (const auto& [u, v] : {std::pair{0, 0}, std::pair{639, 0}, std::pair{0, 479}, std::pair{639, 479}})
+    corner_cos = std::min(corner_cos, camera.unproject({u, v}).z());
+  for (const auto& [u, v] : {std::pair{2, 2}, std::pair{160, 120}, std::pair{480, 400}, std::pair{320, 240}}) {
+    const std::size_t i = static_cast<std::size_t>(v) * flat.width + u;
+    ASSERT_GT(flat.pixels[i], 100) << u << ", " << v;
+    const double c = camera.unproject({u, v}).z();
+    const double expected = 1.0 - 0.2 * (1.0 - std::pow(c, 4)) / (1.0 - std::pow(corner_cos, 4));
+    EXPECT_NEAR(static_cast<double>(dark.pixels[i]) / flat.pixels[i], expected, 0.01) << u << ", " << v;
+  }
 }
 
 }  // namespace

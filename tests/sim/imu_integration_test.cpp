@@ -98,6 +98,7 @@ TEST(ImuModel, NoiseStatisticsMatchTheConfiguredDensity) {
   ImuModelConfig config;
   config.gyro.bias_instability = config.gyro.random_walk = config.gyro.turn_on_bias = 0.0;
   config.gyro.scale_factor = config.gyro.misalignment = config.gyro.quantum = 0.0;
+  config.warm_up.enabled = false;
   ImuSimulator imu(config, 5);
   NavState still;
   double sum = 0.0, sum2 = 0.0;
@@ -111,6 +112,64 @@ TEST(ImuModel, NoiseStatisticsMatchTheConfiguredDensity) {
   const double sigma = std::sqrt(sum2 / n - (sum / n) * (sum / n));
   const double expected = config.gyro.noise_density * std::sqrt(config.rate_hz);
   EXPECT_NEAR(sigma, expected, 0.03 * expected);
+}
+
+// Only the temperature drift: every other error off, white noise included.
+ImuModelConfig warm_up_only() {
+  ImuModelConfig config;
+  for (TriadErrors* e : {&config.gyro, &config.accel}) {
+    const double k = e->temperature_coefficient;
+    *e = TriadErrors{};
+    e->temperature_coefficient = k;
+  }
+  return config;
+}
+
+TEST(ImuModel, TemperatureDriftFollowsTheWarmUpCurveWithTheConfiguredCoefficient) {
+  const ImuModelConfig config = warm_up_only();
+  const WarmUp& w = config.warm_up;
+  NavState still;
+  const ImuSample at_start = ImuSimulator(config, 3).measure(still);
+  EXPECT_NEAR(at_start.angular_velocity.norm(), 0.0, 1e-15);
+  // The drift at each time is the coefficient times the warming since t = 0, on every axis.
+  ImuSimulator imu(config, 3);
+  still.time = 1000.0;
+  const double warmed = w.above_ambient(1000.0) - w.above_ambient(0.0);
+  const Eigen::Vector3d k = imu.measure(still).angular_velocity / warmed;
+  for (double t : {10.0, 60.0, 300.0, 900.0}) {
+    still.time = t;
+    const Eigen::Vector3d drift = imu.measure(still).angular_velocity;
+    const double expected =
+        w.rise * (std::exp(-w.on_before / w.time_constant) - std::exp(-(t + w.on_before) / w.time_constant));
+    EXPECT_LT((drift - expected * k).norm(), 1e-9 * k.norm()) << "t = " << t;
+  }
+  // The coefficients over many seeds have the configured σ.
+  double sum2_gyro = 0.0, sum2_accel = 0.0;
+  const int seeds = 400;
+  for (int seed = 0; seed < seeds; ++seed) {
+    ImuSimulator s(config, static_cast<std::uint64_t>(seed));
+    const ImuSample m = s.measure(still);
+    sum2_gyro += m.angular_velocity.squaredNorm();
+    sum2_accel += (m.specific_force - Eigen::Vector3d(0, 0, config.gravity)).squaredNorm();
+  }
+  const double warmed_900 = w.above_ambient(900.0) - w.above_ambient(0.0);
+  EXPECT_NEAR(std::sqrt(sum2_gyro / (3 * seeds)) / warmed_900, config.gyro.temperature_coefficient,
+              0.1 * config.gyro.temperature_coefficient);
+  EXPECT_NEAR(std::sqrt(sum2_accel / (3 * seeds)) / warmed_900, config.accel.temperature_coefficient,
+              0.1 * config.accel.temperature_coefficient);
+}
+
+TEST(ImuModel, WithoutWarmUpThereIsNoTemperatureDrift) {
+  ImuModelConfig config = warm_up_only();
+  config.warm_up.enabled = false;
+  ImuSimulator imu(config, 3);
+  NavState still;
+  for (double t : {0.0, 100.0, 1000.0}) {
+    still.time = t;
+    const ImuSample m = imu.measure(still);
+    EXPECT_EQ(m.angular_velocity.norm(), 0.0);
+    EXPECT_NEAR(m.specific_force.z(), config.gravity, 1e-12);
+  }
 }
 
 }  // namespace

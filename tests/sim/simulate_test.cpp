@@ -1,17 +1,25 @@
-// Whole runs: the same seed gives the same bytes; the dataset reads back; faults take effect.
+// Whole runs: the same seed gives the same bytes; the dataset reads back; faults take effect;
+// calibration errors the filters are not told: drawn with the configured size, the data made with
+// the true values, sensors.yaml given the nominal ones, the true ones kept in truth/.
 #include <fednav/core/error.hpp>
 #include <fednav/io/dataset.hpp>
 #include <fednav/io/dataset_writer.hpp>
 #include <fednav/io/lidar_bin.hpp>
 #include <fednav/io/text_table.hpp>
+#include <fednav/sim/calibration_errors.hpp>
+#include <fednav/sim/ground_truth.hpp>
+#include <fednav/sim/path_yaml.hpp>
 #include <fednav/sim/simulator.hpp>
+#include <fednav/sim/world_yaml.hpp>
 
 #include "support/test_data.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 
 namespace fs = std::filesystem;
@@ -123,6 +131,110 @@ TEST(Simulate, BadRequestsAreErrors) {
   const std::string dir = test::scratch_dir("sim_not_empty");
   io::DatasetWriter(dir + "/x", {}).finish();
   EXPECT_THROW((void)simulate(config, dir), FileError);
+}
+
+}  // namespace
+}  // namespace fednav::sim
+
+namespace fednav::sim {
+namespace {
+
+// Largest difference between the matrices of two poses.
+double pose_difference(const SE3& a, const SE3& b) { return (a.matrix() - b.matrix()).cwiseAbs().maxCoeff(); }
+
+TEST(CalibrationErrors, DrawnErrorsHaveTheConfiguredSizeAndVanishWhenOff) {
+  const SensorSuite suite = default_sensor_suite();
+  const SE3 &camera = suite.camera.T_body_sensor, &lidar = suite.lidar.T_body_sensor;
+  const CalibrationErrorConfig config;
+  double rotation2 = 0.0, translation2 = 0.0, camera_dt2 = 0.0, lidar_dt2 = 0.0;
+  const int seeds = 500;
+  for (int seed = 0; seed < seeds; ++seed) {
+    const TrueCalibration t = draw_calibration(config, camera, lidar, static_cast<std::uint64_t>(seed));
+    for (const auto& [truth, nominal] : {std::pair{t.T_body_camera, camera}, std::pair{t.T_body_lidar, lidar}}) {
+      const SE3 error = nominal.inverse() * truth;
+      rotation2 += error.rotation().log().squaredNorm();
+      translation2 += error.translation().squaredNorm();
+    }
+    camera_dt2 += t.camera_time_offset * t.camera_time_offset;
+    lidar_dt2 += t.lidar_time_offset * t.lidar_time_offset;
+  }
+  // Per axis σ over 2 sensors × 3 axes × seeds.
+  EXPECT_NEAR(std::sqrt(rotation2 / (6 * seeds)), config.rotation_sigma, 0.06 * config.rotation_sigma);
+  EXPECT_NEAR(std::sqrt(translation2 / (6 * seeds)), config.translation_sigma, 0.06 * config.translation_sigma);
+  EXPECT_NEAR(std::sqrt(camera_dt2 / seeds), config.camera_time_offset_sigma, 0.1 * config.camera_time_offset_sigma);
+  EXPECT_NEAR(std::sqrt(lidar_dt2 / seeds), config.lidar_time_offset_sigma, 0.1 * config.lidar_time_offset_sigma);
+  CalibrationErrorConfig off = config;
+  off.enabled = false;
+  const TrueCalibration exact = draw_calibration(off, camera, lidar, 7);
+  EXPECT_EQ(pose_difference(exact.T_body_camera, camera), 0.0);
+  EXPECT_EQ(pose_difference(exact.T_body_lidar, lidar), 0.0);
+  EXPECT_EQ(exact.camera_time_offset, 0.0);
+  EXPECT_EQ(exact.lidar_time_offset, 0.0);
+}
+
+SimulationConfig lidar_only(bool calibration_errors) {
+  SimulationConfig c;
+  c.path = "circle";
+  c.duration = 0.3;
+  c.seed = 5;
+  c.pictures = false;
+  c.sensors.use_camera = false;
+  c.sensors.calibration.enabled = calibration_errors;
+  return c;
+}
+
+TEST(CalibrationErrors, SensorsYamlHasTheNominalCalibrationAndTruthTheDrawnOne) {
+  for (bool on : {true, false}) {
+    const std::string dir = test::scratch_dir(on ? "sim_calibration_on" : "sim_calibration_off");
+    const SimulationConfig config = lidar_only(on);
+    (void)simulate(config, dir);
+    const SensorSuite& s = config.sensors;
+    const io::Dataset d = io::Dataset::open(dir);
+    EXPECT_EQ(pose_difference(d.sensors().lidar->T_body_sensor, s.lidar.T_body_sensor), 0.0);
+    const TrueCalibration written = read_true_calibration(dir + "/truth/calibration.yaml");
+    const TrueCalibration drawn =
+        draw_calibration(s.calibration, s.camera.T_body_sensor, s.lidar.T_body_sensor, config.seed);
+    EXPECT_LT(pose_difference(written.T_body_lidar, drawn.T_body_lidar), 1e-15);
+    EXPECT_LT(pose_difference(written.T_body_camera, drawn.T_body_camera), 1e-15);
+    EXPECT_EQ(written.lidar_time_offset, drawn.lidar_time_offset);
+    EXPECT_EQ(written.camera_time_offset, drawn.camera_time_offset);
+    const SE3 error = s.lidar.T_body_sensor.inverse() * written.T_body_lidar;
+    if (on) {
+      EXPECT_GT(error.rotation().log().norm(), 0.01 * s.calibration.rotation_sigma);
+      EXPECT_GT(error.translation().norm(), 0.01 * s.calibration.translation_sigma);
+      EXPECT_NE(written.camera_time_offset, 0.0);
+    } else {
+      EXPECT_EQ(pose_difference(written.T_body_lidar, s.lidar.T_body_sensor), 0.0);
+      EXPECT_EQ(written.lidar_time_offset, 0.0);
+    }
+    // The data follow the true extrinsic: the first sweep is the one cast from the true mounting.
+    const World world = load_world(config.world);
+    const auto caster = make_ray_caster(world);
+    const PathSpec path = load_path(config.path);
+    const GroundTruth truth(path.route(), path.motion);
+    LidarSimulator lidar(world, *caster, s.lidar, s.lidar_model, config.seed);
+    const LidarScan expected = lidar.scan(
+        0.0, [&](Time t) { return truth.at(t + written.lidar_time_offset).T_world_body * written.T_body_lidar; });
+    const LidarScan recorded = d.load_lidar_scan(0);
+    ASSERT_EQ(recorded.points.size(), expected.points.size());
+    for (std::size_t i = 0; i < recorded.points.size(); i += 97) {
+      EXPECT_EQ(recorded.points[i].x, expected.points[i].x) << i;
+      EXPECT_EQ(recorded.points[i].z, expected.points[i].z) << i;
+    }
+  }
+}
+
+TEST(CalibrationErrors, ABadTruthFileIsAnErrorNamingTheFileAndTheKey) {
+  const std::string dir = test::scratch_dir("sim_calibration_bad");
+  const std::string file = dir + "/calibration.yaml";
+  std::ofstream(file) << "cam0: {T_body_sensor: [1, 0, 0], time_offset: 0}\nlidar0: {}\n";
+  try {
+    (void)read_true_calibration(file);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("T_body_sensor"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -7,13 +7,16 @@
 /// (camera z = body x, camera x = −body y, camera y = −body z).
 
 #include <fednav/io/sensors_yaml.hpp>
+#include <fednav/sim/calibration_errors.hpp>
 #include <fednav/sim/camera_renderer.hpp>
 #include <fednav/sim/imu_model.hpp>
 #include <fednav/sim/lidar_model.hpp>
 
 namespace fednav::sim {
 
-/// All sensors of one simulation; `use_*` false leaves a sensor out of the dataset.
+/// All sensors of one simulation; `use_*` false leaves a sensor out of the dataset. `camera` and
+/// `lidar` hold the nominal calibration (written to sensors.yaml); `calibration` the errors of the
+/// true one the data are made with.
 struct SensorSuite {
   bool use_imu = true, use_mag = true, use_camera = true, use_lidar = true;
   ImuModelConfig imu;
@@ -22,10 +25,11 @@ struct SensorSuite {
   CameraRenderConfig render;
   io::LidarInfo lidar;  ///< set by default_sensor_suite()
   LidarModelConfig lidar_model;
+  CalibrationErrorConfig calibration;
 };
 
 /// The default suite: MPU-9250 IMU at 200 Hz, AK8963 magnetometer at 100 Hz, 640x480 camera at
-/// 30 Hz (fx = fy = 460 px, mild barrel distortion, global shutter), 16-beam LiDAR at 10 Hz
+/// 30 Hz (fx = fy = 460 px, mild barrel distortion, rolling shutter 30 µs per row), 16-beam LiDAR at 10 Hz
 /// (±15°, 0.2° steps, σ 2 cm, 0.3–100 m).
 [[nodiscard]] SensorSuite default_sensor_suite();
 
