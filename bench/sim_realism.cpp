@@ -1,12 +1,13 @@
 // bench_sim_realism: the simulated sensors beside real ones, with the same estimators
 // (sim/realism.hpp); the tables of docs/sim.md, "Simulated against real".
-//   build/bench/bench_sim_realism --dataset DIR [--hours H] [--frames N]
+//   build/bench/bench_sim_realism [--dataset DIR] [--hours H] [--frames N]
 // 1. IMU: H hours (default 2) of a still, level simulated MPU-9250 → Allan deviation figures,
 //    beside the configured values and imu_utils' Allan figures of real IMUs
 //    (../shared/data/imu/allan_variance_imu_utils).
 // 2. Camera: noise σ per brightness, edge widths and radial brightness of N frames (default 60,
-//    evenly spread) of the simulated dataset DIR (`fednav simulate`) beside the first 200 TUM RGB-D
-//    fr3/teddy frames (../shared/data/vision/tum_fr3_teddy_first200).
+//    evenly spread) of the simulated dataset DIR (`fednav simulate`; default: 30 s of the office
+//    zigzag, seed 11, camera only, simulated into a temporary folder) beside the first 200 TUM
+//    RGB-D fr3/teddy frames (../shared/data/vision/tum_fr3_teddy_first200).
 #include "bench_common.hpp"
 
 #include <fednav/io/config_map.hpp>
@@ -171,7 +172,18 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   imu_table(hours);
   const std::string tum = bench::shared_data_dir() + "/vision/tum_fr3_teddy_first200/rgb";
-  if (dataset.empty() || !bench::present_or_skip(tum, "camera tables")) return 0;
+  if (!bench::present_or_skip(tum, "camera tables")) return 0;
+  const std::string scratch = (std::filesystem::temp_directory_path() / "fednav-sim-realism").string();
+  if (dataset.empty()) {
+    sim::SimulationConfig config;
+    config.seed = 11;
+    config.duration = 30.0;
+    config.pictures = false;
+    config.sensors.use_lidar = false;
+    std::filesystem::remove_all(scratch);
+    (void)sim::simulate(config, scratch);
+    dataset = scratch;
+  }
   std::vector<std::string> tum_files;
   for (const auto& e : std::filesystem::directory_iterator(tum)) tum_files.push_back(e.path().string());
   std::sort(tum_files.begin(), tum_files.end());
@@ -183,5 +195,6 @@ int main(int argc, char** argv) {
     return io::Image8{f.width, f.height, 1, f.pixels};
   });
   camera_tables(simulated, real);
+  std::filesystem::remove_all(scratch);
   return 0;
 }

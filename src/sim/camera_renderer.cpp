@@ -56,6 +56,16 @@ CameraRenderer::CameraRenderer(const World& world, const RayCaster& caster, cons
     face_light_.push_back(
         static_cast<float>(config_.ambient + (1.0 - config_.ambient) * std::max(0.0, f.normal.dot(l))));
   }
+  // Half of the normalised Gaussian of the ISP smoothing, out to 2.5 σ.
+  if (config_.isp_blur > 0.0) {
+    const int radius = std::max(1, static_cast<int>(std::ceil(2.5 * config_.isp_blur)));
+    double total = 0.0;
+    for (int k = 0; k <= radius; ++k) {
+      kernel_.push_back(static_cast<float>(std::exp(-0.5 * k * k / (config_.isp_blur * config_.isp_blur))));
+      total += (k == 0 ? 1.0 : 2.0) * kernel_.back();
+    }
+    for (float& k : kernel_) k = static_cast<float>(k / total);
+  }
   noise_table_.resize(kNoiseTable);
   for (float& n : noise_table_) n = static_cast<float>(rng_.normal());
   phase1_ = 2 * std::numbers::pi * rng_.uniform();
@@ -192,6 +202,39 @@ void CameraRenderer::blur(Time t, double exposure, const std::function<SE3(Time)
   }
 }
 
+void CameraRenderer::smooth(std::vector<float>& image) {
+  if (kernel_.size() < 2) return;
+  const int w = model_.info().width, h = model_.info().height, r = static_cast<int>(kernel_.size()) - 1;
+  smoothed_.resize(image.size());
+  // Separable, borders clamped: rows into smoothed_ (clamping only near the ends), then whole rows
+  // of smoothed_ weighted back into image (a loop the compiler vectorises).
+  for (int v = 0; v < h; ++v) {
+    const float* in = image.data() + static_cast<std::size_t>(v) * w;
+    float* out = smoothed_.data() + static_cast<std::size_t>(v) * w;
+    for (int u = 0; u < w; ++u) {
+      float sum = kernel_[0] * in[u];
+      if (u >= r && u + r < w) {
+        for (int k = 1; k <= r; ++k) sum += kernel_[k] * (in[u - k] + in[u + k]);
+      } else {
+        for (int k = 1; k <= r; ++k) sum += kernel_[k] * (in[std::max(u - k, 0)] + in[std::min(u + k, w - 1)]);
+      }
+      out[u] = sum;
+    }
+  }
+  const auto row = [&](int v) { return smoothed_.data() + static_cast<std::size_t>(std::clamp(v, 0, h - 1)) * w; };
+  for (int v = 0; v < h; ++v) {
+    float* out = image.data() + static_cast<std::size_t>(v) * w;
+    const float* centre = row(v);
+    for (int u = 0; u < w; ++u) out[u] = kernel_[0] * centre[u];
+    for (int k = 1; k <= r; ++k) {
+      const float* above = row(v - k);
+      const float* below = row(v + k);
+      const float weight = kernel_[k];
+      for (int u = 0; u < w; ++u) out[u] += weight * (above[u] + below[u]);
+    }
+  }
+}
+
 double CameraRenderer::noise_sigma(double dn, double gain) const {
   if (!config_.noise || config_.full_well <= 0.0) return 0.0;
   const double electrons_per_dn = config_.full_well / 255.0;  // at gain 1
@@ -238,11 +281,14 @@ CameraFrame CameraRenderer::render(Time t, const std::function<SE3(Time)>& T_wor
   frame.width = c.width;
   frame.height = c.height;
   frame.pixels.resize(n);
+  sample_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const float mean = scale * radiance_[i] * vignette_[i];
     const float value = mean + std::sqrt(a * std::max(mean, 0.0F) + b) * noise_table_[(start + i * 7) % kNoiseTable];
-    frame.pixels[i] = static_cast<std::uint8_t>(std::clamp(value, 0.0F, 255.0F) + 0.5F);
+    sample_[i] = std::clamp(value, 0.0F, 255.0F);  // the ADC saturates before any processing
   }
+  smooth(sample_);
+  for (std::size_t i = 0; i < n; ++i) frame.pixels[i] = static_cast<std::uint8_t>(sample_[i] + 0.5F);
   adjust_exposure(frame);
   return frame;
 }

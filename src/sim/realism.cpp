@@ -54,9 +54,11 @@ void NoiseMeter::add(const io::Image8& image) {
   for (int v0 = 1; v0 + kBlock < image.height; v0 += kBlock)
     for (int u0 = 1; u0 + kBlock < image.width; u0 += kBlock) {
       double sum = 0.0, laplacian = 0.0, gradient = 0.0;
+      bool clipped = false;  // a saturated or black pixel hides the noise
       for (int v = v0; v < v0 + kBlock; ++v)
         for (int u = u0; u < u0 + kBlock; ++u) {
           sum += pixel(image, u, v);
+          clipped = clipped || pixel(image, u, v) == 0 || pixel(image, u, v) == 255;
           // Immerkær's mask [1 −2 1; −2 4 −2; 1 −2 1]: the difference of two Laplacians, blind to
           // a locally planar image, σ = √(π/2) · mean|I∗M| / 6 for white noise.
           int m = 4 * pixel(image, u, v);
@@ -69,7 +71,7 @@ void NoiseMeter::add(const io::Image8& image) {
           gradient += gx * gx + gy * gy;
         }
       const double mean = sum / (kBlock * kBlock);
-      if (mean < 3.0 || mean > 252.0) continue;  // clipped: no noise to see
+      if (clipped) continue;
       const double sigma = std::sqrt(std::numbers::pi / 2.0) * laplacian / (6.0 * kBlock * kBlock);
       const auto bin = std::min(blocks_.size() - 1, static_cast<std::size_t>(mean / bin_width));
       blocks_[bin].emplace_back(gradient, sigma);
@@ -99,7 +101,7 @@ std::vector<double> edge_widths(const io::Image8& image) {
     for (int u = 2; u + 2 < image.width; ++u) {
       const int g = pixel(image, u + 1, v) - pixel(image, u - 1, v);
       const int left = pixel(image, u, v) - pixel(image, u - 2, v), right = pixel(image, u + 2, v) - pixel(image, u, v);
-      if (std::abs(g) < kStrong || std::abs(g) < std::abs(left) || std::abs(g) < std::abs(right)) continue;
+      if (std::abs(g) < kStrong || std::abs(g) < std::abs(left) || std::abs(g) <= std::abs(right)) continue;
       const int sign = g > 0 ? 1 : -1;
       // Walk to the extrema: while the intensity keeps changing in the edge's direction.
       int a = u, b = u;

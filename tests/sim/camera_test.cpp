@@ -1,11 +1,13 @@
 // Camera model and renderer: known 3D points land on the pixels the pinhole-radtan model gives.
 #include <fednav/sim/camera_renderer.hpp>
+#include <fednav/sim/realism.hpp>
 #include <fednav/sim/sensor_suite.hpp>
 #include <fednav/sim/world_yaml.hpp>
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <numbers>
 
 namespace fednav::sim {
 namespace {
@@ -60,6 +62,7 @@ struct MarkerRoom : ::testing::Test {
     config.noise = false;
     config.exposure_variation = 0.0;
     config.vignetting = 0.0;
+    config.isp_blur = 0.0;
     config.motion_blur = false;
     config.auto_exposure.enabled = false;
     info.line_delay = 0.0;
@@ -339,6 +342,29 @@ TEST_F(MarkerRoom, RollingShutterRowDelaySkewsAMovingEdge) {
   EXPECT_NEAR(std::abs(skew(rolling).first - global_skew), expected, 0.15 * expected + 0.3);
 }
 
+TEST_F(MarkerRoom, ImageProcessingSmoothsEdgesAndNoiseAsAGaussianOfTheConfiguredWidth) {
+  const PinholeRadtan camera(info);
+  const Eigen::Vector2d edge = *camera.project(T_world_camera.inverse() * Eigen::Vector3d(5.8, 2.3, 1.0));
+  const CameraFrame sharp = render(config);
+  const double wall = sharp.pixels[static_cast<std::size_t>(std::lround(edge.y())) * sharp.width +
+                                   static_cast<std::size_t>(edge.x()) + 25];
+  EXPECT_LT(rise_width(sharp, edge, wall), 1.0);
+  CameraRenderConfig smoothed = config;
+  smoothed.isp_blur = 1.5;
+  // A step through a Gaussian of σ rises from 10 % to 90 % over 2.56 σ.
+  EXPECT_NEAR(rise_width(render(smoothed), edge, wall), 2.56 * 1.5, 0.6);
+  // White noise through a 2-D Gaussian of σ keeps a share 1 / (4π σ²) of its variance.
+  const Eigen::Vector2d a = *camera.project(T_world_camera.inverse() * Eigen::Vector3d(6.0, 2.6, 2.0));
+  const Eigen::Vector2d b = *camera.project(T_world_camera.inverse() * Eigen::Vector3d(6.0, 1.8, 1.6));
+  smoothed.isp_blur = 0.8;
+  CameraRenderConfig noisy = smoothed;
+  noisy.noise = true;
+  const PatchStats s = patch_stats(render(noisy), render(smoothed), a, b);
+  const double sigma = CameraRenderer(world, *caster, textures, info, noisy, 1).noise_sigma(s.mean, 1.0);
+  const double kept = sigma * sigma / (4.0 * std::numbers::pi * 0.8 * 0.8);
+  EXPECT_NEAR(s.difference_variance, kept + 1.0 / 12.0, 0.15 * kept + 1.0 / 12.0) << "mean " << s.mean;
+}
+
 TEST_F(MarkerRoom, VignettingHasTheCos4ShapeAndTheConfiguredCornerLoss) {
   CameraRenderConfig vignetted = config;
   vignetted.vignetting = 0.2;
@@ -354,6 +380,41 @@ TEST_F(MarkerRoom, VignettingHasTheCos4ShapeAndTheConfiguredCornerLoss) {
     const double expected = 1.0 - 0.2 * (1.0 - std::pow(c, 4)) / (1.0 - std::pow(corner_cos, 4));
     EXPECT_NEAR(static_cast<double>(dark.pixels[i]) / flat.pixels[i], expected, 0.01) << u << ", " << v;
   }
+}
+
+}  // namespace
+}  // namespace fednav::sim
+
+namespace fednav::sim {
+namespace {
+
+TEST(Realism, NoiseMeterAndEdgeWidthsMeasureWhatWasMade) {
+  // Left half 60 DN, right half 180 DN with a linear ramp of 6 px between, plus white noise σ 2.
+  io::Image8 image{320, 240, 1, std::vector<std::uint8_t>(320 * 240)};
+  Rng rng(2, 2);
+  for (int v = 0; v < 240; ++v)
+    for (int u = 0; u < 320; ++u) {
+      const double ramp = std::clamp((u - 157.0) / 6.0, 0.0, 1.0);
+      image.pixels[static_cast<std::size_t>(v) * 320 + u] =
+          static_cast<std::uint8_t>(std::lround(60.0 + 120.0 * ramp + 2.0 * rng.normal()));
+    }
+  NoiseMeter meter;
+  meter.add(image);
+  int flat_bins = 0;  // the two halves' bins (32–64 and 160–192 DN); blocks on the ramp fall between
+  for (const NoiseBin& b : meter.bins()) {
+    if (b.brightness != 48.0 && b.brightness != 176.0) continue;
+    ++flat_bins;
+    EXPECT_NEAR(b.sigma, 2.0, 0.25) << b.brightness;
+  }
+  EXPECT_EQ(flat_bins, 2);
+  io::Image8 clean = image;
+  for (int v = 0; v < 240; ++v)
+    for (int u = 0; u < 320; ++u)
+      clean.pixels[static_cast<std::size_t>(v) * 320 + u] =
+          static_cast<std::uint8_t>(std::lround(60.0 + 120.0 * std::clamp((u - 157.0) / 6.0, 0.0, 1.0)));
+  const std::vector<double> widths = edge_widths(clean);
+  ASSERT_EQ(widths.size(), 120U);  // one edge on every second row
+  for (double w : widths) EXPECT_EQ(w, 6.0);
 }
 
 }  // namespace

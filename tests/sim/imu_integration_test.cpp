@@ -2,6 +2,8 @@
 #include <fednav/sim/ground_truth.hpp>
 #include <fednav/sim/imu_model.hpp>
 #include <fednav/sim/path_yaml.hpp>
+#include <fednav/sim/random.hpp>
+#include <fednav/sim/realism.hpp>
 
 #include <gtest/gtest.h>
 
@@ -170,6 +172,31 @@ TEST(ImuModel, WithoutWarmUpThereIsNoTemperatureDrift) {
     EXPECT_EQ(m.angular_velocity.norm(), 0.0);
     EXPECT_NEAR(m.specific_force.z(), config.gravity, 1e-12);
   }
+}
+
+}  // namespace
+}  // namespace fednav::sim
+
+namespace fednav::sim {
+namespace {
+
+TEST(Realism, AllanDeviationOfWhiteNoiseAndARandomWalkGivesTheirDensities) {
+  // White noise of density N at rate f: σ(τ) = N/√τ. A random walk of density K: σ(τ) = K√(τ/3).
+  const double rate = 100.0, density = 0.01, walk = 1e-3;
+  Rng rng(1, 1);
+  std::vector<double> white(200000), drifting(200000);
+  double bias = 0.0;
+  for (std::size_t k = 0; k < white.size(); ++k) {
+    white[k] = density * std::sqrt(rate) * rng.normal();
+    bias += walk / std::sqrt(rate) * rng.normal();
+    drifting[k] = bias;
+  }
+  const std::vector<AllanPoint> curve = allan_deviation(white, rate);
+  ASSERT_GT(curve.size(), 20U);
+  for (const AllanPoint& p : curve)
+    if (p.tau <= 20.0) EXPECT_NEAR(p.deviation * std::sqrt(p.tau), density, 0.1 * density) << p.tau;
+  EXPECT_NEAR(allan_figures(curve).noise_density, density, 0.03 * density);
+  EXPECT_NEAR(allan_figures(allan_deviation(drifting, rate)).random_walk, walk, 0.35 * walk);
 }
 
 }  // namespace

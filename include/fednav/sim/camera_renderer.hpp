@@ -14,7 +14,9 @@
 ///   image-space motion during the exposure (from its depth and the camera motion), or, for
 ///   `blur_samples` > 1, the average of that many renders (exact, that many times slower);
 /// - cos⁴-shaped vignetting; shot noise (Poisson, from the full-well capacity) plus read noise,
-///   both amplified by the analogue gain; clipping and rounding to 8 bits.
+///   both amplified by the analogue gain; clipping;
+/// - the smoothing of a colour camera's image processing (demosaicing, noise reduction): a
+///   Gaussian of `isp_blur` px over the noisy image; rounding to 8 bits.
 ///
 /// Speed: rays are cast only at the corners of `block`×`block` pixel blocks; where the four corners
 /// hit the same planar face, the pixels inside are intersected with that face's plane directly
@@ -65,6 +67,7 @@ struct CameraRenderConfig {
   double full_well = 5000.0;  ///< e⁻ at 255 DN and gain 1 (sets the shot noise)
   double read_noise = 10.0;   ///< e⁻ rms before the analogue gain
   double vignetting = 0.2;    ///< relative brightness loss at the corners (cos⁴ shape)
+  double isp_blur = 0.8;      ///< px, σ of the image processing's smoothing (0 = a raw sensor)
   int block = 8;              ///< px, block size of the corner-ray speed-up (1 = every pixel)
 };
 
@@ -98,6 +101,8 @@ class CameraRenderer {
   void blur(Time t, double exposure, const std::function<SE3(Time)>& T_world_camera);
   /// radiance_ smeared along each pixel's image motion during the exposure (from range_).
   void blur_along_motion(Time t, double exposure, const std::function<SE3(Time)>& T_world_camera);
+  /// The image processing's Gaussian smoothing, in place.
+  void smooth(std::vector<float>& image);
   /// Exposure time and gain of the next frame from the mean of this one (auto-exposure).
   void adjust_exposure(const CameraFrame& frame);
   [[nodiscard]] float shade(int face, const Eigen::Vector3d& p, double distance, const Eigen::Vector3d& dir) const;
@@ -125,8 +130,9 @@ class CameraRenderer {
   std::vector<float> vignette_;
   std::vector<float> face_light_;
   std::vector<float> noise_table_;
-  std::vector<float> radiance_, sample_, range_;  // reused buffers
-  std::vector<double> sum_;                       // motion blur accumulator
+  std::vector<float> kernel_;                                // ISP smoothing, centre tap first
+  std::vector<float> radiance_, sample_, range_, smoothed_;  // reused buffers
+  std::vector<double> sum_;                                  // motion blur accumulator
   Rng rng_;
   double phase1_, phase2_;
   double exposure_product_;  // s: exposure time × analogue gain of the next frame

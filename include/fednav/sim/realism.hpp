@@ -59,8 +59,9 @@ class NoiseMeter {
   std::vector<std::vector<std::pair<double, double>>> blocks_;  // per bin: (gradient energy, σ)
 };
 
-/// Widths (px) of the strong vertical edges of a grey image (|horizontal gradient| ≥ 20 DN/px,
-/// a local maximum along the row).
+/// Widths (px) of the strong vertical edges of a grey image, on every second row: where the
+/// central difference along the row is ≥ 20 DN and a local maximum (the last of a run of equal
+/// ones), the distance between the intensity extrema on either side.
 [[nodiscard]] std::vector<double> edge_widths(const io::Image8& image);
 
 /// Mean brightness against the radius, over grey images of one size.
