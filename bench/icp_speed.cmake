@@ -10,4 +10,6 @@ if(Open3D_FOUND)
   target_compile_definitions(bench_${name} PRIVATE FEDNAV_HAVE_OPEN3D=1)
 endif()
 # GCC 12 false positives inside PCL's and Eigen's templates (not fednav code).
-target_compile_options(bench_${name} PRIVATE -Wno-array-bounds -Wno-maybe-uninitialized -Wno-stringop-overflow)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # clang has no maybe-uninitialized / stringop-overflow
+  target_compile_options(bench_${name} PRIVATE -Wno-array-bounds -Wno-maybe-uninitialized -Wno-stringop-overflow)
+endif()

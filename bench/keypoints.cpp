@@ -232,6 +232,35 @@ void add_corridor_pairs(const SE3& T, const std::string& synthetic_kind, std::ve
   }
 }
 
+/// A dense 32-line scan of the simulated office (VLP-32-like: 32 beams over −25°…+15°, 0.15° azimuth
+/// steps, 1 cm range noise, ~76k points indoors): its synthetic pair (moved by T), at the default
+/// voxel, as a user of a dense scanner would run it.
+void add_dense_office_pair(const SE3& T, const std::string& kind, std::vector<Pair>& pairs) {
+  try {
+    const sim::World world = sim::load_world("office");
+    const auto caster = sim::make_ray_caster(world);
+    io::LidarInfo info;
+    info.beams = 32;
+    info.elevation_min_deg = -25.0;
+    info.elevation_max_deg = 15.0;
+    info.azimuth_step_deg = 0.15;
+    info.range_noise_sigma = 0.01;
+    sim::LidarModelConfig model;
+    model.motion_distortion = false;
+    sim::LidarSimulator lidar(world, *caster, info, model, 23);
+    Pair p;
+    p.scan = "simulated office, dense 32-line";
+    p.kind = kind;
+    p.a = from_scan(lidar.scan(0.0, [](Time) { return SE3(SO3::rot_z(0.3), Eigen::Vector3d(5.0, 11.25, 0.45)); }));
+    p.b = noisy_moved(p.a, T, 13);
+    p.T_b_a = T;
+    p.viewpoint_b = T * Eigen::Vector3d::Zero();
+    pairs.push_back(std::move(p));
+  } catch (const std::exception& e) {
+    std::cerr << "dense simulated office skipped: " << e.what() << "\n";
+  }
+}
+
 /// The pairs (shared scans under `data`); the synthetic ones turn each scan by `turn_deg` in yaw
 /// (the table's 30° by default).
 std::vector<Pair> load_pairs(const std::string& data, double turn_deg) {
@@ -246,8 +275,13 @@ std::vector<Pair> load_pairs(const std::string& data, double turn_deg) {
                      "lidar/pcl_room_scan_pair/room_scan1.pcd", 0.15, 0.05, T, kind, pairs);
   add_synthetic_pair(data, "kitti_raw_udacity_data_1/0000000000 (64-line road)",
                      "lidar/kitti_raw_udacity_data_1/0000000000.pcd", 0.25, 0.0, T, kind, pairs);
+  // The same room nearly as the scanner delivers it (only duplicates within 1 cm merged), at the
+  // default voxel.
+  add_synthetic_pair(data, "pcl_room_scan_pair/room_scan1 (indoor, dense, 1 cm thinned)",
+                     "lidar/pcl_room_scan_pair/room_scan1.pcd", 0.25, 0.01, T, kind, pairs);
   add_mulran_pair(data, pairs);
   add_corridor_pairs(T, kind, pairs);
+  add_dense_office_pair(T, kind, pairs);
   return pairs;
 }
 

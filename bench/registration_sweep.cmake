@@ -16,4 +16,6 @@ else()
 endif()
 # GCC 12 reports false array-bounds / maybe-uninitialized warnings inside PCL's and Eigen's
 # templates instantiated here (not in fednav code).
-target_compile_options(bench_${name} PRIVATE -Wno-array-bounds -Wno-maybe-uninitialized -Wno-stringop-overflow)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # clang has no maybe-uninitialized / stringop-overflow
+  target_compile_options(bench_${name} PRIVATE -Wno-array-bounds -Wno-maybe-uninitialized -Wno-stringop-overflow)
+endif()

@@ -30,9 +30,11 @@
 // icp-timing: full-cloud point-to-plane ICP of the two 16-line scans sad_16line_ring/first.pcd and
 // second.pcd (24k points each, no downsampling) from a close guess (the pipeline's result moved by
 // 5 cm and 0.5°), ICP alone timed (the target's k-d tree and normals apart), median of 7 runs.
+#include <fednav/cloud/kdtree.hpp>
 #include <fednav/cloud/voxel_grid.hpp>
 #include <fednav/core/error.hpp>
 #include <fednav/io/cloud_io.hpp>
+#include <fednav/registration/fit.hpp>
 #include <fednav/registration/pipeline.hpp>
 
 #include <CLI/CLI.hpp>
@@ -324,7 +326,22 @@ struct Row {
   double trans_err = 0.0, rot_err_deg = 0.0, seconds = 0.0, cpu_seconds = 0.0;
   bool success = false, reported_converged = false;
   std::size_t source_points = 0, target_points = 0;
+  /// The same fit measure for every method: RMS distance of the source points at the estimate to
+  /// their nearest target point, over the pairs within kRmseDistance, and their fraction (fitness).
+  double rmse = NAN, fitness = NAN;
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();  ///< the estimate
 };
+
+constexpr double kRmseDistance = 0.3;
+
+// RMSE and fitness of the estimate T on the clouds the methods were given (all points), pairs
+// within kRmseDistance: one yardstick for every method, whatever its own correspondence rules.
+void common_fit(const Eigen::Matrix4d& T, const PointCloud& s, const fednav::cloud::KdTree& target, Row& row) {
+  if (!T.allFinite()) return;
+  const reg::CloudFit fit = reg::cloud_fit(SE3(T), s.points, target, kRmseDistance);
+  row.rmse = fit.fitness > 0.0 ? fit.rmse : NAN;
+  row.fitness = fit.fitness;
+}
 
 void errors(const Eigen::Matrix4d& T_est, const SE3& T_true, double& trans_err, double& rot_err_deg) {
   const SE3 est(T_est);
@@ -351,6 +368,7 @@ Row evaluate(const Method& m, const PointCloud& s, const PointCloud& t, const SE
   row.seconds = e.seconds;
   row.reported_converged = e.reported_converged;
   errors(e.T, T_true, row.trans_err, row.rot_err_deg);
+  row.T = e.T;
   row.success = row.rot_err_deg < kSuccessRotDeg && row.trans_err < kSuccessTrans;
   row.source_points = s.size();
   row.target_points = t.size();
@@ -441,12 +459,13 @@ class Recorder {
  public:
   explicit Recorder(const std::string& path) : csv_(path) {
     csv_ << "dataset,kind,angle_deg,method,trans_err_m,rot_err_deg,success,reported_converged,seconds,cpu_seconds,"
-            "source_points,target_points\n";
+            "source_points,target_points,rmse_m,fitness\n";
   }
   void add(Row r) {
-    csv_ << fmt::format("{},{},{},{},{:.6g},{:.6g},{},{},{:.6g},{:.6g},{},{}\n", r.dataset, r.kind, r.angle_deg,
-                        r.method, r.trans_err, r.rot_err_deg, r.success ? 1 : 0, r.reported_converged ? 1 : 0,
-                        r.seconds, r.cpu_seconds, r.source_points, r.target_points);
+    csv_ << fmt::format("{},{},{},{},{:.6g},{:.6g},{},{},{:.6g},{:.6g},{},{},{:.6g},{:.4g}\n", r.dataset, r.kind,
+                        r.angle_deg, r.method, r.trans_err, r.rot_err_deg, r.success ? 1 : 0,
+                        r.reported_converged ? 1 : 0, r.seconds, r.cpu_seconds, r.source_points, r.target_points,
+                        r.rmse, r.fitness);
     csv_.flush();
     rows_.push_back(std::move(r));
   }
@@ -507,12 +526,76 @@ void mulran_pairs(const std::string& lidar, int pairs, const std::vector<Method>
         fednav::cloud::voxel_downsample(fednav::io::read_cloud(mulran + fmt::format("scans/{:06d}.pcd", j)), kVoxel);
     std::string line = fmt::format("  mulran {:02d}->{:02d} ({:.1f} m, {:.1f}°):", j, i, T_true.translation().norm(),
                                    T_true.rotation().angle() * 180.0 / M_PI);
+    const fednav::cloud::KdTree tree(target.points);
     for (const Method& m : methods) {
       Row r = evaluate(m, source, target, T_true);
+      common_fit(r.T, source, tree, r);
       r.dataset = "mulran_riverside02";
       r.kind = "pair";
       r.angle_deg = static_cast<double>(j);
-      line += fmt::format(" {} {:.2f}°/{:.2f}m", m.name, r.rot_err_deg, r.trans_err);
+      line += fmt::format(" {} {:.2f}°/{:.2f}m/{:.4f}", m.name, r.rot_err_deg, r.trans_err, r.rmse);
+      rec.add(std::move(r));
+    }
+    std::cerr << line << "\n";
+  }
+}
+
+// The reference of a real pair without one: point-to-plane ICP on every point of the 0.1 m clouds
+// (no thinning, no coarse phase, no noise-floor stop, ε 1e-9) at the fixed final distance, from the
+// start of an independent method (Open3D's FPFH pipeline when built with it, else PCL's).
+SE3 polished_reference(const PointCloud& source, const PointCloud& target, const SE3& start) {
+  reg::IcpConfig c = reg::default_fine_icp_config();
+  c.max_correspondence_distance = c.final_correspondence_distance;
+  c.noise_floor_step = 0.0;
+  c.coarse_stride = 1;
+  c.local_search = false;
+  c.translation_epsilon = 1e-9;
+  c.rotation_epsilon = 1e-9;
+  c.max_iterations = 200;
+  c.fail_on_degenerate = false;
+  const reg::IcpTarget prepared(target, 10);
+  return reg::icp(source.points, prepared, start, c).T_target_source;
+}
+
+// Real pairs of the shared data without a reference transform: sad second → first (16-line),
+// KITTI frames 1 → 0 and 11 → 10 (64-line, 10 Hz), the room scans 2 → 1 (dense indoor scanner).
+// Every method from the identity; errors against polished_reference.
+void unreferenced_pairs(const std::string& lidar, const std::vector<Method>& methods, Recorder& rec) {
+  struct Pair {
+    std::string name, source, target;
+  };
+  const std::vector<Pair> pairs = {
+      {"sad_16line_second_first", "sad_16line_ring/second.pcd", "sad_16line_ring/first.pcd"},
+      {"kitti_hdl64_0001_0000", "kitti_raw_udacity_data_1/0000000001.pcd", "kitti_raw_udacity_data_1/0000000000.pcd"},
+      {"kitti_hdl64_0011_0010", "kitti_raw_udacity_data_1/0000000011.pcd", "kitti_raw_udacity_data_1/0000000010.pcd"},
+      {"pcl_room_scan2_scan1", "pcl_room_scan_pair/room_scan2.pcd", "pcl_room_scan_pair/room_scan1.pcd"},
+  };
+  const auto reference_method = std::find_if(
+      methods.begin(), methods.end(), [](const Method& m) { return m.name == "o3d-fpfh" || m.name == "pcl-fpfh"; });
+  for (const Pair& p : pairs) {
+    if (!std::filesystem::exists(lidar + p.source) || !std::filesystem::exists(lidar + p.target)) {
+      std::cerr << "skip " << p.name << ": missing " << lidar + p.source << " or " << lidar + p.target << "\n";
+      continue;
+    }
+    const PointCloud source = fednav::cloud::voxel_downsample(fednav::io::read_cloud(lidar + p.source), kVoxel);
+    const PointCloud target = fednav::cloud::voxel_downsample(fednav::io::read_cloud(lidar + p.target), kVoxel);
+    const fednav::cloud::KdTree tree(target.points);
+    std::vector<Row> rows;
+    for (const Method& m : methods) rows.push_back(evaluate(m, source, target, SE3()));
+    // The reference polishes an independent method's result (a peer's, else ours).
+    const Row& start = reference_method != methods.end()
+                           ? rows[static_cast<std::size_t>(reference_method - methods.begin())]
+                           : rows.front();
+    const SE3 T_ref = polished_reference(source, target, SE3(start.T));
+    std::string line = fmt::format("  {} (reference from {}: {:.1f} m, {:.1f}°):", p.name, start.method,
+                                   T_ref.translation().norm(), T_ref.rotation().angle() * 180.0 / M_PI);
+    for (Row& r : rows) {
+      errors(r.T, T_ref, r.trans_err, r.rot_err_deg);
+      r.success = r.rot_err_deg < kSuccessRotDeg && r.trans_err < kSuccessTrans;
+      common_fit(r.T, source, tree, r);
+      r.dataset = p.name;
+      r.kind = "pair";
+      line += fmt::format(" {} {:.2f}°/{:.2f}m/{:.4f}", r.method, r.rot_err_deg, r.trans_err, r.rmse);
       rec.add(std::move(r));
     }
     std::cerr << line << "\n";
@@ -554,7 +637,7 @@ void icp_timing(const std::string& lidar) {
 // One method's rows of one data set: successes, the largest yaw reached without a failure from 0°
 // (sweeps), and the medians of the times and errors.
 struct MethodSummary {
-  std::vector<double> times, cpu, rot, trans;
+  std::vector<double> times, cpu, rot, trans, rmse;
   int ok = 0, total = 0;
   double reached = -1.0;
 };
@@ -570,6 +653,7 @@ MethodSummary summarise(const std::vector<Row>& rows, const std::string& dataset
     s.cpu.push_back(r.cpu_seconds);
     s.rot.push_back(r.rot_err_deg);
     s.trans.push_back(r.trans_err);
+    if (std::isfinite(r.rmse)) s.rmse.push_back(r.rmse);
     if (r.kind == "sweep") {
       if (r.success && !broken) s.reached = r.angle_deg;
       if (!r.success) broken = true;
@@ -582,8 +666,9 @@ MethodSummary summarise(const std::vector<Row>& rows, const std::string& dataset
 // median time, and the time ratio against ours.
 void print_summary(const std::vector<Row>& rows, const std::vector<Method>& methods) {
   std::map<std::string, double> ours_median;
-  std::cout << fmt::format("{:<20} {:<15} {:>9} {:>8} {:>10} {:>10} {:>10} {:>11} {:>7} {:>7}\n", "dataset", "method",
-                           "success", "max yaw", "wall ms", "cpu ms", "med rot°", "med trans m", "wall/us", "cpu/us");
+  std::cout << fmt::format("{:<24} {:<15} {:>9} {:>8} {:>10} {:>10} {:>10} {:>11} {:>9} {:>7} {:>7}\n", "dataset",
+                           "method", "success", "max yaw", "wall ms", "cpu ms", "med rot°", "med trans m", "med rmse",
+                           "wall/us", "cpu/us");
   std::vector<std::string> datasets;
   for (const Row& r : rows) {
     if (std::find(datasets.begin(), datasets.end(), r.dataset) == datasets.end()) datasets.push_back(r.dataset);
@@ -600,9 +685,9 @@ void print_summary(const std::vector<Row>& rows, const std::vector<Method>& meth
       const double ratio = ours_median.count(d) != 0 ? med / ours_median[d] : NAN;
       const double ratio_cpu = ours_median.count(d + "/cpu") != 0 ? med_cpu / ours_median[d + "/cpu"] : NAN;
       std::cout << fmt::format(
-          "{:<20} {:<15} {:>4}/{:<4} {:>8} {:>10.1f} {:>10.1f} {:>10.3f} {:>11.4f} {:>7.1f} {:>7.1f}\n", d, m.name,
-          s.ok, s.total, s.reached < 0 ? std::string("-") : fmt::format("{:.0f}", s.reached), med * 1e3, med_cpu * 1e3,
-          median(s.rot), median(s.trans), ratio, ratio_cpu);
+          "{:<24} {:<15} {:>4}/{:<4} {:>8} {:>10.1f} {:>10.1f} {:>10.3f} {:>11.4f} {:>9.4f} {:>7.1f} {:>7.1f}\n", d,
+          m.name, s.ok, s.total, s.reached < 0 ? std::string("-") : fmt::format("{:.0f}", s.reached), med * 1e3,
+          med_cpu * 1e3, median(s.rot), median(s.trans), median(s.rmse), ratio, ratio_cpu);
     }
   }
 }
@@ -627,6 +712,7 @@ int main(int argc, char** argv) try {
   }
   if (o.pairs) {
     mulran_pairs(o.data + "/lidar/", o.quick ? 3 : 10, methods, rec);
+    unreferenced_pairs(o.data + "/lidar/", methods, rec);
   } else {
     std::cerr << "mulran pairs not run (--only sweep)\n";
   }

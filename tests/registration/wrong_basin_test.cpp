@@ -5,8 +5,11 @@
 // - The global pipeline on pairs whose Voxel-SIFT keypoints do not repeat (19 → 18, 4.7 m; 37 → 36)
 //   fails on its keypoints alone and must find the motion through its fallbacks (coarse keypoints,
 //   dense descriptors).
+// - The pipeline's final stage fits at least as well as plain point-to-plane ICP on pairs both find.
+#include <fednav/cloud/kdtree.hpp>
 #include <fednav/cloud/voxel_grid.hpp>
 #include <fednav/io/cloud_io.hpp>
+#include <fednav/registration/fit.hpp>
 #include <fednav/registration/pipeline.hpp>
 
 #include "support/test_data.hpp"
@@ -86,6 +89,29 @@ TEST(RealPairs, KeypointMissesAreFoundByTheFallbacks) {
     const SE3 error = T_ref.inverse() * found.T_target_source;
     EXPECT_LT(error.rotation().angle() * 180.0 / M_PI, 0.5) << source;
     EXPECT_LT(error.translation().norm(), 0.2) << source;  // the reference is decimetre-level
+  }
+}
+
+TEST(RealPairs, FinalStageFitsAtLeastAsWellAsPointToPlaneIcp) {
+  // The fine ICP's correspondence distance follows the scale of the overlapping pairs, so it ends at
+  // its floor (0.3 m) on keyframes 2–3 m apart instead of near its 1 m start, where the source
+  // points outside the overlap held the RMS at 0.29–0.30 m. From the identity, plain point-to-plane
+  // ICP finds the same basin on these pairs: the pipeline must fit at least as well.
+  FEDNAV_REQUIRE_SHARED_DATA(kDir + "optimized_poses.txt");
+  for (int source : {1, 10}) {
+    const int target = source - 1;
+    const cloud::PointCloud s = cloud::voxel_downsample(keyframe(source), 0.1);
+    const cloud::PointCloud t = cloud::voxel_downsample(keyframe(target), 0.1);
+    const RegistrationResult ours = register_clouds(keyframe(source), keyframe(target));
+    const RegistrationResult plane = icp_plane_from_identity(source, target);
+    ASSERT_TRUE(ours.converged) << source << ": " << ours.failure_reason;
+    ASSERT_TRUE(plane.converged) << source << ": " << plane.failure_reason;
+    EXPECT_LT(ours.rmse, 0.2) << source << ": the distance stayed near its start";
+    EXPECT_LE(ours.rmse, plane.rmse + 1e-3) << source;
+    const cloud::KdTree tree(t.points);
+    EXPECT_LE(cloud_fit(ours.T_target_source, s.points, tree, 0.3).rmse,
+              cloud_fit(plane.T_target_source, s.points, tree, 0.3).rmse + 1e-3)
+        << source;
   }
 }
 
