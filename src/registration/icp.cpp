@@ -172,40 +172,28 @@ void parallel_chunks(std::size_t n, std::size_t threads, const Body& body) {
   for (std::thread& w : workers) w.join();
 }
 
-// The scale of the pairs within d²_max: their RMS distance, or (`robust`) 1.4826 · their median
-// distance (a Gaussian's σ from its median absolute value).
-double pair_scale(const std::vector<float>& pair_d2, double d2_max, bool robust, std::vector<float>& within) {
-  within.clear();
-  double sum = 0.0;
-  for (const float e : pair_d2) {
-    if (e < d2_max) {
-      within.push_back(e);
-      sum += e;
-    }
-  }
-  if (within.empty()) return 0.0;
-  if (!robust) return std::sqrt(sum / static_cast<double>(within.size()));
-  const auto mid = within.begin() + static_cast<std::ptrdiff_t>(within.size() / 2);
-  std::nth_element(within.begin(), mid, within.end());
-  return 1.4826 * std::sqrt(static_cast<double>(*mid));
-}
-
-// The next correspondence distance: the self-consistent d = factor · scale(pairs closer than d),
+// The next correspondence distance: the self-consistent d = factor · rmse(pairs closer than d),
 // searched downwards from the current distance among this iteration's pairs (a smaller d keeps a
 // subset of them, nearest partners do not change), kept within [final, shrink · current]. One
-// pass is the rule d ← factor · scale; iterating it here settles the distance in one or two ICP
-// iterations instead of the ~10 a real scan pair needs when d follows the shrinking scale one step
+// pass is the rule d ← factor · rmse; iterating it here settles the distance in one or two ICP
+// iterations instead of the ~10 a real scan pair needs when d follows the shrinking rmse one step
 // per iteration (each change of d moves the optimum, so the updates stay above epsilon meanwhile).
-double settle_distance(const std::vector<float>& pair_d2, double distance, double final_distance, bool robust,
+double settle_distance(const std::vector<float>& pair_d2, double distance, double final_distance,
                        const IcpConfig& config) {
   const double floor = std::max(final_distance, config.max_distance_shrink * distance);
   double d = distance;
-  std::vector<float> within;
-  within.reserve(pair_d2.size());
   for (int pass = 0; pass < 32; ++pass) {
-    const double scale = pair_scale(pair_d2, d * d, robust, within);
-    if (scale == 0.0) break;
-    const double next = std::clamp(config.distance_rmse_factor * scale, floor, d);
+    const double d2_max = d * d;
+    double sum = 0.0;
+    std::size_t count = 0;
+    for (const float e : pair_d2) {
+      if (e < d2_max) {
+        sum += e;
+        ++count;
+      }
+    }
+    if (count == 0) break;
+    const double next = std::clamp(config.distance_rmse_factor * std::sqrt(sum / static_cast<double>(count)), floor, d);
     if (next > 0.999 * d) return next;
     d = next;
   }
@@ -257,8 +245,8 @@ struct IcpLoop {
   bool local = false;            // the first iteration, and every confirmation, searches exactly
   bool confirming = false;       // an exact search checking a convergence found on local partners
   int failed_confirmations = 0;  // after two, the local search stays off (it is missing partners)
-  // The distance follows the pairs' median scale instead of their RMS (the tightening phase).
-  bool robust = false;
+  // Converged above the final distance: the distance goes on down to it (the tightening phase).
+  bool tightening = false;
   bool converged = false;
 };
 
@@ -414,21 +402,24 @@ bool iterate(const std::vector<Eigen::Vector3d>& source, const IcpTarget& target
     // The step moved every point by at most ‖δρ‖ + ‖δφ‖ r (r bounds ‖x‖): small → the partners'
     // graph neighbourhoods hold the new nearest points.
     const double motion = delta.head<3>().norm() + delta.tail<3>().norm() * (source_radius + s.T.translation().norm());
-    const double next_distance = settle_distance(pair_d2, s.distance, final_distance, s.robust, config);
-    const bool settled = next_distance <= final_distance || next_distance > 0.99 * s.distance;
+    const double next_distance = s.tightening ? std::max(final_distance, config.max_distance_shrink * s.distance)
+                                              : settle_distance(pair_d2, s.distance, final_distance, config);
+    // Reaching the final distance counts as settled on the RMS rule; tightening ends only on
+    // pairs of the final distance, which the result's rmse then describes.
+    const bool settled = next_distance > 0.99 * s.distance || (!s.tightening && next_distance <= final_distance);
     const StepVerdict v = judge_step(delta, last, config);
-    if (settled && v.small && !s.coarse && !s.robust && next_distance > final_distance) {
-      // Converged with the distance above its floor: tighten it to the scale of the overlapping
-      // pairs. A real pair's source points outside the overlap have partners spread over the whole
-      // window and hold the RMS near d/√3 whatever the alignment (MulRan keyframes: d stays near
-      // its 1 m start, rmse 0.29–0.32 m), so where the RMS rule stops depends on the path; the
-      // median follows the overlapping points. Only once converged: from a far start the wide
-      // window is what pulls ICP into the basin (the room scans 2 → 1, 41° from the identity, are
-      // lost when the median rules from the first iteration).
-      s.robust = true;
+    if (settled && v.small && !s.coarse && !s.tightening && next_distance > final_distance) {
+      // Converged with the distance above its final value: go on down to it. A real pair's source
+      // points outside the overlap have partners spread over the whole window and hold the RMS
+      // near d/√3 whatever the alignment, so the RMS rule can settle anywhere up to its start (the
+      // MulRan keyframes: near 1 m, rmse 0.27–0.32 m), at a distance that depends on the path:
+      // the same pair from two starts would end at two fits. Ending every converged run on the
+      // final distance makes the fit the same from any start in the basin. Only once converged:
+      // from a far start the wide window is what pulls ICP into the basin.
+      s.tightening = true;
       s.local = false;
       s.confirming = false;
-      s.distance = settle_distance(pair_d2, s.distance, final_distance, true, config);
+      s.distance = std::max(final_distance, config.max_distance_shrink * s.distance);
       continue;
     }
     const bool allow_local = can_search_locally && motion < config.local_search_motion && !v.nearly_done;

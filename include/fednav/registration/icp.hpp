@@ -57,9 +57,10 @@ struct IcpConfig {
   /// After each iteration the distance moves to the self-consistent d = distance_rmse_factor ·
   /// rmse(pairs closer than d) among the current pairs, but to no less than this fraction of the
   /// current distance (so a far start still keeps wide pairs for a few iterations). Once ICP has
-  /// converged with d above final_correspondence_distance it goes on with the pairs' median scale
-  /// (1.4826 · median distance) in place of their RMS, which the source points outside a real
-  /// pair's overlap hold near d/√3, until it converges again. Range (0, 1]; 1 → the distance stays
+  /// converged with d above final_correspondence_distance, d goes on down to it (by this fraction
+  /// per iteration) and ICP converges again there: the source points outside a real pair's
+  /// overlap hold the RMS near d/√3, so the RMS rule alone can stop anywhere up to the start
+  /// distance, at a fit that depends on the path. Range (0, 1]; 1 → the distance stays
   /// at max_correspondence_distance; lower → faster settling.
   double max_distance_shrink = 0.5;
   /// Converged when the last update moved less than this (m) ...
