@@ -245,6 +245,8 @@ struct IcpLoop {
   bool local = false;            // the first iteration, and every confirmation, searches exactly
   bool confirming = false;       // an exact search checking a convergence found on local partners
   int failed_confirmations = 0;  // after two, the local search stays off (it is missing partners)
+  // Converged above the final distance: the distance goes on down to it (the tightening phase).
+  bool tightening = false;
   bool converged = false;
 };
 
@@ -400,9 +402,26 @@ bool iterate(const std::vector<Eigen::Vector3d>& source, const IcpTarget& target
     // The step moved every point by at most ‖δρ‖ + ‖δφ‖ r (r bounds ‖x‖): small → the partners'
     // graph neighbourhoods hold the new nearest points.
     const double motion = delta.head<3>().norm() + delta.tail<3>().norm() * (source_radius + s.T.translation().norm());
-    const double next_distance = settle_distance(pair_d2, s.distance, final_distance, config);
-    const bool settled = next_distance <= final_distance || next_distance > 0.99 * s.distance;
+    const double next_distance = s.tightening ? std::max(final_distance, config.max_distance_shrink * s.distance)
+                                              : settle_distance(pair_d2, s.distance, final_distance, config);
+    // Reaching the final distance counts as settled on the RMS rule; tightening ends only on
+    // pairs of the final distance, which the result's rmse then describes.
+    const bool settled = next_distance > 0.99 * s.distance || (!s.tightening && next_distance <= final_distance);
     const StepVerdict v = judge_step(delta, last, config);
+    if (settled && v.small && !s.coarse && !s.tightening && next_distance > final_distance) {
+      // Converged with the distance above its final value: go on down to it. A real pair's source
+      // points outside the overlap have partners spread over the whole window and hold the RMS
+      // near d/√3 whatever the alignment, so the RMS rule can settle anywhere up to its start (the
+      // MulRan keyframes: near 1 m, rmse 0.27–0.32 m), at a distance that depends on the path:
+      // the same pair from two starts would end at two fits. Ending every converged run on the
+      // final distance makes the fit the same from any start in the basin. Only once converged:
+      // from a far start the wide window is what pulls ICP into the basin.
+      s.tightening = true;
+      s.local = false;
+      s.confirming = false;
+      s.distance = std::max(final_distance, config.max_distance_shrink * s.distance);
+      continue;
+    }
     const bool allow_local = can_search_locally && motion < config.local_search_motion && !v.nearly_done;
     if (!next_phase(s, settled && v.small, next_distance, allow_local)) break;
   }
