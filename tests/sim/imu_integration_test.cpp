@@ -193,8 +193,11 @@ TEST(Realism, AllanDeviationOfWhiteNoiseAndARandomWalkGivesTheirDensities) {
   }
   const std::vector<AllanPoint> curve = allan_deviation(white, rate);
   ASSERT_GT(curve.size(), 20U);
-  for (const AllanPoint& p : curve)
-    if (p.tau <= 20.0) EXPECT_NEAR(p.deviation * std::sqrt(p.tau), density, 0.1 * density) << p.tau;
+  for (const AllanPoint& p : curve) {
+    if (p.tau <= 20.0) {
+      EXPECT_NEAR(p.deviation * std::sqrt(p.tau), density, 0.1 * density) << p.tau;
+    }
+  }
   EXPECT_NEAR(allan_figures(curve).noise_density, density, 0.03 * density);
   EXPECT_NEAR(allan_figures(allan_deviation(drifting, rate)).random_walk, walk, 0.35 * walk);
 }

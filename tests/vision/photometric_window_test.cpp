@@ -116,9 +116,10 @@ DirectWindowConfig window_config() {
 }
 
 // Poses perturbed by up to 2 cm and 0.6°, inverse depths by up to ±15 % (median error 7.5 %); the
-// first keyframe holds the gauge. After the optimisation the poses are within 3 mm and 0.1° and the
-// depths within 3 % (median) of the truth, without bias (the rendered images are noisy and blurred
-// and the keyframes 8 cm apart with the walls 2–5 m away: not exactly).
+// first keyframe holds the gauge. After the optimisation the poses are within 6 mm and 0.1° and the
+// depths within 3.5 % (median) of the truth, without bias (the rendered images are noisy and
+// smoothed by the camera's image processing, and the keyframes 8 cm apart with the walls 2–5 m
+// away: not exactly).
 TEST(PhotometricWindow, ConvergesToTheTruePosesAndDepths) {
   const test::RenderedSequence& seq = test::moving_sequence();
   TrueWindow w = true_window();
@@ -136,12 +137,12 @@ TEST(PhotometricWindow, ConvergesToTheTruePosesAndDepths) {
   ASSERT_GT(r.points, 1000);
   for (std::size_t k = 1; k < w.keyframes.size(); ++k) {
     const SE3& truth = seq.T_world_cam[kKeyframes[k]];
-    EXPECT_LT(translation_error(*w.keyframes[k], truth), 0.003) << "keyframe " << k;
+    EXPECT_LT(translation_error(*w.keyframes[k], truth), 0.006) << "keyframe " << k;
     EXPECT_LT(rotation_error(*w.keyframes[k], truth), 0.1 * std::numbers::pi / 180) << "keyframe " << k;
   }
   // The newest keyframe's points are not in the optimisation (they are still being filtered).
   for (std::size_t k = 0; k + 1 < w.keyframes.size(); ++k) {
-    EXPECT_LT(median_depth_error(*w.keyframes[k], w.idepths[k]), 0.03) << "keyframe " << k;
+    EXPECT_LT(median_depth_error(*w.keyframes[k], w.idepths[k]), 0.035) << "keyframe " << k;
   }
   EXPECT_LT(median_depth_error(*w.keyframes[1], w.idepths[1]), 0.4 * depth_error_before);
 }

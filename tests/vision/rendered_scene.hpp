@@ -59,7 +59,13 @@ struct RenderedSequence {
 // Renders `count` frames at 30 Hz along `path` (time → T_world_camera).
 inline RenderedSequence render_sequence(int count, const std::function<SE3(Time)>& path) {
   static const sim::TextureBank textures(room_world(), 7);
-  const sim::SensorSuite suite = sim::default_sensor_suite();
+  sim::SensorSuite suite = sim::default_sensor_suite();
+  // A global shutter without motion blur, as the odometries model: with the simulator's defaults
+  // (rolling shutter, blur along the motion) no pose of theirs fits a frame exactly, and these
+  // tests compare with the truth to millimetres. Noise, vignetting, auto-exposure and the image
+  // processing's smoothing stay.
+  suite.camera.line_delay = 0.0;
+  suite.render.motion_blur = false;
   sim::CameraRenderer renderer(room_world(), room_caster(), textures, suite.camera, suite.render, 3);
   RenderedSequence seq;
   const io::CameraInfo& c = suite.camera;
