@@ -18,8 +18,12 @@ rate=${FEDNAV_ROS_PLAY_RATE:-0.5}
 kill_at=$("$python" -c "print(round(0.6 * $seconds))")  # s of bag time
 outage=10
 
+# A global shutter and exact calibrations: the test compares the distributed filter with the one
+# process on the same data, and a VO that restarts quickly after its node is killed keeps the
+# comparison to the federation's plumbing.
 simulate() {  # OUT [FAULTS]
   "$build/fednav" simulate --world office --path "${FEDNAV_ROS_PATH:-zigzag}" --seed 1 --duration "$seconds" --format rosbag \
+    --global-shutter --exact-calibration \
     --out "$1" ${2:+--faults "$2"} 2>"$1.log"
 }
 simulate "$work/sim.bag"

@@ -9,6 +9,7 @@
 #include <fednav/sim/calibration_errors.hpp>
 #include <fednav/sim/ground_truth.hpp>
 #include <fednav/sim/path_yaml.hpp>
+#include <fednav/sim/people.hpp>
 #include <fednav/sim/simulator.hpp>
 #include <fednav/sim/world_yaml.hpp>
 
@@ -212,7 +213,8 @@ TEST(CalibrationErrors, SensorsYamlHasTheNominalCalibrationAndTruthTheDrawnOne) 
     const auto caster = make_ray_caster(world);
     const PathSpec path = load_path(config.path);
     const GroundTruth truth(path.route(), path.motion);
-    LidarSimulator lidar(world, *caster, s.lidar, s.lidar_model, config.seed);
+    const People people(world, config.people, config.seed);  // the simulator's walkers, seen as it sees them
+    LidarSimulator lidar(world, *caster, s.lidar, s.lidar_model, config.seed, &people);
     const LidarScan expected = lidar.scan(
         0.0, [&](Time t) { return truth.at(t + written.lidar_time_offset).T_world_body * written.T_body_lidar; });
     const LidarScan recorded = d.load_lidar_scan(0);
